@@ -11,10 +11,13 @@ from .params import (
     WallPressure,
 )
 from .particles import ParticleSet, Snapshot
+from .simulation import Diagnostics, Simulation, SimulationError
+from .state import State
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "Diagnostics",
     "Domain",
     "EquationOfState",
     "FluidType",
@@ -22,8 +25,11 @@ __all__ = [
     "KernelNormalisation",
     "Parameters",
     "ParticleSet",
+    "Simulation",
+    "SimulationError",
     "Snapshot",
     "SolidType",
+    "State",
     "WallPressure",
     "__version__",
 ]

@@ -1,0 +1,62 @@
+"""Summation density and the equation of state, model.md sec. 2-3.
+
+    n_i   = sum_j W(r_ij, h)                over fluid and solid j, self included   [m^-3]
+    rho_i = m_i n_i                                                                 [kg/m^3]
+    P_i   = c^2 (rho_i - rho0)                              (linear, default)       [Pa]
+          = c^2 rho0 / 7 [(rho_i / rho0)^7 - 1]             (Tait)
+"""
+
+import warp as wp
+
+from .constants import EOS_TAIT, WALL_SUMMATION, SPHConstants
+from .neighbours import image_active, image_shift
+from .quintic import quintic_w
+
+__all__ = ["eos_pressure", "compute_density"]
+
+
+@wp.func
+def eos_pressure(rho: float, rho0: float, c: SPHConstants):
+    """P(rho) [Pa] of sec. 3, optionally clamped at zero."""
+    p = c.sound_speed2 * (rho - rho0)
+    if c.eos == EOS_TAIT:
+        r = rho / rho0
+        r2 = r * r
+        p = c.sound_speed2 * rho0 / 7.0 * (r2 * r2 * r2 * r - 1.0)
+    if c.clamp_negative_pressure != 0:
+        p = wp.max(p, 0.0)
+    return p
+
+
+@wp.kernel
+def compute_density(
+    grid: wp.uint64,
+    c: SPHConstants,
+    positions: wp.array[wp.vec3],
+    types: wp.array[wp.int32],
+    type_is_fluid: wp.array[wp.int32],
+    type_mass: wp.array[float],
+    type_rho0: wp.array[float],
+    number_density: wp.array[float],
+    pressure: wp.array[float],
+):
+    """n_i and P_i of every fluid particle (and of solids with WALL_SUMMATION; else 0)."""
+    i = wp.tid()
+    ti = types[i]
+    if type_is_fluid[ti] == 0 and c.wall_pressure != WALL_SUMMATION:
+        number_density[i] = 0.0
+        pressure[i] = 0.0
+        return
+    x = positions[i]
+    h2 = c.h * c.h
+    n = float(0.0)
+    for k in range(8):
+        if image_active(x, k, c.lower, c.upper, c.periodic, c.h):
+            xq = x + image_shift(x, k, c.lower, c.upper, c.periodic, c.h)
+            for j in wp.hash_grid_query(grid, xq, c.h):
+                d = xq - positions[j]
+                r2 = wp.dot(d, d)
+                if r2 < h2:
+                    n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
+    number_density[i] = n
+    pressure[i] = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)

@@ -1,0 +1,342 @@
+"""``Simulation``: a run of the pairwise-force SPH model on one device."""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import warp as wp
+
+from .params import Domain, Parameters
+from .particles import ParticleSet, Snapshot
+from .solver import PairwiseForceSolver
+from .state import State
+
+__all__ = ["Simulation", "SimulationError", "Diagnostics", "fit_domain"]
+
+log = logging.getLogger("warpsph")
+
+_NO_STEP = 2147483647
+_ERROR_NAMES = {1: "a non-finite position or velocity", 2: "a particle left the domain"}
+
+
+class SimulationError(RuntimeError):
+    """A run stopped by a blow-up; ``step``, ``time`` and ``particle_id`` say where."""
+
+    def __init__(self, message: str, *, step: int | None = None, time: float | None = None, particle_id: int | None = None):
+        super().__init__(message)
+        self.step = step
+        self.time = time
+        self.particle_id = particle_id
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """Whole-system figures of one time level (fluid particles only).
+
+    Attributes:
+        time: Physical time [s].
+        step: Time level (steps taken, relaxation included).
+        dt: Time step of the next step [s].
+        kinetic_energy: sum 1/2 m v^2 [J].
+        momentum: sum m v [kg m/s], shape (3,).
+        max_speed: max |v| [m/s].
+        density_min, density_max: range of rho = m n [kg/m^3].
+        fluid_count: number of fluid particles.
+    """
+
+    time: float
+    step: int
+    dt: float
+    kinetic_energy: float
+    momentum: np.ndarray
+    max_speed: float
+    density_min: float
+    density_max: float
+    fluid_count: int
+
+
+def fit_domain(params: Parameters, positions: np.ndarray) -> Domain:
+    """A closed box around ``positions``: padded by half the extent plus 4 h on every side."""
+    lo = positions.min(axis=0)
+    hi = positions.max(axis=0)
+    pad = 0.5 * (hi - lo).max() + 4.0 * params.h
+    return Domain(tuple(lo - pad), tuple(hi + pad))
+
+
+class Simulation:
+    """A pairwise-force SPH run (model.md sec. 1-7) of ``particles`` under ``params``.
+
+    Args:
+        params: Model parameters; ``params.domain = None`` fits a closed box (:func:`fit_domain`).
+        particles: Positions, velocities and types of all particles (fluid and solid).
+        device: Warp device (``"cpu"``, ``"cuda"``, ``"cuda:1"``); Warp's default if omitted.
+        use_graph: Capture the step in a CUDA graph (default: on CUDA devices).
+
+    The step loop stays on the device; ``time``, ``step_count``, ``snapshot()`` and
+    ``diagnostics()`` copy to the host, so call them per output frame, not per step.
+    """
+
+    def __init__(self, params: Parameters, particles: ParticleSet, *, device=None, use_graph: bool | None = None):
+        if not isinstance(params, Parameters):
+            raise ValueError(f"params must be a warpsph.Parameters, got {type(params).__name__}")
+        x = np.asarray(particles.positions, dtype=np.float64)
+        types = np.asarray(particles.types)
+        if len(x) == 0:
+            raise ValueError("the particle set is empty")
+        bad = np.flatnonzero((types < 0) | (types >= params.type_count))
+        if bad.size:
+            raise ValueError(
+                f"particle {int(bad[0])} has type {int(types[bad[0]])}; types must be in "
+                f"[0, {params.type_count - 1}] ({[t.name for t in params.types]})"
+            )
+        if not np.isin(types, params.fluid_type_ids).any():
+            raise ValueError("the particle set has no fluid particle")
+        domain = params.domain or fit_domain(params, x)
+        self._check_inside(domain, x, types, params)
+        self.params = params
+        self.domain = domain
+        self.device = wp.get_device(device)
+        self.state = State.from_numpy(
+            x, particles.velocities, types, np.arange(len(x), dtype=np.int32), device=self.device
+        )
+        self._fluid_types = np.asarray(params.fluid_type_ids)
+        self.solver = PairwiseForceSolver(params, domain, len(x), self.device)
+        self.use_graph = self.device.is_cuda if use_graph is None else bool(use_graph and self.device.is_cuda)
+        self._graphs: dict[bool, object] = {}
+        self._step_count = 0
+        self._relax_reported = params.relax_steps == 0
+        self.solver.prepare_scratch(self.state)
+        self.solver.initialise(self.state)
+        self._check_errors()
+
+    @staticmethod
+    def _check_inside(domain: Domain, x: np.ndarray, types: np.ndarray, params: Parameters):
+        lo = np.asarray(domain.lower)
+        hi = np.asarray(domain.upper)
+        out = np.flatnonzero(((x < lo) | (x > hi)).any(axis=1))
+        if out.size:
+            i = int(out[0])
+            raise ValueError(
+                f"particle {i} ({params.types[types[i]].name}) at {x[i].tolist()} m lies outside the domain "
+                f"[{domain.lower}, {domain.upper}] m"
+            )
+
+    # -- stepping ----------------------------------------------------------------------------
+
+    @property
+    def particle_count(self) -> int:
+        return self.state.particle_count
+
+    @property
+    def fluid_count(self) -> int:
+        return int(np.isin(self.state.types.numpy(), self._fluid_types).sum())
+
+    @property
+    def step_count(self) -> int:
+        """Steps taken (relaxation included); a host-side counter, no device copy."""
+        return self._step_count
+
+    @property
+    def time(self) -> float:
+        """Physical time t [s] (copies one number from the device)."""
+        return float(self.state.time.numpy()[0])
+
+    @property
+    def dt(self) -> float:
+        """Time step of the next step [s] (copies one number from the device)."""
+        return float(self.state.dt.numpy()[0])
+
+    @property
+    def relaxing(self) -> bool:
+        return self._step_count < self.params.relax_steps
+
+    def _launch_step(self, reorder: bool):
+        if not self.use_graph:
+            self.solver.step(self.state, reorder=reorder)
+            return
+        graph = self._graphs.get(reorder)
+        if graph is None:
+            with wp.ScopedCapture(device=self.device) as cap:
+                self.solver.step(self.state, reorder=reorder)
+            graph = self._graphs[reorder] = cap.graph
+        wp.capture_launch(graph)
+
+    def step(self, count: int = 1):
+        """Advance ``count`` steps on the device (no host copy, no error check)."""
+        k = self.params.reorder_interval
+        for _ in range(int(count)):
+            self._step_count += 1
+            self._launch_step(k > 0 and self._step_count % k == 0)
+
+    def run(
+        self,
+        *,
+        t_end: float | None = None,
+        steps: int | None = None,
+        frames: int = 0,
+        callback: Callable[["Simulation", int], None] | None = None,
+    ):
+        """Advance to physical time ``t_end`` [s] or by ``steps`` steps, checking for blow-ups.
+
+        With ``frames`` > 0 the run is cut into that many equal pieces (of time, or of steps) and
+        ``callback(sim, k)`` is called at k = 0 (now) and after each piece (k = 1..frames). A frame
+        lands on the first step at or after its time, never before it. Relaxation steps (``t``
+        stays 0) count towards ``steps`` but not towards ``t_end``.
+        """
+        if (t_end is None) == (steps is None):
+            raise ValueError("give exactly one of t_end (s) or steps")
+        if steps is not None and (int(steps) != steps or steps < 0):
+            raise ValueError(f"steps = {steps!r}; it must be an integer >= 0")
+        if t_end is not None and not (math.isfinite(t_end) and t_end >= 0):
+            raise ValueError(f"t_end = {t_end!r} s; it must be a finite time >= 0")
+        if int(frames) != frames or frames < 0:
+            raise ValueError(f"frames = {frames!r}; it must be an integer >= 0")
+        pieces = max(int(frames), 1)
+        if callback is not None and frames:
+            callback(self, 0)
+        start_step = self._step_count
+        t0 = self.time
+        for k in range(1, pieces + 1):
+            if steps is not None:
+                target = start_step + (int(steps) * k) // pieces
+                self._advance_steps(target - self._step_count)
+            else:
+                self._advance_time(t0 + (t_end - t0) * k / pieces)
+            if callback is not None and frames:
+                callback(self, k)
+
+    def _advance_steps(self, count: int, chunk: int = 200):
+        while count > 0:
+            m = min(count, chunk)
+            self.step(m)
+            count -= m
+            self._check_errors()
+
+    def _advance_time(self, t_target: float, chunk: int = 200):
+        # finish the relaxation first: t does not move during it
+        self._advance_steps(max(self.params.relax_steps - self._step_count, 0))
+        while True:
+            t, dt = self.time, self.dt
+            if t >= t_target - 1e-12 * max(abs(t_target), 1e-30):
+                return
+            if not (dt > 0.0 and math.isfinite(dt)):
+                raise SimulationError(f"time step dt = {dt!r} s at step {self._step_count}", step=self._step_count, time=t)
+            m = max(1, min(chunk, int((t_target - t) / dt)))
+            self.step(m)
+            self._check_errors()
+
+    def _check_errors(self):
+        s = self.solver
+        err_step = int(s.error_step.numpy()[0])
+        if err_step != _NO_STEP:
+            key = int(s.error_key.numpy()[0])
+            idx, code = key // 4, key % 4
+            pid = int(self.state.ids.numpy()[idx])
+            t = self.time
+            raise SimulationError(
+                f"blow-up at step {err_step + 1}, t = {t:.6g} s: {_ERROR_NAMES.get(code, 'error')} "
+                f"(particle id {pid}); the state after that step is invalid",
+                step=err_step + 1,
+                time=t,
+                particle_id=pid,
+            )
+        vstep = int(s.dt_violation_step.numpy()[0])
+        if vstep != _NO_STEP:
+            raise SimulationError(
+                f"fixed dt = {self.params.dt!r} s exceeded the acceleration limit 0.25 sqrt(h_s / max|a|) "
+                f"at step {vstep} (model.md sec. 7); use a smaller dt or dt=None (adaptive)",
+                step=vstep,
+                time=self.time,
+            )
+        if not self._relax_reported and self._step_count >= self.params.relax_steps:
+            self._relax_reported = True
+            log.info("relaxation ended after %d steps; physical time starts at t = 0", self.params.relax_steps)
+
+    # -- host views --------------------------------------------------------------------------
+
+    def snapshot(self, *, order: str = "id") -> Snapshot:
+        """The current time level on the host; ``order="id"`` (input order) or ``"device"``."""
+        st = self.state
+        ids = st.ids.numpy()
+        types = st.types.numpy()
+        n = st.number_density.numpy()
+        if order == "id":
+            perm = np.argsort(ids, kind="stable")
+        elif order == "device":
+            perm = slice(None)
+        else:
+            raise ValueError(f"order = {order!r}; use 'id' or 'device'")
+        mass = np.array([self.params.type_mass(k) for k in range(self.params.type_count)])
+        return Snapshot(
+            time=self.time,
+            step=self._step_count,
+            dt=self.dt,
+            positions=st.positions.numpy()[perm],
+            velocities=st.velocities.numpy()[perm],
+            types=types[perm],
+            ids=ids[perm],
+            density=(mass[types] * n)[perm],
+            pressure=st.pressure.numpy()[perm],
+            number_density=n[perm],
+            relaxing=self.relaxing,
+        )
+
+    def diagnostics(self) -> Diagnostics:
+        """Kinetic energy, momentum, max speed, density range and dt of the fluid (host copy)."""
+        types = self.state.types.numpy()
+        fluid = np.isin(types, self._fluid_types)
+        v = self.state.velocities.numpy()[fluid].astype(np.float64)
+        mass = np.array([self.params.type_mass(k) for k in range(self.params.type_count)])[types[fluid]]
+        rho = mass * self.state.number_density.numpy()[fluid]
+        speed2 = (v * v).sum(axis=1)
+        return Diagnostics(
+            time=self.time,
+            step=self._step_count,
+            dt=self.dt,
+            kinetic_energy=float(0.5 * (mass * speed2).sum()),
+            momentum=(mass[:, None] * v).sum(axis=0),
+            max_speed=float(np.sqrt(speed2.max())) if speed2.size else 0.0,
+            density_min=float(rho.min()) if rho.size else 0.0,
+            density_max=float(rho.max()) if rho.size else 0.0,
+            fluid_count=int(fluid.sum()),
+        )
+
+    def restore(self, snap) -> None:
+        """Continue from a saved time level (a Snapshot or checkpoint data in device order).
+
+        ``snap`` needs positions, velocities, types, ids, time, step and dt. The neighbour grid,
+        n, P and a are rebuilt from the positions, so a run of 2N steps equals N steps, a
+        restore, and N more steps (bit for bit on CPU) when ``snap`` was taken in device order.
+        """
+        x = np.asarray(snap.positions)
+        if x.shape != (self.particle_count, 3):
+            raise ValueError(
+                f"restore: {x.shape[0]} particles in the saved state, this simulation has {self.particle_count}"
+            )
+        types = np.asarray(snap.types)
+        if not np.all(np.isfinite(x)) or not np.all(np.isfinite(snap.velocities)):
+            raise ValueError("restore: the saved positions or velocities are not finite")
+        bad = np.flatnonzero((types < 0) | (types >= self.params.type_count))
+        if bad.size:
+            raise ValueError(f"restore: particle {int(bad[0])} has unknown type {int(types[bad[0]])}")
+        st = self.state
+        st.positions.assign(np.asarray(x, dtype=np.float32))
+        st.velocities.assign(np.asarray(snap.velocities, dtype=np.float32))
+        st.types.assign(types.astype(np.int32))
+        st.ids.assign(np.asarray(snap.ids, dtype=np.int32))
+        st.time.assign(np.array([snap.time], dtype=np.float64))
+        st.step.assign(np.array([snap.step], dtype=np.int32))
+        st.dt.assign(np.array([snap.dt], dtype=np.float32))
+        self._step_count = int(snap.step)
+        self._relax_reported = self._step_count >= self.params.relax_steps
+        for a in (self.solver.error_step, self.solver.error_key, self.solver.dt_violation_step):
+            a.fill_(_NO_STEP)
+        saved_dt = np.float32(snap.dt)
+        self.solver.compute_forces(st)
+        if self.solver.adaptive:
+            # the saved dt was chosen from these accelerations; keep it exactly
+            st.dt.assign(np.array([saved_dt], dtype=np.float32))

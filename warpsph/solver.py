@@ -1,0 +1,204 @@
+"""The pairwise-force SPH solver: one velocity-Verlet step as a fixed sequence of kernel launches.
+
+The step never allocates or copies to the host, so on CUDA it is captured once into a graph and
+replayed. Every ``reorder_interval`` steps the particle data are sorted by grid cell.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+from . import kernels as K
+from .params import (
+    Domain,
+    EquationOfState,
+    InteractionProfile,
+    Parameters,
+    WallPressure,
+    kernel_constant,
+)
+from .state import State
+
+__all__ = ["PairwiseForceSolver", "grid_dimensions"]
+
+_NO_STEP = 2147483647
+_MAX_GRID_CELLS = 1 << 22
+
+
+def grid_dimensions(domain: Domain, cell: float, max_cells: int = _MAX_GRID_CELLS) -> tuple[int, int, int]:
+    """Hash-grid dimensions covering ``domain`` with cells of width ``cell``, capped in total count.
+
+    Beyond the cap cells share hash buckets, which costs extra candidates but never correctness
+    (every loop tests the distance).
+    """
+    dims = [max(1, math.ceil(L / cell)) for L in domain.size]
+    total = dims[0] * dims[1] * dims[2]
+    if total > max_cells:
+        f = (max_cells / total) ** (1.0 / 3.0)
+        dims = [max(1, int(d * f)) for d in dims]
+    return tuple(dims)
+
+
+class PairwiseForceSolver:
+    """Kernels, static model arrays and scratch buffers for one particle count on one device.
+
+    Args:
+        params: Model parameters.
+        domain: The box (resolved: never ``None`` here).
+        particle_count: Number of particles (fluid and solid) in the states it will step.
+        device: Warp device.
+    """
+
+    def __init__(self, params: Parameters, domain: Domain, particle_count: int, device):
+        self.params = params
+        self.domain = domain
+        self.device = wp.get_device(device)
+        self.particle_count = int(particle_count)
+        p = params
+        h = p.h
+
+        c = K.SPHConstants()
+        c.h = h
+        c.kernel_a = kernel_constant(h, p.kernel_normalisation)
+        c.sound_speed2 = p.sound_speed**2
+        c.eos = 1 if p.eos is EquationOfState.TAIT else 0
+        c.clamp_negative_pressure = 1 if p.clamp_negative_pressure else 0
+        c.wall_pressure = 1 if p.wall_pressure is WallPressure.SUMMATION else 0
+        c.profile = 1 if p.profile is InteractionProfile.KERNEL_DIFFERENCE else 0
+        c.kd_h0 = p.kd_h0_ratio * h
+        c.kd_a0 = kernel_constant(p.kd_h0_ratio * h, p.kernel_normalisation)
+        c.kd_amp_a = p.kd_amplitude_a if c.profile == 1 else 0.0
+        c.kd_amp_b = p.kd_b
+        c.viscosity_eps = p.viscosity_eps * p.h_s
+        c.gravity = wp.vec3(*p.gravity)
+        c.lower = wp.vec3(*domain.lower)
+        c.upper = wp.vec3(*domain.upper)
+        c.periodic = wp.vec3i(*[1 if q else 0 for q in domain.periodic])
+        self.constants = c
+
+        dev = self.device
+        nt = p.type_count
+        self.type_is_fluid = wp.array([1 if t.is_fluid else 0 for t in p.types], dtype=wp.int32, device=dev)
+        self.type_mass = wp.array([p.type_mass(k) for k in range(nt)], dtype=float, device=dev)
+        rho_ref = p.types[p.fluid_type_ids[0]].density
+        self.type_rho0 = wp.array(
+            [t.density if t.is_fluid else rho_ref for t in p.types], dtype=float, device=dev
+        )
+        self.type_viscosity = wp.array(
+            [t.viscosity if t.is_fluid else 0.0 for t in p.types], dtype=float, device=dev
+        )
+        self.interaction = wp.array(np.asarray(p.interaction, dtype=np.float32), dtype=float, device=dev)
+
+        self.adaptive = p.dt is None
+        self.dt_static = (
+            min(p.dt_limit_sound(), p.dt_limit_viscous()) if self.adaptive else float(p.dt)
+        )
+
+        n = self.particle_count
+        self.grid = wp.HashGrid(*grid_dimensions(domain, h), device=dev)
+        self.grid.reserve(max(n, 1))
+        self.max_acceleration = wp.zeros(1, dtype=float, device=dev)
+        self.error_step = wp.array([_NO_STEP], dtype=wp.int32, device=dev)
+        self.error_key = wp.array([_NO_STEP], dtype=wp.int32, device=dev)
+        self.dt_violation_step = wp.array([_NO_STEP], dtype=wp.int32, device=dev)
+        self.order = wp.zeros(n, dtype=wp.int32, device=dev)
+        self._scratch: dict = {}
+
+    # -- passes ------------------------------------------------------------------------------
+
+    def compute_forces(self, state: State):
+        """Rebuild the neighbour grid, then n, P (sec. 2-3) and a (sec. 4-5) at the current positions."""
+        p, c, n = self.params, self.constants, self.particle_count
+        dev = self.device
+        self.grid.build(state.positions, p.h)
+        wp.launch(
+            K.density.compute_density,
+            dim=n,
+            inputs=[
+                self.grid.id, c, state.positions, state.types, self.type_is_fluid, self.type_mass,
+                self.type_rho0, state.number_density, state.pressure,
+            ],
+            device=dev,
+        )
+        wp.launch(K.integrate.reset_scalar, dim=1, inputs=[self.max_acceleration], device=dev)
+        wp.launch(
+            K.forces.compute_acceleration,
+            dim=n,
+            inputs=[
+                self.grid.id, c, state.positions, state.velocities, state.number_density, state.pressure,
+                state.types, self.type_is_fluid, self.type_mass, self.type_viscosity, self.interaction,
+                state.step, p.ramp_steps, p.relax_steps, state.accelerations, self.max_acceleration,
+            ],
+            device=dev,
+        )
+
+    def choose_time_step(self, state: State):
+        """dt of the next step from the limits of model.md sec. 7 (or check the fixed dt)."""
+        wp.launch(
+            K.integrate.choose_time_step,
+            dim=1,
+            inputs=[
+                self.params.h_s, self.dt_static, self.params.dt_safety, 1 if self.adaptive else 0,
+                self.max_acceleration, state.step, state.dt, self.dt_violation_step,
+            ],
+            device=self.device,
+        )
+
+    def initialise(self, state: State):
+        """Forces and dt at the state's time level (the start of a run, or after a restore)."""
+        if not self.adaptive:
+            state.dt.fill_(self.dt_static)
+        self.compute_forces(state)
+        if self.adaptive:
+            self.choose_time_step(state)
+
+    def step(self, state: State, *, reorder: bool = False):
+        """One kick-drift-kick step of ``state`` in place (sec. 7)."""
+        p, c, n, dev = self.params, self.constants, self.particle_count, self.device
+        wp.launch(
+            K.integrate.kick_drift,
+            dim=n,
+            inputs=[
+                c, state.types, self.type_is_fluid, state.accelerations, state.dt, state.step,
+                state.positions, state.velocities, self.error_step, self.error_key,
+            ],
+            device=dev,
+        )
+        wp.launch(K.integrate.advance_clock, dim=1, inputs=[p.relax_steps, state.dt, state.time, state.step], device=dev)
+        if reorder:
+            self.reorder(state)
+        self.compute_forces(state)
+        wp.launch(
+            K.integrate.kick,
+            dim=n,
+            inputs=[
+                state.types, self.type_is_fluid, state.accelerations, state.dt, state.step,
+                p.relax_steps, p.relax_damping, state.velocities,
+            ],
+            device=dev,
+        )
+        self.choose_time_step(state)
+
+    def reorder(self, state: State):
+        """Permute every particle array into grid-cell order (positions must be current)."""
+        n, dev = self.particle_count, self.device
+        self.grid.build(state.positions, self.params.h)
+        wp.launch(K.reorder.cell_order, dim=n, inputs=[self.grid.id, self.order], device=dev)
+        for a in state.particle_arrays():
+            tmp = self._scratch_like(a)
+            wp.launch(K.reorder.gather, dim=n, inputs=[a, self.order, tmp], device=dev)
+            wp.copy(a, tmp)
+
+    def _scratch_like(self, a: wp.array) -> wp.array:
+        key = (a.dtype, a.shape)
+        if key not in self._scratch:
+            self._scratch[key] = wp.empty_like(a)
+        return self._scratch[key]
+
+    def prepare_scratch(self, state: State):
+        """Allocate reorder buffers before any graph capture."""
+        for a in state.particle_arrays():
+            self._scratch_like(a)
