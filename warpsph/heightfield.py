@@ -404,10 +404,11 @@ def pillars(
         _check_period("pitch py", ny * dy, pty)
     u = np.mod(X - ox, ptx) - 0.5 * ptx
     v = np.mod(Y - oy, pty) - 0.5 * pty
+    half = 0.5 * w + 1e-9 * min(dx, dy)  # grid points on a pillar's edge belong to it
     if round:
-        inside = u * u + v * v <= (0.5 * w) ** 2
+        inside = u * u + v * v <= half * half
     else:
-        inside = (np.abs(u) <= 0.5 * w) & (np.abs(v) <= 0.5 * w)
+        inside = (np.abs(u) <= half) & (np.abs(v) <= half)
     z = _finite("base", base) + hgt * inside
     return Heightfield(z, dx, dy, ox, oy, periodic)
 
