@@ -646,16 +646,17 @@ class SceneBuilder:
                 raise ValueError(f"radius = {radius!r} m; it must be a finite number > 0")
             R = float(radius)
             volume = cap_volume(R, theta)
+        what = f"of volume_ul = {volume_ul!r} uL" if volume_ul is not None else f"of radius = {radius!r} m"
         N = int(round(volume / dx**3))
         if N < 25:
             raise ValueError(
-                f"a droplet of {volume * 1e9:.4g} uL is only {N} particles at dx = {dx!r} m; it needs at least 25 "
+                f"a droplet {what} is only {N} particles at dx = {dx!r} m; it needs at least 25 "
                 f"(volume >= {25 * dx**3 * 1e9:.3g} uL) to hold its volume within 2 %; refine dx"
             )
         cos_t = math.cos(math.radians(theta))
         if z is None and R * (1.0 - cos_t) < 1.5 * dx:
             raise ValueError(
-                f"a droplet of {volume * 1e9:.4g} uL at contact angle {theta!r} degrees is only "
+                f"a droplet {what} at contact angle {theta!r} degrees is only "
                 f"{R * (1.0 - cos_t):.3g} m high, under 1.5 dx = {1.5 * dx:.3g} m; raise the angle or refine dx"
             )
         ox, oy, oz = self.origin
@@ -701,24 +702,27 @@ class SceneBuilder:
         order = np.argsort(d2, kind="stable")[:N]
         sel = idx[order]
         r_eff = math.sqrt(float(d2[order[-1]])) * dx
-        periodic_lengths = [p.domain.size[a] for a in range(3) if p.domain.periodic[a]]
-        if periodic_lengths and 2.0 * r_eff >= min(periodic_lengths):
-            raise ValueError(
-                f"the droplet (radius {r_eff:.4g} m) is wider than the periodic domain {p.domain.size} m; "
-                "it would touch its own image"
-            )
+        gap = int(math.ceil(p.h / dx))
+        for a in range(3):
+            width = int(sel[:, a].max() - sel[:, a].min()) + 1
+            if p.domain.periodic[a] and width + gap > self.shape[a]:
+                raise ValueError(
+                    f"the droplet {what} is {width * dx:.4g} m wide along {'xyz'[a]}; it does not "
+                    f"fit in the periodic domain of length {p.domain.size[a]:.4g} m with a gap of h = {p.h:.4g} m "
+                    "to its own image"
+                )
         wrapped, inside = self._wrap(sel)
         if not inside.all():
             bad = self.positions(sel[~inside][0])
             raise ValueError(
-                f"the droplet of {volume * 1e9:.4g} uL (radius {R:.4g} m) centred at ({x!r}, {y!r}, {zc:.6g}) m "
+                f"the droplet {what} (radius {R:.4g} m) centred at ({x!r}, {y!r}, {zc:.6g}) m "
                 f"does not fit in the domain {p.domain.lower}..{p.domain.upper} m (it reaches {bad.tolist()} m)"
             )
         free = self._free(wrapped, inside)
         if not free.all():
             bad = self.positions(wrapped[~free][0])
             raise ValueError(
-                f"the droplet of {volume * 1e9:.4g} uL (radius {R:.4g} m) centred at ({x!r}, {y!r}, {zc:.6g}) m "
+                f"the droplet {what} (radius {R:.4g} m) centred at ({x!r}, {y!r}, {zc:.6g}) m "
                 f"intersects a wall at {bad.tolist()} m; move it, make it smaller, or widen the aperture"
             )
         V_count = N * dx**3
