@@ -30,8 +30,10 @@ class SPHConstants:
         kd_amp_a, kd_amp_b: amplitudes A, B of the kernel-difference profile.
         viscosity_eps: guard eps added to r in the Morris term [m].
         gravity: body acceleration [m/s^2].
-        lower, upper: domain box [m].
+        lower, upper: domain box [m]; box = upper - lower.
         periodic: per axis 1 if periodic.
+        inv_cell: per-axis inverse hash-grid cell width [1/m] (see ``neighbours``).
+        query_radius: hash-grid query radius in grid coordinates, max_a(h inv_cell_a) <= 1.
     """
 
     h: float
@@ -49,4 +51,8 @@ class SPHConstants:
     gravity: wp.vec3
     lower: wp.vec3
     upper: wp.vec3
+    box: wp.vec3
+    inv_box: wp.vec3
     periodic: wp.vec3i
+    inv_cell: wp.vec3
+    query_radius: float

@@ -4,12 +4,14 @@
     rho_i = m_i n_i                                                                 [kg/m^3]
     P_i   = c^2 (rho_i - rho0)                              (linear, default)       [Pa]
           = c^2 rho0 / 7 [(rho_i / rho0)^7 - 1]             (Tait)
+
+The same grid scan fills the neighbour list the force pass walks (see ``neighbours``).
 """
 
 import warp as wp
 
 from .constants import EOS_TAIT, WALL_SUMMATION, SPHConstants
-from .neighbours import image_active, image_shift
+from .neighbours import minimum_image
 from .quintic import quintic_w
 
 __all__ = ["eos_pressure", "compute_density"]
@@ -33,30 +35,41 @@ def compute_density(
     grid: wp.uint64,
     c: SPHConstants,
     positions: wp.array[wp.vec3],
+    grid_points: wp.array[wp.vec3],
     types: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
     type_mass: wp.array[float],
     type_rho0: wp.array[float],
+    neighbours: wp.array2d[wp.int32],
+    neighbour_count: wp.array[wp.int32],
     number_density: wp.array[float],
     pressure: wp.array[float],
 ):
-    """n_i and P_i of every fluid particle (and of solids with WALL_SUMMATION; else 0)."""
+    """n_i, P_i and the neighbour list of every fluid particle (and of solids with WALL_SUMMATION).
+
+    Solids under mirrored wall pressure get n = P = 0 and an empty list.
+    """
     i = wp.tid()
     ti = types[i]
     if type_is_fluid[ti] == 0 and c.wall_pressure != WALL_SUMMATION:
         number_density[i] = 0.0
         pressure[i] = 0.0
+        neighbour_count[i] = 0
         return
     x = positions[i]
     h2 = c.h * c.h
+    capacity = neighbours.shape[0]
     n = float(0.0)
-    for k in range(8):
-        if image_active(x, k, c.lower, c.upper, c.periodic, c.h):
-            xq = x + image_shift(x, k, c.lower, c.upper, c.periodic, c.h)
-            for j in wp.hash_grid_query(grid, xq, c.h):
-                d = xq - positions[j]
-                r2 = wp.dot(d, d)
-                if r2 < h2:
-                    n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
+    count = int(0)
+    for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
+        d = minimum_image(x - positions[j], c.box, c.periodic)
+        r2 = wp.dot(d, d)
+        if r2 < h2:
+            n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
+            if j != i:
+                if count < capacity:
+                    neighbours[count, i] = j
+                count += 1
+    neighbour_count[i] = count
     number_density[i] = n
     pressure[i] = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)

@@ -13,10 +13,10 @@ Solid neighbours enter with v_j = 0 (no slip), mu_j = mu_i and, by default, mirr
 import warp as wp
 
 from .constants import PROFILE_KERNEL_DIFFERENCE, WALL_MIRRORED, SPHConstants
-from .neighbours import image_active, image_shift
+from .neighbours import minimum_image
 from .quintic import quintic_dwdr, quintic_w
 
-__all__ = ["interaction_profile", "compute_acceleration"]
+__all__ = ["interaction_profile", "strength_ramp", "pair_force", "compute_acceleration"]
 
 
 @wp.func
@@ -39,11 +39,62 @@ def strength_ramp(step: int, ramp_steps: int):
     return 0.5 * (1.0 - wp.cos(wp.pi * float(step) / float(ramp_steps)))
 
 
+@wp.func
+def pair_force(
+    i: int,
+    j: int,
+    x: wp.vec3,
+    v: wp.vec3,
+    n_i: float,
+    pn_i: float,
+    mu_i: float,
+    ti: int,
+    ramp: float,
+    c: SPHConstants,
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
+    number_density: wp.array[float],
+    pressure: wp.array[float],
+    types: wp.array[wp.int32],
+    type_is_fluid: wp.array[wp.int32],
+    type_viscosity: wp.array[float],
+    interaction: wp.array2d[float],
+):
+    """Force [N] of neighbour j on particle i: pressure + viscosity + pairwise (zero beyond h).
+
+    ``pn_i`` is P_i / n_i^2; solids are mirrored (or their own n, P under WALL_SUMMATION).
+    """
+    d = minimum_image(x - positions[j], c.box, c.periodic)
+    r2 = wp.dot(d, d)
+    f = wp.vec3(0.0)
+    if r2 < c.h * c.h and r2 > 0.0:
+        r = wp.sqrt(r2)
+        e = d * (1.0 / r)
+        tj = types[j]
+        dw = quintic_dwdr(r, c.h, c.kernel_a)
+        pn_j = pn_i
+        n_j = n_i
+        mu_j = mu_i
+        v_j = wp.vec3(0.0)
+        if type_is_fluid[tj] != 0:
+            n_j = number_density[j]
+            pn_j = pressure[j] / (n_j * n_j)
+            mu_j = type_viscosity[tj]
+            v_j = velocities[j]
+        elif c.wall_pressure != WALL_MIRRORED:
+            n_j = number_density[j]
+            pn_j = pressure[j] / (n_j * n_j)
+        f = (ramp * interaction[ti, tj] * interaction_profile(r, c) - (pn_i + pn_j) * dw) * e
+        f += (mu_i + mu_j) * dw / (n_i * n_j * (r + c.viscosity_eps)) * (v - v_j)
+    return f
+
+
 @wp.kernel
 def compute_acceleration(
     grid: wp.uint64,
     c: SPHConstants,
     positions: wp.array[wp.vec3],
+    grid_points: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
     number_density: wp.array[float],
     pressure: wp.array[float],
@@ -52,6 +103,8 @@ def compute_acceleration(
     type_mass: wp.array[float],
     type_viscosity: wp.array[float],
     interaction: wp.array2d[float],
+    neighbours: wp.array2d[wp.int32],
+    neighbour_count: wp.array[wp.int32],
     step: wp.array[wp.int32],
     ramp_steps: int,
     relax_steps: int,
@@ -60,8 +113,8 @@ def compute_acceleration(
 ):
     """a_i of every fluid particle [m/s^2] (solids: 0), and max |a| over fluids (atomic max).
 
-    ``step`` is the device clock: s is ramped over the first ``ramp_steps`` steps and gravity
-    is off during the first ``relax_steps`` (relaxation).
+    ``step`` is the device clock (the time level): s is ramped over the first ``ramp_steps``
+    levels and gravity is off during the first ``relax_steps`` (relaxation).
     """
     i = wp.tid()
     ti = types[i]
@@ -73,37 +126,19 @@ def compute_acceleration(
     x = positions[i]
     v = velocities[i]
     n_i = number_density[i]
-    p_i = pressure[i]
+    pn_i = pressure[i] / (n_i * n_i)
     mu_i = type_viscosity[ti]
-    pn_i = p_i / (n_i * n_i)
-    h2 = c.h * c.h
     f = wp.vec3(0.0)
-    for k in range(8):
-        if image_active(x, k, c.lower, c.upper, c.periodic, c.h):
-            xq = x + image_shift(x, k, c.lower, c.upper, c.periodic, c.h)
-            for j in wp.hash_grid_query(grid, xq, c.h):
-                d = xq - positions[j]
-                r2 = wp.dot(d, d)
-                if r2 < h2 and r2 > 0.0:
-                    r = wp.sqrt(r2)
-                    e = d / r
-                    tj = types[j]
-                    dw = quintic_dwdr(r, c.h, c.kernel_a)
-                    pn_j = pn_i
-                    n_j = n_i
-                    mu_j = mu_i
-                    v_j = wp.vec3(0.0)
-                    if type_is_fluid[tj] != 0:
-                        n_j = number_density[j]
-                        pn_j = pressure[j] / (n_j * n_j)
-                        mu_j = type_viscosity[tj]
-                        v_j = velocities[j]
-                    elif c.wall_pressure != WALL_MIRRORED:
-                        n_j = number_density[j]
-                        pn_j = pressure[j] / (n_j * n_j)
-                    f_pair = (ramp * interaction[ti, tj] * interaction_profile(r, c) - (pn_i + pn_j) * dw) * e
-                    f_pair += (mu_i + mu_j) * dw / (n_i * n_j * (r + c.viscosity_eps)) * (v - v_j)
-                    f += f_pair
+    count = neighbour_count[i]
+    if count <= neighbours.shape[0]:
+        for k in range(count):
+            j = neighbours[k, i]
+            f += pair_force(i, j, x, v, n_i, pn_i, mu_i, ti, ramp, c, positions, velocities,
+                            number_density, pressure, types, type_is_fluid, type_viscosity, interaction)
+    else:
+        for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
+            f += pair_force(i, j, x, v, n_i, pn_i, mu_i, ti, ramp, c, positions, velocities,
+                            number_density, pressure, types, type_is_fluid, type_viscosity, interaction)
     a = f / type_mass[ti]
     if k_step >= relax_steps:
         a += c.gravity

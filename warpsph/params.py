@@ -207,6 +207,8 @@ class Parameters:
         viscosity_eps: Guard eps of the Morris term, as a fraction of h/3 inside (r + eps).
         reorder_interval: Steps between sorts of the particle data by grid cell (0: never).
         max_speed_hint: Expected largest flow speed U_max [m/s]; when given, c >= 10 U_max is enforced.
+        neighbour_capacity: Neighbour-list slots per particle (``None``: 25 % above the lattice count);
+            particles with more neighbours fall back to a grid scan (slower, still exact).
     """
 
     dx: float
@@ -232,6 +234,7 @@ class Parameters:
     viscosity_eps: float = 0.01
     reorder_interval: int = 25
     max_speed_hint: float | None = None
+    neighbour_capacity: int | None = None
 
     def __post_init__(self):
         _check_positive("dx (lattice spacing)", self.dx, "m")
@@ -280,16 +283,20 @@ class Parameters:
             raise ValueError(f"relax_damping = {self.relax_damping!r}; it must be in [0, 1)")
         if not 0.0 < self.kd_h0_ratio < 1.0:
             raise ValueError(f"kd_h0_ratio = {self.kd_h0_ratio!r}; h0/h must be in (0, 1)")
+        if self.neighbour_capacity is not None and (
+            int(self.neighbour_capacity) != self.neighbour_capacity or self.neighbour_capacity < 1
+        ):
+            raise ValueError(f"neighbour_capacity = {self.neighbour_capacity!r}; it must be an integer >= 1")
         if not 0.0 < self.viscosity_eps <= 1.0:
             raise ValueError(f"viscosity_eps = {self.viscosity_eps!r}; it must be in (0, 1]")
         if self.domain is not None and not isinstance(self.domain, Domain):
             raise ValueError(f"domain = {self.domain!r} is not a Domain")
         if self.domain is not None:
             for a in range(3):
-                if self.domain.periodic[a] and self.domain.size[a] < 2.0 * self.h:
+                if self.domain.periodic[a] and self.domain.size[a] < 3.0 * self.h:
                     raise ValueError(
                         f"periodic axis {'xyz'[a]} has length {self.domain.size[a]!r} m; a periodic "
-                        f"length must be at least 2 h = {2 * self.h!r} m"
+                        f"length must be at least 3 h = {3 * self.h!r} m"
                     )
         self._check_sound_speed()
         if self.dt is not None:

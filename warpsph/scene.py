@@ -55,6 +55,8 @@ __all__ = [
     "inclination_angle",
     "cap_volume",
     "cap_radius",
+    "scene_options",
+    "lattice_spacing",
     "WATER",
     "WATER_SURFACE_TENSION",
 ]
@@ -264,6 +266,28 @@ def cap_volume(radius: float, contact_angle: float) -> float:
 def cap_radius(volume: float, contact_angle: float) -> float:
     """Curvature radius R [m] of a spherical cap of ``volume`` [m^3] and contact angle [degrees]."""
     return (volume / cap_volume(1.0, contact_angle)) ** (1.0 / 3.0)
+
+
+def scene_options(name: str, defaults: Mapping[str, Any], options: Mapping[str, Any]) -> dict[str, Any]:
+    """``defaults`` updated by ``options``; an unknown option is a ValueError listing the known ones.
+
+    Scene scripts take ``build(resolution, **options)``; this keeps a misspelt option from being
+    silently ignored.
+    """
+    unknown = sorted(set(options) - set(defaults))
+    if unknown:
+        raise ValueError(
+            f"unknown option(s) {unknown} for scene {name!r}; known options and defaults: {dict(defaults)}"
+        )
+    return {**defaults, **options}
+
+
+def lattice_spacing(reference_dx: float, resolution: float) -> float:
+    """dx = reference_dx / resolution [m]: the resolution knob of the scene scripts (2 halves dx,
+    so a scene has about 8 times the particles)."""
+    if isinstance(resolution, bool) or not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution > 0):
+        raise ValueError(f"resolution = {resolution!r}; it must be a finite number > 0 (1 = the scene's default)")
+    return float(reference_dx) / float(resolution)
 
 
 # -- the scene ----------------------------------------------------------------------------------

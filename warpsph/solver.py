@@ -22,24 +22,48 @@ from .params import (
 )
 from .state import State
 
-__all__ = ["PairwiseForceSolver", "grid_dimensions"]
+__all__ = ["PairwiseForceSolver", "grid_layout", "grid_dimensions", "neighbour_capacity"]
 
 _NO_STEP = 2147483647
 _MAX_GRID_CELLS = 1 << 22
 
 
-def grid_dimensions(domain: Domain, cell: float, max_cells: int = _MAX_GRID_CELLS) -> tuple[int, int, int]:
-    """Hash-grid dimensions covering ``domain`` with cells of width ``cell``, capped in total count.
+def grid_layout(domain: Domain, h: float, max_cells: int = _MAX_GRID_CELLS):
+    """Hash-grid dimensions and per-axis cell widths w [m] for ``domain`` (see ``kernels.neighbours``).
 
-    Beyond the cap cells share hash buckets, which costs extra candidates but never correctness
-    (every loop tests the distance).
+    Periodic axes: w = L / floor(L / h), the box is exactly ``dims[a]`` cells. Closed axes: w = h,
+    ``dims[a]`` covers the box unless the total passes ``max_cells``, beyond which cells share hash
+    buckets: extra candidates, never wrong answers (every loop tests the distance).
+    Returns (dims, widths).
     """
-    dims = [max(1, math.ceil(L / cell)) for L in domain.size]
+    size = domain.size
+    dims = [max(1, math.ceil(L / h)) for L in size]
+    widths = [h] * 3
+    for a in range(3):
+        if domain.periodic[a]:
+            dims[a] = int(math.floor(size[a] / h * (1.0 + 1e-9)))
+            widths[a] = size[a] / dims[a]
+    closed = [a for a in range(3) if not domain.periodic[a]]
     total = dims[0] * dims[1] * dims[2]
-    if total > max_cells:
-        f = (max_cells / total) ** (1.0 / 3.0)
-        dims = [max(1, int(d * f)) for d in dims]
-    return tuple(dims)
+    if total > max_cells and closed:
+        fixed = math.prod(dims[a] for a in range(3) if domain.periodic[a])
+        f = (max_cells / total) ** (1.0 / len(closed))
+        for a in closed:
+            dims[a] = max(1, int(dims[a] * f))
+        del fixed
+    return tuple(dims), tuple(widths)
+
+
+def grid_dimensions(domain: Domain, h: float) -> tuple[int, int, int]:
+    """Hash-grid dimensions of :func:`grid_layout`."""
+    return grid_layout(domain, h)[0]
+
+
+def neighbour_capacity(params: Parameters) -> int:
+    """Neighbour-list slots per particle: 25 % above a lattice's count within h, plus 16."""
+    if params.neighbour_capacity is not None:
+        return int(params.neighbour_capacity)
+    return int(math.ceil(1.25 * 4.0 / 3.0 * math.pi * (params.h / params.dx) ** 3)) + 16
 
 
 class PairwiseForceSolver:
@@ -76,7 +100,12 @@ class PairwiseForceSolver:
         c.gravity = wp.vec3(*p.gravity)
         c.lower = wp.vec3(*domain.lower)
         c.upper = wp.vec3(*domain.upper)
+        c.box = wp.vec3(*domain.size)
+        c.inv_box = wp.vec3(*[1.0 / L for L in domain.size])
         c.periodic = wp.vec3i(*[1 if q else 0 for q in domain.periodic])
+        dims, widths = grid_layout(domain, h)
+        c.inv_cell = wp.vec3(*[1.0 / w for w in widths])
+        c.query_radius = max(h / w for w in widths)
         self.constants = c
 
         dev = self.device
@@ -98,8 +127,17 @@ class PairwiseForceSolver:
         )
 
         n = self.particle_count
-        self.grid = wp.HashGrid(*grid_dimensions(domain, h), device=dev)
+        self.grid = wp.HashGrid(*dims, device=dev)
         self.grid.reserve(max(n, 1))
+        self.grid_points = wp.zeros(n, dtype=wp.vec3, device=dev)
+        # indexed [slot, particle] in the kernels; stored slot-major on CUDA (coalesced across a
+        # warp) and particle-major on CPU (one thread walks its own contiguous row)
+        cap = neighbour_capacity(p)
+        if dev.is_cuda:
+            self.neighbours = wp.zeros((cap, n), dtype=wp.int32, device=dev)
+        else:
+            self.neighbours = wp.zeros((n, cap), dtype=wp.int32, device=dev).transpose()
+        self.neighbour_count = wp.zeros(n, dtype=wp.int32, device=dev)
         self.max_acceleration = wp.zeros(1, dtype=float, device=dev)
         self.error_step = wp.array([_NO_STEP], dtype=wp.int32, device=dev)
         self.error_key = wp.array([_NO_STEP], dtype=wp.int32, device=dev)
@@ -111,29 +149,50 @@ class PairwiseForceSolver:
 
     def compute_forces(self, state: State):
         """Rebuild the neighbour grid, then n, P (sec. 2-3) and a (sec. 4-5) at the current positions."""
-        p, c, n = self.params, self.constants, self.particle_count
-        dev = self.device
-        self.grid.build(state.positions, p.h)
+        self.build_grid(state)
+        self.compute_density(state)
+        self.compute_acceleration(state)
+
+    def compute_density(self, state: State):
+        """n, P and the neighbour list (sec. 2-3); needs a current grid."""
+        c, n, dev = self.constants, self.particle_count, self.device
         wp.launch(
             K.density.compute_density,
             dim=n,
             inputs=[
-                self.grid.id, c, state.positions, state.types, self.type_is_fluid, self.type_mass,
-                self.type_rho0, state.number_density, state.pressure,
+                self.grid.id, c, state.positions, self.grid_points, state.types, self.type_is_fluid,
+                self.type_mass, self.type_rho0, self.neighbours, self.neighbour_count,
+                state.number_density, state.pressure,
             ],
             device=dev,
         )
+
+    def compute_acceleration(self, state: State):
+        """a (sec. 4-5) and max |a|; needs n, P and the neighbour list."""
+        p, c, n, dev = self.params, self.constants, self.particle_count, self.device
         wp.launch(K.integrate.reset_scalar, dim=1, inputs=[self.max_acceleration], device=dev)
         wp.launch(
             K.forces.compute_acceleration,
             dim=n,
             inputs=[
-                self.grid.id, c, state.positions, state.velocities, state.number_density, state.pressure,
-                state.types, self.type_is_fluid, self.type_mass, self.type_viscosity, self.interaction,
-                state.step, p.ramp_steps, p.relax_steps, state.accelerations, self.max_acceleration,
+                self.grid.id, c, state.positions, self.grid_points, state.velocities, state.number_density,
+                state.pressure, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
+                self.interaction, self.neighbours, self.neighbour_count, state.step, p.ramp_steps,
+                p.relax_steps, state.accelerations, self.max_acceleration,
             ],
             device=dev,
         )
+
+    def build_grid(self, state: State):
+        """Hash grid over the grid coordinates of the current positions (unit cells)."""
+        c = self.constants
+        wp.launch(
+            K.neighbours.grid_coordinates,
+            dim=self.particle_count,
+            inputs=[state.positions, c.lower, c.inv_cell, self.grid_points],
+            device=self.device,
+        )
+        self.grid.build(self.grid_points, 1.0)
 
     def choose_time_step(self, state: State):
         """dt of the next step from the limits of model.md sec. 7 (or check the fixed dt)."""
@@ -185,7 +244,7 @@ class PairwiseForceSolver:
     def reorder(self, state: State):
         """Permute every particle array into grid-cell order (positions must be current)."""
         n, dev = self.particle_count, self.device
-        self.grid.build(state.positions, self.params.h)
+        self.build_grid(state)
         wp.launch(K.reorder.cell_order, dim=n, inputs=[self.grid.id, self.order], device=dev)
         for a in state.particle_arrays():
             tmp = self._scratch_like(a)

@@ -1,0 +1,32 @@
+"""Shared fixtures: the ``device`` fixture runs a test on ``cpu`` always and on ``cuda`` where present."""
+
+import numpy as np
+import pytest
+import warp as wp
+
+wp.config.quiet = True
+wp.init()
+
+_DEVICES = ["cpu"] + (["cuda"] if wp.is_cuda_available() else [])
+
+
+@pytest.fixture(params=_DEVICES)
+def device(request):
+    return request.param
+
+
+def lattice_ball(radius: float, dx: float, centre=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Cubic-lattice points (spacing dx) inside a sphere, [k, 3] m."""
+    m = int(np.ceil(radius / dx)) + 1
+    g = np.arange(-m, m + 1) * dx
+    X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
+    x = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
+    return x[(x * x).sum(axis=1) < radius * radius] + np.asarray(centre)
+
+
+def lattice_box(nx: int, ny: int, nz: int, dx: float, origin=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """nx*ny*nz cubic-lattice points at cell centres from ``origin``, [k, 3] m."""
+    X, Y, Z = np.meshgrid(
+        (np.arange(nx) + 0.5) * dx, (np.arange(ny) + 0.5) * dx, (np.arange(nz) + 0.5) * dx, indexing="ij"
+    )
+    return np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1) + np.asarray(origin)

@@ -1,0 +1,148 @@
+"""Whole-engine physics checks (model.md sec. 2-7), sized for a 2-core CPU."""
+
+import numpy as np
+import pytest
+
+import warpsph as ws
+
+from conftest import lattice_ball, lattice_box
+
+DX = 1.0e-4
+
+
+def water(mu=1.0e-3):
+    return ws.FluidType("water", density=1000.0, viscosity=mu)
+
+
+def test_momentum_conserved_free_blob(device):
+    """Fluid-fluid pair terms are antisymmetric: total momentum of a free blob stays put."""
+    x = lattice_ball(4.5 * DX, DX)
+    rng = np.random.default_rng(1)
+    v = rng.normal(scale=0.05, size=x.shape) + np.array([0.1, -0.05, 0.02])
+    s = 2e-7
+    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((s,),), gravity=(0, 0, 0))
+    p = p.replace(sound_speed=max(p.min_sound_speed(), 5.0), ramp_steps=50)
+    ps = ws.ParticleSet()
+    ps.add(x, type=0, velocities=v)
+    sim = ws.Simulation(p, ps, device=device)
+    d0 = sim.diagnostics()
+    scale = float(np.sum(p.type_mass(0) * np.linalg.norm(v, axis=1)))
+    sim.run(steps=500)
+    d1 = sim.diagnostics()
+    drift = np.abs(d1.momentum - d0.momentum).max()
+    assert drift < 1e-5 * scale, (d0.momentum, d1.momentum, scale)
+    # the forces did act: the velocities changed far beyond round-off
+    assert abs(d1.kinetic_energy - d0.kinetic_energy) > 1e-3 * d0.kinetic_energy
+
+
+def test_free_droplet_relaxes_to_sphere(device):
+    """g = 0: a lattice-cut ball relaxes toward a sphere and stays bounded (no particle flung out)."""
+    R = 6 * DX
+    x = lattice_ball(R, DX)
+    s = 5e-7
+    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((s,),), gravity=(0, 0, 0))
+    p = p.replace(sound_speed=p.min_sound_speed(), relax_steps=300, ramp_steps=200)
+    ps = ws.ParticleSet()
+    ps.add(x, type=0)
+    sim = ws.Simulation(p, ps, device=device)
+    sim.run(steps=1000)
+    snap = sim.snapshot()
+    r = snap.positions - snap.positions.mean(axis=0)
+    dist = np.linalg.norm(r, axis=1)
+    assert dist.max() < 1.15 * R
+    # principal second moments nearly equal (a sphere), ratio of extremes within 10 %
+    ev = np.linalg.eigvalsh(r.T @ r / len(r))
+    assert ev.max() / ev.min() < 1.10
+    d = sim.diagnostics()
+    assert 990.0 < d.density_max < 1100.0
+    assert d.max_speed < 0.1 * p.sound_speed
+
+
+def _wall(nx, ny, layers, z_top):
+    """Solid lattice layers below z_top (the first layer half a spacing below it)."""
+    return lattice_box(nx, ny, layers, DX, origin=(0.0, 0.0, z_top - layers * DX))
+
+
+def test_hydrostatic_pool(device):
+    """A pool at rest on a wall: dP/dz = -rho g within 5 %, no particle below the wall."""
+    nx = ny = 9
+    depth = 20
+    g = 9.81
+    fluid = lattice_box(nx, ny, depth, DX)
+    wall = _wall(nx, ny, 4, 0.0)
+    mu = 0.05
+    p = ws.Parameters(
+        dx=DX, h=3 * DX, sound_speed=2.0, types=(water(mu), ws.SolidType()),
+        interaction=((0.0, 0.0), (0.0, 0.0)), gravity=(0.0, 0.0, -g),
+        domain=ws.Domain((0.0, 0.0, -4 * DX), (nx * DX, ny * DX, 30 * DX), (True, True, False)),
+    )
+    ps = ws.ParticleSet()
+    ps.add(fluid, type=0)
+    ps.add(wall, type=1)
+    sim = ws.Simulation(p, ps, device=device)
+    sim.run(t_end=0.06)
+    acc = []
+    for _ in range(20):
+        sim.run(steps=25)
+        sn = sim.snapshot()
+        acc.append(sn)
+    fl = acc[-1].types == 0
+    assert acc[-1].positions[fl, 2].min() > 0.0
+    z = np.concatenate([a.positions[a.types == 0, 2] for a in acc])
+    P = np.concatenate([a.pressure[a.types == 0] for a in acc])
+    # bulk only: more than h from the wall and from the free surface
+    top = np.percentile(z, 99)
+    sel = (z > 4 * DX) & (z < top - 4 * DX)
+    slope = np.polyfit(z[sel], P[sel], 1)[0]
+    rho = 1000.0
+    assert slope == pytest.approx(-rho * g, rel=0.05)
+    # and the pressure at depth d below the surface fitted line matches rho g d
+    d_probe = top - 8 * DX
+    band = np.abs(z - (top - 8 * DX - 3 * DX)) < DX
+    band_top = np.abs(z - (top - 3 * DX)) < DX
+    dp = P[band].mean() - P[band_top].mean()
+    assert dp == pytest.approx(rho * g * 8 * DX, rel=0.05), d_probe
+
+
+def test_poiseuille_flow(device):
+    """Gravity-driven flow between two periodic walls reaches the Poiseuille profile within 3 %.
+
+    Solid neighbours enter with v_j = 0 (model.md sec. 4), which puts the no-slip plane on the
+    first layer of wall particles, half a spacing outside the fluid lattice: the analytic
+    profile is u(z) = g (z - z_b) (z_t - z) / (2 nu) with z_b, z_t those layers (W_eff = W + dx).
+    Measured on CPU: max error 1.5 % of u_max (and 19 % against the midpoint walls).
+    """
+    nx = ny = 9
+    nz = 12
+    W = nz * DX
+    g = 1.0e-3
+    mu = 1.0e-3
+    nu = mu / 1000.0
+    fluid = lattice_box(nx, ny, nz, DX)
+    bottom = _wall(nx, ny, 4, 0.0)
+    top = lattice_box(nx, ny, 4, DX, origin=(0.0, 0.0, W))
+    W_eff = W + DX
+    u_max = g * W_eff * W_eff / (8 * nu)
+    p = ws.Parameters(
+        dx=DX, h=3 * DX, sound_speed=0.02, types=(water(mu), ws.SolidType()),
+        interaction=((0.0, 0.0), (0.0, 0.0)), gravity=(g, 0.0, 0.0), max_speed_hint=u_max,
+        domain=ws.Domain((0.0, 0.0, -4 * DX), (nx * DX, ny * DX, W + 4 * DX), (True, True, False)),
+    )
+    ps = ws.ParticleSet()
+    ps.add(fluid, type=0)
+    ps.add(bottom, type=1)
+    ps.add(top, type=1)
+    sim = ws.Simulation(p, ps, device=device)
+    sim.run(t_end=1.0)
+    sn = sim.snapshot()
+    fl = sn.types == 0
+    z = sn.positions[fl, 2]
+    u = sn.velocities[fl, 0]
+    layer = np.clip(np.floor(z / DX).astype(int), 0, nz - 1)
+    zc = (np.arange(nz) + 0.5) * DX
+    u_sim = np.array([u[layer == k].mean() for k in range(nz)])
+    u_an = g * (zc + 0.5 * DX) * (W + 0.5 * DX - zc) / (2 * nu)
+    err = np.abs(u_sim - u_an).max() / u_max
+    assert err < 0.03, (u_sim / u_max, u_an / u_max)
+    # a velocity-free check would pass with the physics off: make sure the flow developed
+    assert u_sim.max() > 0.9 * u_max

@@ -1,0 +1,481 @@
+"""Run a scene: frames to USD and VTKHDF, checkpoints, a progress bar and a summary.
+
+:func:`run_scene` is what ``warpsph run SCENE.py`` and every scene script (through
+:func:`main_for_scene`) end up calling::
+
+    # scenes/drop.py
+    def build(resolution: float = 1.0, **options) -> Scene: ...
+
+    if __name__ == "__main__":
+        raise SystemExit(main_for_scene(build))
+
+Output, for a scene named ``drop`` in ``--out out``: ``out/drop.usdc`` (USD particle cache,
+:mod:`warpsph.output.usd`), ``out/drop.vtkhdf`` (+ ``out/drop_walls.vtkhdf``; ParaView,
+:mod:`warpsph.output.vtkhdf`) and ``out/drop.checkpoint.h5`` (:mod:`warpsph.checkpoint`).
+
+Frames are evenly spaced targets in simulated time (or in steps) from the start of the run;
+frame j is taken at the first step at or after its target (``Simulation.run``). A checkpoint
+is written every ``checkpoint_every`` frames and at the end; ``resume=`` continues from one,
+keeps the frames written before it and lands later frames on the same targets as an
+uninterrupted run, so the output is the same.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import os
+import re
+import sys
+import tempfile
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Sequence
+
+import numpy as np
+
+from .checkpoint import read_checkpoint, write_checkpoint
+from .particles import Snapshot
+from .progress import Progress, progress_mode
+
+__all__ = ["RunResult", "run_scene", "main_for_scene", "parse_formats"]
+
+log = logging.getLogger("warpsph.runner")
+
+_FORMATS = {"usd": "usd", "usdc": "usd", "usda": "usda", "hdf5": "hdf5", "vtkhdf": "hdf5", "h5": "hdf5"}
+# progress updates per run at least (sub-targets between frames; they do not change the steps)
+_PROGRESS_UPDATES = 100
+
+
+@dataclass
+class RunResult:
+    """What a run did.
+
+    Attributes:
+        name: Scene name.
+        particle_count, fluid_count: Particles simulated.
+        step_start, step_end: Step count at the start and end of this invocation.
+        time_start, time_end: Simulated time t [s] at the start and end.
+        wall_time: Seconds the invocation took.
+        frames_written: Frames written by this invocation.
+        files: Output files (root files of each format, then the checkpoint).
+        checkpoint: Last checkpoint written, if any; checkpoint_step: its step count.
+        error: The exception that stopped the run (a blow-up), else ``None``.
+    """
+
+    name: str
+    particle_count: int = 0
+    fluid_count: int = 0
+    step_start: int = 0
+    step_end: int = 0
+    time_start: float = 0.0
+    time_end: float = 0.0
+    wall_time: float = 0.0
+    frames_written: int = 0
+    files: list[Path] = field(default_factory=list)
+    checkpoint: Path | None = None
+    checkpoint_step: int | None = None
+    error: BaseException | None = None
+
+    @property
+    def steps(self) -> int:
+        """Steps taken by this invocation."""
+        return self.step_end - self.step_start
+
+
+def parse_formats(formats: str | Sequence[str]) -> tuple[str, ...]:
+    """Normalise ``"usd,hdf5"`` or ``("usd", "hdf5")`` to a tuple of "usd", "usda", "hdf5"."""
+    items = formats.split(",") if isinstance(formats, str) else list(formats)
+    out: list[str] = []
+    for item in items:
+        key = str(item).strip().lower()
+        if not key:
+            continue
+        if key not in _FORMATS:
+            raise ValueError(f"unknown output format {item!r}; use any of usd, usda, hdf5 (comma-separated)")
+        fmt = _FORMATS[key]
+        if fmt in ("usd", "usda") and ({"usd", "usda"} & set(out)):
+            raise ValueError("give one of usd (binary .usdc) or usda (text), not both")
+        if fmt not in out:
+            out.append(fmt)
+    return tuple(out)
+
+
+def _file_stem(name: str) -> str:
+    stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", str(name)).strip("._") or "scene"
+    return stem
+
+
+def _check_output_dir(out: str | os.PathLike) -> Path:
+    """Create ``out`` and prove it writable, before anything runs."""
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise PermissionError(f"cannot create the output directory {str(out)!r}: {e.strerror or e}") from None
+    if not out.is_dir():
+        raise PermissionError(f"the output path {str(out)!r} exists and is not a directory")
+    try:
+        with tempfile.NamedTemporaryFile(dir=out, prefix=".warpsph-write-test-"):
+            pass
+    except OSError as e:
+        raise PermissionError(f"the output directory {str(out)!r} is not writable: {e.strerror or e}") from None
+    return out
+
+
+def _by_id(snap: Snapshot) -> Snapshot:
+    """``snap`` (device order) permuted into id order, for output."""
+    perm = np.argsort(np.asarray(snap.ids), kind="stable")
+    arrays = {
+        k: np.asarray(getattr(snap, k))[perm]
+        for k in ("positions", "velocities", "types", "ids", "density", "pressure", "number_density")
+    }
+    return Snapshot(time=snap.time, step=snap.step, dt=snap.dt, relaxing=snap.relaxing, extra=dict(snap.extra), **arrays)
+
+
+class _Plan:
+    """Frame targets of a run: absolute, so a resumed run lands on the same ones."""
+
+    def __init__(self, *, by_steps: bool, start: float, end: float, frames: int):
+        self.by_steps = by_steps
+        self.start = start
+        self.end = end
+        self.frames = frames
+
+    def target(self, j: float) -> float:
+        if self.frames == 0:
+            return self.end
+        if self.by_steps:
+            return self.start + math.floor((self.end - self.start) * j / self.frames)
+        return self.start + (self.end - self.start) * j / self.frames
+
+    def metadata(self) -> dict:
+        return {"by_steps": self.by_steps, "start": self.start, "end": self.end, "frames": self.frames}
+
+
+def _make_plan(scene, sim, *, t_end, steps, frames, meta: dict | None) -> _Plan:
+    if t_end is not None and steps is not None:
+        raise ValueError("give t_end (s) or steps, not both")
+    if frames is not None and (int(frames) != frames or frames < 0):
+        raise ValueError(f"frames = {frames!r}; it must be an integer >= 0")
+    if steps is not None and (int(steps) != steps or steps < 0):
+        raise ValueError(f"steps = {steps!r}; it must be an integer >= 0")
+    if t_end is not None and not (math.isfinite(t_end) and t_end >= 0.0):
+        raise ValueError(f"t_end = {t_end!r} s; it must be a finite time >= 0")
+    old = (meta or {}).get("plan")
+    if old is None:  # a fresh run
+        by_steps = steps is not None
+        start = float(sim.step_count if by_steps else sim.time)
+        end = float(sim.step_count + int(steps)) if by_steps else float(scene.t_end if t_end is None else t_end)
+        return _Plan(by_steps=by_steps, start=start, end=end, frames=int(scene.frames if frames is None else frames))
+    # a resumed run: the original targets, unless extended (t_end / steps count from its start)
+    by_steps = bool(old["by_steps"])
+    if (steps is not None and not by_steps) or (t_end is not None and by_steps):
+        raise ValueError(
+            f"the checkpoint's run was measured in {'steps' if by_steps else 'simulated time'}; "
+            f"resume it with {'--steps' if by_steps else '--t-end'}"
+        )
+    start, end0, n0 = float(old["start"]), float(old["end"]), int(old["frames"])
+    end = end0
+    if by_steps and steps is not None:
+        end = start + int(steps)
+    elif not by_steps and t_end is not None:
+        end = float(t_end)
+    n = n0
+    if frames is not None:
+        n = int(frames)
+    elif end != end0 and end0 > start and n0 > 0:
+        n = max(int(round(n0 * (end - start) / (end0 - start))), 1)  # keep the frame spacing
+    return _Plan(by_steps=by_steps, start=start, end=end, frames=n)
+
+
+def _open_writers(fmts, out: Path, stem: str, scene, plan: _Plan, keep: int):
+    writers = []
+    params = scene.params
+    for fmt in fmts:
+        if fmt in ("usd", "usda"):
+            from .output.usd import UsdWriter
+
+            interval = None
+            if plan.frames > 0 and plan.end > plan.start:
+                if not plan.by_steps:
+                    interval = (plan.end - plan.start) / plan.frames
+                elif params.dt is not None:
+                    interval = (plan.end - plan.start) / plan.frames * params.dt
+            ext = ".usda" if fmt == "usda" else ".usdc"
+            writers.append(
+                UsdWriter(out / f"{stem}{ext}", params, frame_interval=interval, keep_frames=keep, info=scene.info)
+            )
+        else:
+            from .output.vtkhdf import VTKHDFWriter
+            from .params import WallPressure
+
+            solids = "every_frame" if params.wall_pressure is WallPressure.SUMMATION else "separate"
+            writers.append(
+                VTKHDFWriter(out / f"{stem}.vtkhdf", params, solids=solids, keep_frames=keep, info=scene.info)
+            )
+    return writers
+
+
+def run_scene(
+    scene,
+    *,
+    device=None,
+    out: str | os.PathLike = "out",
+    t_end: float | None = None,
+    steps: int | None = None,
+    frames: int | None = None,
+    formats: str | Sequence[str] = ("usd", "hdf5"),
+    resume: str | os.PathLike | None = None,
+    checkpoint_every: int | None = None,
+    progress: bool = True,
+) -> RunResult:
+    """Simulate ``scene`` and write its frames, checkpoints and a summary.
+
+    Args:
+        scene: A :class:`warpsph.scene.Scene` (name, params, particles, info, t_end, frames).
+        device: Warp device (``"cpu"``, ``"cuda"``, ...); Warp's default if ``None``.
+        out: Output directory; created if missing, checked writable before the run starts.
+        t_end: Simulated end time [s] (default ``scene.t_end``); counted from t = 0.
+        steps: Run this many steps instead of to ``t_end``.
+        frames: Output frames after the first (default ``scene.frames``): frame 0 is the start,
+            frames 1..frames are evenly spaced to the end; 0 writes none.
+        formats: Any of ``"usd"`` (binary .usdc), ``"usda"`` (text) and ``"hdf5"`` (VTKHDF).
+        resume: Checkpoint to continue from. Its parameters must equal the scene's; the frames
+            before it are kept; ``t_end``/``steps`` still count from the original start.
+        checkpoint_every: Write a checkpoint every this many frames (always one at the end).
+        progress: Show the progress bar (a line per 10 % where stderr is not a terminal or
+            ``CI`` is set).
+
+    Returns:
+        A :class:`RunResult`. A blow-up (``warpsph.SimulationError``) is re-raised after the
+        frames written so far are closed and readable and the summary is printed.
+
+    Raises:
+        PermissionError: ``out`` cannot be created or written (nothing is written then).
+        ValueError: bad arguments or a bad checkpoint (missing, damaged, another version,
+            other parameters); nothing is written then.
+    """
+    import warpsph
+
+    fmts = parse_formats(formats)
+    if checkpoint_every is not None and (int(checkpoint_every) != checkpoint_every or checkpoint_every < 1):
+        raise ValueError(f"checkpoint_every = {checkpoint_every!r}; it must be a whole number of frames >= 1")
+    out = _check_output_dir(out)
+    stem = _file_stem(scene.name)
+    saved: Snapshot | None = None
+    meta: dict = {}
+    if resume is not None:
+        _, saved = read_checkpoint(resume, params=scene.params)
+        meta = saved.extra.get("metadata", {})
+        if meta.get("plan") is None or "frame" not in meta:
+            raise ValueError(f"checkpoint {str(resume)!r} was not written by the runner (no frame plan in it)")
+
+    wall0 = _time.perf_counter()
+    sim = warpsph.Simulation(scene.params, scene.particles, device=device)
+    if saved is not None:
+        sim.restore(saved)
+        log.info("resumed from %s at step %d, t = %.6g s (frame %d)", resume, saved.step, saved.time, meta["frame"])
+    plan = _make_plan(scene, sim, t_end=t_end, steps=steps, frames=frames, meta=meta)
+    frame0 = int(meta["frame"]) if saved is not None else 0
+    result = RunResult(
+        name=scene.name,
+        particle_count=sim.particle_count,
+        fluid_count=sim.fluid_count,
+        step_start=sim.step_count,
+        step_end=sim.step_count,
+        time_start=sim.time,
+        time_end=sim.time,
+    )
+    ckpt_path = out / f"{stem}.checkpoint.h5"
+    bar = Progress(
+        plan.end,
+        start=float(sim.step_count if plan.by_steps else sim.time),
+        by_steps=plan.by_steps,
+        label=scene.name,
+        mode=progress_mode(enabled=progress),
+    )
+    error_type = getattr(warpsph, "SimulationError", RuntimeError)
+    writers = []
+
+    def checkpoint(frame: int, snap_device: Snapshot | None = None):
+        meta_out = {"frame": frame, "plan": plan.metadata(), "scene": scene.name, "formats": list(fmts)}
+        result.checkpoint = write_checkpoint(ckpt_path, sim, snapshot=snap_device, metadata=meta_out)
+        result.checkpoint_step = sim.step_count
+        log.debug("checkpoint at step %d -> %s", sim.step_count, ckpt_path)
+
+    def frame(j: int):
+        due = checkpoint_every is not None and j > frame0 and j % checkpoint_every == 0
+        last = j == plan.frames
+        snap_dev = sim.snapshot(order="device")
+        snap = _by_id(snap_dev)
+        for w in writers:
+            w.write(snap)
+        result.frames_written += 1
+        if due or last:
+            checkpoint(j, snap_dev)
+
+    def advance_to(value: float):
+        if plan.by_steps:
+            n = int(value) - sim.step_count
+            if n > 0:
+                sim.run(steps=n)
+        elif value > sim.time:
+            sim.run(t_end=value)
+        bar.update(time=sim.time, step=sim.step_count)
+
+    stopped: BaseException | None = None
+    completed = False
+    try:
+        with bar.redirect_logging():
+            writers = _open_writers(fmts, out, stem, scene, plan, keep=frame0 + 1 if saved is not None else 0)
+            bar.update(time=sim.time, step=sim.step_count)
+            if plan.frames > 0:
+                if saved is None:
+                    frame(0)
+                sub = max(1, math.ceil(_PROGRESS_UPDATES / plan.frames))
+                for j in range(frame0 + 1, plan.frames + 1):
+                    for s in range(1, sub + 1):
+                        advance_to(plan.target(j - 1 + s / sub))
+                    frame(j)
+            else:
+                for s in range(1, _PROGRESS_UPDATES + 1):
+                    advance_to(plan.start + (plan.end - plan.start) * s / _PROGRESS_UPDATES)
+            advance_to(plan.end)  # a no-op unless a resumed run has fewer frames than it had
+            if result.checkpoint is None or result.checkpoint_step != sim.step_count:
+                checkpoint(max(plan.frames, frame0))
+        completed = True
+    except error_type as e:
+        stopped = e
+        result.error = e
+        log.error("simulation stopped: %s", e)
+        raise
+    finally:
+        for w in writers:
+            try:
+                w.close()
+            except Exception as e:  # noqa: BLE001 - report, never mask the run's own error
+                log.error("closing %s failed: %s", getattr(w, "path", w), e)
+        bar.close()
+        result.step_end = sim.step_count
+        result.time_end = sim.time if stopped is None else (getattr(stopped, "time", None) or sim.time)
+        result.wall_time = _time.perf_counter() - wall0
+        result.files = [w.path for w in writers] + ([result.checkpoint] if result.checkpoint else [])
+        if completed or stopped is not None:
+            _print_summary(result, writers)
+    return result
+
+
+def _print_summary(r: RunResult, writers, stream=None):
+    stream = sys.stdout if stream is None else stream
+    rate = r.steps / r.wall_time if r.wall_time > 0 else 0.0
+    head = f"warpsph: {r.name} finished" if r.error is None else f"warpsph: {r.name} STOPPED: {r.error}"
+    lines = [
+        head,
+        f"  particles  {r.particle_count:,} ({r.fluid_count:,} fluid)",
+        f"  steps      {r.steps:,} (step {r.step_start:,} -> {r.step_end:,}), "
+        f"t = {r.time_start:.6g} -> {r.time_end:.6g} s",
+        f"  wall time  {r.wall_time:.2f} s ({rate:,.0f} steps/s)",
+        f"  frames     {r.frames_written} written",
+    ]
+    first = True
+    for w in writers:
+        kind = type(w).__name__.replace("Writer", "")
+        for f in w.files[:2] if kind == "VTKHDF" else w.files[:1]:
+            lines.append(f"  {'files' if first else '':9}  {f}  ({kind}, {w.frame_count} frames)")
+            first = False
+    if r.checkpoint is not None:
+        lines.append(f"  {'files' if first else '':9}  {r.checkpoint}  (checkpoint, step {r.step_end:,})")
+    print("\n".join(lines), file=stream, flush=True)
+
+
+# -- command line -----------------------------------------------------------------------------
+
+
+def _add_run_arguments(parser: argparse.ArgumentParser):
+    parser.add_argument("--device", default=None, help="Warp device: cpu, cuda, cuda:1 (default: Warp's)")
+    parser.add_argument("--out", default="out", help="output directory (default: out)")
+    parser.add_argument("--resolution", type=float, default=1.0, help="scene resolution factor passed to build()")
+    length = parser.add_mutually_exclusive_group()
+    length.add_argument("--t-end", type=float, default=None, help="simulated end time [s] (default: the scene's)")
+    length.add_argument("--steps", type=int, default=None, help="run this many steps instead")
+    parser.add_argument("--frames", type=int, default=None, help="output frames after the first (default: the scene's)")
+    parser.add_argument("--format", default="usd,hdf5", help="comma-separated: usd, usda, hdf5 (default: usd,hdf5)")
+    parser.add_argument("--resume", default=None, metavar="CHECKPOINT", help="continue from a checkpoint file")
+    parser.add_argument("--checkpoint-every", type=int, default=None, metavar="N", help="checkpoint every N frames")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar or progress lines")
+    parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
+
+
+def _setup_logging(verbose: bool):
+    root = logging.getLogger()
+    if not root.handlers:
+        logging.basicConfig(level=logging.DEBUG if verbose else logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    elif verbose:
+        root.setLevel(logging.DEBUG)
+    _quiet_warp(not verbose)
+
+
+def _quiet_warp(quiet: bool = True):
+    """Silence Warp's start-up banner (``config.log_level`` in Warp >= 1.1x, ``quiet`` before)."""
+    import warp as wp
+
+    if hasattr(wp.config, "log_level"):
+        wp.config.log_level = logging.WARNING if quiet else logging.INFO
+    else:
+        wp.config.quiet = quiet
+
+
+def _run_from_args(build: Callable, args: argparse.Namespace, prog: str) -> int:
+    """Build the scene from parsed arguments and run it; returns the exit status."""
+    import warpsph
+
+    _setup_logging(args.verbose)
+    try:
+        formats = parse_formats(args.format)
+        scene = build(resolution=args.resolution)
+    except ValueError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2
+    error_type = getattr(warpsph, "SimulationError", RuntimeError)
+    try:
+        run_scene(
+            scene,
+            device=args.device,
+            out=args.out,
+            t_end=args.t_end,
+            steps=args.steps,
+            frames=args.frames,
+            formats=formats,
+            resume=args.resume,
+            checkpoint_every=args.checkpoint_every,
+            progress=not args.no_progress,
+        )
+    except error_type as e:
+        print(f"{prog}: simulation stopped: {e}", file=sys.stderr)
+        return 1
+    except (ValueError, OSError) as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted; the frames written so far are closed and readable", file=sys.stderr)
+        return 130
+    return 0
+
+
+def main_for_scene(build: Callable, argv: Sequence[str] | None = None) -> int:
+    """Command line of a scene script: parse options, ``build(resolution=...)``, :func:`run_scene`.
+
+    Returns 0 on success and raises ``SystemExit`` with a nonzero status on failure (1: the
+    simulation blew up, 2: bad arguments, output directory or checkpoint).
+    """
+    prog = Path(sys.argv[0]).name if argv is None else "scene"
+    parser = argparse.ArgumentParser(prog=prog, description=(build.__doc__ or "").strip().split("\n")[0] or None)
+    _add_run_arguments(parser)
+    args = parser.parse_args(argv)
+    code = _run_from_args(build, args, prog)
+    if code:
+        raise SystemExit(code)
+    return 0
