@@ -117,6 +117,9 @@ def _export_atomic(layer: Sdf.Layer, path: Path):
     finally:
         if tmp.exists():
             tmp.unlink()
+    held = Sdf.Layer.Find(str(path))
+    if held is not None:  # a stage in this process still holds the old file: refresh it
+        held.Reload(True)
 
 
 def _attr(prim: Sdf.PrimSpec, name: str, type_name, *, custom: bool = False, interpolation: str | None = None):

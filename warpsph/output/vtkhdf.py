@@ -199,6 +199,7 @@ class VTKHDFWriter:
         else:
             self._file = h5py.File(self.path, "w")
             self._create()
+        self._nsteps = int(self._file["VTKHDF/Steps"].attrs["NSteps"])
         self._walls_done = solids != "separate" or (keep_frames > 0 and self.walls_path.exists())
         if solids == "separate" and not self._walls_done and self.walls_path.exists():
             self.walls_path.unlink()
@@ -208,7 +209,7 @@ class VTKHDFWriter:
     @property
     def frame_count(self) -> int:
         """Frames in the file (kept ones included)."""
-        return int(self._file["VTKHDF/Steps"].attrs["NSteps"])
+        return self._nsteps
 
     @property
     def files(self) -> list[Path]:
@@ -248,6 +249,7 @@ class VTKHDFWriter:
         app.append(meta["TimeStep"], [float(snapshot.dt)])
         st.attrs["NSteps"] = np.int64(step + 1)
         self._file.flush()
+        self._nsteps = step + 1
         return step
 
     def close(self):
