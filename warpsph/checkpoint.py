@@ -5,7 +5,8 @@ positions [m] and velocities [m/s] at the engine's precision (the arrays of the
 :class:`warpsph.Snapshot`, unchanged), types, ids, the time t [s], the step count and the last
 time step dt [s], plus the resolved parameters (``Parameters.to_dict()`` as JSON), the warpsph
 version and a format version. Density, pressure and number density are kept for inspection;
-the engine recomputes them.
+the engine recomputes them. The accelerations a(t) [m/s^2] of the device state are kept too:
+they cannot be recomputed exactly (see :func:`restore`).
 
 The file is first written to a temporary file in the same folder, flushed to disk (fsync) and
 then renamed over the old checkpoint (``os.replace``), so a writer killed at any point leaves
@@ -14,7 +15,7 @@ damaged file is reported instead of read.
 
     write_checkpoint("out/drop.checkpoint.h5", sim)
     params, snapshot = read_checkpoint("out/drop.checkpoint.h5", params=sim.params)
-    sim.restore(snapshot)
+    restore(sim, snapshot)      # sim.restore plus the saved accelerations
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ import numpy as np
 from .params import Parameters
 from .particles import Snapshot
 
-__all__ = ["FORMAT_VERSION", "write_checkpoint", "read_checkpoint", "parameter_differences"]
+__all__ = ["FORMAT_VERSION", "write_checkpoint", "read_checkpoint", "restore", "parameter_differences"]
 
 FORMAT_VERSION = 1
 _FORMAT_NAME = "warpsph-checkpoint"
@@ -55,7 +56,7 @@ def _fsync_dir(path: Path):
         os.close(fd)
 
 
-def _write_contents(f: h5py.File, params: Parameters, snap: Snapshot, metadata: dict):
+def _write_contents(f: h5py.File, params: Parameters, snap: Snapshot, metadata: dict, metadata_arrays: dict):
     f.attrs["format"] = _FORMAT_NAME
     f.attrs["format_version"] = np.int64(FORMAT_VERSION)
     f.attrs["warpsph_version"] = _warpsph_version()
@@ -73,6 +74,12 @@ def _write_contents(f: h5py.File, params: Parameters, snap: Snapshot, metadata: 
             raise ValueError(f"snapshot.{name} has shape {a.shape}; expected {n} rows (one per particle)")
         chunks = (max(1, min(n, 1 << 16)),) + a.shape[1:] if n else None
         f.create_dataset(name, data=a, chunks=chunks, fletcher32=n > 0)
+    acc = metadata_arrays.get("accelerations")
+    if acc is not None:
+        acc = np.ascontiguousarray(acc)
+        if acc.shape != (n, 3):
+            raise ValueError(f"accelerations have shape {acc.shape}; expected ({n}, 3)")
+        f.create_dataset("accelerations", data=acc, chunks=(max(1, min(n, 1 << 16)), 3) if n else None, fletcher32=n > 0)
     f.attrs["complete"] = True
 
 
@@ -89,10 +96,14 @@ def write_checkpoint(path: str | os.PathLike, sim, *, snapshot: Snapshot | None 
     path = Path(path)
     # device order: restoring it reproduces the run bit for bit (see Simulation.restore)
     snap = sim.snapshot(order="device") if snapshot is None else snapshot
+    arrays = {}
+    state = getattr(sim, "state", None)
+    if state is not None and hasattr(state, "accelerations"):
+        arrays["accelerations"] = state.accelerations.numpy()
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
     try:
         with h5py.File(tmp, "w") as f:
-            _write_contents(f, sim.params, snap, dict(metadata or {}))
+            _write_contents(f, sim.params, snap, dict(metadata or {}), arrays)
         fd = os.open(tmp, os.O_RDONLY)
         try:
             os.fsync(fd)
@@ -104,6 +115,22 @@ def write_checkpoint(path: str | os.PathLike, sim, *, snapshot: Snapshot | None 
             tmp.unlink()
     _fsync_dir(path.parent)
     return path
+
+
+def restore(sim, snapshot: Snapshot) -> None:
+    """Put the state of ``snapshot`` (from :func:`read_checkpoint`) into ``sim``, exactly.
+
+    Calls ``sim.restore`` and then sets the saved accelerations a(t) [m/s^2]: the viscous term
+    depends on the half-step velocity of the step that produced them, so recomputing them from
+    the final velocities (as ``restore`` does) would not continue the run bit for bit.
+    """
+    sim.restore(snapshot)
+    acc = snapshot.extra.get("accelerations") if snapshot.extra else None
+    state = getattr(sim, "state", None)
+    if acc is not None and state is not None and hasattr(state, "accelerations"):
+        if acc.shape != tuple(state.accelerations.shape) + (3,):
+            raise ValueError(f"saved accelerations have shape {acc.shape}; the simulation has {sim.particle_count} particles")
+        state.accelerations.assign(np.ascontiguousarray(acc, dtype=np.float32))
 
 
 def parameter_differences(a: Parameters, b: Parameters) -> list[str]:
@@ -165,6 +192,7 @@ def read_checkpoint(
             if missing:
                 raise ValueError(f"checkpoint {str(path)!r} lacks the datasets {missing}")
             arrays = {k: f[k][()] for k in _ARRAYS}
+            accelerations = f["accelerations"][()] if "accelerations" in f else None
     except OSError as e:
         raise ValueError(f"checkpoint {str(path)!r} cannot be read (truncated or damaged file): {e}") from None
 
@@ -199,7 +227,7 @@ def read_checkpoint(
         step=int(attrs["step"]),
         dt=dt,
         relaxing=bool(attrs.get("relaxing", False)),
-        extra={"metadata": metadata, "warpsph_version": version, "path": str(path)},
+        extra={"metadata": metadata, "warpsph_version": version, "path": str(path), "accelerations": accelerations},
         **arrays,
     )
     return saved, snap

@@ -36,7 +36,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from .checkpoint import read_checkpoint, write_checkpoint
+from .checkpoint import read_checkpoint, restore, write_checkpoint
 from .particles import Snapshot
 from .progress import Progress, progress_mode
 
@@ -276,7 +276,7 @@ def run_scene(
     wall0 = _time.perf_counter()
     sim = warpsph.Simulation(scene.params, scene.particles, device=device)
     if saved is not None:
-        sim.restore(saved)
+        restore(sim, saved)
         log.info("resumed from %s at step %d, t = %.6g s (frame %d)", resume, saved.step, saved.time, meta["frame"])
     plan = _make_plan(scene, sim, t_end=t_end, steps=steps, frames=frames, meta=meta)
     frame0 = int(meta["frame"]) if saved is not None else 0
