@@ -96,7 +96,7 @@ def parse_formats(formats: str | Sequence[str]) -> tuple[str, ...]:
         if key not in _FORMATS:
             raise ValueError(f"unknown output format {item!r}; use any of usd, usda, hdf5 (comma-separated)")
         fmt = _FORMATS[key]
-        if fmt in ("usd", "usda") and ({"usd", "usda"} & set(out)):
+        if fmt in ("usd", "usda") and ({"usd", "usda"} - {fmt}) & set(out):
             raise ValueError("give one of usd (binary .usdc) or usda (text), not both")
         if fmt not in out:
             out.append(fmt)

@@ -1,0 +1,316 @@
+"""Runner and command line (warpsph.runner, warpsph.cli, warpsph.progress)."""
+
+import io
+import logging
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+import warpsph as ws
+from warpsph import cli, runner
+from warpsph.progress import Progress, progress_mode
+
+needs_engine = pytest.mark.skipif(not hasattr(ws, "Simulation"), reason="warpsph.Simulation is not there yet")
+try:
+    from pxr import Usd, UsdGeom
+except ImportError:  # the GPU host has no usd-core
+    Usd = None
+FORMATS = ("usd", "hdf5") if Usd is not None else ("hdf5",)
+
+SCENE = textwrap.dedent(
+    '''
+    """Tiny test scene: a viscous water block with surface tension on a wall slab."""
+    import numpy as np
+    import warpsph as ws
+    from warpsph.scene import Scene
+
+    DX = 1.0e-4
+
+
+    def box(nx, ny, nz, origin):
+        g = [(np.arange(m) + 0.5) * DX for m in (nx, ny, nz)]
+        X, Y, Z = np.meshgrid(*g, indexing="ij")
+        return np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1) + np.asarray(origin)
+
+
+    def build(resolution: float = 1.0, sound_speed: float = 6.0, **options):
+        n = max(2, int(round(4 * resolution)))
+        s = 1e-7
+        p = ws.Parameters(
+            dx=DX, h=3 * DX, sound_speed=sound_speed,
+            types=(ws.FluidType("water"), ws.SolidType("wall")),
+            interaction=((s, 0.5 * s), (0.5 * s, 0.0)),
+            domain=ws.Domain((-6 * DX, -6 * DX, -5 * DX), (14 * DX, 14 * DX, 16 * DX)),
+            ramp_steps=10, reorder_interval=5,
+        )
+        ps = ws.ParticleSet()
+        ps.add(box(8, 8, 3, (-2 * DX, -2 * DX, -3 * DX)), type=1)
+        ps.add(box(n, n, n, (0.0, 0.0, 0.0)), type=0, velocities=(0.02, 0.0, -0.01))
+        return Scene(name="tiny", params=p, particles=ps, info={"note": "test"}, t_end=2.0e-4, frames=4)
+
+
+    if __name__ == "__main__":
+        from warpsph.runner import main_for_scene
+
+        main_for_scene(build)
+    '''
+)
+
+
+@pytest.fixture
+def scene_file(tmp_path):
+    path = tmp_path / "tiny.py"
+    path.write_text(SCENE)
+    return path
+
+
+@pytest.fixture
+def build(scene_file):
+    return cli.load_scene_build(scene_file)
+
+
+def env_with_repo():
+    here = Path(__file__).resolve().parent
+    return {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(here.parent), os.environ.get("PYTHONPATH", "")]),
+        "CI": "true",
+    }
+
+
+def vtkhdf_frames(path):
+    with h5py.File(path, "r") as f:
+        st = f["VTKHDF/Steps"]
+        out = []
+        for k in range(int(st.attrs["NSteps"])):
+            o, n = int(st["PointOffsets"][k]), int(f["VTKHDF/NumberOfPoints"][k])
+            out.append((float(st["Values"][k]), f["VTKHDF/Points"][o : o + n], f["VTKHDF/PointData/Velocity"][o : o + n]))
+        return out
+
+
+def usd_frames(path):
+    stage = Usd.Stage.Open(str(path))
+    water = UsdGeom.Points(stage.GetPrimAtPath("/World/Fluids/water"))
+    times = water.GetPointsAttr().GetTimeSamples()
+    assert water.GetVelocitiesAttr().GetTimeSamples() == times
+    return [np.asarray(water.GetPointsAttr().Get(t)) for t in times]
+
+
+# -- progress -------------------------------------------------------------------------------
+
+
+class FakeTTY(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_logs_every_tenth_when_not_a_terminal(monkeypatch):
+    monkeypatch.delenv("CI", raising=False)
+    s = io.StringIO()
+    assert progress_mode(s) == "log"
+    p = Progress(2.0, start=0.0, stream=s)
+    for k in range(41):
+        p.update(time=0.05 * k, step=10 * k)
+    p.close()
+    lines = s.getvalue().splitlines()
+    assert len(lines) == 10
+    assert "\r" not in s.getvalue()
+    assert lines[0].lstrip().startswith("10.0%") and lines[-1].lstrip().startswith("100.0%")
+    assert "steps/s" in lines[-1] and "ETA" in lines[-1]
+
+
+def test_progress_bar_on_a_terminal_and_quiet_in_ci(monkeypatch):
+    monkeypatch.delenv("CI", raising=False)
+    tty = FakeTTY()
+    assert progress_mode(tty) == "bar"
+    assert progress_mode(tty, enabled=False) == "off"
+    monkeypatch.setenv("CI", "true")
+    assert progress_mode(tty) == "log"
+    monkeypatch.delenv("CI")
+    p = Progress(100, by_steps=True, stream=tty, label="drop")
+    log = logging.getLogger("warpsph.test_progress")
+    handler = logging.StreamHandler(tty)
+    log.addHandler(handler)
+    log.propagate = False
+    try:
+        with p.redirect_logging(log):
+            p.update(time=1e-3, step=50)
+            log.warning("a message in the middle")
+            p.update(time=2e-3, step=100)
+    finally:
+        log.removeHandler(handler)
+    p.close()
+    out = tty.getvalue()
+    assert "[" in out and "ETA" in out and "drop:" in out and "100.0%" in out
+    # the message sits on a cleared line of its own and the bar is drawn again after it
+    before, after = out.split("a message in the middle\n")
+    assert before.endswith("\r\x1b[K")
+    assert after.startswith("\r\x1b[K[")
+    assert handler.stream is tty
+
+
+# -- runner ---------------------------------------------------------------------------------
+
+
+@needs_engine
+def test_run_scene_writes_frames_checkpoint_and_summary(build, tmp_path, capsys):
+    scene = build()
+    res = runner.run_scene(scene, device="cpu", out=tmp_path / "out", formats=FORMATS, progress=False)
+    assert res.frames_written == 5 and res.error is None
+    assert res.particle_count == len(scene.particles) and res.fluid_count == 64
+    assert res.time_end >= scene.t_end and res.steps > 5
+    frames = vtkhdf_frames(tmp_path / "out" / "tiny.vtkhdf")
+    assert len(frames) == 5
+    times = [t for t, _, _ in frames]
+    assert times[0] == 0.0
+    # each frame lands on the first step at or after its target (t_end / 4 apart)
+    for j, t in enumerate(times):
+        assert j * scene.t_end / 4 <= t < j * scene.t_end / 4 + 5e-5
+    assert all(len(x) == 64 for _, x, _ in frames)
+    assert (tmp_path / "out" / "tiny_walls.vtkhdf").exists()
+    if Usd is not None:
+        pts = usd_frames(tmp_path / "out" / "tiny.usdc")
+        assert len(pts) == 5
+        for (_, x, _), p in zip(frames, pts):
+            np.testing.assert_array_equal(np.sort(x, axis=0), np.sort(p, axis=0))
+    _, snap = ws.checkpoint.read_checkpoint(res.checkpoint, params=scene.params)
+    assert snap.step == res.step_end and snap.extra["metadata"]["frame"] == 4
+    out = capsys.readouterr().out
+    for word in ("tiny finished", "particles", "256 (64 fluid)", "steps", "wall time", "tiny.vtkhdf", "checkpoint"):
+        assert word in out
+
+
+@needs_engine
+def test_blow_up_keeps_frames_and_resume_reproduces_the_run(build, tmp_path, monkeypatch, capsys):
+    scene = build()
+    ref = runner.run_scene(scene, device="cpu", out=tmp_path / "ref", formats=FORMATS, progress=False)
+
+    target3 = 3 * scene.t_end / 4
+    real_run = ws.Simulation.run
+
+    def exploding_run(self, **kw):
+        if kw.get("t_end", 0.0) > 2.5 * scene.t_end / 4:
+            raise ws.SimulationError("blow-up (simulated)", step=self.step_count, time=self.time, particle_id=3)
+        return real_run(self, **kw)
+
+    monkeypatch.setattr(ws.Simulation, "run", exploding_run)
+    with pytest.raises(ws.SimulationError, match="simulated"):
+        runner.run_scene(scene, device="cpu", out=tmp_path / "run", formats=FORMATS, checkpoint_every=2, progress=False)
+    assert "STOPPED" in capsys.readouterr().out
+    # what was written before the blow-up is closed and readable: frames 0, 1, 2
+    frames = vtkhdf_frames(tmp_path / "run" / "tiny.vtkhdf")
+    assert len(frames) == 3 and frames[-1][0] < target3
+    if Usd is not None:
+        assert len(usd_frames(tmp_path / "run" / "tiny.usdc")) == 3
+    _, snap = ws.checkpoint.read_checkpoint(tmp_path / "run" / "tiny.checkpoint.h5")
+    assert snap.extra["metadata"]["frame"] == 2
+
+    monkeypatch.setattr(ws.Simulation, "run", real_run)
+    res = runner.run_scene(
+        scene, device="cpu", out=tmp_path / "run", formats=FORMATS, resume=tmp_path / "run" / "tiny.checkpoint.h5",
+        progress=False,
+    )
+    assert res.frames_written == 2 and res.step_end == ref.step_end
+    # the resumed output equals the uninterrupted run's, bit for bit
+    got, want = vtkhdf_frames(tmp_path / "run" / "tiny.vtkhdf"), vtkhdf_frames(tmp_path / "ref" / "tiny.vtkhdf")
+    assert len(got) == len(want) == 5
+    for (t1, x1, v1), (t2, x2, v2) in zip(got, want):
+        assert t1 == t2
+        np.testing.assert_array_equal(x1, x2)
+        np.testing.assert_array_equal(v1, v2)
+    if Usd is not None:
+        for a, b in zip(usd_frames(tmp_path / "run" / "tiny.usdc"), usd_frames(tmp_path / "ref" / "tiny.usdc")):
+            np.testing.assert_array_equal(a, b)
+
+
+@needs_engine
+def test_resume_refuses_other_parameters_and_bad_checkpoints(build, tmp_path, scene_file, capsys):
+    scene = build()
+    out = tmp_path / "out"
+    runner.run_scene(scene, device="cpu", out=out, steps=4, frames=1, formats=("hdf5",), progress=False)
+    ckpt = out / "tiny.checkpoint.h5"
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    with pytest.raises(ValueError, match=r"sound_speed: 6.0 != 7.0"):
+        runner.run_scene(build(sound_speed=7.0), device="cpu", out=out, resume=ckpt, progress=False)
+    junk = tmp_path / "junk.h5"
+    junk.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 64)
+    code = cli.main(["run", str(scene_file), "--device", "cpu", "--out", str(out), "--resume", str(junk)])
+    assert code == 2
+    assert "truncated or damaged" in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # no earlier output lost
+
+
+@needs_engine
+def test_steps_runs_and_the_usda_format(build, tmp_path):
+    if Usd is None:
+        pytest.skip("usd-core (pxr) is not installed")
+    res = runner.run_scene(build(), device="cpu", out=tmp_path, steps=6, frames=3, formats="usda", progress=False)
+    assert res.steps == 6 and res.frames_written == 4
+    root = tmp_path / "tiny.usda"
+    assert root.read_text().startswith("#usda")
+    stage = Usd.Stage.Open(str(root))
+    assert stage.GetEndTimeCode() == 3.0
+    steps = [stage.GetPrimAtPath("/World/Fluids").GetAttribute("warpsph:step").Get(k) for k in range(4)]
+    assert steps == [0, 2, 4, 6]
+
+
+def test_unwritable_output_directory_is_refused_before_the_run(build, tmp_path, scene_file, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("a file, not a directory")
+    with pytest.raises(PermissionError, match="output directory"):
+        runner.run_scene(build(), out=blocker / "out", progress=False)
+    code = cli.main(["run", str(scene_file), "--out", str(blocker / "out"), "--steps", "2"])
+    assert code == 2
+    assert "output directory" in capsys.readouterr().err
+    assert blocker.read_text() == "a file, not a directory"
+
+
+def test_bad_arguments(build, tmp_path, scene_file, capsys):
+    with pytest.raises(ValueError, match="unknown output format 'vtk'"):
+        runner.parse_formats("usd,vtk")
+    assert runner.parse_formats("usd, hdf5,usd") == ("usd", "hdf5")
+    with pytest.raises(ValueError, match="not both"):
+        runner.run_scene(build(), out=tmp_path, t_end=1.0, steps=3)
+    assert cli.main(["run", str(tmp_path / "missing.py")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    empty = tmp_path / "empty.py"
+    empty.write_text("x = 1\n")
+    assert cli.main(["run", str(empty)]) == 2
+    assert "defines no build" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        cli.main(["run", str(scene_file), "--steps", "3", "--t-end", "1.0"])
+    assert e.value.code == 2
+
+
+def test_info_lists_versions_and_devices(capsys):
+    assert cli.main(["info"]) == 0
+    out = capsys.readouterr().out
+    assert f"warpsph   {ws.__version__}" in out
+    assert "Warp" in out and "h5py" in out and "cpu" in out
+
+
+@needs_engine
+def test_scene_script_and_console_entry_point_exit_codes(scene_file, tmp_path):
+    """`python SCENE.py` and `python -m warpsph.cli run` end to end, as a user runs them."""
+    env = env_with_repo()
+    out = tmp_path / "out"
+    p = subprocess.run(
+        [sys.executable, str(scene_file), "--device", "cpu", "--out", str(out), "--steps", "4", "--frames", "2",
+         "--format", "hdf5"],
+        env=env, capture_output=True, text=True,
+    )
+    assert p.returncode == 0, p.stderr
+    assert "tiny finished" in p.stdout and "\r" not in p.stderr  # CI: no bar redraws
+    assert "100.0%" in p.stderr
+    p = subprocess.run(
+        [sys.executable, "-m", "warpsph.cli", "run", str(scene_file), "--out", str(out), "--resume",
+         str(tmp_path / "nope.h5")],
+        env=env, capture_output=True, text=True,
+    )
+    assert p.returncode == 2 and "does not exist" in p.stderr
