@@ -197,7 +197,6 @@ def test_wall_mask_gives_patches():
     x = scene.particles.positions[:, 0]
     assert np.all(x[t == rep] < 8 * DX) and np.all(x[t == wet] > 8 * DX)
     assert (t == rep).sum() * 24 == (t == wet).sum() * 8
-    arr = np.full(b.column_shape, wet)
     with pytest.raises(ValueError, match="not a solid type"):
         b2 = make_builder()
         b2.add_wall(hf.flat(4, 4, DX), mask=np.zeros(b2.column_shape, dtype=int))
@@ -277,3 +276,18 @@ def test_errors_name_the_value():
         sc.SceneBuilder(sc.water_parameters(DX, domain=dom))
     with pytest.raises(ValueError, match="period along x"):
         make_builder().add_wall(hf.self_affine(20, 20, DX, rms=1e-5))
+
+
+def test_lattice_domain_rounds_periodic_lengths_and_options_are_checked():
+    d = sc.lattice_domain(DX, (0.0, 0.0, -1e-3), (3.04e-3, 2.96e-3, 1.234e-3), periodic=(True, True, False))
+    assert d.size[0] == pytest.approx(30 * DX) and d.size[1] == pytest.approx(30 * DX)
+    assert d.upper[2] == 1.234e-3
+    assert sc.SceneBuilder(sc.water_parameters(DX, domain=d)).shape == (30, 30, 22)
+    assert sc.scene_options("s", {"a": 1, "b": 2}, {"b": 3}) == {"a": 1, "b": 3}
+    with pytest.raises(ValueError, match="'c'"):
+        sc.scene_options("s", {"a": 1}, {"c": 3})
+    assert sc.lattice_spacing(1e-4, 2) == pytest.approx(5e-5)
+    p = sc.water_parameters(DX, domain=d, dt=1e-7, eos="tait")
+    assert p.dt == 1e-7 and p.eos.value == "tait"
+    with pytest.raises(ValueError, match="dt = 0.001 s"):
+        sc.water_parameters(DX, domain=d, dt=1e-3)

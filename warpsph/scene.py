@@ -31,7 +31,7 @@ third, model.md sec. 8). The targets recorded in :attr:`Scene.info` are labelled
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
@@ -761,7 +761,7 @@ class SceneBuilder:
             "radius_m": r_eff,
             "equivalent_sphere_radius_m": (3.0 * V_count / (4.0 * math.pi)) ** (1.0 / 3.0),
             "contact_angle_initial_deg": theta,
-            "contact_radius_m": r_eff * math.sin(math.radians(theta)) if theta < 90.0 else r_eff,
+            "contact_radius_m": r_eff * math.sin(math.radians(theta)) if z is None else 0.0,
             "centre_m": [float(x), float(y), float(zc)],
             "base_z_m": None if k_base is None else float(oz + (k_base - 0.5) * dx),
             "bond_number": rho * g * V_count ** (2.0 / 3.0) / sigma,
