@@ -128,6 +128,17 @@ def test_layout_offsets_and_values(tmp_path):
         np.testing.assert_array_equal(f["VTKHDF/PointData/Type"][:], 1)
 
 
+def test_repeated_times_of_the_relaxation_stay_separate_steps(tmp_path):
+    snaps = snapshots([5, 5, 5, 5])
+    for s in snaps[:3]:
+        s.time = 0.0
+    w = write(tmp_path / "drop.vtkhdf", snaps)
+    with h5py.File(w.path, "r") as f:
+        values = f["VTKHDF/Steps/Values"][:]
+        assert np.all(np.diff(values) > 0) and values[2] < 1e-300 and values[3] == snaps[3].time
+        np.testing.assert_array_equal(f["warpsph/Time"][:], [0.0, 0.0, 0.0, snaps[3].time])
+
+
 def test_solids_every_frame_and_omit(tmp_path):
     snaps = snapshots([10, 12])
     w = write(tmp_path / "a.vtkhdf", snaps, solids="every_frame")
@@ -146,18 +157,20 @@ def test_keep_frames_truncates_and_appends(tmp_path):
     first = snapshots([10, 20, 30, 40], seed=1)
     write(path, first)
     again = snapshots([7, 8], seed=2)
+    for k, s in enumerate(again):
+        s.time = (2 + k) * 1e-4
     w = write(path, again, keep_frames=2)
     assert w.frame_count == 4
     with h5py.File(path, "r") as f:
         st = f["VTKHDF/Steps"]
         np.testing.assert_array_equal(f["VTKHDF/NumberOfPoints"][:], [10, 20, 7, 8])
         np.testing.assert_array_equal(st["PointOffsets"][:], [0, 10, 30, 37])
-        np.testing.assert_array_equal(st["Values"][:], [0.0, 1e-4, 0.0, 1e-4])
+        np.testing.assert_array_equal(st["Values"][:], [0.0, 1e-4] + [s.time for s in again])
         assert f["VTKHDF/Points"].shape == (45, 3)
         assert f["VTKHDF/Vertices/Offsets"].shape == (45 + 4,)
         np.testing.assert_array_equal(f["VTKHDF/Points"][frame_slice(f, 1)], first[1].positions[first[1].types == 0])
         np.testing.assert_array_equal(f["VTKHDF/Points"][frame_slice(f, 3)], again[1].positions[again[1].types == 0])
-        assert f["warpsph/Step"].shape == (4,)
+        assert f["warpsph/Step"].shape == f["warpsph/Time"].shape == (4,)
 
 
 def test_a_killed_writer_leaves_the_frames_readable(tmp_path):

@@ -380,14 +380,17 @@ def _print_summary(r: RunResult, writers, stream=None):
         f"  wall time  {r.wall_time:.2f} s ({rate:,.0f} steps/s)",
         f"  frames     {r.frames_written} written",
     ]
-    first = True
+    entries = []
     for w in writers:
-        kind = type(w).__name__.replace("Writer", "")
-        for f in w.files[:2] if kind == "VTKHDF" else w.files[:1]:
-            lines.append(f"  {'files' if first else '':9}  {f}  ({kind}, {w.frame_count} frames)")
-            first = False
+        kind = "USD" if type(w).__name__ == "UsdWriter" else "VTKHDF"
+        entries.append((w.path, f"{kind}, {w.frame_count} frames"))
+        walls = getattr(w, "walls_path", None)
+        if walls is not None and walls.exists():
+            entries.append((walls, f"{kind}, walls, static"))
     if r.checkpoint is not None:
-        lines.append(f"  {'files' if first else '':9}  {r.checkpoint}  (checkpoint, step {r.step_end:,})")
+        entries.append((r.checkpoint, f"checkpoint, step {r.checkpoint_step:,}"))
+    for i, (f, what) in enumerate(entries):
+        lines.append(f"  {'files' if i == 0 else '':9}  {f}  ({what})")
     print("\n".join(lines), file=stream, flush=True)
 
 

@@ -15,8 +15,9 @@ a static PolyData file beside the transient one (``drop.vtkhdf`` -> ``drop_walls
 change, ``WallPressure.SUMMATION``), ``solids="omit"`` drops them.
 
 The resolved parameters (``Parameters.to_dict()`` as a JSON string), the warpsph version and the
-step number and time step of each frame are kept in the ``/warpsph`` group, outside ``/VTKHDF``
-where VTK ignores it.
+exact time, step number and time step of each frame are kept in the ``/warpsph`` group, outside
+``/VTKHDF`` where VTK ignores it. ``Steps/Values`` must increase for ParaView, so frames taken
+during the relaxation (all at t = 0) are listed one ulp apart there.
 """
 
 from __future__ import annotations
@@ -236,7 +237,12 @@ class VTKHDFWriter:
         conn = [root[t]["Connectivity"].shape[0] for t in _TOPOLOGIES]
         _append_part(root, self._app, _select(snapshot, mask))
         app = self._app
-        app.append(st["Values"], [float(snapshot.time)])
+        t = float(snapshot.time)
+        if step > 0:
+            # ParaView needs increasing step times; frames of the relaxation all have t = 0, so
+            # such a repeat is moved up by one ulp (the exact time stays in /warpsph/Time)
+            t = max(t, float(np.nextafter(st["Values"][step - 1], np.inf)))
+        app.append(st["Values"], [t])
         app.append(st["PartOffsets"], [parts])
         app.append(st["NumberOfParts"], [1])
         app.append(st["PointOffsets"], [points])
@@ -245,6 +251,7 @@ class VTKHDFWriter:
         for name, *_ in _POINT_ARRAYS:
             app.append(st["PointDataOffsets"][name], [points])
         meta = self._file["warpsph"]
+        app.append(meta["Time"], [float(snapshot.time)])
         app.append(meta["Step"], [int(snapshot.step)])
         app.append(meta["TimeStep"], [float(snapshot.dt)])
         st.attrs["NSteps"] = np.int64(step + 1)
@@ -279,6 +286,7 @@ class VTKHDFWriter:
         _write_polydata_skeleton(f.create_group("VTKHDF"), self._app, transient=True)
         meta = f.create_group("warpsph")
         self._describe(meta)
+        self._app.create(meta, "Time", np.float64, big=False, units="s")
         self._app.create(meta, "Step", np.int64, big=False)
         self._app.create(meta, "TimeStep", np.float64, big=False, units="s")
 
@@ -307,7 +315,7 @@ class VTKHDFWriter:
                 g[name].resize(parts, axis=0)
             g["Offsets"].resize(int(cells[j]) + parts, axis=0)
             g["Connectivity"].resize(int(conn[j]), axis=0)
-        for ds in list(st.values()) + list(st["PointDataOffsets"].values()) + [f["warpsph/Step"], f["warpsph/TimeStep"]]:
+        for ds in list(st.values()) + list(st["PointDataOffsets"].values()) + [f["warpsph/" + k] for k in ("Time", "Step", "TimeStep")]:
             if isinstance(ds, h5py.Dataset):
                 ds.resize(keep, axis=0)
         st.attrs["NSteps"] = np.int64(keep)
