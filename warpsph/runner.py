@@ -261,6 +261,13 @@ def run_scene(
     import warpsph
 
     fmts = parse_formats(formats)
+    if {"usd", "usda"} & set(fmts):
+        try:
+            import pxr  # noqa: F401
+        except ImportError:
+            raise ValueError(
+                "USD output needs usd-core (pip install usd-core); without it use --format hdf5"
+            ) from None
     if checkpoint_every is not None and (int(checkpoint_every) != checkpoint_every or checkpoint_every < 1):
         raise ValueError(f"checkpoint_every = {checkpoint_every!r}; it must be a whole number of frames >= 1")
     out = _check_output_dir(out)

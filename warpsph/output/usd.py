@@ -253,15 +253,17 @@ class UsdWriter:
             return 1.0 / self._frame_interval
         return _infer_tcps(self._times)
 
-    def _group_arrays(self, snapshot, types: np.ndarray, k: int):
+    @staticmethod
+    def _picker(types: np.ndarray, k: int):
+        """A function selecting the rows of type ``k`` (no copy when every row is of it)."""
         mask = types == k
-        every = bool(mask.all())
-        pick = (lambda a: np.asarray(a)) if every else (lambda a: np.asarray(a)[mask])
-        return mask, pick
+        if mask.all():
+            return np.asarray
+        return lambda a: np.asarray(a)[mask]
 
     def _points_prim(self, layer, path, snapshot, types, k, *, time=None):
         """Author one Points prim for type ``k``: samples at ``time``, or defaults if ``None``."""
-        _, pick = self._group_arrays(snapshot, types, k)
+        pick = self._picker(types, k)
         x = _f32(pick(snapshot.positions))
         n = len(x)
         spec = _def_prim(layer, path, "Points")

@@ -233,7 +233,10 @@ class VTKHDFWriter:
         step = int(st.attrs["NSteps"])
         parts = root["NumberOfPoints"].shape[0]
         points = root["Points"].shape[0]
-        cells = [root[t]["NumberOfCells"][:].sum() for t in _TOPOLOGIES]
+        cells = [0] * len(_TOPOLOGIES)
+        if step > 0:  # cells before this step: the previous step's offset plus its own cells
+            prev, last = st["CellOffsets"][step - 1], parts - 1
+            cells = [int(prev[j]) + int(root[t]["NumberOfCells"][last]) for j, t in enumerate(_TOPOLOGIES)]
         conn = [root[t]["Connectivity"].shape[0] for t in _TOPOLOGIES]
         _append_part(root, self._app, _select(snapshot, mask))
         app = self._app
