@@ -23,6 +23,7 @@ uninterrupted run, so the output is the same.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import logging
 import math
 import os
@@ -262,12 +263,8 @@ def run_scene(
 
     fmts = parse_formats(formats)
     if {"usd", "usda"} & set(fmts):
-        try:
-            import pxr  # noqa: F401
-        except ImportError:
-            raise ValueError(
-                "USD output needs usd-core (pip install usd-core); without it use --format hdf5"
-            ) from None
+        if importlib.util.find_spec("pxr") is None:
+            raise ValueError("USD output needs usd-core (pip install usd-core); without it use --format hdf5")
     if checkpoint_every is not None and (int(checkpoint_every) != checkpoint_every or checkpoint_every < 1):
         raise ValueError(f"checkpoint_every = {checkpoint_every!r}; it must be a whole number of frames >= 1")
     out = _check_output_dir(out)
