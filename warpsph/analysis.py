@@ -623,7 +623,8 @@ def deficit_layer_depth(beta: float, h: float) -> float:
     """Depth below a flat free surface down to which n < beta n0 (continuum, half-space) [m].
 
     This is the thickness of the layer that the number-density criterion of
-    :func:`free_surface_mask` marks: about 0.25 h for beta = 0.9 (1 dx at h = 4 dx).
+    :func:`free_surface_mask` marks: 0.295 h for beta = 0.9 (1.2 dx at h = 4 dx). A convex
+    surface marks a slightly thicker layer (fewer neighbours outside than for a plane).
 
     Args:
         beta: Threshold n / n0 in (0.5, 1).
@@ -700,7 +701,7 @@ def free_surface_mask(
     *,
     method: str = "number_density",
     beta: float = 0.9,
-    centroid_threshold: float = 0.1,
+    centroid_threshold: float = 0.22,
     number_density: np.ndarray | None = None,
     domain: Domain | None = None,
 ) -> np.ndarray:
@@ -710,10 +711,12 @@ def free_surface_mask(
 
     - ``"number_density"``: n_i < beta n0 with n the summation density over fluid and solid
       neighbours (model.md sec. 2), n0 = ``params.number_density0``. Marks the layer of depth
-      :func:`deficit_layer_depth` (0.25 h at beta = 0.9). Cheap: it uses the snapshot's n.
+      :func:`deficit_layer_depth` below a flat surface (0.295 h at beta = 0.9). Cheap: it uses
+      the snapshot's n.
     - ``"centroid"``: |x_i - <x_j>| > centroid_threshold * h, the mean over all neighbours
-      within h. Marks the layer of depth :func:`centroid_offset_layer_depth` (0.27 h at 0.1).
-      Independent of the density, so it also works where the bulk is compressed.
+      within h (fluid and solid). Marks the layer of depth :func:`centroid_offset_layer_depth`
+      (0.29 h at the default 0.22, chosen to match beta = 0.9). Independent of the density, so
+      it also works where the bulk is compressed or the snapshot holds no n.
     - ``"either"`` / ``"both"``: union / intersection of the two.
 
     Args:
@@ -805,6 +808,36 @@ def _algebraic_fit(x: np.ndarray) -> SphereFit:
     return SphereFit(c + origin, radius, float(np.sqrt(np.mean(geo**2))), sol, cov, origin, m)
 
 
+def _geometric_refine(x: np.ndarray, fit: SphereFit, iterations: int = 50) -> SphereFit:
+    # Gauss-Newton on the geometric residuals |x - c| - R, started from the algebraic fit: the
+    # algebraic (Kasa) fit shrinks the circle of a short, noisy arc.
+    dim = x.shape[1]
+    c, R = fit.centre.copy(), fit.radius
+    for _ in range(iterations):
+        d = x - c
+        dist = np.linalg.norm(d, axis=1)
+        dist = np.where(dist > 0.0, dist, 1e-300)
+        J = np.hstack([-d / dist[:, None], -np.ones((len(x), 1))])
+        res = dist - R
+        step, *_ = np.linalg.lstsq(J, -res, rcond=None)
+        c, R = c + step[:dim], R + step[dim]
+        if np.all(np.abs(step) <= 1e-12 * max(R, 1e-300)):
+            break
+    d = x - c
+    dist = np.linalg.norm(d, axis=1)
+    J = np.hstack([-d / dist[:, None], -np.ones((len(x), 1))])
+    res = dist - R
+    cov_cr = (res @ res / max(len(x) - dim - 1, 1)) * np.linalg.pinv(J.T @ J)
+    # express in the (c - origin, k = R^2 - |c - origin|^2) parameters of SphereFit
+    y = c - fit.origin
+    T = np.zeros((dim + 1, dim + 1))
+    T[:dim, :dim] = np.eye(dim)
+    T[dim, :dim] = -2.0 * y
+    T[dim, dim] = 2.0 * R
+    params_ = np.concatenate([y, [R * R - y @ y]])
+    return SphereFit(c, float(abs(R)), float(np.sqrt(np.mean(res**2))), params_, T @ cov_cr @ T.T, fit.origin, len(x))
+
+
 def fit_sphere(points) -> SphereFit:
     """Algebraic least-squares sphere through [M, 3] points [m]: |x|^2 = 2 c.x + (R^2 - |c|^2).
 
@@ -815,12 +848,18 @@ def fit_sphere(points) -> SphereFit:
     return _algebraic_fit(_points("points", points))
 
 
-def fit_circle(points) -> CircleFit:
-    """Algebraic least-squares circle through [M, 2] points [m] (see :func:`fit_sphere`)."""
+def fit_circle(points, *, geometric: bool = True) -> CircleFit:
+    """Least-squares circle through [M, 2] points [m].
+
+    The algebraic fit of :func:`fit_sphere`, then (``geometric``, default) Gauss-Newton on the
+    geometric distances |x - c| - R: on a short arc with lattice noise the algebraic fit alone
+    is biased to small circles, which tilts the angle at the arc's end by several degrees.
+    """
     x = np.asarray(points, dtype=np.float64)
     if x.ndim != 2 or x.shape[1] != 2:
         raise ValueError(f"points has shape {x.shape}; it must be [count, 2]")
-    return _algebraic_fit(x)
+    fit = _algebraic_fit(x)
+    return _geometric_refine(x, fit) if geometric else fit
 
 
 def _cap_angle(height_of_centre: float, radius: float) -> float:
@@ -893,17 +932,21 @@ def contact_angle_cap_fit(
 
         cos theta = -zeta_c / (R + radius_offset)
 
-    The surface particles stand a little inside the liquid's surface, so their sphere is smaller
-    than the droplet; ``radius_offset`` adds back that distance (default dx/2, the half spacing
-    between the outermost particle centres and the surface of the volumes they stand for).
+    The marked surface particles fill a layer of depth d below the liquid's surface
+    (:func:`deficit_layer_depth`), so their sphere is smaller than the droplet by about d / 2;
+    ``radius_offset`` adds that back. On lattice caps of equivalent radius 10-12 dx (h = 3-5 dx,
+    several lattice phases) this leaves |theta error| <= 1.6 degrees over 30-150 degrees (3
+    degrees for 8 dx at h = 5 dx); without it the error grows to 8 degrees at 150 degrees,
+    where cos theta = -zeta_c / R is most sensitive to R.
 
     Args:
         wall: :class:`WallPlane`, a height z_wall [m], or ``None`` (from the solids).
-        surface: Boolean [N] free-surface mask; default :func:`free_surface_mask` (number density).
+        surface: Boolean [N] free-surface mask; default :func:`free_surface_mask` (number density,
+            beta = 0.9). With another mask, pass its layer depth / 2 as ``radius_offset``.
         mask: Restrict to these particles (e.g. the droplet body, without films or satellites).
         exclude_height: Leave out particles lower than this above the plane [m]; default dx,
             which drops the contact layer whose shape the wall force distorts.
-        radius_offset: See above [m]; default dx / 2.
+        radius_offset: See above [m]; default deficit_layer_depth(0.9, h) / 2 = 0.148 h.
     """
     plane = _as_wall(wall, snapshot, params)
     sel = _select(snapshot, params, mask)
@@ -912,7 +955,7 @@ def contact_angle_cap_fit(
     surf = sel & _mask("surface", surface, len(sel))
     dx = params.dx
     exclude = dx if exclude_height is None else float(exclude_height)
-    offset = 0.5 * dx if radius_offset is None else float(radius_offset)
+    offset = 0.5 * deficit_layer_depth(0.9, params.h) if radius_offset is None else float(radius_offset)
     dom = _domain(params, domain)
     com = centre_of_mass(snapshot, params, mask=sel, domain=dom)
     x_all = _unwrapped(np.asarray(snapshot.positions, dtype=np.float64)[sel], com, dom)
@@ -1029,13 +1072,36 @@ def _local_angle(xz: np.ndarray, side: int, method: str) -> tuple[float, float, 
     return theta, err, float(sol[0])
 
 
+def _slab_profile(xi: np.ndarray, zeta: np.ndarray, side: int, xi_mid: float, xi_ref: float, dx: float) -> np.ndarray:
+    # Outline of one side of a droplet's cross-section from the particles of a slab: per layer
+    # of height dx the outermost particle (shifted dx/2 outward), per column of width dx the
+    # highest one (shifted dx/2 up). Each is one sample of the surface of the particle volumes;
+    # this removes the staircase band that the marked surface particles form on a lattice.
+    # Only particles more than dx beyond the split xi_mid count, so the other side's columns
+    # never leak in. Column edges lie half a spacing from the particle at xi_ref (and layer
+    # edges at multiples of dx above the wall plane), so lattice particles never sit on an edge.
+    pts = []
+    s = side * (xi - xi_mid)
+    on_side = s > dx
+    layer = np.floor(zeta / dx).astype(np.int64)
+    for k in np.unique(layer[on_side & (zeta >= 0.0)]):
+        m = on_side & (layer == k)
+        i = np.flatnonzero(m)[np.argmax(s[m])]
+        pts.append((xi[i] + 0.5 * side * dx, zeta[i]))
+    col = np.floor((xi - xi_ref) / dx + 0.5).astype(np.int64)
+    for k in np.unique(col[on_side]):
+        m = on_side & (col == k)
+        i = np.flatnonzero(m)[np.argmax(zeta[m])]
+        pts.append((xi[i], zeta[i] + 0.5 * dx))
+    return np.unique(np.round(np.asarray(pts) / (1e-6 * dx)), axis=0) * (1e-6 * dx) if pts else np.zeros((0, 2))
+
+
 def advancing_receding_angles(
     snapshot,
     params: Parameters,
     *,
     wall=None,
     flow_direction=(1.0, 0.0, 0.0),
-    surface: np.ndarray | None = None,
     mask=None,
     slab_half_width: float | None = None,
     fit_radius: float | None = None,
@@ -1045,51 +1111,69 @@ def advancing_receding_angles(
 ) -> DynamicContactAngles:
     """Advancing (front) and receding (rear) contact angles in the droplet's symmetry plane.
 
-    Takes the free-surface fluid particles in the slab |eta - eta_com| < slab_half_width (the
-    plane through the centre of mass spanned by the flow direction and the wall normal),
-    projects them on (xi, zeta), finds the front and rear contact points as the extreme xi of the
-    contact layer in the slab, and fits locally, to the surface particles within ``fit_radius``
-    of each contact point and higher than ``exclude_height``:
+    Takes the fluid particles in the slab |eta - eta_0| < slab_half_width (eta_0 that of the
+    particle nearest the centre of mass; the plane spanned by the flow direction and the wall
+    normal) and extracts the
+    outline of each half of the cross-section (per layer of height dx the outermost particle
+    + dx/2, per column of width dx the highest + dx/2; one outline per row of width dx, pooled).
+    The halves meet at the middle of the contact length in the slab (a gap of dx is left out).
+    The contact point of each side is the outermost point of the contact layer; the outline
+    points of that half within ``fit_radius`` of it and higher than ``exclude_height`` are
+    fitted:
 
-    - ``"circle"``: a circle (liquid inside); cos theta = -zeta_c / rho at its wall crossing;
-    - ``"line"``: a line xi = xi_0 + b zeta; the angle between it and the wall (a secant angle,
-      biased towards 90 degrees by the interface curvature over the fitted height).
+    - ``"circle"`` (default): a circle, liquid inside; cos theta = -zeta_c / rho where it
+      crosses the wall;
+    - ``"line"``: a line xi = xi_0 + b zeta; the angle between it and the wall. This is a
+      secant angle, biased towards 90 degrees by the curvature over the fitted height; use a
+      small ``fit_radius`` with it.
 
     Args:
-        slab_half_width: Half thickness of the symmetry slab [m]; default 1.5 dx (three rows).
-        fit_radius: Radius around each contact point [m]; default 2 h.
+        wall: :class:`WallPlane`, a height z_wall [m], or ``None`` (from the solids).
+        flow_direction: Direction of motion; its front is the advancing side.
+        mask: Restrict to these particles (e.g. the droplet body).
+        slab_half_width: Half thickness of the symmetry slab [m]; default 1.5 dx.
+        fit_radius: Radius around each contact point [m]; default: the whole half-outline
+            (a local fit over a short arc is ill-conditioned on a lattice: the outline is a
+            staircase of +-dx/2).
         exclude_height: Default dx (drops the contact layer).
     """
     if method not in ("circle", "line"):
         raise ValueError(f"method = {method!r}; choose 'circle' or 'line'")
     plane = _as_wall(wall, snapshot, params)
     sel = _select(snapshot, params, mask)
-    if surface is None:
-        surface = free_surface_mask(snapshot, params)
-    surf = _mask("surface", surface, len(sel))
-    dx, h = params.dx, params.h
+    dx = params.dx
     half = 1.5 * dx if slab_half_width is None else _positive("slab_half_width", slab_half_width, "m")
-    rfit = 2.0 * h if fit_radius is None else _positive("fit_radius", fit_radius, "m")
+    rfit = math.inf if fit_radius is None else _positive("fit_radius", fit_radius, "m")
     exclude = dx if exclude_height is None else float(exclude_height)
     dom = _domain(params, domain)
     com = centre_of_mass(snapshot, params, mask=sel, domain=dom)
-    x = _unwrapped(np.asarray(snapshot.positions, dtype=np.float64), com, dom)
+    x = _unwrapped(np.asarray(snapshot.positions, dtype=np.float64)[sel], com, dom)
     c = plane.coordinates(x, flow_direction)
-    eta_com = float(plane.coordinates(com[None, :], flow_direction)[0, 1])
-    slab = sel & (np.abs(c[:, 1] - eta_com) < half)
+    com_c = plane.coordinates(com[None, :], flow_direction)[0]
+    # the slab and its rows are centred on the particle nearest the centre of mass, so slab
+    # and row edges fall half a spacing between lattice rows
+    ref = int(np.argmin(np.hypot(c[:, 0] - com_c[0], c[:, 1] - com_c[1])))
+    eta0 = c[ref, 1]
+    slab = np.abs(c[:, 1] - eta0) < half
     contact = slab & (c[:, 2] >= 0.0) & (c[:, 2] < dx)
     if not contact.any():
         raise ValueError("no fluid particle of the symmetry slab touches the wall; is the droplet on the wall?")
     out = {}
+    row = np.floor((c[:, 1] - eta0) / dx + 0.5).astype(np.int64)
+    xi_mid = 0.5 * (c[contact, 0].max() + c[contact, 0].min())
     for side, name in ((1, "front"), (-1, "rear")):
-        xi0 = c[contact, 0].max() if side == 1 else c[contact, 0].min()
-        near = slab & surf & (c[:, 2] > exclude) & (np.hypot(c[:, 0] - xi0, c[:, 2]) < rfit)
-        # only the interface on this side of the droplet
-        near &= side * (c[:, 0] - float(plane.coordinates(com[None, :], flow_direction)[0, 0])) > 0.0
-        pts = c[near][:, [0, 2]]
+        # one outline per row of the slab (rows of width dx): their staircases are out of phase,
+        # so pooling them averages the lattice noise
+        prof = np.concatenate(
+            [_slab_profile(c[slab & (row == k), 0], c[slab & (row == k), 2], side, xi_mid, c[ref, 0], dx) for k in np.unique(row[slab])]
+        )
+        edge = c[contact, 0].max() if side == 1 else c[contact, 0].min()
+        xi0 = edge + 0.5 * side * dx
+        near = (prof[:, 1] > exclude) & (np.hypot(prof[:, 0] - xi0, prof[:, 1]) < rfit)
+        pts = prof[near]
         if len(pts) < 4:
             raise ValueError(
-                f"only {len(pts)} surface particles near the {name} contact point within fit_radius = {rfit!r} m; "
+                f"only {len(pts)} outline points near the {name} contact point (fit_radius = {rfit!r} m); "
                 "widen fit_radius or slab_half_width"
             )
         out[name] = _local_angle(pts, side, method) + (len(pts),)
@@ -1185,8 +1269,9 @@ def terminal_velocity(times, velocities, *, window: float = 0.2, rel_tol: float 
     The last ``window`` fraction of the time span is the candidate plateau. It counts as reached
     when (a) its linear drift and (b) the change of its mean from the window before are both
     within ``rel_tol * |mean|`` (and the mean is not zero). An exponential approach
-    U_inf (1 - exp(-t / tau)) passes once the run lasts about 4 / window tau... in practice
-    ~ln(1 / rel_tol) / window relaxation times; the fitted asymptote is returned either way.
+    U_inf (1 - exp(-t / tau)) passes once the run lasts about ln(1 / rel_tol) / (1 - window)
+    relaxation times (4.9 tau for the defaults); the asymptote of an exponential fit to the
+    whole series is returned either way, as the estimate for runs that stop short of it.
 
     Args:
         times: [T] times [s], strictly increasing.
@@ -1226,7 +1311,7 @@ def l2_shape_measure(positions, *, axis=(0.0, 0.0, 1.0), masses=None) -> np.ndar
         D = (I_aa - (tr I - I_aa) / 2) / tr I,   I = sum_i m_i (x_i - x_c)(x_i - x_c)^T
 
     0 for a sphere, > 0 prolate along the axis, < 0 oblate. For r = R (1 + eps P2(cos vartheta))
-    D = (3/5) eps to first order, so D(t) oscillates at the mode frequency itself (an unsigned
+    (to first order the volume-preserving stretch 1 + eps along the axis) D = eps + O(eps^2), so D(t) oscillates at the mode frequency itself (an unsigned
     anisotropy, e.g. from eigenvalues, would oscillate at twice it).
 
     Args:
@@ -1275,12 +1360,35 @@ class OscillationFit:
     cycles: float
 
 
+def _noise_level(s: np.ndarray) -> float:
+    # white-noise std from second differences (a smooth signal's are ~0): var(d2) = 6 var(noise)
+    d2 = np.diff(s, 2)
+    return float(np.median(np.abs(d2 - np.median(d2))) * 1.4826 / math.sqrt(6.0)) if len(d2) else 0.0
+
+
 def _zero_crossing_period(t: np.ndarray, s: np.ndarray) -> tuple[float, float, np.ndarray]:
     y = s - s.mean()
-    k = np.flatnonzero(np.signbit(y[:-1]) != np.signbit(y[1:]))
-    if len(k) < 3:
-        raise ValueError(f"the signal crosses its mean {len(k)} times; at least 3 crossings (one period) are needed")
-    tc = t[k] - y[k] * (t[k + 1] - t[k]) / (y[k + 1] - y[k])
+    # hysteresis: the sign only flips once |y| exceeds 3 noise levels on the other side, so
+    # noise near a crossing does not count as extra crossings
+    thr = 3.0 * _noise_level(s)
+    state = 0
+    last_flip = 0
+    tc = []
+    for k in range(len(y)):
+        if state == 0:
+            if abs(y[k]) > thr:
+                state, last_flip = (1 if y[k] > 0 else -1), k
+            continue
+        if state * y[k] < -thr:
+            # the crossing is the last sign change between the previous flip and this one
+            seg = y[last_flip : k + 1]
+            ch = np.flatnonzero(np.signbit(seg[:-1]) != np.signbit(seg[1:]))
+            i = last_flip + int(ch[-1])
+            tc.append(t[i] - y[i] * (t[i + 1] - t[i]) / (y[i + 1] - y[i]))
+            state, last_flip = -state, k
+    tc = np.asarray(tc)
+    if len(tc) < 3:
+        raise ValueError(f"the signal crosses its mean {len(tc)} times; at least 3 crossings (one period) are needed")
     half = np.diff(tc)
     # first-to-last crossing over the number of half periods: robust to noise in each crossing
     period = 2.0 * (tc[-1] - tc[0]) / (len(tc) - 1)
@@ -1306,12 +1414,13 @@ def _fft_period(t: np.ndarray, s: np.ndarray) -> float:
 def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
     """Period of an oscillating signal, e.g. :func:`l2_shape_measure` of a free droplet.
 
-    - ``"zero_crossing"``: crossings of the mean, linearly interpolated; T = 2 (t_last - t_first)
-      / (crossings - 1).
+    - ``"zero_crossing"``: crossings of the mean, linearly interpolated, with a hysteresis of
+      three noise levels (from second differences); T = 2 (t_last - t_first) / (crossings - 1).
     - ``"fft"``: peak of the Hann-windowed, zero-padded spectrum with parabolic interpolation
       (uniform sampling; accuracy limited by the record length, ~1 % for 5 cycles).
     - ``"fit"`` (default): least-squares fit of s = c + A exp(-gamma t) cos(omega t + phi),
-      started from the zero-crossing period and refined by Levenberg-Marquardt.
+      started from the spectral (or, for uneven sampling, zero-crossing) period and refined by
+      Levenberg-Marquardt; its period error is the 1-sigma of the fit.
 
     Args:
         times: [T] strictly increasing [s], at least ~1.5 periods.
@@ -1325,9 +1434,13 @@ def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
     if method == "fft":
         T = _fft_period(t, s)
         return OscillationFit(T, math.nan, math.nan, math.nan, float(s.mean()), math.nan, method, span / T)
-    T0, err0, tc = _zero_crossing_period(t, s)
     if method == "zero_crossing":
+        T0, err0, _ = _zero_crossing_period(t, s)
         return OscillationFit(T0, math.nan, math.nan, math.nan, float(s.mean()), err0, method, span / T0)
+    dt = np.diff(t)
+    T0 = _fft_period(t, s) if np.ptp(dt) <= 1e-6 * dt.mean() else _zero_crossing_period(t, s)[0]
+    if not (math.isfinite(T0) and 0.0 < T0 < 2.0 * span):
+        raise ValueError(f"no oscillation found (start period {T0!r} s over a record of {span!r} s)")
     t0 = t[0]
     tt = t - t0
     w0 = 2.0 * math.pi / T0
@@ -1391,6 +1504,8 @@ def l2_period(surface_tension: float, density: float, radius: float, *, viscosit
     sigma = _positive("surface_tension", surface_tension, "N/m")
     rho = _positive("density", density, "kg/m^3")
     R = _positive("radius", radius, "m")
+    if not (math.isfinite(viscosity) and viscosity >= 0.0):
+        raise ValueError(f"viscosity = {viscosity!r} Pa s; it must be finite and >= 0")
     gamma = 5.0 * viscosity / (rho * R * R)
     w2 = 8.0 * sigma / (rho * R**3) - gamma * gamma
     if w2 <= 0.0:
@@ -1512,7 +1627,8 @@ def probe_pressure(
                + (1/(6V)) sum_{i in V} sum_j r_ij . F_ij
                + (1/(3V)) sum_{i in V} m_i |v_i - v_mean|^2
 
-    with r_ij = x_i - x_j, so attraction (phi < 0 for h/3 < r < h) gives a negative pressure;
+    with r_ij = x_i - x_j, so attraction (phi < 0 for h/3 < r < h) gives a negative pressure
+    (written with the force on j instead, F_ji = -F_ij, the same term reads -(1/(6V)) sum r_ij . F_ji);
     in a uniform fluid P_pf = C s n^2 h^4, C = -0.29888 for the cosine
     (:func:`pair_virial_constant`). For a droplet (Laplace test, model.md sec. 8) the outside
     pressure is 0, so P_mech in a central probe is 2 sigma / R.
@@ -1580,12 +1696,14 @@ class Film:
 
     Attributes:
         film: Boolean [N]: film particles.
-        body: Boolean [N]: the main droplet body (largest thick cluster).
+        body: Boolean [N]: the main droplet body (largest thick cluster and its thin rim).
         mass: Film mass [kg].
         thickness: Mean thickness of the film columns [m] (top centre + dx/2).
-        extent: Length of the film along the flow direction [m] (centre span + dx).
-        mass_per_length: Mass per unit length along the flow direction over the film's extent,
-            mass / extent [kg/m].
+        extent: Span of the film along the flow direction [m] (centre span + dx).
+        covered_length: Length along the flow direction that film covers [m]: occupied slices
+            of width dx, so gaps between patches do not count.
+        mass_per_length: Mean film mass per unit length along the flow, mass / covered_length
+            [kg/m] (the paper's "mass lost per distance" when the film is a trail).
         bin_edges: [B + 1] xi bin edges along the flow direction [m] (wall frame).
         profile: [B] film mass per unit length in each bin [kg/m].
     """
@@ -1595,6 +1713,7 @@ class Film:
     mass: float
     thickness: float
     extent: float
+    covered_length: float
     mass_per_length: float
     bin_edges: np.ndarray
     profile: np.ndarray
@@ -1615,12 +1734,14 @@ def detect_film(
     """Film particles: fluid in thin columns (at most ``layers`` lattice layers) on the wall,
     away from the main droplet body; and the film mass per unit length along the flow.
 
-    1. A fluid particle is *thin* if it lies below ``layers`` dx and the highest fluid particle
-       in its column (lateral distance < dx/2... 0.75 dx, in the wall plane) does too.
-    2. The *body* is the largest connected cluster (links < ``link``) of the other fluid
+    1. A fluid particle is *thin* if it lies below ``layers`` dx above the wall plane and so does
+       the highest fluid particle of its column (lateral distance < 0.75 dx in the wall plane).
+    2. The *core* is the largest connected cluster (links < ``link``) of the other fluid
        particles; other thick clusters are satellites, not film.
-    3. Film = thin particles farther than ``margin`` (lateral) from every body particle: the
+    3. Film = thin particles farther than ``margin`` (lateral) from every core particle: the
        droplet's own thin rim near its contact line is not film.
+    4. The *body* is the cluster of non-film fluid that holds the core (core plus rim, and any
+       film closer than ``margin``): pass it as ``mask`` to the droplet measures.
 
     Args:
         wall: :class:`WallPlane`, a height z_wall [m], or ``None`` (from the solids).
@@ -1629,7 +1750,9 @@ def detect_film(
         link: Cluster link length [m]; default 1.5 dx.
         margin: Lateral distance from the body beyond which thin fluid is film [m]; default 2 h.
         bin_width: Profile bin width [m]; default h.
-        domain: Periodic box (default ``params.domain``).
+        domain: Periodic box (default ``params.domain``); periodic axes must lie in the wall
+            plane. The profile is not unwrapped: a film across the periodic boundary along the
+            flow gives a profile spanning the box.
     """
     if int(layers) != layers or layers < 1:
         raise ValueError(f"layers = {layers!r}; it must be an integer >= 1")
@@ -1666,16 +1789,22 @@ def detect_film(
         np.maximum.at(top, li[i], c[j, 2])
     thin = low & (top < layers * dx)
     thick = np.flatnonzero(~thin)
-    body_local = np.zeros(len(fidx), dtype=bool)
+    core = np.zeros(len(fidx), dtype=bool)
     if len(thick):
         labels = connected_components(x[thick], link, domain=dom)
-        body_local[thick[labels == 0]] = True
+        core[thick[labels == 0]] = True
     film_local = thin.copy()
-    bidx = np.flatnonzero(body_local)
+    bidx = np.flatnonzero(core)
     tidx = np.flatnonzero(thin)
     if len(bidx) and len(tidx):
         for i, _, _ in iter_neighbour_pairs(lateral[bidx], margin, queries=lateral[tidx], domain=lat_dom):
             film_local[tidx[i]] = False
+    # the body: the core with whatever non-film fluid hangs on to it (its thin rim)
+    body_local = np.zeros(len(fidx), dtype=bool)
+    rest = np.flatnonzero(~film_local)
+    if len(bidx):
+        labels = connected_components(x[rest], link, domain=dom)
+        body_local[rest[labels == labels[np.searchsorted(rest, bidx[0])]]] = True
     film = empty.copy()
     film[fidx[film_local]] = True
     body = empty.copy()
@@ -1686,15 +1815,18 @@ def detect_film(
         xi = c[film_local, 0]
         thickness = float(np.mean(top[film_local] + 0.5 * dx))
         extent = float(np.ptp(xi) + dx)
-        lo = math.floor(xi.min() / bin_width) * bin_width
-        nb = max(1, int(math.ceil((xi.max() - lo) / bin_width + 1e-9)))
+        # bins start at the rear face of the rearmost particle's volume, so on a lattice a bin
+        # of k dx holds exactly k columns
+        lo = float(xi.min()) - 0.5 * dx
+        nb = max(1, int(math.ceil((float(xi.max()) + 0.5 * dx - lo) / bin_width - 1e-9)))
         edges = lo + bin_width * np.arange(nb + 1)
         prof = np.histogram(xi, bins=edges, weights=m[film_local])[0] / bin_width
+        covered = len(np.unique(np.floor((xi - lo) / dx).astype(np.int64))) * dx
     else:
-        thickness = extent = 0.0
+        thickness = extent = covered = 0.0
         edges = np.zeros(1)
         prof = np.zeros(0)
-    return Film(film, body, mass, thickness, extent, mass / extent if extent > 0 else 0.0, edges, prof)
+    return Film(film, body, mass, thickness, extent, covered, mass / covered if covered > 0 else 0.0, edges, prof)
 
 
 # =============================================================================================
@@ -1739,15 +1871,27 @@ def dimensionless_numbers(
 ) -> dict[str, float]:
     """Ca, Bo and Re of a run.
 
-    Values come from ``info`` (a scene's info dict with keys ``rho``, ``mu``, ``sigma``, ``g``,
-    ``volume``, and optionally ``velocity``, ``length``), overridden by the explicit keywords.
-    g may be a vector (its magnitude is used). L defaults to V^(1/3), the length of Bo.
+    Values come from ``info``, overridden by the explicit keywords. ``info`` is either a flat
+    dict with keys ``rho``, ``mu``, ``sigma``, ``g``, ``volume`` (SI; optionally ``velocity``,
+    ``length``) or a :attr:`warpsph.scene.Scene.info` (``fluid.rho_kg_m3``, ``fluid.mu_pa_s``,
+    ``fluid.sigma_target_n_m``, ``gravity_m_s2``, ``fluid_volume_ul``). A scene records the
+    *target* sigma; pass the calibrated one as ``sigma`` once it is measured. g may be a vector
+    (its magnitude is used). L defaults to V^(1/3), the length of Bo.
 
     Returns:
         {"Ca": mu U / sigma, "Bo": rho g V^(2/3) / sigma, "Re": rho U L / mu}; Ca and Re need
         the velocity U [m/s], Bo does not (nan when a value it needs is missing).
     """
     vals: dict[str, Any] = dict(info or {})
+    fluid = vals.get("fluid")
+    if isinstance(fluid, Mapping):  # the layout of Scene.info
+        for key, src_key in (("rho", "rho_kg_m3"), ("mu", "mu_pa_s"), ("sigma", "sigma_target_n_m")):
+            if vals.get(key) is None and fluid.get(src_key) is not None:
+                vals[key] = fluid[src_key]
+        if vals.get("g") is None and vals.get("gravity_m_s2") is not None:
+            vals["g"] = vals["gravity_m_s2"]
+        if vals.get("volume") is None and vals.get("fluid_volume_ul") is not None:
+            vals["volume"] = float(vals["fluid_volume_ul"]) * 1e-9
     for k, v in (("velocity", velocity), ("length", length), ("rho", rho), ("mu", mu), ("sigma", sigma), ("g", g), ("volume", volume)):
         if v is not None:
             vals[k] = v
