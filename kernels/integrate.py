@@ -8,7 +8,7 @@ chosen on the device from
 
 so the step loop needs no host round trip. A fixed dt is checked against the same limits.
 Blow-ups (non-finite state, a particle leaving the box along a closed axis) are recorded by the
-first step in which they happen and the smallest particle index, for the host to report.
+first step in which they happen and the smallest particle id, for the host to report.
 """
 
 import warp as wp
@@ -42,6 +42,7 @@ def _is_finite3(v: wp.vec3):
 def kick_drift(
     c: SPHConstants,
     types: wp.array[wp.int32],
+    ids: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
     accelerations: wp.array[wp.vec3],
     dt: wp.array[float],
@@ -71,7 +72,7 @@ def kick_drift(
         k = step[0]
         if error_step[0] >= k:
             wp.atomic_min(error_step, 0, k)
-            wp.atomic_min(error_key, 0, i * 4 + code)
+            wp.atomic_min(error_key, 0, ids[i] * 4 + code)
 
 
 @wp.kernel

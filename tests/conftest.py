@@ -7,7 +7,15 @@ import warp as wp
 wp.config.quiet = True
 wp.init()
 
-_DEVICES = ["cpu"] + (["cuda"] if wp.is_cuda_available() else [])
+
+
+def _cpu_kernels_available() -> bool:
+    # the GPU test host ships Warp without its CPU compiler (see shared/gpu/README.md)
+    return getattr(wp._src.context.runtime, "llvm", None) is not None
+
+
+CPU_KERNELS = _cpu_kernels_available()
+_DEVICES = (["cpu"] if CPU_KERNELS else []) + (["cuda"] if wp.is_cuda_available() else [])
 
 
 @pytest.fixture(params=_DEVICES)

@@ -1,4 +1,11 @@
-"""The same 100 steps on CPU and CUDA give the same answers (issue 2: 1e-4 relative)."""
+"""The same 100 steps on CPU and CUDA give the same answers (issue 2: 1e-4 relative).
+
+The GPU host has no CPU compiler for Warp kernels, so the CPU result is stored in
+``tests/data/cpu_reference_droplet.npz`` (regenerate with ``python tests/test_cpu_cuda.py``).
+On CPU the run must reproduce that file (a regression check); on CUDA it must agree within 1e-4.
+"""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -6,14 +13,14 @@ import warp as wp
 
 import warpsph as ws
 
-from conftest import lattice_ball, lattice_box
+from conftest import CPU_KERNELS, lattice_ball, lattice_box
 
 DX = 1.0e-4
+REFERENCE = Path(__file__).parent / "data" / "cpu_reference_droplet.npz"
 
-pytestmark = pytest.mark.skipif(not wp.is_cuda_available(), reason="needs a CUDA device")
 
-
-def _droplet_on_wall():
+def droplet_on_wall():
+    """A sessile droplet (R = 5 dx, h = 3 dx) on a periodic wall with tilted gravity, 50 relaxation steps."""
     nx = ny = 24
     wall = lattice_box(nx, ny, 4, DX, origin=(0.0, 0.0, -4 * DX))
     drop = lattice_ball(5 * DX, DX, centre=(12 * DX, 12 * DX, 6 * DX))
@@ -23,6 +30,7 @@ def _droplet_on_wall():
         interaction=((s_ff, 0.6 * s_ff), (0.6 * s_ff, 0.0)), gravity=(2.0, 0.0, -9.81),
         domain=ws.Domain((0.0, 0.0, -4 * DX), (nx * DX, ny * DX, 20 * DX), (True, True, False)),
         ramp_steps=50,
+        relax_steps=50,
     )
     p = p.replace(sound_speed=p.min_sound_speed())
     ps = ws.ParticleSet()
@@ -31,23 +39,50 @@ def _droplet_on_wall():
     return p, ps
 
 
-def test_cpu_and_cuda_agree():
-    p, ps = _droplet_on_wall()
-    snaps = {}
-    for dev in ("cpu", "cuda"):
-        sim = ws.Simulation(p, ps, device=dev)
-        sim.run(steps=100)
-        snaps[dev] = sim.snapshot()
-    a, b = snaps["cpu"], snaps["cuda"]
-    np.testing.assert_array_equal(a.ids, b.ids)
-    fl = a.types == 0
+def run_100_steps(device):
+    p, ps = droplet_on_wall()
+    sim = ws.Simulation(p, ps, device=device)
+    sim.run(steps=100)
+    sn = sim.snapshot()
+    fl = sn.types == 0
+    return {
+        "positions": sn.positions[fl],
+        "velocities": sn.velocities[fl],
+        "density": sn.density[fl],
+        "time": np.array(sn.time),
+    }
+
+
+def _compare(run, ref):
     scale_x = 5 * DX
-    dx_err = np.abs(a.positions[fl] - b.positions[fl]).max() / scale_x
-    vmax = np.abs(a.velocities[fl]).max()
-    dv_err = np.abs(a.velocities[fl] - b.velocities[fl]).max() / vmax
-    rho_err = np.abs(a.density[fl] - b.density[fl]).max() / 1000.0
-    print(f"CPU vs CUDA after 100 steps: positions {dx_err:.2e} of R, velocities {dv_err:.2e} of max, density {rho_err:.2e}")
-    assert dx_err < 1e-4
-    assert dv_err < 1e-4
-    assert rho_err < 1e-4
-    assert a.time == pytest.approx(b.time, rel=1e-6)
+    vmax = np.abs(ref["velocities"]).max()
+    return (
+        np.abs(run["positions"] - ref["positions"]).max() / scale_x,
+        np.abs(run["velocities"] - ref["velocities"]).max() / vmax,
+        np.abs(run["density"] - ref["density"]).max() / 1000.0,
+        abs(float(run["time"]) - float(ref["time"])) / float(ref["time"]),
+    )
+
+
+@pytest.mark.skipif(not CPU_KERNELS, reason="no CPU kernel compiler on this host")
+def test_cpu_reproduces_reference():
+    ref = np.load(REFERENCE)
+    errs = _compare(run_100_steps("cpu"), ref)
+    assert max(errs) < 1e-5, errs
+
+
+@pytest.mark.skipif(not wp.is_cuda_available(), reason="needs a CUDA device")
+def test_cuda_agrees_with_cpu_reference():
+    ref = np.load(REFERENCE)
+    errs = _compare(run_100_steps("cuda"), ref)
+    print("CUDA vs CPU after 100 steps (positions/R, velocities/max, density/rho0, time): "
+          + ", ".join(f"{e:.2e}" for e in errs))
+    # the run must have moved: a frozen state would agree trivially
+    assert np.abs(ref["velocities"]).max() > 1e-3
+    assert max(errs) < 1e-4, errs
+
+
+if __name__ == "__main__":
+    REFERENCE.parent.mkdir(exist_ok=True)
+    np.savez(REFERENCE, **run_100_steps("cpu"))
+    print("wrote", REFERENCE)

@@ -234,8 +234,7 @@ class Simulation:
         err_step = int(s.error_step.numpy()[0])
         if err_step != _NO_STEP:
             key = int(s.error_key.numpy()[0])
-            idx, code = key // 4, key % 4
-            pid = int(self.state.ids.numpy()[idx])
+            pid, code = key // 4, key % 4
             t = self.time
             raise SimulationError(
                 f"blow-up at step {err_step + 1}, t = {t:.6g} s: {_ERROR_NAMES.get(code, 'error')} "

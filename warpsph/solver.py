@@ -221,7 +221,7 @@ class PairwiseForceSolver:
             K.integrate.kick_drift,
             dim=n,
             inputs=[
-                c, state.types, self.type_is_fluid, state.accelerations, state.dt, state.step,
+                c, state.types, state.ids, self.type_is_fluid, state.accelerations, state.dt, state.step,
                 state.positions, state.velocities, self.error_step, self.error_key,
             ],
             device=dev,
