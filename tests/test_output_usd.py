@@ -195,3 +195,23 @@ def test_bad_arguments_name_the_value(tmp_path):
     w = write(tmp_path / "drop.usdc", snapshots([3]))
     with pytest.raises(ValueError, match="closed"):
         w.write(snapshots([3])[0])
+
+
+def test_long_runs_stitch_in_batches_and_close_stitches_all(tmp_path, monkeypatch):
+    """Past the first frames the clip stage is restitched every n/50 frames; close() stitches the rest."""
+    monkeypatch.setattr(UsdWriter, "_eager_frames", 5)  # 50 in use; 5 keeps the test short
+    snaps = snapshots([3] * 2, walls=2)
+    w = UsdWriter(tmp_path / "drop.usdc", params(), frame_interval=DT_FRAME)
+    ends = []
+    for k in range(31):
+        w.write(snaps[k % 2])
+        ends.append(Sdf.Layer.OpenAsAnonymous(str(w.path)).endTimeCode)
+    assert ends[:5] == list(range(5))  # every frame stitched at first
+    lag = np.arange(31) - np.array(ends)
+    n = np.arange(1, 32)
+    assert np.all(lag <= np.maximum(n // 5 - 1, 0)) and lag.max() == 4  # under n // 5 frames behind
+    w.close()
+    assert Sdf.Layer.OpenAsAnonymous(str(w.path)).endTimeCode == 30
+    stage = Usd.Stage.Open(str(w.path))
+    water = UsdGeom.Points(stage.GetPrimAtPath("/World/Fluids/water"))
+    assert len(water.GetPointsAttr().GetTimeSamples()) == 31

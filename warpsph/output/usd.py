@@ -154,6 +154,9 @@ class UsdWriter:
     Use as a context manager, or call :meth:`close`, so the last frames are stitched.
     """
 
+    # Stitch after each of the first _eager_frames frames, then every n / _eager_frames frames.
+    _eager_frames = 50
+
     def __init__(
         self,
         path: str | os.PathLike,
@@ -227,8 +230,8 @@ class UsdWriter:
         self._write_frame(k, snapshot, types)
         self._times[k] = float(snapshot.time)
         self._next = k + 1
-        n = len(self._times)
-        if n <= 50 or n - self._stitched_count >= max(1, n // 50):
+        n, e = len(self._times), self._eager_frames
+        if n <= e or n - self._stitched_count >= max(1, n // e):
             self._stitch()
         return k
 
