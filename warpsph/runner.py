@@ -354,6 +354,7 @@ def run_scene(
     except error_type as e:
         stopped = e
         result.error = e
+        bar.close()  # end the bar's line before the message
         log.error("simulation stopped: %s", e)
         raise
     finally:
