@@ -24,30 +24,7 @@ import warp as wp
 import warpsph as ws
 
 
-@wp.kernel
-def count_neighbours(grid: wp.uint64, x: wp.array[wp.vec3], h: float, lo: wp.vec3, hi: wp.vec3, out: wp.array[int]):
-    i = wp.tid()
-    p = x[i]
-    L = hi - lo
-    c = int(0)
-    for j in wp.hash_grid_query(grid, p, h):
-        if j != i:
-            d = p - x[j]
-            if wp.length(d) < h:
-                c += 1
-    # periodic images (the box is fully periodic)
-    for k in range(1, 27):
-        s = wp.vec3(float(k % 3 - 1), float((k // 3) % 3 - 1), float(k // 9 - 1))
-        if k != 13:
-            q = p + wp.cw_mul(s, L)
-            for j in wp.hash_grid_query(grid, q, h):
-                d = q - x[j]
-                if wp.length(d) < h:
-                    c += 1
-    out[i] = c
-
-
-def periodic_block(n_side: int, dx: float, h_ratio: float, seed: int = 0):
+def periodic_block(n_side: int, dx: float, h_ratio: float, seed: int = 0, neighbour_capacity=None):
     """A fully periodic box of n_side^3 fluid particles and parameters for it."""
     L = n_side * dx
     g = (np.arange(n_side) + 0.5) * dx
@@ -67,6 +44,7 @@ def periodic_block(n_side: int, dx: float, h_ratio: float, seed: int = 0):
         gravity=(0.0, 0.0, 0.0),
         domain=ws.Domain((0.0, 0.0, 0.0), (L, L, L), (True, True, True)),
         ramp_steps=0,
+        neighbour_capacity=neighbour_capacity,
     )
     ps = ws.ParticleSet()
     ps.add(x, type=0, velocities=v)
@@ -130,12 +108,8 @@ def time_warp_example(sim: ws.Simulation, steps: int) -> float:
 
 
 def neighbour_count(sim: ws.Simulation) -> np.ndarray:
-    st = sim.state
-    sim.solver.grid.build(st.positions, sim.params.h)
-    out = wp.zeros(st.particle_count, dtype=int, device=sim.device)
-    c = sim.solver.constants
-    wp.launch(count_neighbours, dim=st.particle_count, inputs=[sim.solver.grid.id, st.positions, sim.params.h, c.lower, c.upper, out], device=sim.device)
-    return out.numpy()
+    """Neighbours within h of each particle (self excluded), as the last density pass counted them."""
+    return sim.solver.neighbour_count.numpy()
 
 
 def main(argv=None):
@@ -145,6 +119,7 @@ def main(argv=None):
     ap.add_argument("--h-ratio", type=float, default=4.0, help="h / dx")
     ap.add_argument("--warmup", type=int, default=200, help="steps of motion before timing")
     ap.add_argument("--steps", type=int, default=50, help="timed steps")
+    ap.add_argument("--grid-only", action="store_true", help="also time the force pass scanning the grid (no neighbour list)")
     args = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
@@ -164,7 +139,13 @@ def main(argv=None):
         n = sim.particle_count
         t_ours = time_warpsph(sim, args.steps)
         t_ex = time_warp_example(sim, args.steps)
-        for label, t in (("warpsph", t_ours), ("warp-example", t_ex)):
+        rows = [("warpsph", t_ours), ("warp-example", t_ex)]
+        if args.grid_only:
+            g = ws.Simulation(params.replace(neighbour_capacity=0), ps, device=dev)
+            g.restore(sim.snapshot(order="device"))
+            rows.insert(1, ("warpsph-grid", time_warpsph(g, args.steps)))
+            del g
+        for label, t in rows:
             print(f"{label:<12}{n:>10d}{nb.mean():>8.1f}{t:>12.4e}{n / t:>12.3e}{pairs / t:>12.3e}{0.5 * pairs / t:>12.3e}")
         print(f"ratio warpsph / warp-example pair rate: {t_ex / t_ours:.3f}  (full step vs example density+acceleration+grid)")
         d = sim.diagnostics()

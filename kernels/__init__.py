@@ -9,9 +9,10 @@ arrays and scalars, never Python objects. Equation numbers refer to ``shared/mod
 - :mod:`.forces`: pressure, Morris viscosity and pairwise forces (sec. 4-5)
 - :mod:`.integrate`: velocity-Verlet kick/drift, time step, clock (sec. 7)
 - :mod:`.reorder`: sorting particle data by grid cell
+- :mod:`.reduce`: block-wise maximum (max |a| for the time step)
 """
 
-from . import density, forces, integrate, neighbours, quintic, reorder
+from . import density, forces, integrate, neighbours, quintic, reduce, reorder
 from .constants import SPHConstants
 
-__all__ = ["SPHConstants", "density", "forces", "integrate", "neighbours", "quintic", "reorder"]
+__all__ = ["SPHConstants", "density", "forces", "integrate", "neighbours", "quintic", "reduce", "reorder"]

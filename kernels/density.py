@@ -47,7 +47,8 @@ def compute_density(
 ):
     """n_i, P_i and the neighbour list of every fluid particle (and of solids with WALL_SUMMATION).
 
-    Solids under mirrored wall pressure get n = P = 0 and an empty list.
+    Solids under mirrored wall pressure get n = P = 0 and an empty list; under summation their
+    pressure is clamped at zero.
     """
     i = wp.tid()
     ti = types[i]
@@ -72,4 +73,9 @@ def compute_density(
                 count += 1
     neighbour_count[i] = count
     number_density[i] = n
-    pressure[i] = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
+    p = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
+    if type_is_fluid[ti] == 0:
+        # a wall pushes but never pulls: wall particles far from the fluid lack neighbours
+        # behind the wall, and a negative P there would suck fluid through (adhesion is s_fs)
+        p = wp.max(p, 0.0)
+    pressure[i] = p

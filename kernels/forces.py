@@ -109,9 +109,9 @@ def compute_acceleration(
     ramp_steps: int,
     relax_steps: int,
     accelerations: wp.array[wp.vec3],
-    max_acceleration: wp.array[float],
+    acceleration_norm: wp.array[float],
 ):
-    """a_i of every fluid particle [m/s^2] (solids: 0), and max |a| over fluids (atomic max).
+    """a_i of every fluid particle [m/s^2] (solids: 0) and |a_i| (for the time-step rule).
 
     ``step`` is the device clock (the time level): s is ramped over the first ``ramp_steps``
     levels and gravity is off during the first ``relax_steps`` (relaxation).
@@ -120,6 +120,7 @@ def compute_acceleration(
     ti = types[i]
     if type_is_fluid[ti] == 0:
         accelerations[i] = wp.vec3(0.0)
+        acceleration_norm[i] = 0.0
         return
     k_step = step[0]
     ramp = strength_ramp(k_step, ramp_steps)
@@ -143,4 +144,4 @@ def compute_acceleration(
     if k_step >= relax_steps:
         a += c.gravity
     accelerations[i] = a
-    wp.atomic_max(max_acceleration, 0, wp.length(a))
+    acceleration_norm[i] = wp.length(a)

@@ -24,7 +24,6 @@ __all__ = [
     "kick",
     "advance_clock",
     "choose_time_step",
-    "reset_scalar",
 ]
 
 ERROR_NONE = wp.constant(0)
@@ -140,8 +139,3 @@ def choose_time_step(
         dt[0] = dt_safety * wp.min(dt_static, dt_acc)
     elif dt_static > dt_acc and dt_violation_step[0] == NO_STEP:
         dt_violation_step[0] = step[0]
-
-
-@wp.kernel
-def reset_scalar(a: wp.array[float]):
-    a[0] = 0.0

@@ -1,5 +1,13 @@
-"""warpsph: pairwise-force SPH on NVIDIA Warp for droplet and film flow on fracture surfaces."""
+"""warpsph: pairwise-force SPH on NVIDIA Warp for droplet and film flow on fracture surfaces.
 
+The public API is small: :class:`Parameters` (with :class:`FluidType`, :class:`SolidType`,
+:class:`Domain` and the model switches), a :class:`ParticleSet` to fill, :class:`Simulation` to
+run it, the scene builders in :mod:`warpsph.scene` and :mod:`warpsph.heightfield`, the writers in
+:mod:`warpsph.output` and :mod:`warpsph.checkpoint`, and :mod:`warpsph.analysis`.
+"""
+
+from . import analysis, heightfield, scene
+from .heightfield import Heightfield
 from .params import (
     Domain,
     EquationOfState,
@@ -11,6 +19,7 @@ from .params import (
     WallPressure,
 )
 from .particles import ParticleSet, Snapshot
+from .scene import Scene, SceneBuilder, water_parameters
 from .simulation import Diagnostics, Simulation, SimulationError
 from .state import State
 
@@ -21,15 +30,22 @@ __all__ = [
     "Domain",
     "EquationOfState",
     "FluidType",
+    "Heightfield",
     "InteractionProfile",
     "KernelNormalisation",
     "Parameters",
     "ParticleSet",
+    "Scene",
+    "SceneBuilder",
     "Simulation",
     "SimulationError",
     "Snapshot",
     "SolidType",
     "State",
     "WallPressure",
+    "analysis",
+    "heightfield",
+    "scene",
+    "water_parameters",
     "__version__",
 ]

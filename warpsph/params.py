@@ -63,7 +63,16 @@ class EquationOfState(enum.Enum):
 
 
 class WallPressure(enum.Enum):
-    """Pressure a solid neighbour contributes to the pressure term (model.md sec. 4)."""
+    """Pressure a solid neighbour contributes to the pressure term (model.md sec. 4).
+
+    MIRRORED is the model's default, but it is not energy-consistent: the wall pushes with each
+    fluid particle's own pressure and feels no reaction. Measured here (CPU, h = 3 dx), a
+    wetting 6-layer film at rest on a flat wall relaxed for 2000 damped steps then grew from
+    0.06 m/s to 5.8 m/s within 1000 steps and sank into the wall; under SUMMATION, where each
+    wall particle's n and P come from its own neighbours and the fluid-solid pressure term has
+    the symmetric fluid-fluid form, it stayed below 0.08 m/s. The scene builders
+    (:func:`warpsph.scene.water_parameters`) therefore choose SUMMATION.
+    """
 
     MIRRORED = "mirrored"  # n_j = n_i, P_j = P_i: solids need no density pass
     SUMMATION = "summation"  # solids sum their own n over fluid and solid neighbours
@@ -207,8 +216,9 @@ class Parameters:
         viscosity_eps: Guard eps of the Morris term, as a fraction of h/3 inside (r + eps).
         reorder_interval: Steps between sorts of the particle data by grid cell (0: never).
         max_speed_hint: Expected largest flow speed U_max [m/s]; when given, c >= 10 U_max is enforced.
-        neighbour_capacity: Neighbour-list slots per particle (``None``: 25 % above the lattice count);
-            particles with more neighbours fall back to a grid scan (slower, still exact).
+        neighbour_capacity: Neighbour-list slots per particle (``None``: 25 % above the lattice count;
+            0: no list, the force pass scans the grid too); particles with more neighbours than
+            slots fall back to a grid scan (slower, still exact).
     """
 
     dx: float
@@ -284,9 +294,9 @@ class Parameters:
         if not 0.0 < self.kd_h0_ratio < 1.0:
             raise ValueError(f"kd_h0_ratio = {self.kd_h0_ratio!r}; h0/h must be in (0, 1)")
         if self.neighbour_capacity is not None and (
-            int(self.neighbour_capacity) != self.neighbour_capacity or self.neighbour_capacity < 1
+            int(self.neighbour_capacity) != self.neighbour_capacity or self.neighbour_capacity < 0
         ):
-            raise ValueError(f"neighbour_capacity = {self.neighbour_capacity!r}; it must be an integer >= 1")
+            raise ValueError(f"neighbour_capacity = {self.neighbour_capacity!r}; it must be an integer >= 0")
         if not 0.0 < self.viscosity_eps <= 1.0:
             raise ValueError(f"viscosity_eps = {self.viscosity_eps!r}; it must be in (0, 1]")
         if self.domain is not None and not isinstance(self.domain, Domain):

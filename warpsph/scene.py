@@ -37,7 +37,15 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from .heightfield import Heightfield
-from .params import Domain, FluidType, KernelNormalisation, Parameters, SolidType, lattice_number_density
+from .params import (
+    Domain,
+    FluidType,
+    KernelNormalisation,
+    Parameters,
+    SolidType,
+    WallPressure,
+    lattice_number_density,
+)
 from .particles import ParticleSet
 
 __all__ = [
@@ -222,6 +230,12 @@ def water_parameters(
         raise ValueError(f"inclination = {inclination!r} degrees; it must be in [-180, 180]")
     if not (math.isfinite(gravity) and gravity >= 0.0):
         raise ValueError(f"gravity = {gravity!r} m/s^2; |g| must be finite and >= 0")
+    # Own-summation wall pressure: the mirrored option is not energy-consistent (the wall pushes
+    # with each fluid particle's own pressure but feels no reaction), and a film at rest on a
+    # wall measured under it grows from 0.06 m/s to 5.8 m/s within 1000 steps after a
+    # 2000-step relaxation, sinking into the wall; with summation it stayed below 0.08 m/s
+    # (tests/test_physics.py::test_film_at_rest_on_wall_stays_calm).
+    overrides.setdefault("wall_pressure", WallPressure.SUMMATION)
     h = h_over_dx * dx
     normalisation = KernelNormalisation(overrides.get("kernel_normalisation", KernelNormalisation.EXACT))
     s_ff = first_guess_s_ff(sigma, dx=dx, h=h, normalisation=normalisation)

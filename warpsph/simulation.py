@@ -335,6 +335,7 @@ class Simulation:
         for a in (self.solver.error_step, self.solver.error_key, self.solver.dt_violation_step):
             a.fill_(_NO_STEP)
         saved_dt = np.float32(snap.dt)
+        self._graphs.clear()  # recapture after this eager pass, in case buffers moved
         self.solver.compute_forces(st)
         if self.solver.adaptive:
             # the saved dt was chosen from these accelerations; keep it exactly

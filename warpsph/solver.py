@@ -133,12 +133,21 @@ class PairwiseForceSolver:
         # indexed [slot, particle] in the kernels; stored slot-major on CUDA (coalesced across a
         # warp) and particle-major on CPU (one thread walks its own contiguous row)
         cap = neighbour_capacity(p)
-        if dev.is_cuda:
+        if dev.is_cuda or cap == 0:
             self.neighbours = wp.zeros((cap, n), dtype=wp.int32, device=dev)
         else:
             self.neighbours = wp.zeros((n, cap), dtype=wp.int32, device=dev).transpose()
         self.neighbour_count = wp.zeros(n, dtype=wp.int32, device=dev)
-        self.max_acceleration = wp.zeros(1, dtype=float, device=dev)
+        self.acceleration_norm = wp.zeros(n, dtype=float, device=dev)
+        # chain of block maxima: n -> ceil(n / B) -> ... -> 1 (the last is max |a|)
+        self._max_levels = []
+        size = n
+        while True:
+            size = -(-size // K.reduce.REDUCE_BLOCK)
+            self._max_levels.append(wp.zeros(size, dtype=float, device=dev))
+            if size == 1:
+                break
+        self.max_acceleration = self._max_levels[-1]
         self.error_step = wp.array([_NO_STEP], dtype=wp.int32, device=dev)
         self.error_key = wp.array([_NO_STEP], dtype=wp.int32, device=dev)
         self.dt_violation_step = wp.array([_NO_STEP], dtype=wp.int32, device=dev)
@@ -170,7 +179,6 @@ class PairwiseForceSolver:
     def compute_acceleration(self, state: State):
         """a (sec. 4-5) and max |a|; needs n, P and the neighbour list."""
         p, c, n, dev = self.params, self.constants, self.particle_count, self.device
-        wp.launch(K.integrate.reset_scalar, dim=1, inputs=[self.max_acceleration], device=dev)
         wp.launch(
             K.forces.compute_acceleration,
             dim=n,
@@ -178,10 +186,16 @@ class PairwiseForceSolver:
                 self.grid.id, c, state.positions, self.grid_points, state.velocities, state.number_density,
                 state.pressure, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
                 self.interaction, self.neighbours, self.neighbour_count, state.step, p.ramp_steps,
-                p.relax_steps, state.accelerations, self.max_acceleration,
+                p.relax_steps, state.accelerations, self.acceleration_norm,
             ],
             device=dev,
         )
+        src = self.acceleration_norm
+        for dst in self._max_levels:
+            wp.launch_tiled(
+                K.reduce.block_max, dim=[dst.shape[0]], inputs=[src, dst], block_dim=K.reduce.REDUCE_BLOCK, device=dev
+            )
+            src = dst
 
     def build_grid(self, state: State):
         """Hash grid over the grid coordinates of the current positions (unit cells)."""
