@@ -146,3 +146,37 @@ def test_poiseuille_flow(device):
     assert err < 0.03, (u_sim / u_max, u_an / u_max)
     # a velocity-free check would pass with the physics off: make sure the flow developed
     assert u_sim.max() > 0.9 * u_max
+
+
+def test_film_at_rest_on_wall_stays_calm(device):
+    """A wetting film on a flat wall, after relaxation, stays at rest and out of the wall.
+
+    Own-summation wall pressure (what the scene builders use). Under the mirrored option the
+    same film ran away (0.06 -> 5.8 m/s within 1000 steps, fluid sinking into the wall), which
+    is why this test pins the choice.
+    """
+    nx = ny = 12
+    s = 5e-7
+    fluid = lattice_box(nx, ny, 6, DX)
+    wall = _wall(nx, ny, 4, 0.0)
+    p = ws.Parameters(
+        dx=DX, h=3 * DX, sound_speed=100.0, types=(water(), ws.SolidType()),
+        interaction=((s, s), (s, 0.0)), gravity=(0.0, 0.0, 0.0),
+        domain=ws.Domain((0.0, 0.0, -4 * DX), (nx * DX, ny * DX, 20 * DX), (True, True, False)),
+        wall_pressure="summation", relax_steps=1500, relax_damping=0.02,
+    )
+    p = p.replace(sound_speed=p.min_sound_speed())
+    ps = ws.ParticleSet()
+    ps.add(fluid, type=0)
+    ps.add(wall, type=1)
+    sim = ws.Simulation(p, ps, device=device)
+    sim.run(steps=1500)
+    vmax = []
+    for _ in range(12):
+        sim.run(steps=100)
+        vmax.append(sim.diagnostics().max_speed)
+    sn = sim.snapshot()
+    z = sn.positions[sn.types == 0, 2]
+    assert max(vmax) < 0.15, vmax
+    assert z.min() > 0.0
+    assert 995.0 < sim.diagnostics().density_min
