@@ -19,6 +19,13 @@ DX = 1.0e-4
 needs_engine = pytest.mark.skipif(not hasattr(ws, "Simulation"), reason="warpsph.Simulation is not there yet")
 
 
+def _engine_devices():
+    import warp as wp
+
+    wp.init()
+    return [d for d, ok in (("cpu", wp.is_cpu_available()), ("cuda", wp.is_cuda_available())) if ok]
+
+
 def params(**kw):
     kw = {"sound_speed": 1.0, **kw}
     return ws.Parameters(
@@ -150,7 +157,9 @@ for step in range(10**6):
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(here.parent), str(here), os.environ.get("PYTHONPATH", "")])}
     proc = subprocess.Popen([sys.executable, "-c", code], cwd=here, env=env, stdout=subprocess.PIPE, text=True)
     try:
-        assert proc.stdout.readline().strip() == "first"
+        for line in proc.stdout:  # skip whatever Warp prints when it starts
+            if line.strip() == "first":
+                break
         time.sleep(0.37)  # somewhere inside a later write
     finally:
         proc.send_signal(signal.SIGKILL)
@@ -186,17 +195,18 @@ def small_system():
 
 
 @needs_engine
-def test_restart_is_bit_identical_on_cpu(tmp_path):
-    """2N steps == N steps + checkpoint + new Simulation + restore + N steps, bit for bit."""
+@pytest.mark.parametrize("device", _engine_devices() if hasattr(ws, "Simulation") else [])
+def test_restart_is_bit_identical(tmp_path, device):
+    """2N steps == N steps + checkpoint + new Simulation + restore + N steps, bit for bit (CPU, CUDA)."""
     n = 30
     p, ps = small_system()
-    ref = ws.Simulation(p, ps, device="cpu")
+    ref = ws.Simulation(p, ps, device=device)
     ref.run(steps=2 * n)
-    a = ws.Simulation(p, ps, device="cpu")
+    a = ws.Simulation(p, ps, device=device)
     a.run(steps=n)
     write_checkpoint(tmp_path / "c.h5", a)
     p2, saved = read_checkpoint(tmp_path / "c.h5", params=p)
-    b = ws.Simulation(p2, ps, device="cpu")
+    b = ws.Simulation(p2, ps, device=device)
     ck.restore(b, saved)
     assert (b.step_count, b.time, b.dt) == (a.step_count, a.time, a.dt)
     b.run(steps=n)

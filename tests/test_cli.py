@@ -17,6 +17,16 @@ from warpsph import cli, runner
 from warpsph.progress import Progress, progress_mode
 
 needs_engine = pytest.mark.skipif(not hasattr(ws, "Simulation"), reason="warpsph.Simulation is not there yet")
+
+
+def _run_device():
+    import warp as wp
+
+    wp.init()
+    return "cpu" if wp.is_cpu_available() else "cuda"  # the GPU host has no CPU compiler
+
+
+DEVICE = _run_device()
 try:
     from pxr import Usd, UsdGeom
 except ImportError:  # the GPU host has no usd-core
@@ -161,7 +171,7 @@ def test_progress_bar_on_a_terminal_and_quiet_in_ci(monkeypatch):
 @needs_engine
 def test_run_scene_writes_frames_checkpoint_and_summary(build, tmp_path, capsys):
     scene = build()
-    res = runner.run_scene(scene, device="cpu", out=tmp_path / "out", formats=FORMATS, progress=False)
+    res = runner.run_scene(scene, device=DEVICE, out=tmp_path / "out", formats=FORMATS, progress=False)
     assert res.frames_written == 5 and res.error is None
     assert res.particle_count == len(scene.particles) and res.fluid_count == 64
     assert res.time_end >= scene.t_end and res.steps > 5
@@ -189,7 +199,7 @@ def test_run_scene_writes_frames_checkpoint_and_summary(build, tmp_path, capsys)
 @needs_engine
 def test_blow_up_keeps_frames_and_resume_reproduces_the_run(build, tmp_path, monkeypatch, capsys):
     scene = build()
-    ref = runner.run_scene(scene, device="cpu", out=tmp_path / "ref", formats=FORMATS, progress=False)
+    ref = runner.run_scene(scene, device=DEVICE, out=tmp_path / "ref", formats=FORMATS, progress=False)
 
     target3 = 3 * scene.t_end / 4
     real_run = ws.Simulation.run
@@ -201,7 +211,7 @@ def test_blow_up_keeps_frames_and_resume_reproduces_the_run(build, tmp_path, mon
 
     monkeypatch.setattr(ws.Simulation, "run", exploding_run)
     with pytest.raises(ws.SimulationError, match="simulated"):
-        runner.run_scene(scene, device="cpu", out=tmp_path / "run", formats=FORMATS, checkpoint_every=2, progress=False)
+        runner.run_scene(scene, device=DEVICE, out=tmp_path / "run", formats=FORMATS, checkpoint_every=2, progress=False)
     assert "STOPPED" in capsys.readouterr().out
     # what was written before the blow-up is closed and readable: frames 0, 1, 2
     frames = vtkhdf_frames(tmp_path / "run" / "tiny.vtkhdf")
@@ -213,7 +223,7 @@ def test_blow_up_keeps_frames_and_resume_reproduces_the_run(build, tmp_path, mon
 
     monkeypatch.setattr(ws.Simulation, "run", real_run)
     res = runner.run_scene(
-        scene, device="cpu", out=tmp_path / "run", formats=FORMATS, resume=tmp_path / "run" / "tiny.checkpoint.h5",
+        scene, device=DEVICE, out=tmp_path / "run", formats=FORMATS, resume=tmp_path / "run" / "tiny.checkpoint.h5",
         progress=False,
     )
     assert res.frames_written == 2 and res.step_end == ref.step_end
@@ -233,14 +243,14 @@ def test_blow_up_keeps_frames_and_resume_reproduces_the_run(build, tmp_path, mon
 def test_resume_refuses_other_parameters_and_bad_checkpoints(build, tmp_path, scene_file, capsys):
     scene = build()
     out = tmp_path / "out"
-    runner.run_scene(scene, device="cpu", out=out, steps=4, frames=1, formats=("hdf5",), progress=False)
+    runner.run_scene(scene, device=DEVICE, out=out, steps=4, frames=1, formats=("hdf5",), progress=False)
     ckpt = out / "tiny.checkpoint.h5"
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     with pytest.raises(ValueError, match=r"sound_speed: 6.0 != 7.0"):
-        runner.run_scene(build(sound_speed=7.0), device="cpu", out=out, resume=ckpt, progress=False)
+        runner.run_scene(build(sound_speed=7.0), device=DEVICE, out=out, resume=ckpt, progress=False)
     junk = tmp_path / "junk.h5"
     junk.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 64)
-    code = cli.main(["run", str(scene_file), "--device", "cpu", "--out", str(out), "--resume", str(junk)])
+    code = cli.main(["run", str(scene_file), "--device", DEVICE, "--out", str(out), "--resume", str(junk)])
     assert code == 2
     assert "truncated or damaged" in capsys.readouterr().err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # no earlier output lost
@@ -250,7 +260,7 @@ def test_resume_refuses_other_parameters_and_bad_checkpoints(build, tmp_path, sc
 def test_steps_runs_and_the_usda_format(build, tmp_path):
     if Usd is None:
         pytest.skip("usd-core (pxr) is not installed")
-    res = runner.run_scene(build(), device="cpu", out=tmp_path, steps=6, frames=3, formats="usda", progress=False)
+    res = runner.run_scene(build(), device=DEVICE, out=tmp_path, steps=6, frames=3, formats="usda", progress=False)
     assert res.steps == 6 and res.frames_written == 4
     root = tmp_path / "tiny.usda"
     assert root.read_text().startswith("#usda")
@@ -264,8 +274,8 @@ def test_unwritable_output_directory_is_refused_before_the_run(build, tmp_path, 
     blocker = tmp_path / "file"
     blocker.write_text("a file, not a directory")
     with pytest.raises(PermissionError, match="output directory"):
-        runner.run_scene(build(), out=blocker / "out", progress=False)
-    code = cli.main(["run", str(scene_file), "--out", str(blocker / "out"), "--steps", "2"])
+        runner.run_scene(build(), out=blocker / "out", formats=FORMATS, progress=False)
+    code = cli.main(["run", str(scene_file), "--out", str(blocker / "out"), "--steps", "2", "--format", "hdf5"])
     assert code == 2
     assert "output directory" in capsys.readouterr().err
     assert blocker.read_text() == "a file, not a directory"
@@ -276,7 +286,7 @@ def test_bad_arguments(build, tmp_path, scene_file, capsys):
         runner.parse_formats("usd,vtk")
     assert runner.parse_formats("usd, hdf5,usd") == ("usd", "hdf5")
     with pytest.raises(ValueError, match="not both"):
-        runner.run_scene(build(), out=tmp_path, t_end=1.0, steps=3)
+        runner.run_scene(build(), out=tmp_path, t_end=1.0, steps=3, formats=FORMATS)
     assert cli.main(["run", str(tmp_path / "missing.py")]) == 2
     assert "does not exist" in capsys.readouterr().err
     empty = tmp_path / "empty.py"
@@ -292,7 +302,7 @@ def test_info_lists_versions_and_devices(capsys):
     assert cli.main(["info"]) == 0
     out = capsys.readouterr().out
     assert f"warpsph   {ws.__version__}" in out
-    assert "Warp" in out and "h5py" in out and "cpu" in out
+    assert "Warp" in out and "h5py" in out and "devices:" in out
 
 
 @needs_engine
@@ -301,7 +311,7 @@ def test_scene_script_and_console_entry_point_exit_codes(scene_file, tmp_path):
     env = env_with_repo()
     out = tmp_path / "out"
     p = subprocess.run(
-        [sys.executable, str(scene_file), "--device", "cpu", "--out", str(out), "--steps", "4", "--frames", "2",
+        [sys.executable, str(scene_file), "--device", DEVICE, "--out", str(out), "--steps", "4", "--frames", "2",
          "--format", "hdf5"],
         env=env, capture_output=True, text=True,
     )
