@@ -120,6 +120,7 @@ def main(argv=None):
     ap.add_argument("--warmup", type=int, default=200, help="steps of motion before timing")
     ap.add_argument("--steps", type=int, default=50, help="timed steps")
     ap.add_argument("--grid-only", action="store_true", help="also time the force pass scanning the grid (no neighbour list)")
+    ap.add_argument("--cell-ratios", type=float, nargs="*", default=[], help="also time these grid cell widths / h")
     args = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
@@ -144,6 +145,11 @@ def main(argv=None):
             g = ws.Simulation(params.replace(neighbour_capacity=0), ps, device=dev)
             g.restore(sim.snapshot(order="device"))
             rows.insert(1, ("warpsph-grid", time_warpsph(g, args.steps)))
+            del g
+        for ratio in args.cell_ratios:
+            g = ws.Simulation(params, ps, device=dev, cell_ratio=ratio)
+            g.restore(sim.snapshot(order="device"))
+            rows.insert(1, (f"cell={ratio:g}h", time_warpsph(g, args.steps)))
             del g
         for label, t in rows:
             print(f"{label:<12}{n:>10d}{nb.mean():>8.1f}{t:>12.4e}{n / t:>12.3e}{pairs / t:>12.3e}{0.5 * pairs / t:>12.3e}")

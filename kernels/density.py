@@ -44,8 +44,9 @@ def compute_density(
     neighbour_count: wp.array[wp.int32],
     number_density: wp.array[float],
     pressure: wp.array[float],
+    pressure_term: wp.array[float],
 ):
-    """n_i, P_i and the neighbour list of every fluid particle (and of solids with WALL_SUMMATION).
+    """n_i, P_i, P_i / n_i^2 (what the pressure term reads) and the neighbour list of every fluid particle (and of solids with WALL_SUMMATION).
 
     Solids under mirrored wall pressure get n = P = 0 and an empty list; under summation their
     pressure is clamped at zero.
@@ -55,22 +56,37 @@ def compute_density(
     if type_is_fluid[ti] == 0 and c.wall_pressure != WALL_SUMMATION:
         number_density[i] = 0.0
         pressure[i] = 0.0
+        pressure_term[i] = 0.0
         neighbour_count[i] = 0
         return
     x = positions[i]
     h2 = c.h * c.h
     capacity = neighbours.shape[0]
-    n = float(0.0)
+    n = quintic_w(0.0, c.h, c.kernel_a)
     count = int(0)
-    for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
-        d = minimum_image(x - positions[j], c.box, c.periodic)
-        r2 = wp.dot(d, d)
-        if r2 < h2:
-            n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
+    if capacity > 0:
+        # scan the grid for the list only (on a GPU the kernel evaluation inside this divergent
+        # loop would be paid at every candidate), then sum W over the list
+        for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
             if j != i:
-                if count < capacity:
-                    neighbours[count, i] = j
-                count += 1
+                d = minimum_image(x - positions[j], c.box, c.periodic)
+                if wp.dot(d, d) < h2:
+                    if count < capacity:
+                        neighbours[count, i] = j
+                    count += 1
+    if capacity > 0 and count <= capacity:
+        for k in range(count):
+            d = minimum_image(x - positions[neighbours[k, i]], c.box, c.periodic)
+            n += quintic_w(wp.sqrt(wp.dot(d, d)), c.h, c.kernel_a)
+    else:
+        count = int(0)
+        for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
+            if j != i:
+                d = minimum_image(x - positions[j], c.box, c.periodic)
+                r2 = wp.dot(d, d)
+                if r2 < h2:
+                    n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
+                    count += 1
     neighbour_count[i] = count
     number_density[i] = n
     p = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
@@ -79,3 +95,4 @@ def compute_density(
         # behind the wall, and a negative P there would suck fluid through (adhesion is s_fs)
         p = wp.max(p, 0.0)
     pressure[i] = p
+    pressure_term[i] = p / (n * n)

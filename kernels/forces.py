@@ -16,7 +16,24 @@ from .constants import PROFILE_KERNEL_DIFFERENCE, WALL_MIRRORED, SPHConstants
 from .neighbours import minimum_image
 from .quintic import quintic_dwdr, quintic_w
 
-__all__ = ["interaction_profile", "strength_ramp", "pair_force", "compute_acceleration"]
+__all__ = ["cos_three_half_pi", "interaction_profile", "strength_ramp", "pair_force", "compute_acceleration"]
+
+
+@wp.func
+def cos_three_half_pi(q: float):
+    """cos(3 pi q / 2) for 0 <= q <= 1, to float32 round-off, without a libm call.
+
+    cos(pi t) = -sin(pi (t - 1/2)); the sine argument is folded into [-pi/2, pi/2] and summed
+    as its Taylor series to z^11 (truncation below 6e-8). On CPU a libm cos cost 40 % of the
+    force pass.
+    """
+    u = 1.5 * q - 0.5
+    if u > 0.5:
+        u = 1.0 - u
+    z = wp.pi * u
+    z2 = z * z
+    s = z * (1.0 + z2 * (-1.0 / 6.0 + z2 * (1.0 / 120.0 + z2 * (-1.0 / 5040.0 + z2 * (1.0 / 362880.0 - z2 / 39916800.0)))))
+    return -s
 
 
 @wp.func
@@ -28,7 +45,7 @@ def interaction_profile(r: float, c: SPHConstants):
     if c.profile == PROFILE_KERNEL_DIFFERENCE:
         h3 = c.h * c.h * c.h
         return h3 * (c.kd_amp_a * quintic_w(r, c.kd_h0, c.kd_a0) - c.kd_amp_b * quintic_w(r, c.h, c.kernel_a))
-    return wp.cos(1.5 * wp.pi * r / c.h)
+    return cos_three_half_pi(r / c.h)
 
 
 @wp.func
@@ -54,7 +71,7 @@ def pair_force(
     positions: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
     number_density: wp.array[float],
-    pressure: wp.array[float],
+    pressure_term: wp.array[float],
     types: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
     type_viscosity: wp.array[float],
@@ -62,7 +79,8 @@ def pair_force(
 ):
     """Force [N] of neighbour j on particle i: pressure + viscosity + pairwise (zero beyond h).
 
-    ``pn_i`` is P_i / n_i^2; solids are mirrored (or their own n, P under WALL_SUMMATION).
+    ``pn_i`` and ``pressure_term`` hold P / n^2; solids are mirrored (or their own n, P under
+    WALL_SUMMATION).
     """
     d = minimum_image(x - positions[j], c.box, c.periodic)
     r2 = wp.dot(d, d)
@@ -78,12 +96,12 @@ def pair_force(
         v_j = wp.vec3(0.0)
         if type_is_fluid[tj] != 0:
             n_j = number_density[j]
-            pn_j = pressure[j] / (n_j * n_j)
+            pn_j = pressure_term[j]
             mu_j = type_viscosity[tj]
             v_j = velocities[j]
         elif c.wall_pressure != WALL_MIRRORED:
             n_j = number_density[j]
-            pn_j = pressure[j] / (n_j * n_j)
+            pn_j = pressure_term[j]
         f = (ramp * interaction[ti, tj] * interaction_profile(r, c) - (pn_i + pn_j) * dw) * e
         f += (mu_i + mu_j) * dw / (n_i * n_j * (r + c.viscosity_eps)) * (v - v_j)
     return f
@@ -97,7 +115,7 @@ def compute_acceleration(
     grid_points: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
     number_density: wp.array[float],
-    pressure: wp.array[float],
+    pressure_term: wp.array[float],
     types: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
     type_mass: wp.array[float],
@@ -127,7 +145,7 @@ def compute_acceleration(
     x = positions[i]
     v = velocities[i]
     n_i = number_density[i]
-    pn_i = pressure[i] / (n_i * n_i)
+    pn_i = pressure_term[i]
     mu_i = type_viscosity[ti]
     f = wp.vec3(0.0)
     count = neighbour_count[i]
@@ -135,11 +153,11 @@ def compute_acceleration(
         for k in range(count):
             j = neighbours[k, i]
             f += pair_force(i, j, x, v, n_i, pn_i, mu_i, ti, ramp, c, positions, velocities,
-                            number_density, pressure, types, type_is_fluid, type_viscosity, interaction)
+                            number_density, pressure_term, types, type_is_fluid, type_viscosity, interaction)
     else:
         for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
             f += pair_force(i, j, x, v, n_i, pn_i, mu_i, ti, ramp, c, positions, velocities,
-                            number_density, pressure, types, type_is_fluid, type_viscosity, interaction)
+                            number_density, pressure_term, types, type_is_fluid, type_viscosity, interaction)
     a = f / type_mass[ti]
     if k_step >= relax_steps:
         a += c.gravity

@@ -75,12 +75,21 @@ class Simulation:
         particles: Positions, velocities and types of all particles (fluid and solid).
         device: Warp device (``"cpu"``, ``"cuda"``, ``"cuda:1"``); Warp's default if omitted.
         use_graph: Capture the step in a CUDA graph (default: on CUDA devices).
+        cell_ratio: Neighbour-grid cell width over h (see :class:`warpsph.solver.PairwiseForceSolver`).
 
     The step loop stays on the device; ``time``, ``step_count``, ``snapshot()`` and
     ``diagnostics()`` copy to the host, so call them per output frame, not per step.
     """
 
-    def __init__(self, params: Parameters, particles: ParticleSet, *, device=None, use_graph: bool | None = None):
+    def __init__(
+        self,
+        params: Parameters,
+        particles: ParticleSet,
+        *,
+        device=None,
+        use_graph: bool | None = None,
+        cell_ratio: float = 1.0,
+    ):
         if not isinstance(params, Parameters):
             raise ValueError(f"params must be a warpsph.Parameters, got {type(params).__name__}")
         x = np.asarray(particles.positions, dtype=np.float64)
@@ -104,7 +113,7 @@ class Simulation:
             x, particles.velocities, types, np.arange(len(x), dtype=np.int32), device=self.device
         )
         self._fluid_types = np.asarray(params.fluid_type_ids)
-        self.solver = PairwiseForceSolver(params, domain, len(x), self.device)
+        self.solver = PairwiseForceSolver(params, domain, len(x), self.device, cell_ratio=cell_ratio)
         self.use_graph = self.device.is_cuda if use_graph is None else bool(use_graph and self.device.is_cuda)
         self._graphs: dict[bool, object] = {}
         self._step_count = 0

@@ -31,6 +31,7 @@ _MAX_GRID_CELLS = 1 << 22
 def grid_layout(domain: Domain, h: float, max_cells: int = _MAX_GRID_CELLS):
     """Hash-grid dimensions and per-axis cell widths w [m] for ``domain`` (see ``kernels.neighbours``).
 
+    ``h`` is the nominal cell width (the support radius unless a finer grid is asked for).
     Periodic axes: w = L / floor(L / h), the box is exactly ``dims[a]`` cells. Closed axes: w = h,
     ``dims[a]`` covers the box unless the total passes ``max_cells``, beyond which cells share hash
     buckets: extra candidates, never wrong answers (every loop tests the distance).
@@ -74,9 +75,14 @@ class PairwiseForceSolver:
         domain: The box (resolved: never ``None`` here).
         particle_count: Number of particles (fluid and solid) in the states it will step.
         device: Warp device.
+        cell_ratio: Hash-grid cell width as a fraction of h (1: cells of width h, 27 cells per
+            query; 0.5: 125 smaller cells, about 40 % fewer candidates). Answers do not depend
+            on it beyond summation order.
     """
 
-    def __init__(self, params: Parameters, domain: Domain, particle_count: int, device):
+    def __init__(self, params: Parameters, domain: Domain, particle_count: int, device, *, cell_ratio: float = 1.0):
+        if not 0.2 <= cell_ratio <= 1.0:
+            raise ValueError(f"cell_ratio = {cell_ratio!r}; the grid cell width must be 0.2 h to h")
         self.params = params
         self.domain = domain
         self.device = wp.get_device(device)
@@ -103,7 +109,7 @@ class PairwiseForceSolver:
         c.box = wp.vec3(*domain.size)
         c.inv_box = wp.vec3(*[1.0 / L for L in domain.size])
         c.periodic = wp.vec3i(*[1 if q else 0 for q in domain.periodic])
-        dims, widths = grid_layout(domain, h)
+        dims, widths = grid_layout(domain, h * cell_ratio)
         c.inv_cell = wp.vec3(*[1.0 / w for w in widths])
         c.query_radius = max(h / w for w in widths)
         self.constants = c
@@ -139,6 +145,7 @@ class PairwiseForceSolver:
             self.neighbours = wp.zeros((n, cap), dtype=wp.int32, device=dev).transpose()
         self.neighbour_count = wp.zeros(n, dtype=wp.int32, device=dev)
         self.acceleration_norm = wp.zeros(n, dtype=float, device=dev)
+        self.pressure_term = wp.zeros(n, dtype=float, device=dev)
         # chain of block maxima: n -> ceil(n / B) -> ... -> 1 (the last is max |a|)
         self._max_levels = []
         size = n
@@ -171,7 +178,7 @@ class PairwiseForceSolver:
             inputs=[
                 self.grid.id, c, state.positions, self.grid_points, state.types, self.type_is_fluid,
                 self.type_mass, self.type_rho0, self.neighbours, self.neighbour_count,
-                state.number_density, state.pressure,
+                state.number_density, state.pressure, self.pressure_term,
             ],
             device=dev,
         )
@@ -184,7 +191,7 @@ class PairwiseForceSolver:
             dim=n,
             inputs=[
                 self.grid.id, c, state.positions, self.grid_points, state.velocities, state.number_density,
-                state.pressure, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
+                self.pressure_term, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
                 self.interaction, self.neighbours, self.neighbour_count, state.step, p.ramp_steps,
                 p.relax_steps, state.accelerations, self.acceleration_norm,
             ],
