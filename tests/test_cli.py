@@ -14,6 +14,7 @@ import pytest
 
 import warpsph as ws
 from warpsph import cli, runner
+from warpsph.checkpoint import read_checkpoint
 from warpsph.progress import Progress, progress_mode
 
 needs_engine = pytest.mark.skipif(not hasattr(ws, "Simulation"), reason="warpsph.Simulation is not there yet")
@@ -189,7 +190,7 @@ def test_run_scene_writes_frames_checkpoint_and_summary(build, tmp_path, capsys)
         assert len(pts) == 5
         for (_, x, _), p in zip(frames, pts):
             np.testing.assert_array_equal(np.sort(x, axis=0), np.sort(p, axis=0))
-    _, snap = ws.checkpoint.read_checkpoint(res.checkpoint, params=scene.params)
+    _, snap = read_checkpoint(res.checkpoint, params=scene.params)
     assert snap.step == res.step_end and snap.extra["metadata"]["frame"] == 4
     out = capsys.readouterr().out
     for word in ("tiny finished", "particles", "256 (64 fluid)", "steps", "wall time", "tiny.vtkhdf", "checkpoint"):
@@ -218,7 +219,7 @@ def test_blow_up_keeps_frames_and_resume_reproduces_the_run(build, tmp_path, mon
     assert len(frames) == 3 and frames[-1][0] < target3
     if Usd is not None:
         assert len(usd_frames(tmp_path / "run" / "tiny.usdc")) == 3
-    _, snap = ws.checkpoint.read_checkpoint(tmp_path / "run" / "tiny.checkpoint.h5")
+    _, snap = read_checkpoint(tmp_path / "run" / "tiny.checkpoint.h5")
     assert snap.extra["metadata"]["frame"] == 2
 
     monkeypatch.setattr(ws.Simulation, "run", real_run)
