@@ -14,7 +14,7 @@ from .constants import EOS_TAIT, WALL_SUMMATION, SPHConstants
 from .neighbours import minimum_image
 from .quintic import quintic_w
 
-__all__ = ["eos_pressure", "compute_density"]
+__all__ = ["eos_pressure", "compute_density", "compute_wall_density"]
 
 
 @wp.func
@@ -45,15 +45,16 @@ def compute_density(
     number_density: wp.array[float],
     pressure: wp.array[float],
     pressure_term: wp.array[float],
+    wall_in_use: wp.array[wp.int32],
 ):
-    """n_i, P_i, P_i / n_i^2 (what the pressure term reads) and the neighbour list of every fluid particle (and of solids with WALL_SUMMATION).
-
-    Solids under mirrored wall pressure get n = P = 0 and an empty list; under summation their
-    pressure is clamped at zero.
+    """n_i, P_i, P_i / n_i^2 (what the pressure term reads) and the neighbour list of every fluid
+    particle. Under WALL_SUMMATION it also flags each solid neighbour in ``wall_in_use`` (every
+    writer writes 1), so :func:`compute_wall_density` visits only the wall the fluid touches.
+    Solids get n = P = 0 here.
     """
     i = wp.tid()
     ti = types[i]
-    if type_is_fluid[ti] == 0 and c.wall_pressure != WALL_SUMMATION:
+    if type_is_fluid[ti] == 0:
         number_density[i] = 0.0
         pressure[i] = 0.0
         pressure_term[i] = 0.0
@@ -62,6 +63,7 @@ def compute_density(
     x = positions[i]
     h2 = c.h * c.h
     capacity = neighbours.shape[0]
+    mark_walls = c.wall_pressure == WALL_SUMMATION
     n = quintic_w(0.0, c.h, c.kernel_a)
     count = int(0)
     if capacity > 0:
@@ -76,8 +78,11 @@ def compute_density(
                     count += 1
     if capacity > 0 and count <= capacity:
         for k in range(count):
-            d = minimum_image(x - positions[neighbours[k, i]], c.box, c.periodic)
+            j = neighbours[k, i]
+            d = minimum_image(x - positions[j], c.box, c.periodic)
             n += quintic_w(wp.sqrt(wp.dot(d, d)), c.h, c.kernel_a)
+            if mark_walls and type_is_fluid[types[j]] == 0:
+                wall_in_use[j] = 1
     else:
         count = int(0)
         for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
@@ -87,12 +92,48 @@ def compute_density(
                 if r2 < h2:
                     n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
                     count += 1
+                    if mark_walls and type_is_fluid[types[j]] == 0:
+                        wall_in_use[j] = 1
     neighbour_count[i] = count
     number_density[i] = n
     p = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
-    if type_is_fluid[ti] == 0:
-        # a wall pushes but never pulls: wall particles far from the fluid lack neighbours
-        # behind the wall, and a negative P there would suck fluid through (adhesion is s_fs)
-        p = wp.max(p, 0.0)
+    pressure[i] = p
+    pressure_term[i] = p / (n * n)
+
+
+@wp.kernel
+def compute_wall_density(
+    grid: wp.uint64,
+    c: SPHConstants,
+    positions: wp.array[wp.vec3],
+    grid_points: wp.array[wp.vec3],
+    types: wp.array[wp.int32],
+    type_mass: wp.array[float],
+    type_rho0: wp.array[float],
+    wall_in_use: wp.array[wp.int32],
+    number_density: wp.array[float],
+    pressure: wp.array[float],
+    pressure_term: wp.array[float],
+):
+    """Own-summation n and P of the solids some fluid particle sees (WALL_SUMMATION), then clears
+    the flag for the next step. A wall pushes but never pulls: P is clamped at zero, since wall
+    particles far from the fluid lack neighbours behind the wall and a negative P there would
+    suck fluid through (adhesion is s_fs's job).
+    """
+    i = wp.tid()
+    if wall_in_use[i] == 0:
+        return
+    wall_in_use[i] = 0
+    x = positions[i]
+    h2 = c.h * c.h
+    n = float(0.0)
+    for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
+        d = minimum_image(x - positions[j], c.box, c.periodic)
+        r2 = wp.dot(d, d)
+        if r2 < h2:
+            n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
+    ti = types[i]
+    p = wp.max(eos_pressure(type_mass[ti] * n, type_rho0[ti], c), 0.0)
+    number_density[i] = n
     pressure[i] = p
     pressure_term[i] = p / (n * n)

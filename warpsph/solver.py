@@ -146,6 +146,7 @@ class PairwiseForceSolver:
         self.neighbour_count = wp.zeros(n, dtype=wp.int32, device=dev)
         self.acceleration_norm = wp.zeros(n, dtype=float, device=dev)
         self.pressure_term = wp.zeros(n, dtype=float, device=dev)
+        self.wall_in_use = wp.zeros(n, dtype=wp.int32, device=dev)
         # chain of block maxima: n -> ceil(n / B) -> ... -> 1 (the last is max |a|)
         self._max_levels = []
         size = n
@@ -178,10 +179,21 @@ class PairwiseForceSolver:
             inputs=[
                 self.grid.id, c, state.positions, self.grid_points, state.types, self.type_is_fluid,
                 self.type_mass, self.type_rho0, self.neighbours, self.neighbour_count,
-                state.number_density, state.pressure, self.pressure_term,
+                state.number_density, state.pressure, self.pressure_term, self.wall_in_use,
             ],
             device=dev,
         )
+        if self.params.wall_pressure is WallPressure.SUMMATION:
+            wp.launch(
+                K.density.compute_wall_density,
+                dim=n,
+                inputs=[
+                    self.grid.id, c, state.positions, self.grid_points, state.types, self.type_mass,
+                    self.type_rho0, self.wall_in_use, state.number_density, state.pressure,
+                    self.pressure_term,
+                ],
+                device=dev,
+            )
 
     def compute_acceleration(self, state: State):
         """a (sec. 4-5) and max |a|; needs n, P and the neighbour list."""
