@@ -179,3 +179,26 @@ def test_film_at_rest_on_wall_stays_calm(device):
     assert max(vmax) < 0.15, vmax
     assert z.min() > 0.0
     assert 995.0 < sim.diagnostics().density_min
+
+
+def test_restore_continues_bit_for_bit(device):
+    """N steps + snapshot (device order) + restore + N steps == 2N steps, exactly."""
+    x = lattice_ball(4.5 * DX, DX)
+    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((5e-7,),),
+                      gravity=(0, 0, -9.81), ramp_steps=20, reorder_interval=7)
+    p = p.replace(sound_speed=p.min_sound_speed())
+    ps = ws.ParticleSet()
+    ps.add(x, type=0)
+    ref = ws.Simulation(p, ps, device=device)
+    ref.run(steps=60)
+    a = ws.Simulation(p, ps, device=device)
+    a.run(steps=30)
+    b = ws.Simulation(p, ps, device=device)
+    b.restore(a.snapshot(order="device"))
+    b.run(steps=30)
+    r, s = ref.snapshot(), b.snapshot()
+    np.testing.assert_array_equal(r.positions, s.positions)
+    np.testing.assert_array_equal(r.velocities, s.velocities)
+    assert r.time == s.time and r.step == s.step
+    # and the run did move
+    assert np.abs(r.velocities).max() > 1e-3

@@ -120,17 +120,12 @@ def write_checkpoint(path: str | os.PathLike, sim, *, snapshot: Snapshot | None 
 def restore(sim, snapshot: Snapshot) -> None:
     """Put the state of ``snapshot`` (from :func:`read_checkpoint`) into ``sim``, exactly.
 
-    Calls ``sim.restore`` and then sets the saved accelerations a(t) [m/s^2]: the viscous term
-    depends on the half-step velocity of the step that produced them, so recomputing them from
-    the final velocities (as ``restore`` does) would not continue the run bit for bit.
+    The saved accelerations a(t) [m/s^2] travel in ``snapshot.extra["accelerations"]``, which
+    :meth:`warpsph.Simulation.restore` uses: their viscous part depends on the half-step
+    velocities of the step that produced them, so recomputing them would not continue the run
+    bit for bit.
     """
     sim.restore(snapshot)
-    acc = snapshot.extra.get("accelerations") if snapshot.extra else None
-    state = getattr(sim, "state", None)
-    if acc is not None and state is not None and hasattr(state, "accelerations"):
-        if acc.shape != tuple(state.accelerations.shape) + (3,):
-            raise ValueError(f"saved accelerations have shape {acc.shape}; the simulation has {sim.particle_count} particles")
-        state.accelerations.assign(np.ascontiguousarray(acc, dtype=np.float32))
 
 
 def parameter_differences(a: Parameters, b: Parameters) -> list[str]:

@@ -98,6 +98,8 @@ class Snapshot:
         pressure: [N] EOS pressure [Pa].
         number_density: [N] n [m^-3].
         relaxing: True while the relaxation phase runs.
+        accelerations: [N, 3] accelerations a(t) [m/s^2] (their viscous part used the half-step
+            velocities of the step that produced them, so a bit-exact restart needs them).
     """
 
     time: float
@@ -111,4 +113,5 @@ class Snapshot:
     pressure: np.ndarray
     number_density: np.ndarray
     relaxing: bool = False
+    accelerations: np.ndarray | None = None
     extra: dict = field(default_factory=dict)

@@ -178,7 +178,11 @@ def lattice_domain(
 
 
 def wall_depth(params: Parameters) -> float:
-    """Default wall thickness h + dx [m] (model.md sec. 6: at least h, plus one spacing)."""
+    """Default wall thickness [m]: h + dx (model.md sec. 6: at least h, plus one spacing), or 2 h
+    under own-summation wall pressure, so every wall particle a fluid particle can see has its
+    full support of wall particles below it (no spurious density deficit)."""
+    if params.wall_pressure is WallPressure.SUMMATION:
+        return max(2.0 * params.h, params.h + params.dx)
     return params.h + params.dx
 
 

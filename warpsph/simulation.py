@@ -291,6 +291,7 @@ class Simulation:
             pressure=st.pressure.numpy()[perm],
             number_density=n[perm],
             relaxing=self.relaxing,
+            accelerations=st.accelerations.numpy()[perm],
         )
 
     def diagnostics(self) -> Diagnostics:
@@ -317,8 +318,10 @@ class Simulation:
         """Continue from a saved time level (a Snapshot or checkpoint data in device order).
 
         ``snap`` needs positions, velocities, types, ids, time, step and dt. The neighbour grid,
-        n, P and a are rebuilt from the positions, so a run of 2N steps equals N steps, a
-        restore, and N more steps (bit for bit on CPU) when ``snap`` was taken in device order.
+        n and P are rebuilt from the positions; a is taken from ``snap.accelerations`` (or
+        ``snap.extra["accelerations"]``) when present, else recomputed, which differs in the
+        viscous part (the half-step velocities are gone). With saved accelerations and ``snap``
+        in device order, 2N steps equal N steps, a restore, and N more steps, bit for bit.
         """
         x = np.asarray(snap.positions)
         if x.shape != (self.particle_count, 3):
@@ -346,6 +349,14 @@ class Simulation:
         saved_dt = np.float32(snap.dt)
         self._graphs.clear()  # recapture after this eager pass, in case buffers moved
         self.solver.compute_forces(st)
+        acc = getattr(snap, "accelerations", None)
+        if acc is None:
+            acc = (getattr(snap, "extra", None) or {}).get("accelerations")
+        if acc is not None:
+            acc = np.asarray(acc, dtype=np.float32)
+            if acc.shape != x.shape:
+                raise ValueError(f"restore: saved accelerations have shape {acc.shape}, positions {x.shape}")
+            st.accelerations.assign(acc)
         if self.solver.adaptive:
             # the saved dt was chosen from these accelerations; keep it exactly
             st.dt.assign(np.array([saved_dt], dtype=np.float32))
