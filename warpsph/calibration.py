@@ -1,0 +1,649 @@
+"""Calibration of the pairwise force: s_ff -> surface tension, s_fs / s_ff -> contact angle.
+
+The analytic first guesses of model.md sec. 8 (:func:`warpsph.scene.first_guess_s_ff`,
+:func:`warpsph.scene.first_guess_s_fs_ratio`) are only that; this module measures the maps
+and stores them in a :class:`CalibrationTable` (JSON) together with the model options they
+hold for (:meth:`warpsph.Parameters.options`: profile, EOS, wall pressure, kernel
+normalisation, h/dx, clamp).
+
+- Laplace test (model.md sec. 8 (a)): a free droplet (g = 0) of radius R relaxes (damped),
+  then the mechanical pressure P_mech (EOS plus pair virial, :func:`warpsph.analysis.probe_pressure`)
+  in a central probe is averaged over a window of steps; sigma = P_mech R / 2. Each point gives
+  the coefficient C of sigma = C s_ff n0^2 h^5 (n0 the lattice number density).
+- Sessile droplets (model.md sec. 8): a droplet on a flat wall (g = 0) relaxes, then the cap-fit
+  angle (:func:`warpsph.analysis.contact_angle_cap_fit`) is averaged over a window.
+
+Scale invariance. With the sound speed at the stability minimum c_min ~ sqrt(s_ff) (what
+:func:`warpsph.scene.water_parameters` chooses) and g = 0, a static state depends on s_ff only
+through sigma_hat = sigma / (n0^2 h^5), which has the units of s_ff [N]; the static angle
+depends on s_fs / s_ff alone. A table measured at one dx therefore serves any dx at the same
+h/dx and options: :func:`s_ff_for_sigma` interpolates s_ff(sigma_hat), :func:`s_fs_for_angle`
+interpolates the ratio(theta), both raising ValueError outside the measured range.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from . import analysis, heightfield
+from .params import KernelNormalisation, Parameters, lattice_number_density
+from .scene import (
+    SceneBuilder,
+    cap_radius,
+    first_guess_contact_angle,
+    first_guess_s_ff,
+    lattice_domain,
+    wall_depth,
+    water_parameters,
+)
+
+__all__ = [
+    "LaplacePoint",
+    "AnglePoint",
+    "CalibrationTable",
+    "RelaxationSchedule",
+    "measure_laplace",
+    "measure_contact_angle",
+    "calibrate",
+    "reduced_surface_tension",
+    "s_ff_for_sigma",
+    "ratio_for_angle",
+    "s_fs_for_angle",
+    "angle_for_ratio",
+    "plot_tables",
+]
+
+TABLE_VERSION = 1
+REFERENCE_DX = 1.0e-4
+"""Lattice spacing [m] calibration runs use; only a unit (see the module docstring)."""
+
+
+@dataclass(frozen=True)
+class RelaxationSchedule:
+    """How a calibration run reaches and samples its static state.
+
+    Attributes:
+        relax_steps: Damped relaxation steps (s and the EOS ramp over the first ``ramp_steps``).
+        relax_damping: Velocity fraction removed per relaxation step.
+        ramp_steps: Steps of the s ramp.
+        measure_steps: Undamped steps after the relaxation over which the measurement is averaged.
+        samples: Snapshots taken, evenly over ``measure_steps`` (the last at its end).
+    """
+
+    relax_steps: int = 1500
+    relax_damping: float = 0.02
+    ramp_steps: int = 200
+    measure_steps: int = 300
+    samples: int = 6
+
+    def __post_init__(self):
+        if self.samples < 1 or self.measure_steps < self.samples:
+            raise ValueError(
+                f"samples = {self.samples!r}, measure_steps = {self.measure_steps!r}; need 1 <= samples <= measure_steps"
+            )
+
+
+@dataclass(frozen=True)
+class LaplacePoint:
+    """One Laplace-test droplet.
+
+    Attributes:
+        s_ff: Fluid-fluid strength [N].
+        radius_over_h: Requested radius / h.
+        radius: Measured radius (3 N / (4 pi n_probe))^(1/3) [m].
+        pressure: Window mean of P_mech in the central probe [Pa].
+        pressure_error: Standard error of that mean [Pa] (samples treated as independent).
+        eos, pair_virial: Window means of the two parts [Pa].
+        sigma: P_mech R / 2 [N/m].
+        sigma_hat: sigma / (n0^2 h^5) [N].
+        coefficient: C = sigma_hat / s_ff.
+        count: Fluid particles; probe_count: particles in the probe (last sample).
+        probe_radius: [m].
+        dx: Lattice spacing [m].
+    """
+
+    s_ff: float
+    radius_over_h: float
+    radius: float
+    pressure: float
+    pressure_error: float
+    eos: float
+    pair_virial: float
+    sigma: float
+    sigma_hat: float
+    coefficient: float
+    count: int
+    probe_count: int
+    probe_radius: float
+    dx: float
+
+
+@dataclass(frozen=True)
+class AnglePoint:
+    """One sessile droplet.
+
+    Attributes:
+        ratio: s_fs / s_ff.
+        theta: Window mean of the cap-fit angle [degrees].
+        theta_error: Standard deviation over the window's samples combined with the mean fit error [degrees].
+        theta_height_radius: Window mean of 2 atan(H / a) [degrees] (a cross-check).
+        initial_angle: Initial cap angle [degrees].
+        equivalent_radius: (3 V / 4 pi)^(1/3) of the droplet [m].
+        count: Fluid particles.
+        dx: Lattice spacing [m].
+    """
+
+    ratio: float
+    theta: float
+    theta_error: float
+    theta_height_radius: float
+    initial_angle: float
+    equivalent_radius: float
+    count: int
+    dx: float
+
+
+@dataclass
+class CalibrationTable:
+    """Measured sigma(s_ff) and theta(s_fs / s_ff) for one h/dx and one set of model options.
+
+    Attributes:
+        h_over_dx: Kernel support over lattice spacing.
+        options: :meth:`Parameters.options` of the runs (the table holds only for these).
+        laplace: Laplace-test points.
+        angles: Sessile-droplet points.
+        meta: How it was measured: device, schedule, droplet sizes, date, version.
+    """
+
+    h_over_dx: float
+    options: dict[str, Any]
+    laplace: list[LaplacePoint] = field(default_factory=list)
+    angles: list[AnglePoint] = field(default_factory=list)
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    # -- the fit -------------------------------------------------------------------------------
+
+    @property
+    def sigma_coefficient(self) -> float:
+        """Mean C of sigma = C s_ff n0^2 h^5 over the Laplace points (nan without points)."""
+        c = [p.coefficient for p in self.laplace]
+        return float(np.mean(c)) if c else math.nan
+
+    @property
+    def sigma_coefficient_scatter(self) -> float:
+        """Sample standard deviation of C over the Laplace points (nan for fewer than 2)."""
+        c = [p.coefficient for p in self.laplace]
+        return float(np.std(c, ddof=1)) if len(c) > 1 else math.nan
+
+    # -- JSON ----------------------------------------------------------------------------------
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "version": TABLE_VERSION,
+            "h_over_dx": self.h_over_dx,
+            "options": dict(self.options),
+            "sigma_coefficient": self.sigma_coefficient,
+            "sigma_coefficient_scatter": self.sigma_coefficient_scatter,
+            "laplace": [dataclasses.asdict(p) for p in self.laplace],
+            "angles": [dataclasses.asdict(p) for p in self.angles],
+            "meta": dict(self.meta),
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "CalibrationTable":
+        if d.get("version") != TABLE_VERSION:
+            raise ValueError(f"calibration table version {d.get('version')!r}; this warpsph reads version {TABLE_VERSION}")
+        return cls(
+            h_over_dx=float(d["h_over_dx"]),
+            options=dict(d["options"]),
+            laplace=[LaplacePoint(**p) for p in d.get("laplace", [])],
+            angles=[AnglePoint(**p) for p in d.get("angles", [])],
+            meta=dict(d.get("meta", {})),
+        )
+
+    def save(self, path: str | Path) -> Path:
+        """Write the table as JSON (nan written as null)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(_nan_to_none(self.to_dict()), indent=1) + "\n")
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> "CalibrationTable":
+        return cls.from_dict(_none_to_nan(json.loads(Path(path).read_text())))
+
+    def check_options(self, params: Parameters) -> None:
+        """ValueError when ``params``' model options differ from the table's."""
+        mine = {k: v for k, v in self.options.items()}
+        theirs = params.options()
+        diff = {k: (mine.get(k), theirs.get(k)) for k in set(mine) | set(theirs) if not _same(mine.get(k), theirs.get(k))}
+        if diff:
+            raise ValueError(f"the calibration table holds for other model options: {diff} (table, params)")
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, float) and isinstance(b, float):
+        return math.isclose(a, b, rel_tol=1e-9)
+    return a == b
+
+
+def _nan_to_none(o):
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _nan_to_none(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_nan_to_none(v) for v in o]
+    return o
+
+
+_FLOAT_FIELDS = {f.name for f in dataclasses.fields(LaplacePoint) if f.type == "float"} | {
+    f.name for f in dataclasses.fields(AnglePoint) if f.type == "float"
+}
+
+
+def _none_to_nan(o, key=None):
+    if o is None and key in _FLOAT_FIELDS | {"sigma_coefficient", "sigma_coefficient_scatter"}:
+        return math.nan
+    if isinstance(o, dict):
+        return {k: _none_to_nan(v, k) for k, v in o.items()}
+    if isinstance(o, list):
+        return [_none_to_nan(v, key) for v in o]
+    return o
+
+
+# =============================================================================================
+# measurements
+# =============================================================================================
+
+
+def _window(sim, schedule: RelaxationSchedule, measure: Callable[[Any], Any]) -> list:
+    sim.run(steps=schedule.relax_steps)
+    out = []
+    done = 0
+    for k in range(1, schedule.samples + 1):
+        target = schedule.measure_steps * k // schedule.samples
+        sim.run(steps=target - done)
+        done = target
+        out.append(measure(sim.snapshot()))
+    return out
+
+
+def reduced_surface_tension(sigma: float, *, dx: float, h_over_dx: float, normalisation=KernelNormalisation.EXACT) -> float:
+    """sigma_hat = sigma / (n0^2 h^5) [N] for sigma [N/m] on a lattice of spacing dx [m]."""
+    h = h_over_dx * dx
+    n0 = lattice_number_density(dx, h, KernelNormalisation(normalisation))
+    return sigma / (n0 * n0 * h**5)
+
+
+def measure_laplace(
+    *,
+    radius_over_h: float,
+    h_over_dx: float = 4.0,
+    s_ff_scale: float = 1.0,
+    dx: float = REFERENCE_DX,
+    schedule: RelaxationSchedule = RelaxationSchedule(),
+    device=None,
+    probe_radius_over_h: float | None = None,
+    **overrides,
+) -> LaplacePoint:
+    """Laplace test (model.md sec. 8 (a)): sigma from P_mech = 2 sigma / R of a free droplet.
+
+    The droplet is a lattice ball of radius ``radius_over_h`` h in a closed box with 4 h of
+    room around it, g = 0, s_ff = ``s_ff_scale`` times the first guess for water
+    (:func:`warpsph.scene.first_guess_s_ff`). The probe is centred on the centre of mass, of
+    radius min(R / 2, R - 1.5 h) (at least h / 2) unless given: every particle in it has
+    its whole support inside the droplet's bulk.
+    """
+    from .simulation import Simulation
+
+    if not (math.isfinite(radius_over_h) and radius_over_h >= 1.5):
+        raise ValueError(f"radius_over_h = {radius_over_h!r}; the droplet needs R >= 1.5 h")
+    h = h_over_dx * dx
+    R = radius_over_h * h
+    L = 2.0 * R + 8.0 * h
+    dom = lattice_domain(dx, (0.0, 0.0, 0.0), (L, L, L))
+    sigma0 = _sigma_for_scale(s_ff_scale)
+    params = water_parameters(
+        dx,
+        h_over_dx=h_over_dx,
+        sigma=sigma0,
+        gravity=0.0,
+        domain=dom,
+        relax_steps=schedule.relax_steps,
+        ramp_steps=schedule.ramp_steps,
+        relax_damping=schedule.relax_damping,
+        **overrides,
+    )
+    b = SceneBuilder(params)
+    b.add_droplet(x=0.5 * L, y=0.5 * L, z=0.5 * L, radius=R)
+    scene = b.build("laplace", t_end=1.0)
+    sim = Simulation(scene.params, scene.particles, device=device)
+    rp = probe_radius_over_h * h if probe_radius_over_h is not None else max(min(0.5 * R, R - 1.5 * h), 0.5 * h)
+    samples = _window(sim, schedule, lambda s: (analysis.probe_pressure(s, params, radius=rp), s))
+    probes = [p for p, _ in samples]
+    P = np.array([p.total for p in probes])
+    last = samples[-1][1]
+    N = int(analysis.fluid_mask(last, params).sum())
+    n_bulk = np.mean([p.count / p.volume for p in probes])
+    R_meas = (3.0 * N / (4.0 * math.pi * n_bulk)) ** (1.0 / 3.0)
+    s_ff = params.interaction[0][0]
+    sigma = float(P.mean()) * R_meas / 2.0
+    sh = reduced_surface_tension(sigma, dx=dx, h_over_dx=h_over_dx, normalisation=params.kernel_normalisation)
+    return LaplacePoint(
+        s_ff=s_ff,
+        radius_over_h=float(radius_over_h),
+        radius=float(R_meas),
+        pressure=float(P.mean()),
+        pressure_error=float(P.std(ddof=1) / math.sqrt(len(P))) if len(P) > 1 else math.nan,
+        eos=float(np.mean([p.eos for p in probes])),
+        pair_virial=float(np.mean([p.pair_virial for p in probes])),
+        sigma=float(sigma),
+        sigma_hat=float(sh),
+        coefficient=float(sh / s_ff),
+        count=N,
+        probe_count=probes[-1].count,
+        probe_radius=rp,
+        dx=dx,
+    )
+
+
+def _sigma_for_scale(scale: float) -> float:
+    # water_parameters takes a target sigma; the first-guess map is linear, so scaling the
+    # target scales s_ff by the same factor.
+    from .scene import WATER_SURFACE_TENSION
+
+    if not (math.isfinite(scale) and scale > 0.0):
+        raise ValueError(f"s_ff_scale = {scale!r}; it must be a finite number > 0")
+    return WATER_SURFACE_TENSION * scale
+
+
+def measure_contact_angle(
+    *,
+    ratio: float,
+    h_over_dx: float = 4.0,
+    radius_over_dx: float = 10.0,
+    dx: float = REFERENCE_DX,
+    initial_angle: float | None = None,
+    schedule: RelaxationSchedule = RelaxationSchedule(),
+    device=None,
+    **overrides,
+) -> AnglePoint:
+    """Static contact angle of a sessile droplet (g = 0) on a flat wall at s_fs / s_ff = ``ratio``.
+
+    The droplet has the volume of a sphere of radius ``radius_over_dx`` dx and starts as a cap
+    of ``initial_angle`` (default the first-guess angle of the ratio, clipped to 25-155 degrees),
+    in a periodic box with room for it to spread to 1.4 times its initial footprint.
+    """
+    from .simulation import Simulation
+
+    if not (math.isfinite(ratio) and ratio >= 0.0):
+        raise ValueError(f"ratio = {ratio!r}; s_fs / s_ff must be a finite number >= 0")
+    h = h_over_dx * dx
+    V = 4.0 / 3.0 * math.pi * (radius_over_dx * dx) ** 3
+    theta0 = float(np.clip(first_guess_contact_angle(ratio), 25.0, 155.0)) if initial_angle is None else float(initial_angle)
+    Rc = cap_radius(V, theta0)
+    foot = Rc * math.sin(math.radians(theta0)) if theta0 < 90.0 else Rc
+    side = 2.8 * foot + 2.0 * h
+    depth_probe = max(2.0 * h, h + dx)
+    top = Rc * (1.0 - math.cos(math.radians(theta0)))
+    dom = lattice_domain(
+        dx, (0.0, 0.0, -depth_probe - 2.0 * dx), (side, side, max(top, 2.0 * radius_over_dx * dx) + 4.0 * h),
+        periodic=(True, True, False),
+    )
+    params = water_parameters(
+        dx,
+        h_over_dx=h_over_dx,
+        contact_angles=90.0,
+        gravity=0.0,
+        domain=dom,
+        relax_steps=schedule.relax_steps,
+        ramp_steps=schedule.ramp_steps,
+        relax_damping=schedule.relax_damping,
+        **overrides,
+    )
+    s = np.array(params.interaction)
+    s[0, 1] = s[1, 0] = ratio * s[0, 0]
+    params = params.replace(interaction=tuple(map(tuple, s)))
+    b = SceneBuilder(params)
+    nx, ny, _ = b.shape
+    b.add_wall(heightfield.flat(nx, ny, dx, periodic=True), depth=wall_depth(params))
+    b.add_droplet(x=0.5 * dom.size[0], y=0.5 * dom.size[1], volume_ul=V * 1e9, contact_angle=theta0)
+    scene = b.build("sessile", t_end=1.0)
+    sim = Simulation(scene.params, scene.particles, device=device)
+
+    # After relaxation the surface particles are pulled in to n ~ n0 (measured: n/n0 >= 0.97
+    # everywhere), so the number-density criterion finds no surface; use the centroid offset.
+    offset = 0.5 * analysis.centroid_offset_layer_depth(0.22, params.h)
+
+    def measure(snap):
+        surf = analysis.free_surface_mask(snap, params, method="centroid")
+        cap = analysis.contact_angle_cap_fit(snap, params, surface=surf, radius_offset=offset)
+        hr = analysis.contact_angle_height_radius(snap, params)
+        return cap.theta, cap.error, hr.theta
+
+    vals = np.array(_window(sim, schedule, measure))
+    N = scene.fluid_count
+    spread = float(vals[:, 0].std(ddof=1)) if len(vals) > 1 else 0.0
+    return AnglePoint(
+        ratio=float(ratio),
+        theta=float(vals[:, 0].mean()),
+        theta_error=float(math.hypot(spread, vals[:, 1].mean())),
+        theta_height_radius=float(vals[:, 2].mean()),
+        initial_angle=theta0,
+        equivalent_radius=(3.0 * N * dx**3 / (4.0 * math.pi)) ** (1.0 / 3.0),
+        count=int(N),
+        dx=dx,
+    )
+
+
+def calibrate(
+    *,
+    h_over_dx: float,
+    radii: Sequence[float] = (),
+    s_ff_scales: Sequence[float] = (1.0,),
+    ratios: Sequence[float] = (),
+    droplet_radius_over_dx: float = 10.0,
+    schedule: RelaxationSchedule = RelaxationSchedule(),
+    device=None,
+    progress: Callable[[str], None] | None = None,
+    **overrides,
+) -> CalibrationTable:
+    """Laplace points for every (radius / h, s_ff scale) and angle points for every ratio.
+
+    Args:
+        radii: Free-droplet radii in units of h (model.md: 6-20).
+        s_ff_scales: Multiples of the first-guess s_ff for water.
+        ratios: s_fs / s_ff values (model.md: 0.1-1.2).
+        droplet_radius_over_dx: Sessile droplet volume as an equivalent sphere radius [dx].
+    """
+    import warp as wp
+
+    dev = wp.get_device(device)
+    probe = water_parameters(REFERENCE_DX, h_over_dx=h_over_dx, gravity=0.0, **overrides)
+    table = CalibrationTable(
+        h_over_dx=float(h_over_dx),
+        options=probe.options(),
+        meta={
+            "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
+            "schedule": dataclasses.asdict(schedule),
+            "dx_m": REFERENCE_DX,
+            "sessile_equivalent_radius_dx": float(droplet_radius_over_dx),
+            "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+            "warpsph": _version(),
+            "sound_speed": "c_min (water_parameters)",
+        },
+    )
+    for r in radii:
+        for sc in s_ff_scales:
+            p = measure_laplace(radius_over_h=r, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=schedule, device=dev, **overrides)
+            table.laplace.append(p)
+            if progress:
+                progress(f"h/dx={h_over_dx:g} laplace R={r:g}h s_ff x{sc:g}: P={p.pressure:.4g}+-{p.pressure_error:.2g} Pa "
+                         f"sigma={p.sigma:.4g} N/m C={p.coefficient:.4g}")
+    for q in ratios:
+        a = measure_contact_angle(ratio=q, h_over_dx=h_over_dx, radius_over_dx=droplet_radius_over_dx,
+                                  schedule=schedule, device=dev, **overrides)
+        table.angles.append(a)
+        if progress:
+            progress(f"h/dx={h_over_dx:g} ratio={q:g}: theta={a.theta:.2f}+-{a.theta_error:.2f} deg "
+                     f"(2atan(H/a) {a.theta_height_radius:.2f})")
+    return table
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+# =============================================================================================
+# inverse maps
+# =============================================================================================
+
+
+def s_ff_for_sigma(table: CalibrationTable, sigma: float, *, dx: float, params: Parameters | None = None) -> float:
+    """s_ff [N] that gives surface tension ``sigma`` [N/m] on a lattice of spacing ``dx`` [m].
+
+    Piecewise-linear inverse interpolation of the table's s_ff(sigma_hat) points (sigma_hat =
+    sigma / (n0^2 h^5), see the module docstring); ValueError outside their range. With
+    ``params`` given, its model options are checked against the table's.
+    """
+    if params is not None:
+        table.check_options(params)
+    if not table.laplace:
+        raise ValueError("the calibration table has no Laplace points; run warpsph calibrate with --radii")
+    if not (math.isfinite(sigma) and sigma > 0.0):
+        raise ValueError(f"sigma = {sigma!r} N/m; it must be a finite number > 0")
+    norm = table.options.get("kernel_normalisation", "exact")
+    target = reduced_surface_tension(sigma, dx=dx, h_over_dx=table.h_over_dx, normalisation=norm)
+    sh = np.array([p.sigma_hat for p in table.laplace])
+    s = np.array([p.s_ff for p in table.laplace])
+    # several radii at one s_ff: average them (the Laplace fit's points share s_ff)
+    keys = np.unique(np.round(s, 12))
+    s_u = np.array([s[np.isclose(s, k, rtol=1e-9)].mean() for k in keys])
+    sh_u = np.array([sh[np.isclose(s, k, rtol=1e-9)].mean() for k in keys])
+    if len(s_u) == 1:
+        lo = hi = sh_u[0]
+        if math.isclose(target, lo, rel_tol=1e-9):
+            return float(s_u[0])
+        raise ValueError(
+            f"sigma = {sigma!r} N/m at dx = {dx!r} m is sigma_hat = {target:.4g} N; the table holds a single "
+            f"s_ff point (sigma_hat = {lo:.4g} N); use table.sigma_coefficient to extrapolate"
+        )
+    return float(_inverse(sh_u, s_u, target, "sigma_hat [N]", f"sigma = {sigma!r} N/m at dx = {dx!r} m"))
+
+
+def angle_for_ratio(table: CalibrationTable, ratio: float) -> float:
+    """theta [degrees] at s_fs / s_ff = ``ratio`` by linear interpolation (ValueError outside)."""
+    r, t = _angle_curve(table)
+    if not (r[0] - 1e-12 <= ratio <= r[-1] + 1e-12):
+        raise ValueError(f"ratio = {ratio!r} is outside the table's range [{r[0]:.4g}, {r[-1]:.4g}]")
+    return float(np.interp(ratio, r, t))
+
+
+def ratio_for_angle(table: CalibrationTable, theta: float) -> float:
+    """s_fs / s_ff that gives static contact angle ``theta`` [degrees] (inverse interpolation).
+
+    The measured theta(ratio) is made monotone (non-increasing, pooled adjacent violators)
+    first; ValueError outside the measured angle range.
+    """
+    r, t = _angle_curve(table)
+    return float(_inverse(t, r, float(theta), "theta [degrees]", f"theta = {theta!r} degrees"))
+
+
+def s_fs_for_angle(table: CalibrationTable, theta: float, s_ff: float, *, params: Parameters | None = None) -> float:
+    """s_fs [N] = ratio_for_angle(table, theta) * s_ff [N]."""
+    if params is not None:
+        table.check_options(params)
+    return ratio_for_angle(table, theta) * float(s_ff)
+
+
+def _angle_curve(table: CalibrationTable) -> tuple[np.ndarray, np.ndarray]:
+    if len(table.angles) < 2:
+        raise ValueError("the calibration table has fewer than 2 contact-angle points; run warpsph calibrate with --ratios")
+    pts = sorted((a.ratio, a.theta) for a in table.angles if math.isfinite(a.theta))
+    r = np.array([p[0] for p in pts])
+    t = _pool_decreasing(np.array([p[1] for p in pts]))
+    return r, t
+
+
+def _pool_decreasing(y: np.ndarray) -> np.ndarray:
+    """Least-squares non-increasing fit to y (pool adjacent violators)."""
+    blocks = [[float(v), 1] for v in y]
+    out: list[list[float]] = []
+    for b in blocks:
+        out.append(b)
+        while len(out) > 1 and out[-2][0] < out[-1][0]:
+            v2, n2 = out.pop()
+            v1, n1 = out.pop()
+            out.append([(v1 * n1 + v2 * n2) / (n1 + n2), n1 + n2])
+    return np.concatenate([np.full(int(n), v) for v, n in out])
+
+
+def _inverse(y: np.ndarray, x: np.ndarray, target: float, what: str, asked: str) -> float:
+    """x where the monotone piecewise-linear y(x) equals target; ties collapse to their mean x."""
+    if not math.isfinite(target):
+        raise ValueError(f"{asked}: not a finite value")
+    ys, xs = [], []
+    for v in np.unique(y):
+        ys.append(float(v))
+        xs.append(float(x[y == v].mean()))
+    ys_a, xs_a = np.array(ys), np.array(xs)
+    lo, hi = ys_a[0], ys_a[-1]
+    tol = 1e-12 * max(abs(lo), abs(hi), 1e-300)
+    if not (lo - tol <= target <= hi + tol):
+        raise ValueError(f"{asked} is {what} = {target:.6g}, outside the table's range [{lo:.6g}, {hi:.6g}]")
+    return float(np.interp(target, ys_a, xs_a))
+
+
+# =============================================================================================
+# plot
+# =============================================================================================
+
+
+def plot_tables(tables: Sequence[CalibrationTable], path: str | Path) -> Path:
+    """theta(s_fs / s_ff) per h/dx with the Young-Dupre first guess, and C per Laplace point."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    q = np.linspace(0.0, 1.0, 200)
+    a1.plot(q, [first_guess_contact_angle(v) for v in q], "k--", lw=1, label="Young-Dupre: cos theta = 2 s_fs/s_ff - 1")
+    for t in tables:
+        if t.angles:
+            r = [a.ratio for a in t.angles]
+            a1.errorbar(r, [a.theta for a in t.angles], yerr=[a.theta_error for a in t.angles], marker="o",
+                        capsize=3, label=f"h/dx = {t.h_over_dx:g} (cap fit)")
+    a1.set_xlabel("s_fs / s_ff [-]")
+    a1.set_ylabel("static contact angle theta [degrees]")
+    a1.set_ylim(0, 180)
+    a1.legend(fontsize=8)
+    a1.set_title("Sessile droplets, g = 0")
+    for t in tables:
+        if t.laplace:
+            a2.errorbar([p.radius / (t.h_over_dx * p.dx) for p in t.laplace], [p.coefficient for p in t.laplace],
+                        yerr=[abs(p.coefficient) * p.pressure_error / abs(p.pressure) if p.pressure else 0.0 for p in t.laplace],
+                        marker="s", ls="none", capsize=3, label=f"h/dx = {t.h_over_dx:g}")
+    a2.axhline(0.0424, color="k", ls="--", lw=1, label="Kirkwood-Buff 0.0424")
+    a2.axhline(0.0424 / 3.0, color="gray", ls=":", lw=1, label="first guess 0.0424 / 3")
+    a2.set_xlabel("droplet radius R / h [-]")
+    a2.set_ylabel("C = sigma / (s_ff n0^2 h^5) [-]")
+    a2.set_title("Laplace test, g = 0")
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
