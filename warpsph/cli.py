@@ -1,9 +1,13 @@
-"""The ``warpsph`` command: ``warpsph run SCENE.py [options]`` and ``warpsph info``.
+"""The ``warpsph`` command: ``warpsph run SCENE.py [options]``, ``warpsph calibrate`` and ``warpsph info``.
 
 ``warpsph run`` loads the scene script from its file, calls its ``build(resolution=...)`` and
 runs the scene with :func:`warpsph.runner.run_scene` (the same path a scene script's own
 ``main_for_scene`` takes). Exit status: 0 done, 1 the simulation blew up (the frames written
 before are kept and readable), 2 bad arguments, scene file, output directory or checkpoint.
+
+``warpsph calibrate`` measures sigma(s_ff) (Laplace test) and theta(s_fs / s_ff) (sessile
+droplets) per h/dx with :mod:`warpsph.calibration` and writes ``calibration_hdx{H}.json`` per
+h/dx and ``calibration.png`` (needs matplotlib) into ``--out``.
 """
 
 from __future__ import annotations
@@ -69,6 +73,53 @@ def _info() -> int:
     return 0
 
 
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: give comma-separated numbers, e.g. 0.1,0.5,0.9") from None
+
+
+def _calibrate(args: argparse.Namespace) -> int:
+    import warp as wp
+
+    from .calibration import RelaxationSchedule, calibrate, plot_tables
+
+    _quiet_warp()
+    wp.init()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    if args.quick:
+        # CPU-sized: small droplets, short relaxation (minutes on a laptop; not the model.md sizes)
+        schedule = RelaxationSchedule(relax_steps=600, relax_damping=0.02, ramp_steps=150, measure_steps=150, samples=4)
+        radii = args.radii if args.radii is not None else [2.5]
+        ratios = args.ratios if args.ratios is not None else [0.2, 0.5, 0.8]
+        hdx = args.h_over_dx if args.h_over_dx is not None else [3.0]
+        drop = args.droplet_radius if args.droplet_radius is not None else 8.0
+    else:
+        schedule = RelaxationSchedule(relax_steps=args.relax_steps, relax_damping=args.relax_damping)
+        radii = args.radii if args.radii is not None else [6.0, 10.0, 14.0, 20.0]
+        ratios = args.ratios if args.ratios is not None else [0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.95, 1.1]
+        hdx = args.h_over_dx if args.h_over_dx is not None else [3.0, 4.0, 5.0]
+        drop = args.droplet_radius if args.droplet_radius is not None else 32.0
+    tables = []
+    try:
+        for h in hdx:
+            t = calibrate(h_over_dx=h, radii=radii, ratios=ratios, droplet_radius_over_dx=drop, schedule=schedule,
+                          device=args.device, progress=print)
+            path = t.save(out / f"calibration_hdx{h:g}.json")
+            print(f"wrote {path}  (C = {t.sigma_coefficient:.4g} +- {t.sigma_coefficient_scatter:.2g})")
+            tables.append(t)
+    except ValueError as e:
+        print(f"warpsph calibrate: error: {e}", file=sys.stderr)
+        return 2
+    try:
+        print(f"wrote {plot_tables(tables, out / 'calibration.png')}")
+    except ImportError:
+        print("matplotlib is not installed: no plot (pip install matplotlib)", file=sys.stderr)
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``warpsph`` console script."""
     parser = argparse.ArgumentParser(prog="warpsph", description="Pairwise-force SPH on NVIDIA Warp.")
@@ -77,9 +128,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     run.add_argument("scene", help="path of the scene script; it must define build(resolution=1.0, **options)")
     _add_run_arguments(run)
     sub.add_parser("info", help="versions and devices")
+    cal = sub.add_parser(
+        "calibrate",
+        help="measure sigma(s_ff) and theta(s_fs/s_ff) tables",
+        description="Laplace test and sessile droplets (model.md sec. 8); one JSON table per h/dx and a plot.",
+    )
+    cal.add_argument("--out", default="calibration", help="output directory (default: calibration)")
+    cal.add_argument("--device", default=None, help="Warp device (cpu, cuda, cuda:1); Warp's default if omitted")
+    cal.add_argument("--h-over-dx", type=_floats, default=None, help="comma-separated h/dx values (default 3,4,5)")
+    cal.add_argument("--ratios", type=_floats, default=None, help="comma-separated s_fs/s_ff values (default 0.1..1.1)")
+    cal.add_argument("--radii", type=_floats, default=None, help="comma-separated Laplace radii R/h (default 6,10,14,20)")
+    cal.add_argument("--droplet-radius", type=float, default=None, help="sessile droplet equivalent radius [dx] (default 32)")
+    cal.add_argument("--relax-steps", type=int, default=1500, help="damped relaxation steps (default 1500)")
+    cal.add_argument("--relax-damping", type=float, default=0.02, help="velocity fraction removed per relaxation step")
+    cal.add_argument("--quick", action="store_true", help="CPU-sized: small droplets, short relaxation (minutes)")
     args = parser.parse_args(argv)
     if args.command == "info":
         return _info()
+    if args.command == "calibrate":
+        return _calibrate(args)
     try:
         build = load_scene_build(args.scene)
     except ValueError as e:

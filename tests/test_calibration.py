@@ -1,0 +1,127 @@
+"""Calibration tables: JSON round trip, inverse maps, and one tiny real Laplace measurement."""
+
+import math
+
+import numpy as np
+import pytest
+
+from warpsph.calibration import (
+    AnglePoint,
+    CalibrationTable,
+    LaplacePoint,
+    RelaxationSchedule,
+    angle_for_ratio,
+    measure_laplace,
+    ratio_for_angle,
+    reduced_surface_tension,
+    s_ff_for_sigma,
+    s_fs_for_angle,
+)
+from warpsph.scene import first_guess_contact_angle, water_parameters
+
+DX = 1.0e-4
+C = 0.0031  # a made-up sigma coefficient for the synthetic tables
+
+
+def _laplace_point(s_ff: float, r_over_h: float = 3.0) -> LaplacePoint:
+    sh = C * s_ff
+    n0h5 = reduced_surface_tension(1.0, dx=DX, h_over_dx=3.0)  # sigma_hat of sigma = 1 N/m
+    sigma = sh / n0h5
+    R = r_over_h * 3.0 * DX
+    return LaplacePoint(s_ff, r_over_h, R, 2 * sigma / R, 0.1, 5e3, -5e3, sigma, sh, C, 3000, 300, R / 2, DX)
+
+
+def _angle_point(ratio: float, theta: float) -> AnglePoint:
+    return AnglePoint(ratio, theta, 0.5, theta + 1.0, 90.0, 10 * DX, 4189, DX)
+
+
+def _table() -> CalibrationTable:
+    opts = water_parameters(DX, h_over_dx=3.0, gravity=0.0).options()
+    ratios = [0.1, 0.3, 0.5, 0.7, 0.9]
+    return CalibrationTable(
+        h_over_dx=3.0,
+        options=opts,
+        laplace=[_laplace_point(s) for s in (1e-6, 2e-6, 4e-6)],
+        angles=[_angle_point(r, first_guess_contact_angle(r)) for r in ratios],
+        meta={"device": "cpu", "note": math.nan},
+    )
+
+
+def test_table_json_round_trip(tmp_path):
+    t = _table()
+    path = t.save(tmp_path / "t.json")
+    u = CalibrationTable.load(path)
+    assert u.h_over_dx == t.h_over_dx
+    assert u.options == t.options
+    assert u.options["wall_pressure"] == "summation"  # what the scene builders use
+    assert u.laplace == t.laplace
+    assert u.angles == t.angles
+    assert u.meta["device"] == "cpu"
+    assert u.sigma_coefficient == pytest.approx(C, rel=1e-12)
+    assert u.sigma_coefficient_scatter == pytest.approx(0.0, abs=1e-15)
+
+
+def test_ratio_for_angle_inverts_the_table_exactly():
+    t = _table()
+    for a in t.angles:
+        assert ratio_for_angle(t, a.theta) == pytest.approx(a.ratio, abs=1e-12)
+        assert angle_for_ratio(t, a.ratio) == pytest.approx(a.theta, abs=1e-12)
+    # linear between nodes: halfway in theta between ratios 0.3 and 0.5
+    t3, t5 = first_guess_contact_angle(0.3), first_guess_contact_angle(0.5)
+    assert ratio_for_angle(t, 0.5 * (t3 + t5)) == pytest.approx(0.4, abs=1e-12)
+    assert s_fs_for_angle(t, 90.0, 2e-6) == pytest.approx(1e-6, rel=1e-12)
+
+
+def test_angle_out_of_range_is_an_error():
+    t = _table()
+    hi = first_guess_contact_angle(0.1)  # 143.1 degrees
+    with pytest.raises(ValueError, match="outside the table's range"):
+        ratio_for_angle(t, hi + 1.0)
+    with pytest.raises(ValueError, match="outside the table's range"):
+        ratio_for_angle(t, 10.0)
+    with pytest.raises(ValueError, match="outside the table's range"):
+        angle_for_ratio(t, 1.2)
+
+
+def test_non_monotone_angles_are_pooled():
+    t = _table()
+    t.angles = [_angle_point(0.1, 140.0), _angle_point(0.3, 100.0), _angle_point(0.5, 104.0), _angle_point(0.7, 60.0)]
+    # 100 and 104 violate theta decreasing in ratio; pooled to 102 at both, the tie maps to ratio 0.4
+    assert ratio_for_angle(t, 102.0) == pytest.approx(0.4, abs=1e-12)
+    assert ratio_for_angle(t, 81.0) == pytest.approx(0.4 + 0.3 * 21.0 / 42.0, abs=1e-12)
+
+
+def test_s_ff_for_sigma_inverts_and_transfers_across_dx():
+    t = _table()
+    for p in t.laplace:
+        assert s_ff_for_sigma(t, p.sigma, dx=DX) == pytest.approx(p.s_ff, rel=1e-12)
+    # the same sigma_hat at half the spacing needs twice the sigma (sigma_hat ~ sigma dx)
+    p = t.laplace[1]
+    assert s_ff_for_sigma(t, 2.0 * p.sigma, dx=0.5 * DX) == pytest.approx(p.s_ff, rel=1e-9)
+    with pytest.raises(ValueError, match="outside the table's range"):
+        s_ff_for_sigma(t, 10.0 * t.laplace[-1].sigma, dx=DX)
+    with pytest.raises(ValueError, match="outside the table's range"):
+        s_ff_for_sigma(t, 0.1 * t.laplace[0].sigma, dx=DX)
+
+
+def test_options_are_checked():
+    t = _table()
+    other = water_parameters(DX, h_over_dx=4.0, gravity=0.0)
+    with pytest.raises(ValueError, match="other model options"):
+        s_ff_for_sigma(t, t.laplace[0].sigma, dx=DX, params=other)
+    s_ff_for_sigma(t, t.laplace[0].sigma, dx=DX, params=water_parameters(DX, h_over_dx=3.0, gravity=0.0))
+
+
+def test_laplace_excess_pressure_is_positive_and_grows_with_s_ff():
+    # R = 2 h at h = 3 dx (~900 particles), a short relaxation: the numbers below were measured
+    # with exactly this schedule on CPU (see validation/REPORT.md for the full-size-on-CPU values).
+    sch = RelaxationSchedule(relax_steps=400, relax_damping=0.02, ramp_steps=150, measure_steps=100, samples=4)
+    p1 = measure_laplace(radius_over_h=2.0, h_over_dx=3.0, s_ff_scale=1.0, schedule=sch, device="cpu")
+    p2 = measure_laplace(radius_over_h=2.0, h_over_dx=3.0, s_ff_scale=2.0, schedule=sch, device="cpu")
+    assert p1.pressure > 0.0 and p2.pressure > 0.0
+    # same dimensionless dynamics (c ~ sqrt(s_ff)): twice s_ff, about twice the Laplace pressure
+    assert 1.5 < p2.pressure / p1.pressure < 2.5
+    # and the pair virial is the cohesion: it nearly cancels the EOS part
+    assert p1.pair_virial < 0.0 < p1.eos
+    assert abs(p1.pressure) < 0.05 * p1.eos
+    assert 0.0 < p1.coefficient < 0.0424
