@@ -121,6 +121,7 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=50, help="timed steps")
     ap.add_argument("--grid-only", action="store_true", help="also time the force pass scanning the grid (no neighbour list)")
     ap.add_argument("--cell-ratios", type=float, nargs="*", default=[], help="also time these grid cell widths / h")
+    ap.add_argument("--skins", type=float, nargs="*", default=[], help="also time these Verlet skins (fraction of h)")
     args = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
@@ -145,6 +146,11 @@ def main(argv=None):
             g = ws.Simulation(params.replace(neighbour_capacity=0), ps, device=dev)
             g.restore(sim.snapshot(order="device"))
             rows.insert(1, ("warpsph-grid", time_warpsph(g, args.steps)))
+            del g
+        for skin in args.skins:
+            g = ws.Simulation(params.replace(neighbour_skin=skin), ps, device=dev)
+            g.restore(sim.snapshot(order="device"))
+            rows.insert(1, (f"skin={skin:g}h", time_warpsph(g, args.steps)))
             del g
         for ratio in args.cell_ratios:
             g = ws.Simulation(params, ps, device=dev, cell_ratio=ratio)

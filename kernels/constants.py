@@ -33,7 +33,11 @@ class SPHConstants:
         lower, upper: domain box [m]; box = upper - lower.
         periodic: per axis 1 if periodic.
         inv_cell: per-axis inverse hash-grid cell width [1/m] (see ``neighbours``).
-        query_radius: hash-grid query radius in grid coordinates, max_a(h inv_cell_a) <= 1.
+        query_radius: hash-grid query radius in grid coordinates, max_a(h inv_cell_a).
+        list_radius: neighbour-list radius r_l = h (1 + skin) [m].
+        list_query_radius: query radius for r_l in grid coordinates.
+        skin_half: skin h / 2 [m]: a displacement beyond it since the last list build forces a
+            rebuild (0: the list is rebuilt every step anyway).
     """
 
     h: float
@@ -56,3 +60,6 @@ class SPHConstants:
     periodic: wp.vec3i
     inv_cell: wp.vec3
     query_radius: float
+    list_radius: float
+    list_query_radius: float
+    skin_half: float

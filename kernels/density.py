@@ -47,8 +47,8 @@ def compute_density(
     pressure_term: wp.array[float],
     wall_in_use: wp.array[wp.int32],
 ):
-    """n_i, P_i, P_i / n_i^2 (what the pressure term reads) and the neighbour list of every fluid
-    particle. Under WALL_SUMMATION it also flags each solid neighbour in ``wall_in_use`` (every
+    """n_i, P_i and P_i / n_i^2 (what the pressure term reads) of every fluid particle, summed over
+    its neighbour list (or the grid, if the list overflowed). Under WALL_SUMMATION it also flags each solid neighbour in ``wall_in_use`` (every
     writer writes 1), so :func:`compute_wall_density` visits only the wall the fluid touches.
     Solids get n = P = 0 here.
     """
@@ -58,43 +58,30 @@ def compute_density(
         number_density[i] = 0.0
         pressure[i] = 0.0
         pressure_term[i] = 0.0
-        neighbour_count[i] = 0
         return
     x = positions[i]
     h2 = c.h * c.h
-    capacity = neighbours.shape[0]
     mark_walls = c.wall_pressure == WALL_SUMMATION
     n = quintic_w(0.0, c.h, c.kernel_a)
-    count = int(0)
-    if capacity > 0:
-        # scan the grid for the list only (on a GPU the kernel evaluation inside this divergent
-        # loop would be paid at every candidate), then sum W over the list
-        for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
-            if j != i:
-                d = minimum_image(x - positions[j], c.box, c.periodic)
-                if wp.dot(d, d) < h2:
-                    if count < capacity:
-                        neighbours[count, i] = j
-                    count += 1
-    if capacity > 0 and count <= capacity:
+    count = neighbour_count[i]
+    if count <= neighbours.shape[0]:
         for k in range(count):
             j = neighbours[k, i]
             d = minimum_image(x - positions[j], c.box, c.periodic)
-            n += quintic_w(wp.sqrt(wp.dot(d, d)), c.h, c.kernel_a)
-            if mark_walls and type_is_fluid[types[j]] == 0:
-                wall_in_use[j] = 1
+            r2 = wp.dot(d, d)
+            n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)  # zero beyond h (listed up to r_l)
+            if mark_walls and r2 < h2:
+                if type_is_fluid[types[j]] == 0:
+                    wall_in_use[j] = 1
     else:
-        count = int(0)
         for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
             if j != i:
                 d = minimum_image(x - positions[j], c.box, c.periodic)
                 r2 = wp.dot(d, d)
                 if r2 < h2:
                     n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
-                    count += 1
                     if mark_walls and type_is_fluid[types[j]] == 0:
                         wall_in_use[j] = 1
-    neighbour_count[i] = count
     number_density[i] = n
     p = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
     pressure[i] = p

@@ -14,7 +14,7 @@ first step in which they happen and the smallest particle id, for the host to re
 import warp as wp
 
 from .constants import SPHConstants
-from .neighbours import wrap_periodic
+from .neighbours import minimum_image, wrap_periodic
 
 __all__ = [
     "ERROR_NONE",
@@ -48,10 +48,14 @@ def kick_drift(
     step: wp.array[wp.int32],
     positions: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
+    reference_positions: wp.array[wp.vec3],
+    rebuild_list: wp.array[wp.int32],
     error_step: wp.array[wp.int32],
     error_key: wp.array[wp.int32],
 ):
-    """v += dt/2 a; x += dt v, folded into the box along periodic axes; blow-up check."""
+    """v += dt/2 a; x += dt v, folded into the box along periodic axes; blow-up check; and the
+    Verlet-list test: a displacement beyond skin h / 2 since the last list build raises
+    ``rebuild_list`` (every writer writes 1)."""
     i = wp.tid()
     if type_is_fluid[types[i]] == 0:
         return
@@ -60,6 +64,10 @@ def kick_drift(
     x = wrap_periodic(positions[i] + h * v, c.lower, c.upper, c.periodic)
     velocities[i] = v
     positions[i] = x
+    if c.skin_half > 0.0:
+        moved = minimum_image(x - reference_positions[i], c.box, c.periodic)
+        if wp.dot(moved, moved) > c.skin_half * c.skin_half:
+            rebuild_list[0] = 1
     code = ERROR_NONE
     if not (_is_finite3(x) and _is_finite3(v)):
         code = ERROR_NOT_FINITE

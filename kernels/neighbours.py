@@ -8,16 +8,22 @@ along a closed axis w = h. In grid coordinates the cells are unit cubes, and a q
 max_a(h / w_a) <= 1 visits every cell a neighbour within h can be in, across periodic faces
 too. Every pair term then uses the minimum-image separation of the real positions.
 
-Neighbour list (JAX-MD style, fixed capacity). The density pass, which must scan the grid
-anyway, records each particle's neighbours (within h, self excluded) in a [capacity, N] array
-(column-major, so a warp's reads coalesce) and their true count. The force pass walks the list;
-a particle whose count exceeds the capacity falls back to scanning the grid itself, so an
-overflow costs speed, never correctness, and needs no host check inside the step loop.
+Neighbour list (JAX-MD style, fixed capacity). Each fluid particle's neighbours within the
+list radius r_l = h (1 + skin) (self excluded) go into a [capacity, N] array (slot-major on CUDA,
+so a warp's reads coalesce) with their true count; the density and force passes walk it. With
+skin = 0 the list is rebuilt every step. With a skin it is rebuilt only when some particle has
+moved more than skin h / 2 since the last build (a Verlet list: no pair can then have come
+within h unlisted); the drift kernel raises the flag and the rebuild is a conditional graph
+node. A particle whose count exceeds the capacity falls back to scanning the grid (rebuilt
+every step, it is cheap), so an overflow costs speed, never correctness, and needs no host
+check inside the step loop.
 """
 
 import warp as wp
 
-__all__ = ["minimum_image", "wrap_periodic", "grid_coordinates"]
+from .constants import SPHConstants
+
+__all__ = ["minimum_image", "wrap_periodic", "grid_coordinates", "build_neighbour_list", "set_flag"]
 
 
 @wp.func
@@ -65,3 +71,41 @@ def grid_coordinates(
     """u_i = (x_i - lower) / w, per axis (unit hash-grid cells)."""
     i = wp.tid()
     grid_points[i] = wp.cw_mul(positions[i] - lower, inv_cell)
+
+
+@wp.kernel
+def build_neighbour_list(
+    grid: wp.uint64,
+    c: SPHConstants,
+    positions: wp.array[wp.vec3],
+    grid_points: wp.array[wp.vec3],
+    types: wp.array[wp.int32],
+    type_is_fluid: wp.array[wp.int32],
+    neighbours: wp.array2d[wp.int32],
+    neighbour_count: wp.array[wp.int32],
+    reference_positions: wp.array[wp.vec3],
+):
+    """List of every fluid particle's neighbours within r_l (self excluded), their count, and the
+    positions the list was built at (for the skin test). Solids get an empty list."""
+    i = wp.tid()
+    if type_is_fluid[types[i]] == 0:
+        neighbour_count[i] = 0
+        return
+    x = positions[i]
+    r2_list = c.list_radius * c.list_radius
+    capacity = neighbours.shape[0]
+    count = int(0)
+    for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
+        if j != i:
+            d = minimum_image(x - positions[j], c.box, c.periodic)
+            if wp.dot(d, d) < r2_list:
+                if count < capacity:
+                    neighbours[count, i] = j
+                count += 1
+    neighbour_count[i] = count
+    reference_positions[i] = x
+
+
+@wp.kernel
+def set_flag(flag: wp.array[wp.int32], value: int):
+    flag[0] = value

@@ -35,7 +35,7 @@ def build(resolution: float = 1.0, **options) -> Scene:
     h = o["h_over_dx"] * dx
     domain = lattice_domain(
         dx,
-        (0.0, 0.0, -h - 3.0 * dx),
+        (0.0, 0.0, -2.0 * h - 2.0 * dx),
         (o["length"], o["width"], o["thickness"] + 12.0 * h),
         periodic=(True, True, False),
     )

@@ -63,7 +63,7 @@ def build(resolution: float = 1.0, **options) -> Scene:
         seed=o["seed"] + 1,
     )
     local = heightfield.aperture_field(lower, upper)
-    depth = h + dx
+    depth = 2.0 * h  # wall_depth() of own-summation walls
     domain = lattice_domain(
         dx,
         (0.0, 0.0, lower.min - depth - 2.0 * dx),

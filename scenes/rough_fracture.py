@@ -62,7 +62,7 @@ def build(resolution: float = 1.0, **options) -> Scene:
         seed=o["seed"],
     )
     height = R * (1.0 - math.cos(math.radians(theta)))
-    depth = h + dx
+    depth = 2.0 * h  # wall_depth() of own-summation walls
     domain = lattice_domain(
         dx,
         (0.0, 0.0, surface.min - depth - 2.0 * dx),

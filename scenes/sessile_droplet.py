@@ -43,7 +43,7 @@ def build(resolution: float = 1.0, **options) -> Scene:
     h = o["h_over_dx"] * dx
     side = 2.0 * footprint + 6.0 * h  # periodic: the droplet stays clear of its images
     height = R * (1.0 - math.cos(math.radians(theta)))
-    depth = h + dx
+    depth = 2.0 * h  # wall_depth() of own-summation walls
     domain = lattice_domain(
         dx, (0.0, 0.0, -depth - 2.0 * dx), (side, side, height + max(R, 10.0 * h)), periodic=(True, True, False)
     )

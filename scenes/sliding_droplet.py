@@ -45,7 +45,7 @@ def build(resolution: float = 1.0, **options) -> Scene:
     length = max(o["length"] * 2.0 * footprint, 2.0 * footprint) + 6.0 * h
     height = R * (1.0 - math.cos(math.radians(theta)))
     domain = lattice_domain(
-        dx, (0.0, 0.0, -h - 3.0 * dx), (length, width, height + max(R, 10.0 * h)), periodic=(True, True, False)
+        dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (length, width, height + max(R, 10.0 * h)), periodic=(True, True, False)
     )
     params = water_parameters(
         dx, h_over_dx=o["h_over_dx"], contact_angles=theta, inclination=o["inclination"], domain=domain

@@ -181,16 +181,20 @@ def test_film_at_rest_on_wall_stays_calm(device):
     assert 995.0 < sim.diagnostics().density_min
 
 
-def test_restore_continues_bit_for_bit(device):
-    """N steps + snapshot (device order) + restore + N steps == 2N steps, exactly."""
+@pytest.mark.parametrize("skin", [0.0, 0.15])
+def test_restore_continues_bit_for_bit(device, skin):
+    """2N steps in two frames == N steps + snapshot (device order) + restore + N steps, exactly.
+
+    With a Verlet skin the list is rebuilt at every frame boundary, which is what makes it exact.
+    """
     x = lattice_ball(4.5 * DX, DX)
     p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((5e-7,),),
-                      gravity=(0, 0, -9.81), ramp_steps=20, reorder_interval=7)
+                      gravity=(0, 0, -9.81), ramp_steps=20, reorder_interval=7, neighbour_skin=skin)
     p = p.replace(sound_speed=p.min_sound_speed())
     ps = ws.ParticleSet()
     ps.add(x, type=0)
     ref = ws.Simulation(p, ps, device=device)
-    ref.run(steps=60)
+    ref.run(steps=60, frames=2, callback=lambda sim, k: None)
     a = ws.Simulation(p, ps, device=device)
     a.run(steps=30)
     b = ws.Simulation(p, ps, device=device)
@@ -202,3 +206,21 @@ def test_restore_continues_bit_for_bit(device):
     assert r.time == s.time and r.step == s.step
     # and the run did move
     assert np.abs(r.velocities).max() > 1e-3
+
+
+def test_verlet_skin_gives_the_same_dynamics(device):
+    """A skin only changes when the list is rebuilt: 100 steps agree with skin 0 to round-off."""
+    x = lattice_ball(5 * DX, DX)
+    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((5e-7,),),
+                      gravity=(0, 0, -9.81), ramp_steps=20, relax_steps=30)
+    p = p.replace(sound_speed=p.min_sound_speed())
+    ps = ws.ParticleSet()
+    ps.add(x, type=0)
+    out = []
+    for skin in (0.0, 0.2):
+        sim = ws.Simulation(p.replace(neighbour_skin=skin), ps, device=device)
+        sim.run(steps=100)
+        out.append(sim.snapshot())
+    a, b = out
+    assert np.abs(a.positions - b.positions).max() < 1e-5 * 5 * DX
+    assert np.abs(a.velocities - b.velocities).max() < 1e-4 * np.abs(a.velocities).max()

@@ -149,7 +149,7 @@ def test_droplet_volume_from_count_within_2_percent(volume, theta):
 
 def test_droplet_by_radius_and_free_sphere():
     b = make_builder(n=48)
-    b.add_wall(hf.flat(4, 4, DX, height=-1e-3))
+    b.add_wall(hf.flat(4, 4, DX, height=-0.9e-3))
     N = b.add_droplet(x=24 * DX, y=24 * DX, radius=8 * DX, z=1e-3)
     assert abs(N * DX**3 / (4 / 3 * math.pi * (8 * DX) ** 3) - 1) < 0.02
     scene = b.build("sphere", t_end=1e-3)

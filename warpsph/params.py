@@ -219,6 +219,11 @@ class Parameters:
         neighbour_capacity: Neighbour-list slots per particle (``None``: 25 % above the lattice count;
             0: no list, the force pass scans the grid too); particles with more neighbours than
             slots fall back to a grid scan (slower, still exact).
+        neighbour_skin: Verlet skin as a fraction of h: the list holds neighbours within
+            h (1 + skin) and is rebuilt only when a particle has moved skin h / 2 since the last
+            build (0: rebuilt every step). :meth:`Simulation.run` rebuilds it at every frame
+            boundary, so a run resumed from a frame continues bit for bit. 0.1 cut the CPU step
+            time by a quarter at h = 4 dx (benchmarks/throughput.py).
     """
 
     dx: float
@@ -245,6 +250,7 @@ class Parameters:
     reorder_interval: int = 25
     max_speed_hint: float | None = None
     neighbour_capacity: int | None = None
+    neighbour_skin: float = 0.1
 
     def __post_init__(self):
         _check_positive("dx (lattice spacing)", self.dx, "m")
@@ -297,6 +303,8 @@ class Parameters:
             int(self.neighbour_capacity) != self.neighbour_capacity or self.neighbour_capacity < 0
         ):
             raise ValueError(f"neighbour_capacity = {self.neighbour_capacity!r}; it must be an integer >= 0")
+        if not (math.isfinite(self.neighbour_skin) and 0.0 <= self.neighbour_skin <= 0.5):
+            raise ValueError(f"neighbour_skin = {self.neighbour_skin!r}; the Verlet skin must be in [0, 0.5] (fraction of h)")
         if not 0.0 < self.viscosity_eps <= 1.0:
             raise ValueError(f"viscosity_eps = {self.viscosity_eps!r}; it must be in (0, 1]")
         if self.domain is not None and not isinstance(self.domain, Domain):

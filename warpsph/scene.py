@@ -197,7 +197,7 @@ def water_parameters(
     inclination: float = 0.0,
     domain: Domain | None = None,
     max_speed: float | None = None,
-    relax_steps: int = 400,
+    relax_steps: int = 1500,
     ramp_steps: int = 200,
     **overrides: Any,
 ) -> Parameters:
@@ -240,6 +240,9 @@ def water_parameters(
     # 2000-step relaxation, sinking into the wall; with summation it stayed below 0.08 m/s
     # (tests/test_physics.py::test_film_at_rest_on_wall_stays_calm).
     overrides.setdefault("wall_pressure", WallPressure.SUMMATION)
+    # a long, gentle relaxation: with 400 steps at 5 % damping a wetting film still moved at
+    # 0.3-0.5 m/s afterwards; 1500 steps at 2 % left it below 0.07 m/s (CPU, h = 3 dx)
+    overrides.setdefault("relax_damping", 0.02)
     h = h_over_dx * dx
     normalisation = KernelNormalisation(overrides.get("kernel_normalisation", KernelNormalisation.EXACT))
     s_ff = first_guess_s_ff(sigma, dx=dx, h=h, normalisation=normalisation)

@@ -169,8 +169,16 @@ class Simulation:
             return
         graph = self._graphs.get(reorder)
         if graph is None:
-            with wp.ScopedCapture(device=self.device) as cap:
-                self.solver.step(self.state, reorder=reorder)
+            try:
+                with wp.ScopedCapture(device=self.device) as cap:
+                    self.solver.step(self.state, reorder=reorder)
+            except Exception as e:  # conditional graph nodes need CUDA >= 12.4 drivers
+                if not self.solver.conditional_rebuild or self.params.neighbour_skin == 0.0:
+                    raise
+                log.warning("no conditional graph nodes here (%s); the neighbour list is rebuilt every step", e)
+                self.solver.conditional_rebuild = False
+                with wp.ScopedCapture(device=self.device) as cap:
+                    self.solver.step(self.state, reorder=reorder)
             graph = self._graphs[reorder] = cap.graph
         wp.capture_launch(graph)
 
@@ -210,6 +218,9 @@ class Simulation:
         start_step = self._step_count
         t0 = self.time
         for k in range(1, pieces + 1):
+            # a fresh neighbour list at every frame boundary: a run resumed from a frame's
+            # checkpoint then sums its pairs in the same order as the uninterrupted run
+            self.solver.rebuild_list.fill_(1)
             if steps is not None:
                 target = start_step + (int(steps) * k) // pieces
                 self._advance_steps(target - self._step_count)
@@ -348,6 +359,7 @@ class Simulation:
             a.fill_(_NO_STEP)
         saved_dt = np.float32(snap.dt)
         self._graphs.clear()  # recapture after this eager pass, in case buffers moved
+        self.solver.rebuild_list.fill_(1)
         self.solver.compute_forces(st)
         acc = getattr(snap, "accelerations", None)
         if acc is None:

@@ -61,10 +61,11 @@ def grid_dimensions(domain: Domain, h: float) -> tuple[int, int, int]:
 
 
 def neighbour_capacity(params: Parameters) -> int:
-    """Neighbour-list slots per particle: 25 % above a lattice's count within h, plus 16."""
+    """Neighbour-list slots per particle: 25 % above a lattice's count within h (1 + skin), plus 16."""
     if params.neighbour_capacity is not None:
         return int(params.neighbour_capacity)
-    return int(math.ceil(1.25 * 4.0 / 3.0 * math.pi * (params.h / params.dx) ** 3)) + 16
+    r = params.h * (1.0 + params.neighbour_skin) / params.dx
+    return int(math.ceil(1.25 * 4.0 / 3.0 * math.pi * r**3)) + 16
 
 
 class PairwiseForceSolver:
@@ -112,6 +113,9 @@ class PairwiseForceSolver:
         dims, widths = grid_layout(domain, h * cell_ratio)
         c.inv_cell = wp.vec3(*[1.0 / w for w in widths])
         c.query_radius = max(h / w for w in widths)
+        c.list_radius = h * (1.0 + p.neighbour_skin)
+        c.list_query_radius = max(c.list_radius / w for w in widths)
+        c.skin_half = 0.5 * p.neighbour_skin * h
         self.constants = c
 
         dev = self.device
@@ -147,6 +151,11 @@ class PairwiseForceSolver:
         self.acceleration_norm = wp.zeros(n, dtype=float, device=dev)
         self.pressure_term = wp.zeros(n, dtype=float, device=dev)
         self.wall_in_use = wp.zeros(n, dtype=wp.int32, device=dev)
+        self.reference_positions = wp.zeros(n, dtype=wp.vec3, device=dev)
+        self.rebuild_list = wp.ones(1, dtype=wp.int32, device=dev)
+        # rebuild the list only when rebuild_list is set (a conditional graph node on CUDA);
+        # False rebuilds it every step, as with no skin
+        self.conditional_rebuild = True
         # chain of block maxima: n -> ceil(n / B) -> ... -> 1 (the last is max |a|)
         self._max_levels = []
         size = n
@@ -165,13 +174,27 @@ class PairwiseForceSolver:
     # -- passes ------------------------------------------------------------------------------
 
     def compute_forces(self, state: State):
-        """Rebuild the neighbour grid, then n, P (sec. 2-3) and a (sec. 4-5) at the current positions."""
+        """Rebuild the grid and the neighbour list, then n, P (sec. 2-3) and a (sec. 4-5)."""
         self.build_grid(state)
+        self.build_neighbour_list(state)
         self.compute_density(state)
         self.compute_acceleration(state)
 
+    def build_neighbour_list(self, state: State):
+        """Neighbours within h (1 + skin) of every fluid particle; needs a current grid."""
+        wp.launch(
+            K.neighbours.build_neighbour_list,
+            dim=self.particle_count,
+            inputs=[
+                self.grid.id, self.constants, state.positions, self.grid_points, state.types,
+                self.type_is_fluid, self.neighbours, self.neighbour_count, self.reference_positions,
+            ],
+            device=self.device,
+        )
+        wp.launch(K.neighbours.set_flag, dim=1, inputs=[self.rebuild_list, 0], device=self.device)
+
     def compute_density(self, state: State):
-        """n, P and the neighbour list (sec. 2-3); needs a current grid."""
+        """n and P (sec. 2-3) over the neighbour list; needs a current grid and list."""
         c, n, dev = self.constants, self.particle_count, self.device
         wp.launch(
             K.density.compute_density,
@@ -255,14 +278,21 @@ class PairwiseForceSolver:
             dim=n,
             inputs=[
                 c, state.types, state.ids, self.type_is_fluid, state.accelerations, state.dt, state.step,
-                state.positions, state.velocities, self.error_step, self.error_key,
+                state.positions, state.velocities, self.reference_positions, self.rebuild_list,
+                self.error_step, self.error_key,
             ],
             device=dev,
         )
         wp.launch(K.integrate.advance_clock, dim=1, inputs=[p.relax_steps, state.dt, state.time, state.step], device=dev)
         if reorder:
             self.reorder(state)
-        self.compute_forces(state)
+        self.build_grid(state)
+        if self.params.neighbour_skin == 0.0 or reorder or not self.conditional_rebuild:
+            self.build_neighbour_list(state)
+        else:
+            wp.capture_if(self.rebuild_list, on_true=self.build_neighbour_list, state=state)
+        self.compute_density(state)
+        self.compute_acceleration(state)
         wp.launch(
             K.integrate.kick,
             dim=n,
