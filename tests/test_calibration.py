@@ -28,7 +28,7 @@ def _laplace_point(s_ff: float, r_over_h: float = 3.0) -> LaplacePoint:
     n0h5 = reduced_surface_tension(1.0, dx=DX, h_over_dx=3.0)  # sigma_hat of sigma = 1 N/m
     sigma = sh / n0h5
     R = r_over_h * 3.0 * DX
-    return LaplacePoint(s_ff, r_over_h, R, 2 * sigma / R, 0.1, 5e3, -5e3, sigma, sh, C, 3000, 300, R / 2, DX)
+    return LaplacePoint(s_ff, r_over_h, R, 2 * sigma / R, 0.1, 5e3, -5e3, 5e3, 2 * sigma / R, sigma, sh, C, 3000, 300, R / 2, DX)
 
 
 def _angle_point(ratio: float, theta: float) -> AnglePoint:
@@ -112,16 +112,40 @@ def test_options_are_checked():
     s_ff_for_sigma(t, t.laplace[0].sigma, dx=DX, params=water_parameters(DX, h_over_dx=3.0, gravity=0.0))
 
 
-def test_laplace_excess_pressure_is_positive_and_grows_with_s_ff():
-    # R = 2 h at h = 3 dx (~900 particles), a short relaxation: the numbers below were measured
-    # with exactly this schedule on CPU (see validation/REPORT.md for the full-size-on-CPU values).
+def test_pressure_term_virial_equals_eos_form_on_a_uniform_lattice():
+    # sum_j r W'(r) = -3 n on a lattice: the exact virial of the pressure term is (1/V) sum P_i / n_i
+    from types import SimpleNamespace
+
+    from warpsph import Domain, Parameters, analysis
+    from warpsph.calibration import pressure_term_virial
+
+    dx, h = DX, 3.0 * DX
+    L = 12 * dx
+    g = (np.arange(12) + 0.5) * dx
+    X, Y, Z = np.meshgrid(g, g, g, indexing="ij")
+    x = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
+    p = Parameters(dx=dx, h=h, sound_speed=10.0, domain=Domain((0, 0, 0), (L, L, L), (True, True, True)))
+    n = analysis.kernel_number_density(x, h, domain=p.domain)
+    P = 1234.0 + 0.0 * n
+    snap = SimpleNamespace(positions=x, velocities=0 * x, types=np.zeros(len(x), dtype=np.int32),
+                           number_density=n, pressure=P)
+    pr = analysis.probe_pressure(snap, p, radius=3 * dx, centre=(L / 2, L / 2, L / 2), include_kinetic=False)
+    assert pr.eos == pytest.approx(1234.0, rel=1e-9)
+    assert pressure_term_virial(snap, p, pr) == pytest.approx(1234.0, rel=2e-3)
+
+
+def test_laplace_measurement_parts_scale_with_s_ff():
+    # R = 2 h at h = 3 dx (~900 particles), a short relaxation. Measured (CPU) with this schedule:
+    # pair virial -5213 / -10446 Pa, pressure-term virial 5325 / 10363 Pa for s_ff x1 / x2, while
+    # their sum (the Laplace pressure, 126 +- 54 and -58 +- 193 Pa) is noise at this size: a
+    # droplet this small cannot test the sign of 2 sigma / R (see validation/REPORT.md).
     sch = RelaxationSchedule(relax_steps=400, relax_damping=0.02, ramp_steps=150, measure_steps=100, samples=4)
     p1 = measure_laplace(radius_over_h=2.0, h_over_dx=3.0, s_ff_scale=1.0, schedule=sch, device="cpu")
     p2 = measure_laplace(radius_over_h=2.0, h_over_dx=3.0, s_ff_scale=2.0, schedule=sch, device="cpu")
-    assert p1.pressure > 0.0 and p2.pressure > 0.0
-    # same dimensionless dynamics (c ~ sqrt(s_ff)): twice s_ff, about twice the Laplace pressure
-    assert 1.5 < p2.pressure / p1.pressure < 2.5
-    # and the pair virial is the cohesion: it nearly cancels the EOS part
-    assert p1.pair_virial < 0.0 < p1.eos
-    assert abs(p1.pressure) < 0.05 * p1.eos
-    assert 0.0 < p1.coefficient < 0.0424
+    # cohesion (pair virial < 0) balanced by the compressed bulk (pressure term > 0) to a few per cent
+    assert p1.pair_virial < 0.0 < p1.pressure_virial
+    assert abs(p1.pressure) < 0.05 * p1.pressure_virial
+    # c ~ sqrt(s_ff) keeps the dimensionless state: both parts double with s_ff
+    assert p2.pair_virial / p1.pair_virial == pytest.approx(2.0, rel=0.05)
+    assert p2.pressure_virial / p1.pressure_virial == pytest.approx(2.0, rel=0.05)
+    assert p2.s_ff == pytest.approx(2.0 * p1.s_ff, rel=1e-12)

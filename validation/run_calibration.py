@@ -11,6 +11,8 @@ model.md's R >= 6 h (Laplace) and R >= 8 h (sessile).
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import json
 import sys
 import time
 from pathlib import Path
@@ -34,7 +36,25 @@ PLANS = {
         (4.0, [(2.5, 1.0)], [0.1, 0.3, 0.7, 0.9]),
     ],
     "h5": [(5.0, [], [0.3, 0.7])],
+    # after the EOS-form probe was found biased: Laplace again with the exact pressure-term virial
+    "rest": [
+        (3.0, [(3.0, 1.0), (4.0, 1.0), (3.0, 2.0)], []),
+        (4.0, [], [0.1, 0.3, 0.7]),
+    ],
 }
+LAPLACE_SCHEDULE = RelaxationSchedule(measure_steps=600, samples=12)
+
+
+def load_or_new(path: Path, hdx: float, device: str) -> CalibrationTable:
+    if not path.exists():
+        return calibrate(h_over_dx=hdx, device=device, schedule=RelaxationSchedule())
+    d = json.loads(path.read_text())
+    old = [p for p in d.get("laplace", []) if "pressure_virial" not in p]
+    if old:  # points of the first (EOS-form) estimator: keep them as a record, not as calibration
+        d.setdefault("meta", {})["laplace_eos_form_estimator"] = old
+        d["laplace"] = [p for p in d["laplace"] if "pressure_virial" in p]
+        path.write_text(json.dumps(d, indent=1) + "\n")
+    return CalibrationTable.load(path)
 
 
 def table_path(h_over_dx: float) -> Path:
@@ -43,7 +63,7 @@ def table_path(h_over_dx: float) -> Path:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--plan", default="default", choices=sorted(PLANS))
+    ap.add_argument("--plan", default="rest", choices=sorted(PLANS))
     ap.add_argument("--device", default="cpu")
     a = ap.parse_args(argv)
     wp.config.quiet = True
@@ -51,11 +71,12 @@ def main(argv=None) -> int:
     schedule = RelaxationSchedule()
     for hdx, lap, ratios in PLANS[a.plan]:
         path = table_path(hdx)
-        table = CalibrationTable.load(path) if path.exists() else calibrate(h_over_dx=hdx, device=a.device, schedule=schedule)
+        table = load_or_new(path, hdx, a.device)
         table.meta["laplace_radii_over_h"] = sorted({r for r, _ in lap} | set(table.meta.get("laplace_radii_over_h", [])))
         for r, sc in lap:
             t0 = time.time()
-            p = measure_laplace(radius_over_h=r, h_over_dx=hdx, s_ff_scale=sc, schedule=schedule, device=a.device)
+            p = measure_laplace(radius_over_h=r, h_over_dx=hdx, s_ff_scale=sc, schedule=LAPLACE_SCHEDULE, device=a.device)
+            table.meta["laplace_schedule"] = dataclasses.asdict(LAPLACE_SCHEDULE)
             table.laplace.append(p)
             table.save(path)
             print(f"h/dx={hdx:g} R={r:g}h s_ff x{sc:g}: N={p.count} P={p.pressure:.4g}+-{p.pressure_error:.2g} Pa "

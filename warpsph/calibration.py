@@ -7,7 +7,7 @@ hold for (:meth:`warpsph.Parameters.options`: profile, EOS, wall pressure, kerne
 normalisation, h/dx, clamp).
 
 - Laplace test (model.md sec. 8 (a)): a free droplet (g = 0) of radius R relaxes (damped),
-  then the mechanical pressure P_mech (EOS plus pair virial, :func:`warpsph.analysis.probe_pressure`)
+  then the mechanical pressure P_mech (the exact virial of the SPH pressure term plus the pair virial)
   in a central probe is averaged over a window of steps; sigma = P_mech R / 2. Each point gives
   the coefficient C of sigma = C s_ff n0^2 h^5 (n0 the lattice number density).
 - Sessile droplets (model.md sec. 8): a droplet on a flat wall (g = 0) relaxes, then the cap-fit
@@ -54,6 +54,7 @@ __all__ = [
     "measure_contact_angle",
     "calibrate",
     "reduced_surface_tension",
+    "pressure_term_virial",
     "s_ff_for_sigma",
     "ratio_for_angle",
     "s_fs_for_angle",
@@ -101,7 +102,12 @@ class LaplacePoint:
         radius: Measured radius (3 N / (4 pi n_probe))^(1/3) [m].
         pressure: Window mean of P_mech in the central probe [Pa].
         pressure_error: Standard error of that mean [Pa] (samples treated as independent).
-        eos, pair_virial: Window means of the two parts [Pa].
+        eos: Window mean of (1/V) sum P_i / n_i [Pa], the EOS form of the pressure-term part
+            that :func:`warpsph.analysis.probe_pressure` uses.
+        pair_virial: Window mean of the pairwise-force virial [Pa].
+        pressure_virial: Window mean of the exact Irving-Kirkwood virial of the SPH pressure
+            term [Pa] (:func:`pressure_term_virial`); ``pressure`` uses this one.
+        pressure_eos_form: Window mean of analysis.probe_pressure's total (EOS form) [Pa].
         sigma: P_mech R / 2 [N/m].
         sigma_hat: sigma / (n0^2 h^5) [N].
         coefficient: C = sigma_hat / s_ff.
@@ -117,6 +123,8 @@ class LaplacePoint:
     pressure_error: float
     eos: float
     pair_virial: float
+    pressure_virial: float
+    pressure_eos_form: float
     sigma: float
     sigma_hat: float
     coefficient: float
@@ -284,6 +292,50 @@ def reduced_surface_tension(sigma: float, *, dx: float, h_over_dx: float, normal
     return sigma / (n0 * n0 * h**5)
 
 
+def _quintic_dw_dr(r: np.ndarray, h: float, a: float) -> np.ndarray:
+    q = r / h
+    d = np.maximum(3.0 - 3.0 * q, 0.0) ** 4
+    d -= 6.0 * np.maximum(2.0 - 3.0 * q, 0.0) ** 4
+    d += 15.0 * np.maximum(1.0 - 3.0 * q, 0.0) ** 4
+    return -15.0 * a / h * d
+
+
+def pressure_term_virial(snapshot, params: Parameters, probe: "analysis.ProbePressure") -> float:
+    """Exact Irving-Kirkwood virial of the SPH pressure term (model.md sec. 4) in ``probe`` [Pa].
+
+        P_p = (1 / (6 V)) sum_{i in V} sum_j r_ij . F^p_ij,
+        F^p_ij = -(P_i / n_i^2 + P_j / n_j^2) dW/dr(r_ij) e_ij
+
+    with the probe's V and particles. In a uniform lattice this equals (1/V) sum P_i / n_i
+    (sum_j r W'(r) = -3 n), the form :func:`warpsph.analysis.probe_pressure` uses; in a relaxed,
+    disordered droplet the two differ by ~1 % of P_i, as much as the Laplace pressure itself.
+    Solid neighbours enter with their own n and P (own-summation walls).
+    """
+    from .params import kernel_constant
+
+    x = np.asarray(snapshot.positions, dtype=np.float64)
+    n = np.asarray(snapshot.number_density, dtype=np.float64)
+    P = np.asarray(snapshot.pressure, dtype=np.float64)
+    d = x - probe.centre
+    dom = params.domain
+    if dom is not None:
+        for k in range(3):
+            if dom.periodic[k]:
+                d[:, k] -= dom.size[k] * np.rint(d[:, k] / dom.size[k])
+    fl = analysis.fluid_mask(snapshot, params)
+    idx = np.flatnonzero(fl & (np.einsum("ij,ij->i", d, d) < probe.radius**2))
+    a = kernel_constant(params.h, params.kernel_normalisation)
+    pn2 = np.where(n > 0.0, P / np.where(n > 0.0, n, 1.0) ** 2, 0.0)
+    total = 0.0
+    for i, j, dij in analysis.iter_neighbour_pairs(x, params.h, queries=x[idx], domain=dom):
+        gi = idx[i]
+        keep = gi != j
+        gi, j, dij = gi[keep], j[keep], dij[keep]
+        r = np.sqrt(np.einsum("ij,ij->i", dij, dij))
+        total += float(np.sum(-(pn2[gi] + pn2[j]) * _quintic_dw_dr(r, params.h, a) * r))
+    return total / (6.0 * probe.volume)
+
+
 def measure_laplace(
     *,
     radius_over_h: float,
@@ -328,10 +380,15 @@ def measure_laplace(
     scene = b.build("laplace", t_end=1.0)
     sim = Simulation(scene.params, scene.particles, device=device)
     rp = probe_radius_over_h * h if probe_radius_over_h is not None else max(min(0.5 * R, R - 1.5 * h), 0.5 * h)
-    samples = _window(sim, schedule, lambda s: (analysis.probe_pressure(s, params, radius=rp), s))
-    probes = [p for p, _ in samples]
-    P = np.array([p.total for p in probes])
-    last = samples[-1][1]
+    def measure(snap):
+        pr = analysis.probe_pressure(snap, params, radius=rp)
+        return pr, pressure_term_virial(snap, params, pr), snap
+
+    samples = _window(sim, schedule, measure)
+    probes = [p for p, _, _ in samples]
+    pv = np.array([v for _, v, _ in samples])
+    P = np.array([v + p.pair_virial + p.kinetic for p, v, _ in samples])
+    last = samples[-1][2]
     N = int(analysis.fluid_mask(last, params).sum())
     n_bulk = np.mean([p.count / p.volume for p in probes])
     R_meas = (3.0 * N / (4.0 * math.pi * n_bulk)) ** (1.0 / 3.0)
@@ -346,6 +403,8 @@ def measure_laplace(
         pressure_error=float(P.std(ddof=1) / math.sqrt(len(P))) if len(P) > 1 else math.nan,
         eos=float(np.mean([p.eos for p in probes])),
         pair_virial=float(np.mean([p.pair_virial for p in probes])),
+        pressure_virial=float(pv.mean()),
+        pressure_eos_form=float(np.mean([p.total for p in probes])),
         sigma=float(sigma),
         sigma_hat=float(sh),
         coefficient=float(sh / s_ff),
