@@ -107,9 +107,34 @@ def time_warp_example(sim: ws.Simulation, steps: int) -> float:
     return (time.perf_counter() - t0) / steps
 
 
+@wp.kernel
+def _count_within(
+    c: ws.kernels.SPHConstants,
+    positions: wp.array[wp.vec3],
+    neighbours: wp.array2d[wp.int32],
+    listed: wp.array[wp.int32],
+    out: wp.array[wp.int32],
+):
+    i = wp.tid()
+    x = positions[i]
+    m = int(0)
+    for k in range(wp.min(listed[i], neighbours.shape[0])):
+        d = ws.kernels.neighbours.minimum_image(x - positions[neighbours[k, i]], c.box, c.periodic)
+        if wp.dot(d, d) < c.h * c.h:
+            m += 1
+    out[i] = m
+
+
 def neighbour_count(sim: ws.Simulation) -> np.ndarray:
-    """Neighbours within h of each particle (self excluded), as the last density pass counted them."""
-    return sim.solver.neighbour_count.numpy()
+    """Neighbours within h of each particle (self excluded), from a freshly built list."""
+    s, st = sim.solver, sim.state
+    s.build_grid(st)
+    s.build_neighbour_list(st)
+    out = wp.zeros(st.particle_count, dtype=wp.int32, device=sim.device)
+    wp.launch(_count_within, dim=st.particle_count, inputs=[s.constants, st.positions, s.neighbours, s.neighbour_count, out], device=sim.device)
+    if (s.neighbour_count.numpy() > s.neighbours.shape[0]).any():
+        raise RuntimeError("neighbour list overflowed; the pair count would be short")
+    return out.numpy()
 
 
 def main(argv=None):
@@ -139,6 +164,7 @@ def main(argv=None):
         nb = neighbour_count(sim)
         pairs = float(nb.sum())
         n = sim.particle_count
+        sim._graphs.clear()  # the count above ran eagerly
         t_ours = time_warpsph(sim, args.steps)
         t_ex = time_warp_example(sim, args.steps)
         rows = [("warpsph", t_ours), ("warp-example", t_ex)]
