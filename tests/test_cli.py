@@ -248,10 +248,10 @@ def test_resume_refuses_other_parameters_and_bad_checkpoints(build, tmp_path, sc
     ckpt = out / "tiny.checkpoint.h5"
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     with pytest.raises(ValueError, match=r"sound_speed: 6.0 != 7.0"):
-        runner.run_scene(build(sound_speed=7.0), device=DEVICE, out=out, resume=ckpt, progress=False)
+        runner.run_scene(build(sound_speed=7.0), device=DEVICE, out=out, resume=ckpt, formats=("hdf5",), progress=False)
     junk = tmp_path / "junk.h5"
     junk.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 64)
-    code = cli.main(["run", str(scene_file), "--device", DEVICE, "--out", str(out), "--resume", str(junk)])
+    code = cli.main(["run", str(scene_file), "--device", DEVICE, "--out", str(out), "--resume", str(junk), "--format", "hdf5"])
     assert code == 2
     assert "truncated or damaged" in capsys.readouterr().err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # no earlier output lost
@@ -321,7 +321,7 @@ def test_scene_script_and_console_entry_point_exit_codes(scene_file, tmp_path):
     assert "100.0%" in p.stderr
     p = subprocess.run(
         [sys.executable, "-m", "warpsph.cli", "run", str(scene_file), "--out", str(out), "--resume",
-         str(tmp_path / "nope.h5")],
+         str(tmp_path / "nope.h5"), "--format", "hdf5"],
         env=env, capture_output=True, text=True,
     )
     assert p.returncode == 2 and "does not exist" in p.stderr
