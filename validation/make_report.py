@@ -120,8 +120,10 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
           "water, c = c_min of model.md sec. 3 (`water_parameters`), own-summation wall pressure, walls 2 h deep.")
         w(f"- Device: {any_t.meta.get('device')}.")
     w("- Laplace test: free lattice ball of radius R (R/h as listed, **below model.md's 6-20 h**: CPU size),")
-    w("  probe of radius min(R/2, R - 1.5 h) at the centre of mass; P_mech = EOS + pair virial + kinetic")
-    w("  (`analysis.probe_pressure`); R = (3 N / 4 pi n_probe)^(1/3); sigma = P_mech R / 2; C = sigma / (s_ff n0^2 h^5).")
+    w("  probe of radius min(R/2, R - 1.5 h) at the centre of mass; P_mech = exact Irving-Kirkwood virial of the")
+    w("  SPH pressure term (`calibration.pressure_term_virial`) + pair-force virial + kinetic (both from")
+    w("  `analysis.probe_pressure`), window of 600 steps, 12 samples; R = (3 N / 4 pi n_probe)^(1/3);")
+    w("  sigma = P_mech R / 2; C = sigma / (s_ff n0^2 h^5).")
     w("- Sessile droplets: volume of a sphere of radius 10 dx (**below model.md's >= 8 h**: at h = 3 dx it is")
     w("  3.3 h, at 4 dx 2.5 h), started as a cap at the Young-Dupre angle of the ratio (clipped to 25-155 deg),")
     w("  periodic box; theta from a spherical-cap fit (`analysis.contact_angle_cap_fit`) of the free-surface")
@@ -192,7 +194,22 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
               "measured steps): " + "; ".join(
                   f"R = {p['radius_over_h']:g} h, s_ff = {p['s_ff']:.3g} N: P = {p['pressure']:.4g} +- {p['pressure_error']:.2g} Pa, "
                   f"C = {p['coefficient']:.4g}" for p in old)
-              + ". P grew with R and by 5x (not 2x) with 2x s_ff: the estimator's bias, not the Laplace law.")
+              + ". With that form P grew with R, and by 5x for 2x s_ff.")
+    w("")
+    for hdx, t in tables.items():
+        pts = t.laplace
+        for i in range(len(pts)):
+            for j in range(i + 1, len(pts)):
+                a, b = pts[i], pts[j]
+                if math.isclose(a.s_ff, b.s_ff, rel_tol=1e-9) and a.radius != b.radius:
+                    w(f"- Laplace-law check, h/dx = {hdx:g}, s_ff = {a.s_ff:.3g} N: P(R = {a.radius_over_h:g} h) / "
+                      f"P(R = {b.radius_over_h:g} h) = {a.pressure / b.pressure:.3f}; 2 sigma / R with one sigma gives "
+                      f"R_b / R_a = {b.radius / a.radius:.3f}.")
+                if math.isclose(a.radius_over_h, b.radius_over_h) and not math.isclose(a.s_ff, b.s_ff, rel_tol=1e-9):
+                    w(f"- Scale check, h/dx = {hdx:g}, R = {a.radius_over_h:g} h: P ratio {b.pressure / a.pressure:.3f} for "
+                      f"s_ff ratio {b.s_ff / a.s_ff:.3f} (scale invariance at c = c_min predicts equal ratios); "
+                      f"pair virial ratio {b.pair_virial / a.pair_virial:.3f}, pressure-term virial ratio "
+                      f"{b.pressure_virial / a.pressure_virial:.3f}.")
     w("")
     w("The Laplace pressure is the small difference of two parts ~ 150 times larger (EOS +, pair virial -),")
     w("so its relative error is that of the virial sum; the droplets are smaller than model.md asks")
@@ -202,14 +219,14 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("")
     w("## Static contact angle")
     w("")
-    w("| h/dx | s_fs/s_ff | Young-Dupre [deg] | theta cap fit [deg] | 2 atan(H/a) [deg] | initial [deg] | N |")
-    w("| --- | --- | --- | --- | --- | --- | --- |")
+    w("| h/dx | s_fs/s_ff | Young-Dupre [deg] | theta cap fit [deg] | 2 atan(H/a) [deg] | initial [deg] | N | lowest fluid height [dx] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for hdx, t in tables.items():
         for a in t.angles:
             w(f"| {hdx:g} | {a.ratio:g} | {first_guess_contact_angle(a.ratio):.1f} | {a.theta:.2f} +- {a.theta_error:.2f} | "
-              f"{a.theta_height_radius:.2f} | {a.initial_angle:.1f} | {a.count} |")
+              f"{a.theta_height_radius:.2f} | {a.initial_angle:.1f} | {a.count} | {a.lowest_height / a.dx:.2f} |")
         for f in t.meta.get("failed", []):
-            w(f"| {hdx:g} | {f['ratio']:g} | {first_guess_contact_angle(f['ratio']):.1f} | failed: {f['error']} | | | |")
+            w(f"| {hdx:g} | {f['ratio']:g} | {first_guess_contact_angle(f['ratio']):.1f} | failed: {f['error']} | | | | |")
     w("")
     hs = [h for h in sorted(tables) if tables[h].angles]
     for i in range(len(hs) - 1):
@@ -218,6 +235,19 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
             diffs = ", ".join(f"{r:g}: {b - a:+.2f}" for r, a, b in common)
             w(f"- theta(h/dx = {hs[i + 1]:g}) - theta(h/dx = {hs[i]:g}) [deg] by ratio: {diffs}.")
     w("")
+    hp = DATA / "start90_hdx3.json"
+    if hp.exists() and 3.0 in tables:
+        h90 = CalibrationTable.load(hp)
+        base = {round(a.ratio, 9): a for a in tables[3.0].angles}
+        w("Start-state check (h/dx = 3; `validation/run_hysteresis.py`): the same droplets started as 90-degree caps.")
+        w("")
+        w("| s_fs/s_ff | theta, started at Young-Dupre [deg] | theta, started at 90 deg [deg] | difference [deg] |")
+        w("| --- | --- | --- | --- |")
+        for a in h90.angles:
+            b = base.get(round(a.ratio, 9))
+            if b is not None:
+                w(f"| {a.ratio:g} | {b.theta:.2f} (start {b.initial_angle:.1f}) | {a.theta:.2f} | {a.theta - b.theta:+.2f} |")
+        w("")
     w("![contact angle](contact_angle.png)")
     w("")
     w("![calibration](calibration.png)")
@@ -230,6 +260,16 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("  of `analysis.free_surface_mask` (n < 0.9 n0), and so the default of `contact_angle_cap_fit`, then marks")
     w("  no particle and the cap fit raises; the calibration uses the neighbour-centroid criterion")
     w("  (`method='centroid'`, radius offset half its layer depth).")
+    w("- Laplace test at R = 3-4 h: the window means are steady (standard errors ~1 % of P), yet P does not")
+    w("  follow one sigma over R or over s_ff (checks above). The relaxed, damped droplet is a frozen particle")
+    w("  arrangement whose central stress is not set by the Laplace law alone at these sizes; the C of the")
+    w("  table is therefore stated with its scatter, and model.md's R = 6-20 h on the GPU is needed to")
+    w("  separate sigma from this offset (fit P = 2 sigma / R + P0 over radii).")
+    w("- `analysis.probe_pressure` replaces the pressure-term virial by (1/V) sum P_i / n_i (exact on a lattice,")
+    w("  `tests/test_calibration.py`). In relaxed droplets the exact virial is larger than that form: by 14-42 Pa")
+    w("  (0.3-0.8 %) at R = 3-4 h and by 330 Pa (7 %) at R = 2 h, against Laplace pressures of 50-200 Pa; the")
+    w("  EOS form even gives P(4 h) > P(3 h) (table above). The calibration uses the exact virial; it does not")
+    w("  remove the scale-check failure, so the EOS form is not the only problem at these sizes.")
     w("- The static states were reached by damped relaxation from the Young-Dupre cap; a droplet that was")
     w("  still creeping at the end of the relaxation shows as a larger sample spread in theta_error.")
     w("")

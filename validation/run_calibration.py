@@ -42,6 +42,7 @@ PLANS = {
         (4.0, [], [0.1, 0.3, 0.7]),
     ],
 }
+PLANS["more"] = [(4.0, [(3.0, 1.0)], [0.1]), (5.0, [], [0.3, 0.7]), (5.0, [(2.5, 1.0)], [])]
 LAPLACE_SCHEDULE = RelaxationSchedule(measure_steps=600, samples=12)
 
 

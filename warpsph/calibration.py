@@ -147,6 +147,8 @@ class AnglePoint:
         equivalent_radius: (3 V / 4 pi)^(1/3) of the droplet [m].
         count: Fluid particles.
         dx: Lattice spacing [m].
+        lowest_height: Window mean of the lowest fluid particle's height above the wall plane [m]
+            (about dx / 2 for a droplet in contact; more means it lifted off).
     """
 
     ratio: float
@@ -157,6 +159,7 @@ class AnglePoint:
     equivalent_radius: float
     count: int
     dx: float
+    lowest_height: float = math.nan
 
 
 @dataclass
@@ -485,9 +488,14 @@ def measure_contact_angle(
 
     def measure(snap):
         surf = analysis.free_surface_mask(snap, params, method="centroid")
-        cap = analysis.contact_angle_cap_fit(snap, params, surface=surf, radius_offset=offset)
-        hr = analysis.contact_angle_height_radius(snap, params)
-        return cap.theta, cap.error, hr.theta
+        plane = analysis.wall_plane_from_solids(snap, params)
+        low = float(plane.height(np.asarray(snap.positions)[analysis.fluid_mask(snap, params)]).min())
+        cap = analysis.contact_angle_cap_fit(snap, params, wall=plane, surface=surf, radius_offset=offset)
+        try:
+            hr = analysis.contact_angle_height_radius(snap, params, wall=plane).theta
+        except ValueError:  # no particle in the contact layer: the droplet lifted off
+            hr = math.nan
+        return cap.theta, cap.error, hr, low
 
     vals = np.array(_window(sim, schedule, measure))
     N = scene.fluid_count
@@ -501,6 +509,7 @@ def measure_contact_angle(
         equivalent_radius=(3.0 * N * dx**3 / (4.0 * math.pi)) ** (1.0 / 3.0),
         count=int(N),
         dx=dx,
+        lowest_height=float(vals[:, 3].mean()),
     )
 
 
@@ -698,6 +707,7 @@ def plot_tables(tables: Sequence[CalibrationTable], path: str | Path) -> Path:
     a2.axhline(0.0424 / 3.0, color="gray", ls=":", lw=1, label="first guess 0.0424 / 3")
     a2.set_xlabel("droplet radius R / h [-]")
     a2.set_ylabel("C = sigma / (s_ff n0^2 h^5) [-]")
+    a2.set_ylim(bottom=0.0)
     a2.set_title("Laplace test, g = 0")
     a2.legend(fontsize=8)
     fig.tight_layout()
