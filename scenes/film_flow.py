@@ -1,8 +1,8 @@
 """A liquid film released on an inclined wall (film flow; model.md sec. 9.4).
 
-For now the film is a patch placed at t = 0 over the upstream part of a periodic wall (a
-``source`` that feeds it at a volumetric rate will come with the engine); it spreads and
-runs down the slope along +x. With ``patch=1`` the whole wall is covered: a uniform film whose
+A film patch placed at t = 0 over the upstream part of a periodic wall is fed by a line
+source across the width, just above the film at the upstream end (``source_rate_ul_s``, 0 for
+none); the film spreads and runs down the slope along +x. With ``patch=1`` the whole wall is covered: a uniform film whose
 velocity profile can be checked against Nusselt's u(z) = g sin(alpha) (2 delta z - z^2) / (2 nu).
 
     python scenes/film_flow.py [--device D] [--out DIR] [--resolution R] [--steps N]
@@ -16,6 +16,7 @@ from warpsph.scene import Scene, SceneBuilder, lattice_domain, lattice_spacing, 
 DEFAULTS = {
     "thickness": 4.0e-4,  # film thickness [m]
     "patch": 0.25,  # fraction of the slope length covered at t = 0
+    "source_rate_ul_s": 50.0,  # inflow [uL/s] of the line source (0: none)
     "length": 6.4e-3,  # periodic length along the slope [m]
     "width": 3.2e-3,  # periodic width [m]
     "contact_angle": 30.0,  # target contact angle [degrees] (a wetting wall)
@@ -47,13 +48,23 @@ def build(resolution: float = 1.0, **options) -> Scene:
     b.add_wall(heightfield.flat(nx, ny, dx, periodic=True))
     L = domain.size
     b.add_film(o["thickness"], region=(0.0, o["patch"] * L[0], 0.0, L[1]))
+    if o["source_rate_ul_s"] > 0:
+        z = o["thickness"] + 3.0 * dx  # one lattice layer above the film
+        b.add_source(
+            (0.0, 0.0, z - 0.5 * dx),
+            (4.0 * dx, L[1], z + 0.49 * dx),
+            rate_ul_s=o["source_rate_ul_s"],
+            duration=o["t_end"],
+            direction=(0.0, 0.0, -1.0),
+        )
     return b.build(
         "film_flow",
         t_end=o["t_end"],
         frames=o["frames"],
         description=(
             f"water film {o['thickness'] * 1e3:.3g} mm thick released over {o['patch'] * 100:.0f} % of a smooth wall "
-            f"inclined at {o['inclination']} deg, target contact angle {o['contact_angle']} deg"
+            f"inclined at {o['inclination']} deg, target contact angle {o['contact_angle']} deg, fed by a "
+            f"{o['source_rate_ul_s']} uL/s line source"
         ),
         info={"options": {**o, "resolution": resolution}},
     )

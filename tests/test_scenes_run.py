@@ -46,7 +46,8 @@ def test_scene_builds_and_steps(path, device):
     assert sim.fluid_count == fluid.sum()
     sim.step(3)
     d = sim.diagnostics()
-    assert d.step == 3 and d.fluid_count == fluid.sum()
+    reserve = scene.particles.types == warpsph.particles.RESERVE  # source particles not yet emitted
+    assert d.step == 3 and fluid.sum() <= d.fluid_count <= fluid.sum() + reserve.sum()
     # Fluid and walls on one lattice without overlaps: no fluid particle is compressed above
     # the lattice density (an overlap would double a neighbour's weight).
     rho0 = p.types[p.fluid_type_ids[0]].density
@@ -55,7 +56,9 @@ def test_scene_builds_and_steps(path, device):
     snap = sim.snapshot()
     assert np.all(np.isfinite(snap.positions))
     # Walls are fixed.
-    np.testing.assert_allclose(snap.positions[~fluid], scene.particles.positions[~fluid], atol=1e-3 * p.dx)
+    walls = np.isin(snap.types, p.solid_type_ids)
+    assert walls.sum() == np.isin(scene.particles.types, p.solid_type_ids).sum()
+    np.testing.assert_allclose(snap.positions[walls], scene.particles.positions[snap.ids[walls]], atol=1e-3 * p.dx)
 
 
 def test_unknown_option_is_an_error():

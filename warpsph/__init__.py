@@ -18,7 +18,7 @@ from .params import (
     SolidType,
     WallPressure,
 )
-from .particles import ParticleSet, Snapshot
+from .particles import ParticleSet, Snapshot, Source
 from .scene import Scene, SceneBuilder, water_parameters
 from .simulation import Diagnostics, Simulation, SimulationError
 from .state import State
@@ -41,6 +41,7 @@ __all__ = [
     "SimulationError",
     "Snapshot",
     "SolidType",
+    "Source",
     "State",
     "WallPressure",
     "analysis",

@@ -6,7 +6,59 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["ParticleSet", "Snapshot"]
+__all__ = ["ParticleSet", "Snapshot", "Source", "RESERVE"]
+
+RESERVE = -1
+"""Type of a not-yet-emitted source particle in a :class:`ParticleSet` (the engine maps it to
+its internal reserve type, index ``len(Parameters.types)``)."""
+
+
+@dataclass(frozen=True)
+class Source:
+    """An inflow: layers of fluid particles emitted from fixed sites at a constant rate.
+
+    Every ``period`` = dx / |velocity| seconds from ``start_time``, one particle leaves each
+    site with ``velocity``, so the volumetric rate is Q = site_count dx^3 / period
+    = site_count dx^2 |velocity|. The particles come from a reserve of ``capacity`` set aside
+    in advance (the step never allocates); once it is used up, the source stops.
+
+    Attributes:
+        sites: [k, 3] emission positions [m] (on the fluid lattice, one layer).
+        velocity: Emission velocity [m/s], shape (3,).
+        type: Fluid type index of the emitted particles.
+        capacity: Number of particles the source can emit.
+        period: Time between layers [s].
+        start_time: Physical time of the first layer [s].
+    """
+
+    sites: np.ndarray
+    velocity: tuple[float, float, float]
+    type: int
+    capacity: int
+    period: float
+    start_time: float = 0.0
+
+    def __post_init__(self):
+        sites = np.asarray(self.sites, dtype=np.float64)
+        if sites.ndim != 2 or sites.shape[1] != 3 or len(sites) == 0:
+            raise ValueError(f"Source.sites has shape {sites.shape}; it must be [count >= 1, 3]")
+        if not np.all(np.isfinite(sites)):
+            raise ValueError("Source.sites contains non-finite positions")
+        object.__setattr__(self, "sites", sites)
+        v = tuple(float(c) for c in self.velocity)
+        if len(v) != 3 or not all(np.isfinite(v)) or not any(v):
+            raise ValueError(f"Source.velocity = {self.velocity!r}; give three finite numbers, not all zero [m/s]")
+        object.__setattr__(self, "velocity", v)
+        if int(self.capacity) != self.capacity or self.capacity < 1:
+            raise ValueError(f"Source.capacity = {self.capacity!r}; it must be an integer >= 1")
+        if not (np.isfinite(self.period) and self.period > 0):
+            raise ValueError(f"Source.period = {self.period!r} s; it must be > 0")
+        if not (np.isfinite(self.start_time) and self.start_time >= 0):
+            raise ValueError(f"Source.start_time = {self.start_time!r} s; it must be >= 0")
+
+    def volume_rate(self, dx: float) -> float:
+        """Q = site_count dx^3 / period [m^3/s]."""
+        return len(self.sites) * dx**3 / self.period
 
 
 class ParticleSet:
@@ -22,6 +74,7 @@ class ParticleSet:
         self._v: list[np.ndarray] = []
         self._t: list[np.ndarray] = []
         self._count = 0
+        self.sources: list[tuple[Source, slice]] = []
 
     def add(self, positions, *, type: int, velocities=None) -> slice:
         """Append particles of one type; returns the slice they occupy.
@@ -53,9 +106,27 @@ class ParticleSet:
         self._count += len(x)
         return slice(start, self._count)
 
+    def add_source(self, source: Source) -> slice:
+        """Set aside ``source.capacity`` reserve particles for ``source``; returns their slice.
+
+        Reserve particles carry type :data:`RESERVE` until emitted; their ids are their indices.
+        """
+        if not isinstance(source, Source):
+            raise ValueError(f"add_source takes a warpsph.Source, got {type(source).__name__}")
+        x = np.repeat(source.sites[:1], source.capacity, axis=0)
+        self._x.append(x)
+        self._v.append(np.zeros_like(x))
+        self._t.append(np.full(source.capacity, RESERVE, dtype=np.int32))
+        sl = slice(self._count, self._count + source.capacity)
+        self._count += source.capacity
+        self.sources.append((source, sl))
+        return sl
+
     def extend(self, other: "ParticleSet") -> slice:
         """Append all particles of another set; returns the slice they occupy."""
         start = self._count
+        for src, sl in other.sources:
+            self.sources.append((src, slice(sl.start + start, sl.stop + start)))
         for x, v, t in zip(other._x, other._v, other._t):
             self._x.append(x)
             self._v.append(v)

@@ -126,9 +126,11 @@ def _check_output_dir(out: str | os.PathLike) -> Path:
     return out
 
 
-def _by_id(snap: Snapshot) -> Snapshot:
-    """``snap`` (device order) permuted into id order, for output."""
+def _by_id(snap: Snapshot, type_count: int) -> Snapshot:
+    """``snap`` (device order) permuted into id order, for output (source reserves, of type
+    ``type_count``, left out)."""
     perm = np.argsort(np.asarray(snap.ids), kind="stable")
+    perm = perm[np.asarray(snap.types)[perm] < type_count]
     arrays = {
         k: np.asarray(getattr(snap, k))[perm]
         for k in ("positions", "velocities", "types", "ids", "density", "pressure", "number_density")
@@ -314,7 +316,7 @@ def run_scene(
         due = checkpoint_every is not None and j > frame0 and j % checkpoint_every == 0
         last = j == plan.frames
         snap_dev = sim.snapshot(order="device")
-        snap = _by_id(snap_dev)
+        snap = _by_id(snap_dev, len(scene.params.types))
         for w in writers:
             w.write(snap)
         result.frames_written += 1

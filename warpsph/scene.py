@@ -46,7 +46,7 @@ from .params import (
     WallPressure,
     lattice_number_density,
 )
-from .particles import ParticleSet
+from .particles import ParticleSet, Source
 
 __all__ = [
     "Scene",
@@ -406,6 +406,7 @@ class SceneBuilder:
         self._ceil = np.full((ny, nx), nz, dtype=np.int64)  # lowest upper-wall k per column
         self._walls: list[tuple[np.ndarray, np.ndarray, dict]] = []
         self._bodies: list[tuple[np.ndarray, int, np.ndarray, dict]] = []
+        self._sources: list[tuple[Source, dict]] = []
 
     # -- lattice --------------------------------------------------------------------------------
 
@@ -904,6 +905,80 @@ class SceneBuilder:
         self._add_body(idx, ft, velocity, info)
         return len(idx)
 
+    def add_source(
+        self,
+        lower: Sequence[float],
+        upper: Sequence[float],
+        *,
+        rate_ul_s: float,
+        duration: float,
+        direction: Sequence[float] = (0.0, 0.0, -1.0),
+        start_time: float = 0.0,
+        fluid: int | str | None = None,
+    ) -> Source:
+        """An inflow of ``rate_ul_s`` [uL/s] from the free lattice points of the box [lower, upper]
+        [m] (make it one lattice layer thick across ``direction``), for ``duration`` [s].
+
+        The particles leave the sites along ``direction`` at |v| = Q / (sites dx^2), one layer
+        every dx / |v|; the reserve (Q duration / dx^3 particles) is set aside now, so the step
+        never allocates. |v| must stay below c / 10 (the EOS's Mach limit, model.md sec. 3).
+        """
+        p = self.params
+        dom = p.domain
+        if not (math.isfinite(rate_ul_s) and rate_ul_s > 0):
+            raise ValueError(f"rate_ul_s = {rate_ul_s!r} uL/s; it must be > 0")
+        if not (math.isfinite(duration) and duration > 0):
+            raise ValueError(f"duration = {duration!r} s; it must be > 0")
+        d = np.asarray([float(c) for c in direction])
+        if d.shape != (3,) or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
+            raise ValueError(f"direction = {direction!r}; give a non-zero vector (x, y, z)")
+        d = d / np.linalg.norm(d)
+        lo = np.asarray([float(v) for v in lower])
+        hi = np.asarray([float(v) for v in upper])
+        if lo.shape != (3,) or hi.shape != (3,) or np.any(hi < lo):
+            raise ValueError(f"source box lower = {lower!r}, upper = {upper!r}; give three numbers each, upper >= lower [m]")
+        for a in range(3):
+            if not dom.periodic[a] and (lo[a] < dom.lower[a] or hi[a] > dom.upper[a]):
+                raise ValueError(
+                    f"source box [{lo[a]!r}, {hi[a]!r}] m along {'xyz'[a]} leaves the domain [{dom.lower[a]!r}, {dom.upper[a]!r}] m"
+                )
+        ft = self._fluid(fluid)
+        a0 = np.ceil((lo - self.origin) / p.dx - _EPS).astype(np.int64)
+        a1 = np.floor((hi - self.origin) / p.dx + _EPS).astype(np.int64)
+        I, J, K = np.meshgrid(*(np.arange(a0[a], a1[a] + 1) for a in range(3)), indexing="ij")
+        idx = np.stack([I.ravel(), J.ravel(), K.ravel()], axis=1)
+        idx, inside = self._wrap(idx)
+        idx = idx[self._free(idx, inside)]
+        if len(idx) == 0:
+            raise ValueError(f"the source box {lo.tolist()}..{hi.tolist()} m holds no free lattice point")
+        Q = rate_ul_s * 1e-9
+        speed = Q / (len(idx) * p.dx**2)
+        if speed > 0.1 * p.sound_speed:
+            raise ValueError(
+                f"rate {rate_ul_s!r} uL/s through {len(idx)} sites needs |v| = {speed:.3g} m/s, above c/10 = "
+                f"{0.1 * p.sound_speed:.3g} m/s; use a larger source area or a lower rate"
+            )
+        src = Source(
+            sites=self.positions(idx),
+            velocity=tuple(speed * d),
+            type=ft,
+            capacity=int(math.ceil(Q * duration / p.dx**3)),
+            period=p.dx / speed,
+            start_time=start_time,
+        )
+        info = {
+            "kind": "source",
+            "rate_ul_s": rate_ul_s,
+            "sites": len(idx),
+            "speed_m_s": speed,
+            "capacity": src.capacity,
+            "start_time_s": start_time,
+            "duration_s": duration,
+            "type": p.types[ft].name,
+        }
+        self._sources.append((src, info))
+        return src
+
     # -- result ---------------------------------------------------------------------------------
 
     def build(
@@ -925,8 +1000,8 @@ class SceneBuilder:
         ``info`` merged in.
         """
         p = self.params
-        if not self._bodies:
-            raise ValueError("the scene has no fluid; add a droplet, film or box")
+        if not self._bodies and not self._sources:
+            raise ValueError("the scene has no fluid; add a droplet, film, box or source")
         ps = ParticleSet()
         walls_out = []
         if self._walls:
@@ -958,6 +1033,10 @@ class SceneBuilder:
                 out["volume_ul"] = out["count"] * p.dx**3 * 1e9
             out["initial_velocity_m_s"] = v.tolist()
             bodies_out.append(out)
+        sources_out = []
+        for src, sinfo in self._sources:
+            sl = ps.add_source(src)
+            sources_out.append({**sinfo, "slice": [sl.start, sl.stop]})
         f = p.fluid_type_ids[0]
         fluid = p.types[f]
         sigma = target_surface_tension(p, f)
@@ -988,6 +1067,7 @@ class SceneBuilder:
             },
             "walls": walls_out,
             "bodies": bodies_out,
+            "sources": sources_out,
             "fluid_volume_ul": sum(b["count"] for b in bodies_out) * p.dx**3 * 1e9,
         }
         if info:

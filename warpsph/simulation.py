@@ -11,7 +11,7 @@ import numpy as np
 import warp as wp
 
 from .params import Domain, Parameters
-from .particles import ParticleSet, Snapshot
+from .particles import RESERVE, ParticleSet, Snapshot
 from .solver import PairwiseForceSolver
 from .state import State
 
@@ -59,6 +59,25 @@ class Diagnostics:
     fluid_count: int
 
 
+def _parking_positions(domain: Domain, h: float, count: int) -> np.ndarray:
+    """Where source reserves wait: beyond the box along a closed axis, 2 h apart (so they never
+    meet a neighbour loop and spread over many hash buckets)."""
+    closed = [a for a in range(3) if not domain.periodic[a]]
+    if not closed:
+        raise ValueError("a source needs a domain with at least one closed (non-periodic) axis")
+    a = closed[-1]
+    b, c = [k for k in range(3) if k != a]
+    lo, size = np.asarray(domain.lower), np.asarray(domain.size)
+    nb = max(1, int(size[b] // (2 * h)))
+    nc = max(1, int(size[c] // (2 * h)))
+    k = np.arange(count)
+    x = np.empty((count, 3))
+    x[:, b] = lo[b] + (k % nb + 0.5) * 2 * h
+    x[:, c] = lo[c] + ((k // nb) % nc + 0.5) * 2 * h
+    x[:, a] = domain.upper[a] + 10.0 * max(size[a], h) + (k // (nb * nc)) * 2 * h
+    return x
+
+
 def fit_domain(params: Parameters, positions: np.ndarray) -> Domain:
     """A closed box around ``positions``: padded by half the extent plus 4 h on every side."""
     lo = positions.min(axis=0)
@@ -92,20 +111,28 @@ class Simulation:
     ):
         if not isinstance(params, Parameters):
             raise ValueError(f"params must be a warpsph.Parameters, got {type(params).__name__}")
-        x = np.asarray(particles.positions, dtype=np.float64)
-        types = np.asarray(particles.types)
+        x = np.asarray(particles.positions, dtype=np.float64).copy()
+        types = np.asarray(particles.types).copy()
+        sources = list(getattr(particles, "sources", []))
         if len(x) == 0:
             raise ValueError("the particle set is empty")
-        bad = np.flatnonzero((types < 0) | (types >= params.type_count))
+        reserve = types == RESERVE
+        bad = np.flatnonzero(((types < 0) | (types >= params.type_count)) & ~reserve)
         if bad.size:
             raise ValueError(
                 f"particle {int(bad[0])} has type {int(types[bad[0]])}; types must be in "
                 f"[0, {params.type_count - 1}] ({[t.name for t in params.types]})"
             )
-        if not np.isin(types, params.fluid_type_ids).any():
-            raise ValueError("the particle set has no fluid particle")
-        domain = params.domain or fit_domain(params, x)
-        self._check_inside(domain, x, types, params)
+        for src, _ in sources:
+            if src.type not in params.fluid_type_ids:
+                raise ValueError(f"a source emits type {src.type}, which is not a fluid type {params.fluid_type_ids}")
+        if not np.isin(types, params.fluid_type_ids).any() and not sources:
+            raise ValueError("the particle set has no fluid particle and no source")
+        domain = params.domain or fit_domain(params, x[~reserve])
+        self._check_inside(domain, x[~reserve], types[~reserve], params)
+        if reserve.any():
+            x[reserve] = _parking_positions(domain, params.h, int(reserve.sum()))
+            types[reserve] = params.type_count
         self.params = params
         self.domain = domain
         self.device = wp.get_device(device)
@@ -114,6 +141,8 @@ class Simulation:
         )
         self._fluid_types = np.asarray(params.fluid_type_ids)
         self.solver = PairwiseForceSolver(params, domain, len(x), self.device, cell_ratio=cell_ratio)
+        for src, sl in sources:
+            self.solver.add_source(src, first_id=sl.start)
         self.use_graph = self.device.is_cuda if use_graph is None else bool(use_graph and self.device.is_cuda)
         self._graphs: dict[bool, object] = {}
         self._step_count = 0
@@ -278,18 +307,24 @@ class Simulation:
     # -- host views --------------------------------------------------------------------------
 
     def snapshot(self, *, order: str = "id") -> Snapshot:
-        """The current time level on the host; ``order="id"`` (input order) or ``"device"``."""
+        """The current time level on the host.
+
+        ``order="id"``: the particles in input order, without source reserves not yet emitted
+        (for output). ``order="device"``: every particle in the solver's order, reserves (type
+        ``len(params.types)``) included (for checkpoints and :meth:`restore`).
+        """
         st = self.state
         ids = st.ids.numpy()
         types = st.types.numpy()
         n = st.number_density.numpy()
         if order == "id":
             perm = np.argsort(ids, kind="stable")
+            perm = perm[types[perm] < self.params.type_count]  # source reserves are not output
         elif order == "device":
             perm = slice(None)
         else:
             raise ValueError(f"order = {order!r}; use 'id' or 'device'")
-        mass = np.array([self.params.type_mass(k) for k in range(self.params.type_count)])
+        mass = np.array([self.params.type_mass(k) for k in range(self.params.type_count)] + [0.0])
         return Snapshot(
             time=self.time,
             step=self._step_count,
@@ -310,7 +345,9 @@ class Simulation:
         types = self.state.types.numpy()
         fluid = np.isin(types, self._fluid_types)
         v = self.state.velocities.numpy()[fluid].astype(np.float64)
-        mass = np.array([self.params.type_mass(k) for k in range(self.params.type_count)])[types[fluid]]
+        mass = np.array([self.params.type_mass(k) for k in self._fluid_types])[
+            np.searchsorted(self._fluid_types, types[fluid])
+        ]
         rho = mass * self.state.number_density.numpy()[fluid]
         speed2 = (v * v).sum(axis=1)
         return Diagnostics(
@@ -342,7 +379,7 @@ class Simulation:
         types = np.asarray(snap.types)
         if not np.all(np.isfinite(x)) or not np.all(np.isfinite(snap.velocities)):
             raise ValueError("restore: the saved positions or velocities are not finite")
-        bad = np.flatnonzero((types < 0) | (types >= self.params.type_count))
+        bad = np.flatnonzero((types < 0) | (types > self.params.type_count))
         if bad.size:
             raise ValueError(f"restore: particle {int(bad[0])} has unknown type {int(types[bad[0]])}")
         st = self.state

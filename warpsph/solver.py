@@ -119,17 +119,23 @@ class PairwiseForceSolver:
         self.constants = c
 
         dev = self.device
+        # type tables carry one extra, internal type at index type_count: the reserve of
+        # not-yet-emitted source particles (not fluid, no interactions, parked off the domain)
         nt = p.type_count
-        self.type_is_fluid = wp.array([1 if t.is_fluid else 0 for t in p.types], dtype=wp.int32, device=dev)
-        self.type_mass = wp.array([p.type_mass(k) for k in range(nt)], dtype=float, device=dev)
+        self.reserve_type = nt
         rho_ref = p.types[p.fluid_type_ids[0]].density
+        self.type_is_fluid = wp.array([1 if t.is_fluid else 0 for t in p.types] + [0], dtype=wp.int32, device=dev)
+        self.type_mass = wp.array([p.type_mass(k) for k in range(nt)] + [1.0], dtype=float, device=dev)
         self.type_rho0 = wp.array(
-            [t.density if t.is_fluid else rho_ref for t in p.types], dtype=float, device=dev
+            [t.density if t.is_fluid else rho_ref for t in p.types] + [rho_ref], dtype=float, device=dev
         )
         self.type_viscosity = wp.array(
-            [t.viscosity if t.is_fluid else 0.0 for t in p.types], dtype=float, device=dev
+            [t.viscosity if t.is_fluid else 0.0 for t in p.types] + [0.0], dtype=float, device=dev
         )
-        self.interaction = wp.array(np.asarray(p.interaction, dtype=np.float32), dtype=float, device=dev)
+        s_ab = np.zeros((nt + 1, nt + 1), dtype=np.float32)
+        s_ab[:nt, :nt] = np.asarray(p.interaction)
+        self.interaction = wp.array(s_ab, dtype=float, device=dev)
+        self.sources: list[dict] = []
 
         self.adaptive = p.dt is None
         self.dt_static = (
@@ -284,6 +290,17 @@ class PairwiseForceSolver:
             device=dev,
         )
         wp.launch(K.integrate.advance_clock, dim=1, inputs=[p.relax_steps, state.dt, state.time, state.step], device=dev)
+        for src in self.sources:
+            wp.launch(
+                K.sources.emit_particles,
+                dim=n,
+                inputs=[
+                    src["sites"], src["velocity"], src["type"], self.reserve_type, src["first_id"], src["capacity"],
+                    src["period"], src["start_time"], state.time, state.types, state.ids, state.positions,
+                    state.velocities, state.accelerations,
+                ],
+                device=dev,
+            )
         if reorder:
             self.reorder(state)
         self.build_grid(state)
@@ -313,6 +330,20 @@ class PairwiseForceSolver:
             tmp = self._scratch_like(a)
             wp.launch(K.reorder.gather, dim=n, inputs=[a, self.order, tmp], device=dev)
             wp.copy(a, tmp)
+
+    def add_source(self, source, first_id: int):
+        """Register an inflow :class:`warpsph.Source` whose reserve has ids first_id, first_id + 1, ..."""
+        self.sources.append(
+            {
+                "sites": wp.array(np.asarray(source.sites, dtype=np.float32), dtype=wp.vec3, device=self.device),
+                "velocity": wp.vec3(*source.velocity),
+                "type": int(source.type),
+                "first_id": int(first_id),
+                "capacity": int(source.capacity),
+                "period": float(source.period),
+                "start_time": float(source.start_time),
+            }
+        )
 
     def _scratch_like(self, a: wp.array) -> wp.array:
         key = (a.dtype, a.shape)
