@@ -875,27 +875,8 @@ class SceneBuilder:
             The box's particle count.
         """
         p = self.params
-        dom = p.domain
-        lo = np.asarray([float(v) for v in lower])
-        hi = np.asarray([float(v) for v in upper])
-        if lo.shape != (3,) or hi.shape != (3,) or not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
-            raise ValueError(f"box lower = {lower!r}, upper = {upper!r}; give three finite numbers each [m]")
-        if np.any(hi <= lo):
-            raise ValueError(f"box upper = {hi.tolist()} m must exceed lower = {lo.tolist()} m on every axis")
-        for a in range(3):
-            if not dom.periodic[a] and (lo[a] < dom.lower[a] or hi[a] > dom.upper[a]):
-                raise ValueError(
-                    f"box [{lo[a]!r}, {hi[a]!r}] m along {'xyz'[a]} leaves the domain [{dom.lower[a]!r}, {dom.upper[a]!r}] m"
-                )
+        lo, hi, idx = self._free_points_in_box(lower, upper, "box", strict=True)
         ft = self._fluid(fluid)
-        a0 = np.ceil((lo - self.origin) / p.dx - _EPS).astype(np.int64)
-        a1 = np.floor((hi - self.origin) / p.dx + _EPS).astype(np.int64)
-        I, J, K = np.meshgrid(*(np.arange(a0[a], a1[a] + 1) for a in range(3)), indexing="ij")
-        idx = np.stack([I.ravel(), J.ravel(), K.ravel()], axis=1)
-        idx, inside = self._wrap(idx)
-        idx = idx[self._free(idx, inside)]
-        if len(idx) == 0:
-            raise ValueError(f"the box {lo.tolist()}..{hi.tolist()} m holds no free lattice point (all wall or empty)")
         info = {
             "kind": "box",
             "lower_m": lo.tolist(),
@@ -904,6 +885,31 @@ class SceneBuilder:
         }
         self._add_body(idx, ft, velocity, info)
         return len(idx)
+
+    def _free_points_in_box(self, lower, upper, what: str, *, strict: bool):
+        """(lower, upper, lattice indices) of the free lattice points of a box [m] inside the domain."""
+        dom = self.params.domain
+        lo = np.asarray([float(v) for v in lower])
+        hi = np.asarray([float(v) for v in upper])
+        if lo.shape != (3,) or hi.shape != (3,) or not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
+            raise ValueError(f"{what} lower = {lower!r}, upper = {upper!r}; give three finite numbers each [m]")
+        if np.any(hi <= lo) if strict else np.any(hi < lo):
+            raise ValueError(f"{what} upper = {hi.tolist()} m must exceed lower = {lo.tolist()} m on every axis")
+        for a in range(3):
+            if not dom.periodic[a] and (lo[a] < dom.lower[a] or hi[a] > dom.upper[a]):
+                raise ValueError(
+                    f"{what} [{lo[a]!r}, {hi[a]!r}] m along {'xyz'[a]} leaves the domain [{dom.lower[a]!r}, {dom.upper[a]!r}] m"
+                )
+        dx = self.params.dx
+        a0 = np.ceil((lo - self.origin) / dx - _EPS).astype(np.int64)
+        a1 = np.floor((hi - self.origin) / dx + _EPS).astype(np.int64)
+        I, J, K = np.meshgrid(*(np.arange(a0[a], a1[a] + 1) for a in range(3)), indexing="ij")
+        idx = np.stack([I.ravel(), J.ravel(), K.ravel()], axis=1)
+        idx, inside = self._wrap(idx)
+        idx = idx[self._free(idx, inside)]
+        if len(idx) == 0:
+            raise ValueError(f"the {what} {lo.tolist()}..{hi.tolist()} m holds no free lattice point (all wall or empty)")
+        return lo, hi, idx
 
     def add_source(
         self,
@@ -924,7 +930,6 @@ class SceneBuilder:
         never allocates. |v| must stay below c / 10 (the EOS's Mach limit, model.md sec. 3).
         """
         p = self.params
-        dom = p.domain
         if not (math.isfinite(rate_ul_s) and rate_ul_s > 0):
             raise ValueError(f"rate_ul_s = {rate_ul_s!r} uL/s; it must be > 0")
         if not (math.isfinite(duration) and duration > 0):
@@ -933,24 +938,8 @@ class SceneBuilder:
         if d.shape != (3,) or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
             raise ValueError(f"direction = {direction!r}; give a non-zero vector (x, y, z)")
         d = d / np.linalg.norm(d)
-        lo = np.asarray([float(v) for v in lower])
-        hi = np.asarray([float(v) for v in upper])
-        if lo.shape != (3,) or hi.shape != (3,) or np.any(hi < lo):
-            raise ValueError(f"source box lower = {lower!r}, upper = {upper!r}; give three numbers each, upper >= lower [m]")
-        for a in range(3):
-            if not dom.periodic[a] and (lo[a] < dom.lower[a] or hi[a] > dom.upper[a]):
-                raise ValueError(
-                    f"source box [{lo[a]!r}, {hi[a]!r}] m along {'xyz'[a]} leaves the domain [{dom.lower[a]!r}, {dom.upper[a]!r}] m"
-                )
+        _, _, idx = self._free_points_in_box(lower, upper, "source box", strict=False)
         ft = self._fluid(fluid)
-        a0 = np.ceil((lo - self.origin) / p.dx - _EPS).astype(np.int64)
-        a1 = np.floor((hi - self.origin) / p.dx + _EPS).astype(np.int64)
-        I, J, K = np.meshgrid(*(np.arange(a0[a], a1[a] + 1) for a in range(3)), indexing="ij")
-        idx = np.stack([I.ravel(), J.ravel(), K.ravel()], axis=1)
-        idx, inside = self._wrap(idx)
-        idx = idx[self._free(idx, inside)]
-        if len(idx) == 0:
-            raise ValueError(f"the source box {lo.tolist()}..{hi.tolist()} m holds no free lattice point")
         Q = rate_ul_s * 1e-9
         speed = Q / (len(idx) * p.dx**2)
         if speed > 0.1 * p.sound_speed:
