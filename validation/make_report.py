@@ -93,6 +93,72 @@ def _common_ratios(a: CalibrationTable, b: CalibrationTable) -> list[tuple[float
     return [(r, ta[r], tb[r]) for r in sorted(set(ta) & set(tb))]
 
 
+def _start_check(tables) -> str:
+    hp = DATA / "start90_hdx3.json"
+    if not (hp.exists() and 3.0 in tables):
+        return ""
+    base = {round(a.ratio, 9): a for a in tables[3.0].angles}
+    parts = []
+    for a in CalibrationTable.load(hp).angles:
+        b = base.get(round(a.ratio, 9))
+        if b is not None:
+            parts.append(f"ratio {a.ratio:g}: {b.theta:.1f} deg from a {b.initial_angle:.0f}-deg start, {a.theta:.1f} deg from 90")
+    return " (" + "; ".join(parts) + ")" if parts else ""
+
+
+def _undamped(w):
+    short = DATA / "undamped_from90_short_hdx3.json"
+    long_ = DATA / "undamped_hdx3.json"
+    if not (short.exists() or long_.exists()):
+        return []
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    traces = []
+    if short.exists():
+        traces += [dict(r, kind="4000 steps") for r in json.loads(short.read_text())["runs"]]
+    lt = CalibrationTable.load(long_) if long_.exists() else None
+    if lt is not None:
+        traces += [dict(r, kind="8000 steps") for r in lt.meta.get("traces", [])]
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    for r in traces:
+        ax.plot(np.array(r["time_s"]) * 1e3, r["theta_deg"], marker="o", ms=3,
+                label=f"s_fs/s_ff = {r['ratio']:g}, start {r['initial_angle']:g} deg ({r['kind']})")
+    for q in sorted({r["ratio"] for r in traces}):
+        ax.axhline(first_guess_contact_angle(q), ls=":", lw=1, color="gray")
+    ax.set_xlabel("physical time after the 300 damped steps t [ms]")
+    ax.set_ylabel("cap-fit contact angle theta [degrees]")
+    ax.set_title("Undamped settling, h/dx = 3 (dotted: Young-Dupre)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(HERE / "undamped_traces.png", dpi=120)
+    plt.close(fig)
+    w("### Undamped settling (h/dx = 3)")
+    w("")
+    w("300 damped steps, then physical time with water's viscosity (no damping); theta traced every 500 steps.")
+    w("")
+    w("| s_fs/s_ff | start [deg] | run | Young-Dupre [deg] | theta trace [deg] |")
+    w("| --- | --- | --- | --- | --- |")
+    for r in traces:
+        w(f"| {r['ratio']:g} | {r['initial_angle']:g} | {r['kind']} | {first_guess_contact_angle(r['ratio']):.1f} | "
+          + ", ".join(f"{v:.1f}" for v in r["theta_deg"]) + " |")
+    w("")
+    if lt is not None and lt.angles:
+        w("Window means of the 8000-step runs (last 2000 steps, 4 samples; error = sample spread and fit error):")
+        w("")
+        for a in lt.angles:
+            w(f"- s_fs/s_ff = {a.ratio:g} (start {a.initial_angle:g} deg): theta = {a.theta:.2f} +- {a.theta_error:.2f} deg, "
+              f"2 atan(H/a) = {a.theta_height_radius:.2f} deg, lowest fluid height {a.lowest_height / a.dx:.2f} dx.")
+        w("")
+    w("![undamped traces](undamped_traces.png)")
+    w("")
+    return ["undamped_traces.png"]
+
+
 def _f(x, fmt=".4g"):
     return "nan" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, fmt)
 
@@ -136,10 +202,11 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     have = sorted(tables)
     full = [h for h in (3.0, 4.0, 5.0) if h in tables and tables[h].laplace and len(tables[h].angles) >= 2]
     missing = [h for h in (3.0, 4.0, 5.0) if h not in full]
-    w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | "
-      f"{'met' if not missing else 'not met'} | tables (CPU, reduced size) for h/dx = "
-      f"{', '.join(f'{h:g}' for h in full) or 'none'}; missing or incomplete: "
-      f"{', '.join(f'{h:g}' for h in missing) or 'none'} (GPU budget) |")
+    pinned = _start_check(tables)
+    w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met | tables written (CPU, reduced size) for "
+      f"h/dx = {', '.join(f'{h:g}' for h in have)}; Laplace points for h/dx = "
+      f"{', '.join(f'{h:g}' for h in have if tables[h].laplace) or 'none'}; h/dx = 5 not run (GPU budget). "
+      f"The angle columns come from the damped schedule and are start-dependent{pinned}, so they are not equilibrium angles |")
     if 4.0 in tables and 5.0 in tables:
         common = [c for c in _common_ratios(tables[4.0], tables[5.0]) if 30.0 <= c[1] <= 150.0]
         if common:
@@ -153,7 +220,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     else:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run (GPU budget) | no h/dx = 5 sessile runs |")
     w("| Podgorski: R^2 >= 0.95 of Ca vs Bo sin(alpha) over >= 8 runs (>= 2 volumes, >= 4 angles), positive threshold "
-      "| not run (GPU budget) | no sliding runs: a terminal velocity needs >~ 10^5 steps of >~ 10^4 particles per run |")
+      "| not run (GPU budget) | no sliding runs: >= 8 runs to a terminal velocity, each ~10^4-10^5 steps of ~10^4-10^5 particles |")
     w("| Critical droplets: retention factor k in 1.2-1.8 | not run (GPU budget) | - |")
     w("| Prewetted / dry velocity ratio > 1 | not run (GPU budget) | - |")
     w("| REPORT.md states every bar as met / not met with the measured number | met | this table |")
@@ -162,8 +229,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("")
     w("| test | status |")
     w("| --- | --- |")
-    w("| 1. static angles vs ratio and resolution | run at reduced size for h/dx = "
-      f"{', '.join(f'{h:g}' for h in have if tables[h].angles)} (below) |")
+    w("| 1. static angles vs ratio and resolution | run at reduced size: damped schedule for h/dx = "
+      f"{', '.join(f'{h:g}' for h in have if tables[h].angles)} (start-dependent, not equilibrium) and undamped "
+      "traces at h/dx = 3 (not yet settled); no equilibrium angle established (below) |")
     for n, name in ((2, "critical droplets on inclines (k)"), (3, "sliding droplets, Podgorski collapse"),
                     (4, "trailing films"), (5, "prewetted vs dry walls"), (6, "rough vs smooth walls")):
         w(f"| {n}. {name} | not run (GPU budget) |")
@@ -248,6 +316,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
             if b is not None:
                 w(f"| {a.ratio:g} | {b.theta:.2f} (start {b.initial_angle:.1f}) | {a.theta:.2f} | {a.theta - b.theta:+.2f} |")
         w("")
+    _undamped(w)
     w("![contact angle](contact_angle.png)")
     w("")
     w("![calibration](calibration.png)")
@@ -270,8 +339,16 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("  (0.3-0.8 %) at R = 3-4 h and by 330 Pa (7 %) at R = 2 h, against Laplace pressures of 50-200 Pa; the")
     w("  EOS form even gives P(4 h) > P(3 h) (table above). The calibration uses the exact virial; it does not")
     w("  remove the scale-check failure, so the EOS form is not the only problem at these sizes.")
-    w("- The static states were reached by damped relaxation from the Young-Dupre cap; a droplet that was")
-    w("  still creeping at the end of the relaxation shows as a larger sample spread in theta_error.")
+    w("- **The damped relaxation does not measure the static angle.** With 0.02 of the velocity removed per step")
+    w("  the contact line is overdamped: every droplet ends at its initial cap angle (start-state check: 90-degree")
+    w("  starts stay at 90 for ratios 0.3 and 0.7, Young-Dupre starts stay at Young-Dupre). The close agreement")
+    w("  of the damped tables with Young-Dupre is that artefact. Undamped, viscous settling moves the contact line")
+    w("  within a few ms (traces above) and goes well past the Young-Dupre angles (ratio 0.3 above 140 deg,")
+    w("  against 113.6); those runs are still oscillating or drifting at 8000 steps, so no equilibrium angle is")
+    w("  claimed. Calibration needs `RelaxationSchedule(settle_steps=...)` long enough that starts from both sides")
+    w("  agree; that is a GPU job at model.md's sizes.")
+    w("- At h/dx = 4, ratio 0.1, the droplet lifted off the wall during the damped relaxation (no fluid")
+    w("  particle within one dx of the wall plane at the end; recorded under 'failed').")
     w("")
     w("## Reproduce")
     w("")

@@ -75,8 +75,13 @@ class RelaxationSchedule:
         relax_steps: Damped relaxation steps (s and the EOS ramp over the first ``ramp_steps``).
         relax_damping: Velocity fraction removed per relaxation step.
         ramp_steps: Steps of the s ramp.
-        measure_steps: Undamped steps after the relaxation over which the measurement is averaged.
+        settle_steps: Undamped (viscous, physical-time) steps between the relaxation and the window.
+            Needed for contact angles: under the damping the contact line is overdamped and stays
+            where it started (validation/REPORT.md, start-state check).
+        measure_steps: Undamped steps after the settling over which the measurement is averaged.
         samples: Snapshots taken, evenly over ``measure_steps`` (the last at its end).
+        trace_every: During the settling, also measure every this many steps (0: never); the
+            values go to the ``trace`` list of the measurement functions.
     """
 
     relax_steps: int = 1500
@@ -84,6 +89,8 @@ class RelaxationSchedule:
     ramp_steps: int = 200
     measure_steps: int = 300
     samples: int = 6
+    settle_steps: int = 0
+    trace_every: int = 0
 
     def __post_init__(self):
         if self.samples < 1 or self.measure_steps < self.samples:
@@ -276,8 +283,16 @@ def _none_to_nan(o, key=None):
 # =============================================================================================
 
 
-def _window(sim, schedule: RelaxationSchedule, measure: Callable[[Any], Any]) -> list:
+def _window(sim, schedule: RelaxationSchedule, measure: Callable[[Any], Any], trace: list | None = None) -> list:
     sim.run(steps=schedule.relax_steps)
+    left = schedule.settle_steps
+    every = schedule.trace_every if trace is not None and schedule.trace_every > 0 else left
+    while left > 0:
+        m = min(every, left)
+        sim.run(steps=m)
+        left -= m
+        if trace is not None and schedule.trace_every > 0:
+            trace.append((sim.step_count, sim.time, measure(sim.snapshot())))
     out = []
     done = 0
     for k in range(1, schedule.samples + 1):
@@ -285,6 +300,8 @@ def _window(sim, schedule: RelaxationSchedule, measure: Callable[[Any], Any]) ->
         sim.run(steps=target - done)
         done = target
         out.append(measure(sim.snapshot()))
+        if trace is not None:
+            trace.append((sim.step_count, sim.time, out[-1]))
     return out
 
 
@@ -437,6 +454,7 @@ def measure_contact_angle(
     initial_angle: float | None = None,
     schedule: RelaxationSchedule = RelaxationSchedule(),
     device=None,
+    trace: list | None = None,
     **overrides,
 ) -> AnglePoint:
     """Static contact angle of a sessile droplet (g = 0) on a flat wall at s_fs / s_ff = ``ratio``.
@@ -497,7 +515,7 @@ def measure_contact_angle(
             hr = math.nan
         return cap.theta, cap.error, hr, low
 
-    vals = np.array(_window(sim, schedule, measure))
+    vals = np.array(_window(sim, schedule, measure, trace))
     N = scene.fluid_count
     spread = float(vals[:, 0].std(ddof=1)) if len(vals) > 1 else 0.0
     return AnglePoint(
