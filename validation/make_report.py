@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from warpsph.calibration import CalibrationTable, plot_tables
-from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle
+from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle, first_guess_surface_tension
 
 HERE = Path(__file__).resolve().parent
 DATA = HERE / "data"
@@ -51,11 +51,14 @@ def _plots(tables: dict[float, CalibrationTable]) -> list[str]:
             inv = np.array([1.0 / p.radius for p in pts])
             P = np.array([p.pressure for p in pts])
             err = np.array([p.pressure_error for p in pts])
-            ax.errorbar(inv * 1e-3, P, yerr=err, marker="o", ls="none", capsize=3,
-                        label=f"h/dx = {hdx:g}, s_ff = {scale:.3g} N")
+            eb = ax.errorbar(inv * 1e-3, P, yerr=err, marker="o", ls="none", capsize=3,
+                             label=f"h/dx = {hdx:g}, s_ff = {scale:.3g} N")
+            col = eb[0].get_color()
             sig = np.mean([p.sigma for p in pts])
             x = np.linspace(0.0, inv.max() * 1.15, 20)
-            ax.plot(x * 1e-3, 2.0 * sig * x, "--", lw=1, label=f"2 sigma / R, sigma = {sig:.4g} N/m")
+            ax.plot(x * 1e-3, 2.0 * sig * x, "--", lw=1, color=col, label=f"Laplace 2 sigma / R, mean sigma = {sig:.4g} N/m")
+            tgt = first_guess_surface_tension(pts[0].s_ff, dx=pts[0].dx, h=hdx * pts[0].dx)
+            ax.plot(x * 1e-3, 2.0 * tgt * x, ":", lw=1, color=col, label=f"Laplace with the first-guess sigma = {tgt:.4g} N/m")
     ax.set_xlabel("1 / R [1/mm]")
     ax.set_ylabel("probe pressure P_mech [Pa]")
     ax.set_title("Laplace test (free droplets, g = 0)")
@@ -352,12 +355,16 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("")
     w("## Reproduce")
     w("")
-    w("    PYTHONPATH=. python validation/run_calibration.py          # h/dx = 3 and 4 (~20 min on 2 CPU cores)")
-    w("    PYTHONPATH=. python validation/run_calibration.py --plan h5  # h/dx = 5, two ratios")
+    w("    PYTHONPATH=. python validation/run_calibration.py --plan default  # damped tables h/dx = 3, 4 (~12 min, 2 CPU cores)")
+    w("    PYTHONPATH=. python validation/run_calibration.py --plan rest     # Laplace with the exact virial, h/dx = 4 angles")
+    w("    PYTHONPATH=. python validation/run_hysteresis.py                  # 90-degree starts (~2 min)")
+    w("    PYTHONPATH=. python validation/run_undamped.py                    # undamped traces (~15 min)")
     w("    PYTHONPATH=. python validation/make_report.py              # this file and the PNGs, no simulation")
     w("")
     w("Full size on the GPU: `warpsph calibrate --device cuda --out validation/data` (defaults: h/dx = 3, 4, 5,")
-    w("R = 6-20 h, ratios 0.1-1.1, sessile equivalent radius 32 dx).")
+    w("R = 6-20 h, ratios 0.1-1.1, sessile equivalent radius 32 dx, 20000 undamped settling steps); check that")
+    w("starts from both sides of an angle agree before trusting a table. The `validation/data/undamped_from90_short_hdx3.json`")
+    w("traces come from an exploratory run (same code path, 4000 undamped steps), kept because they were measured.")
     w("")
     return "\n".join(L)
 

@@ -462,6 +462,10 @@ def measure_contact_angle(
     The droplet has the volume of a sphere of radius ``radius_over_dx`` dx and starts as a cap
     of ``initial_angle`` (default the first-guess angle of the ratio, clipped to 25-155 degrees),
     in a periodic box with room for it to spread to 1.4 times its initial footprint.
+
+    Give ``schedule.settle_steps``: under the damping alone the contact line is overdamped and
+    the droplet keeps its initial angle (measured at h = 3 dx: a 90-degree start stays at 90
+    degrees for s_fs/s_ff = 0.3 and 0.7; undamped it moves past 140 and below 62 degrees).
     """
     from .simulation import Simulation
 

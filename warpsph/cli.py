@@ -91,13 +91,17 @@ def _calibrate(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     if args.quick:
         # CPU-sized: small droplets, short relaxation (minutes on a laptop; not the model.md sizes)
-        schedule = RelaxationSchedule(relax_steps=600, relax_damping=0.02, ramp_steps=150, measure_steps=150, samples=4)
+        schedule = RelaxationSchedule(relax_steps=300, relax_damping=0.02, ramp_steps=150,
+                                      settle_steps=args.settle_steps if args.settle_steps is not None else 1500,
+                                      measure_steps=500, samples=4)
         radii = args.radii if args.radii is not None else [2.5]
         ratios = args.ratios if args.ratios is not None else [0.2, 0.5, 0.8]
         hdx = args.h_over_dx if args.h_over_dx is not None else [3.0]
         drop = args.droplet_radius if args.droplet_radius is not None else 8.0
     else:
-        schedule = RelaxationSchedule(relax_steps=args.relax_steps, relax_damping=args.relax_damping)
+        schedule = RelaxationSchedule(relax_steps=args.relax_steps, relax_damping=args.relax_damping,
+                                      settle_steps=args.settle_steps if args.settle_steps is not None else 20000,
+                                      measure_steps=4000, samples=8)
         radii = args.radii if args.radii is not None else [6.0, 10.0, 14.0, 20.0]
         ratios = args.ratios if args.ratios is not None else [0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.95, 1.1]
         hdx = args.h_over_dx if args.h_over_dx is not None else [3.0, 4.0, 5.0]
@@ -140,6 +144,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     cal.add_argument("--radii", type=_floats, default=None, help="comma-separated Laplace radii R/h (default 6,10,14,20)")
     cal.add_argument("--droplet-radius", type=float, default=None, help="sessile droplet equivalent radius [dx] (default 32)")
     cal.add_argument("--relax-steps", type=int, default=1500, help="damped relaxation steps (default 1500)")
+    cal.add_argument(
+        "--settle-steps", type=int, default=None,
+        help="undamped (viscous) steps before the measuring window (default 20000, --quick 1500); the damped "
+             "relaxation alone leaves contact lines where they started",
+    )
     cal.add_argument("--relax-damping", type=float, default=0.02, help="velocity fraction removed per relaxation step")
     cal.add_argument("--quick", action="store_true", help="CPU-sized: small droplets, short relaxation (minutes)")
     args = parser.parse_args(argv)
