@@ -465,7 +465,10 @@ def measure_contact_angle(
 
     Give ``schedule.settle_steps``: under the damping alone the contact line is overdamped and
     the droplet keeps its initial angle (measured at h = 3 dx: a 90-degree start stays at 90
-    degrees for s_fs/s_ff = 0.3 and 0.7; undamped it moves past 140 and below 62 degrees).
+    degrees for s_fs/s_ff = 0.3 and 0.7). Undamped the contact line moves within ~1 ms but the
+    angle rings for several ms (ratio 0.3: a 90-degree start reached 142 degrees in 4000 steps, a
+    150-degree start fell to 108 and was back at 120 after 8000), so check that starts from both
+    sides agree.
     """
     from .simulation import Simulation
 
