@@ -143,6 +143,8 @@ def _undamped(w):
     w("### Undamped settling (h/dx = 3)")
     w("")
     w("300 damped steps, then physical time with water's viscosity (no damping); theta traced every 500 steps.")
+    w("The 4000-step ratio-0.7 trace equals the first 8 points of the 8000-step one (same start, deterministic")
+    w("runs), so it is hidden under it in the plot.")
     w("")
     w("| s_fs/s_ff | start [deg] | run | Young-Dupre [deg] | theta trace [deg] |")
     w("| --- | --- | --- | --- | --- |")
