@@ -19,6 +19,8 @@ from warpsph.calibration import (
 )
 from warpsph.scene import first_guess_contact_angle, water_parameters
 
+from conftest import CPU_KERNELS
+
 DX = 1.0e-4
 C = 0.0031  # a made-up sigma coefficient for the synthetic tables
 
@@ -134,6 +136,7 @@ def test_pressure_term_virial_equals_eos_form_on_a_uniform_lattice():
     assert pressure_term_virial(snap, p, pr) == pytest.approx(1234.0, rel=2e-3)
 
 
+@pytest.mark.skipif(not CPU_KERNELS, reason="no CPU kernel compiler on this host")
 def test_laplace_measurement_parts_scale_with_s_ff():
     # R = 2 h at h = 3 dx (~900 particles), a short relaxation. Measured (CPU) with this schedule:
     # pair virial -5213 / -10446 Pa, pressure-term virial 5325 / 10363 Pa for s_ff x1 / x2, while

@@ -6,7 +6,7 @@ run it, the scene builders in :mod:`warpsph.scene` and :mod:`warpsph.heightfield
 :mod:`warpsph.output` and :mod:`warpsph.checkpoint`, and :mod:`warpsph.analysis`.
 """
 
-from . import analysis, heightfield, scene
+from . import analysis, calibration, heightfield, scene
 from .heightfield import Heightfield
 from .params import (
     Domain,
@@ -45,6 +45,7 @@ __all__ = [
     "State",
     "WallPressure",
     "analysis",
+    "calibration",
     "heightfield",
     "scene",
     "water_parameters",
