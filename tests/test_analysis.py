@@ -263,7 +263,9 @@ def test_height_radius_angle_of_lattice_cap(caps, theta):
 def test_cap_fit_in_a_tilted_frame_equals_the_flat_one(caps):
     p, snaps = caps
     snap = snaps[60.0]
-    flat = A.contact_angle_cap_fit(snap, p, wall=0.0)
+    # the same surface particles in both frames (the centroid criterion sees the periodic box)
+    surf = A.free_surface_mask(snap, p)
+    flat = A.contact_angle_cap_fit(snap, p, wall=0.0, surface=surf)
     flat_ar = A.advancing_receding_angles(snap, p, wall=0.0)
     # rotate the whole frame by 35 degrees about y: wall, particles and flow direction
     a = math.radians(35.0)
@@ -271,7 +273,7 @@ def test_cap_fit_in_a_tilted_frame_equals_the_flat_one(caps):
     off = np.array([1e-3, -2e-3, 5e-4])
     rot = make_snapshot(snap.positions @ Q.T + off, snap.types, number_density=snap.number_density)
     wall = A.WallPlane(tuple(off), tuple(Q @ [0.0, 0.0, 1.0]))
-    tilted = A.contact_angle_cap_fit(rot, p, wall=wall)
+    tilted = A.contact_angle_cap_fit(rot, p, wall=wall, surface=surf)
     tilted_ar = A.advancing_receding_angles(rot, p, wall=wall, flow_direction=Q @ [1.0, 0.0, 0.0])
     assert tilted.theta == pytest.approx(flat.theta, abs=1e-6)
     assert tilted_ar.advancing == pytest.approx(flat_ar.advancing, abs=1e-6)

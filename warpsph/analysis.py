@@ -699,7 +699,7 @@ def free_surface_mask(
     snapshot,
     params: Parameters,
     *,
-    method: str = "number_density",
+    method: str = "centroid",
     beta: float = 0.9,
     centroid_threshold: float = 0.22,
     number_density: np.ndarray | None = None,
@@ -718,6 +718,10 @@ def free_surface_mask(
       (0.29 h at the default 0.22, chosen to match beta = 0.9). Independent of the density, so
       it also works where the bulk is compressed or the snapshot holds no n.
     - ``"either"`` / ``"both"``: union / intersection of the two.
+
+    The default is the centroid criterion: after a relaxation the surface layer of a droplet is
+    compressed to n/n0 >= 0.97 (measured on sessile droplets at h = 3 dx), so the density
+    criterion finds no surface at all there.
 
     Args:
         number_density: [N] n [m^-3] to use instead of ``snapshot.number_density``.
@@ -941,7 +945,7 @@ def contact_angle_cap_fit(
 
     Args:
         wall: :class:`WallPlane`, a height z_wall [m], or ``None`` (from the solids).
-        surface: Boolean [N] free-surface mask; default :func:`free_surface_mask` (number density,
+        surface: Boolean [N] free-surface mask; default :func:`free_surface_mask` (centroid criterion,
             beta = 0.9). With another mask, pass its layer depth / 2 as ``radius_offset``.
         mask: Restrict to these particles (e.g. the droplet body, without films or satellites).
         exclude_height: Leave out particles lower than this above the plane [m]; default dx,
