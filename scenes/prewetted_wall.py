@@ -31,7 +31,7 @@ DEFAULTS = {
     "film_layers": 1,  # film thickness in particle layers
     "h_over_dx": 4.0,
     "dx": 1.0e-4,  # lattice spacing at resolution 1 [m]
-    "t_end": 1.0e-2,  # [s]
+    "t_end": 5.0e-3,  # [s]
     "frames": 50,
 }
 
@@ -43,7 +43,7 @@ def build(resolution: float = 1.0, **options) -> Scene:
     h = o["h_over_dx"] * dx
     R = cap_radius(o["volume_ul"] * 1e-9, theta)
     footprint = R * math.sin(math.radians(theta)) if theta < 90.0 else R
-    length = 4.0 * footprint + 6.0 * h
+    length = 3.0 * footprint + 6.0 * h
     width = 2.0 * footprint + 6.0 * h
     height = R * (1.0 - math.cos(math.radians(theta)))
     domain = lattice_domain(
