@@ -39,7 +39,6 @@ from .scene import (
     SceneBuilder,
     cap_radius,
     first_guess_contact_angle,
-    first_guess_s_ff,
     lattice_domain,
     wall_depth,
     water_parameters,
@@ -625,7 +624,7 @@ def s_ff_for_sigma(table: CalibrationTable, sigma: float, *, dx: float, params: 
     s_u = np.array([s[np.isclose(s, k, rtol=1e-9)].mean() for k in keys])
     sh_u = np.array([sh[np.isclose(s, k, rtol=1e-9)].mean() for k in keys])
     if len(s_u) == 1:
-        lo = hi = sh_u[0]
+        lo = sh_u[0]
         if math.isclose(target, lo, rel_tol=1e-9):
             return float(s_u[0])
         raise ValueError(

@@ -47,11 +47,9 @@ def grid_layout(domain: Domain, h: float, max_cells: int = _MAX_GRID_CELLS):
     closed = [a for a in range(3) if not domain.periodic[a]]
     total = dims[0] * dims[1] * dims[2]
     if total > max_cells and closed:
-        fixed = math.prod(dims[a] for a in range(3) if domain.periodic[a])
         f = (max_cells / total) ** (1.0 / len(closed))
         for a in closed:
             dims[a] = max(1, int(dims[a] * f))
-        del fixed
     return tuple(dims), tuple(widths)
 
 
