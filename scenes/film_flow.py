@@ -23,7 +23,7 @@ DEFAULTS = {
     "inclination": 60.0,  # wall inclination alpha [degrees]
     "h_over_dx": 4.0,
     "dx": 1.0e-4,  # lattice spacing at resolution 1 [m]
-    "t_end": 1.0e-2,  # [s]
+    "t_end": 5.0e-3,  # [s]
     "frames": 50,
 }
 
