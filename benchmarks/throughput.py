@@ -147,12 +147,17 @@ def main(argv=None):
     ap.add_argument("--grid-only", action="store_true", help="also time the force pass scanning the grid (no neighbour list)")
     ap.add_argument("--cell-ratios", type=float, nargs="*", default=[], help="also time these grid cell widths / h")
     ap.add_argument("--skins", type=float, nargs="*", default=[], help="also time these Verlet skins (fraction of h)")
+    ap.add_argument("--block-dims", type=int, nargs="*", default=[], help="also time these threads per block for the neighbour passes")
+    ap.add_argument("--fast-math", action="store_true", help="compile warpsph's neighbour kernels with CUDA fast math")
     args = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
+    if args.fast_math:
+        for m in (ws.kernels.neighbours, ws.kernels.density, ws.kernels.forces):
+            wp.set_module_options({"fast_math": True}, module=m)
     dev = wp.get_device(args.device)
     name = dev.name if dev.is_cpu else f"{dev.name} ({dev.alias})"
-    print(f"device: {name}; warp {wp.__version__}; h/dx = {args.h_ratio}")
+    print(f"device: {name}; warp {wp.__version__}; h/dx = {args.h_ratio}" + ("; fast math" if args.fast_math else ""))
     hdr = f"{'code':<12}{'particles':>10}{'nbrs':>8}{'s/step':>12}{'p-steps/s':>12}{'pairs/s':>12}{'{i,j}/s':>12}"
     print(hdr)
     for size in args.sizes:
@@ -177,6 +182,12 @@ def main(argv=None):
             g = ws.Simulation(params.replace(neighbour_skin=skin), ps, device=dev)
             g.restore(sim.snapshot(order="device"))
             rows.insert(1, (f"skin={skin:g}h", time_warpsph(g, args.steps)))
+            del g
+        for bd in args.block_dims:
+            g = ws.Simulation(params, ps, device=dev)
+            g.solver.block_dim = bd
+            g.restore(sim.snapshot(order="device"))
+            rows.insert(1, (f"block={bd}", time_warpsph(g, args.steps)))
             del g
         for ratio in args.cell_ratios:
             g = ws.Simulation(params, ps, device=dev, cell_ratio=ratio)

@@ -5,7 +5,9 @@
     P_i   = c^2 (rho_i - rho0)                              (linear, default)       [Pa]
           = c^2 rho0 / 7 [(rho_i / rho0)^7 - 1]             (Tait)
 
-The same grid scan fills the neighbour list the force pass walks (see ``neighbours``).
+The density pass also packs what the force pass gathers from every neighbour into two vec4
+arrays, (x, P/n^2) and (v, n), so a neighbour costs two 16-byte loads instead of eight scalar
+ones (solids: v = 0, no slip).
 """
 
 import warp as wp
@@ -35,6 +37,7 @@ def compute_density(
     grid: wp.uint64,
     c: SPHConstants,
     positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
     grid_points: wp.array[wp.vec3],
     types: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
@@ -46,20 +49,25 @@ def compute_density(
     pressure: wp.array[float],
     pressure_term: wp.array[float],
     wall_in_use: wp.array[wp.int32],
+    packed_position: wp.array[wp.vec4],
+    packed_velocity: wp.array[wp.vec4],
 ):
     """n_i, P_i and P_i / n_i^2 (what the pressure term reads) of every fluid particle, summed over
-    its neighbour list (or the grid, if the list overflowed). Under WALL_SUMMATION it also flags each solid neighbour in ``wall_in_use`` (every
-    writer writes 1), so :func:`compute_wall_density` visits only the wall the fluid touches.
-    Solids get n = P = 0 here.
+    its neighbour list (or the grid, if the list overflowed), and the packed (x, P/n^2), (v, n).
+    Under WALL_SUMMATION it also flags each solid neighbour in ``wall_in_use`` (every writer
+    writes 1), so :func:`compute_wall_density` visits only the wall the fluid touches. Solids get
+    n = P = 0 and v = 0 here.
     """
     i = wp.tid()
     ti = types[i]
+    x = positions[i]
     if type_is_fluid[ti] == 0:
         number_density[i] = 0.0
         pressure[i] = 0.0
         pressure_term[i] = 0.0
+        packed_position[i] = wp.vec4(x[0], x[1], x[2], 0.0)
+        packed_velocity[i] = wp.vec4(0.0)
         return
-    x = positions[i]
     h2 = c.h * c.h
     mark_walls = c.wall_pressure == WALL_SUMMATION
     n = quintic_w(0.0, c.h, c.kernel_a)
@@ -74,7 +82,7 @@ def compute_density(
                 if type_is_fluid[types[j]] == 0:
                     wall_in_use[j] = 1
     else:
-        for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
+        for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
             if j != i:
                 d = minimum_image(x - positions[j], c.box, c.periodic)
                 r2 = wp.dot(d, d)
@@ -85,7 +93,11 @@ def compute_density(
     number_density[i] = n
     p = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
     pressure[i] = p
-    pressure_term[i] = p / (n * n)
+    pn = p / (n * n)
+    pressure_term[i] = pn
+    v = velocities[i]
+    packed_position[i] = wp.vec4(x[0], x[1], x[2], pn)
+    packed_velocity[i] = wp.vec4(v[0], v[1], v[2], n)
 
 
 @wp.kernel
@@ -101,9 +113,11 @@ def compute_wall_density(
     number_density: wp.array[float],
     pressure: wp.array[float],
     pressure_term: wp.array[float],
+    packed_position: wp.array[wp.vec4],
+    packed_velocity: wp.array[wp.vec4],
 ):
     """Own-summation n and P of the solids some fluid particle sees (WALL_SUMMATION), then clears
-    the flag for the next step. A wall pushes but never pulls: P is clamped at zero, since wall
+    the flag for the next step (and writes them into the packed arrays). A wall pushes but never pulls: P is clamped at zero, since wall
     particles far from the fluid lack neighbours behind the wall and a negative P there would
     suck fluid through (adhesion is s_fs's job).
     """
@@ -114,7 +128,7 @@ def compute_wall_density(
     x = positions[i]
     h2 = c.h * c.h
     n = float(0.0)
-    for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
+    for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
         d = minimum_image(x - positions[j], c.box, c.periodic)
         r2 = wp.dot(d, d)
         if r2 < h2:
@@ -123,4 +137,7 @@ def compute_wall_density(
     p = wp.max(eos_pressure(type_mass[ti] * n, type_rho0[ti], c), 0.0)
     number_density[i] = n
     pressure[i] = p
-    pressure_term[i] = p / (n * n)
+    pn = p / (n * n)
+    pressure_term[i] = pn
+    packed_position[i] = wp.vec4(x[0], x[1], x[2], pn)
+    packed_velocity[i] = wp.vec4(0.0, 0.0, 0.0, n)

@@ -58,7 +58,6 @@ def strength_ramp(step: int, ramp_steps: int):
 
 @wp.func
 def pair_force(
-    i: int,
     j: int,
     x: wp.vec3,
     v: wp.vec3,
@@ -68,10 +67,8 @@ def pair_force(
     ti: int,
     ramp: float,
     c: SPHConstants,
-    positions: wp.array[wp.vec3],
-    velocities: wp.array[wp.vec3],
-    number_density: wp.array[float],
-    pressure_term: wp.array[float],
+    packed_position: wp.array[wp.vec4],
+    packed_velocity: wp.array[wp.vec4],
     types: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
     type_viscosity: wp.array[float],
@@ -79,31 +76,30 @@ def pair_force(
 ):
     """Force [N] of neighbour j on particle i: pressure + viscosity + pairwise (zero beyond h).
 
-    ``pn_i`` and ``pressure_term`` hold P / n^2; solids are mirrored (or their own n, P under
-    WALL_SUMMATION).
+    ``pn_i`` is P_i / n_i^2; j's data come packed as (x_j, P_j/n_j^2) and (v_j, n_j) (see
+    ``density``; solids carry v = 0). Solids are mirrored (n_j = n_i, P_j = P_i) unless
+    WALL_SUMMATION gives them their own n, P.
     """
-    d = minimum_image(x - positions[j], c.box, c.periodic)
+    xp = packed_position[j]
+    d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
     r2 = wp.dot(d, d)
     f = wp.vec3(0.0)
     if r2 < c.h * c.h and r2 > 0.0:
+        vp = packed_velocity[j]
+        tj = types[j]
         r = wp.sqrt(r2)
         e = d * (1.0 / r)
-        tj = types[j]
         dw = quintic_dwdr(r, c.h, c.kernel_a)
-        pn_j = pn_i
-        n_j = n_i
+        pn_j = xp[3]
+        n_j = vp[3]
         mu_j = mu_i
-        v_j = wp.vec3(0.0)
         if type_is_fluid[tj] != 0:
-            n_j = number_density[j]
-            pn_j = pressure_term[j]
             mu_j = type_viscosity[tj]
-            v_j = velocities[j]
-        elif c.wall_pressure != WALL_MIRRORED:
-            n_j = number_density[j]
-            pn_j = pressure_term[j]
+        elif c.wall_pressure == WALL_MIRRORED:
+            n_j = n_i
+            pn_j = pn_i
         f = (ramp * interaction[ti, tj] * interaction_profile(r, c) - (pn_i + pn_j) * dw) * e
-        f += (mu_i + mu_j) * dw / (n_i * n_j * (r + c.viscosity_eps)) * (v - v_j)
+        f += (mu_i + mu_j) * dw / (n_i * n_j * (r + c.viscosity_eps)) * (v - wp.vec3(vp[0], vp[1], vp[2]))
     return f
 
 
@@ -116,6 +112,8 @@ def compute_acceleration(
     velocities: wp.array[wp.vec3],
     number_density: wp.array[float],
     pressure_term: wp.array[float],
+    packed_position: wp.array[wp.vec4],
+    packed_velocity: wp.array[wp.vec4],
     types: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
     type_mass: wp.array[float],
@@ -152,12 +150,12 @@ def compute_acceleration(
     if count <= neighbours.shape[0]:
         for k in range(count):
             j = neighbours[k, i]
-            f += pair_force(i, j, x, v, n_i, pn_i, mu_i, ti, ramp, c, positions, velocities,
-                            number_density, pressure_term, types, type_is_fluid, type_viscosity, interaction)
+            f += pair_force(j, x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,
+                            types, type_is_fluid, type_viscosity, interaction)
     else:
-        for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
-            f += pair_force(i, j, x, v, n_i, pn_i, mu_i, ti, ramp, c, positions, velocities,
-                            number_density, pressure_term, types, type_is_fluid, type_viscosity, interaction)
+        for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
+            f += pair_force(j, x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,
+                            types, type_is_fluid, type_viscosity, interaction)
     a = f / type_mass[ti]
     if k_step >= relax_steps:
         a += c.gravity

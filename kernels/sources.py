@@ -3,7 +3,8 @@
 Reserve particle k of a source (k = id - first_id) belongs to layer k // S and site k % S of
 its S sites; it is emitted at t_k = t0 + (k // S) period, placed at its site advanced by
 v (t - t_k) and given velocity v. Before that it waits outside the domain as the internal
-reserve type, which no kernel treats as fluid or lists as a neighbour.
+reserve type, which no kernel treats as fluid or lists as a neighbour. An emission forces a
+neighbour-list rebuild in the same step.
 """
 
 import warp as wp
@@ -27,6 +28,7 @@ def emit_particles(
     positions: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
     accelerations: wp.array[wp.vec3],
+    rebuild_list: wp.array[wp.int32],
 ):
     i = wp.tid()
     if types[i] != reserve_type:
@@ -42,3 +44,4 @@ def emit_particles(
         positions[i] = sites[k % n_sites] + velocity * float(t - t_emit)
         velocities[i] = velocity
         accelerations[i] = wp.vec3(0.0)
+        rebuild_list[0] = 1  # it is in no neighbour list yet

@@ -154,12 +154,17 @@ class PairwiseForceSolver:
         self.neighbour_count = wp.zeros(n, dtype=wp.int32, device=dev)
         self.acceleration_norm = wp.zeros(n, dtype=float, device=dev)
         self.pressure_term = wp.zeros(n, dtype=float, device=dev)
+        # what the force pass gathers per neighbour: (x, P/n^2) and (v, n), written by the density pass
+        self.packed_position = wp.zeros(n, dtype=wp.vec4, device=dev)
+        self.packed_velocity = wp.zeros(n, dtype=wp.vec4, device=dev)
         self.wall_in_use = wp.zeros(n, dtype=wp.int32, device=dev)
         self.reference_positions = wp.zeros(n, dtype=wp.vec3, device=dev)
         self.rebuild_list = wp.ones(1, dtype=wp.int32, device=dev)
         # rebuild the list only when rebuild_list is set (a conditional graph node on CUDA);
         # False rebuilds it every step, as with no skin
         self.conditional_rebuild = True
+        # threads per block of the neighbour passes (list build, density, forces)
+        self.block_dim = 256
         # chain of block maxima: n -> ceil(n / B) -> ... -> 1 (the last is max |a|)
         self._max_levels = []
         size = n
@@ -179,13 +184,18 @@ class PairwiseForceSolver:
 
     def compute_forces(self, state: State):
         """Rebuild the grid and the neighbour list, then n, P (sec. 2-3) and a (sec. 4-5)."""
-        self.build_grid(state)
         self.build_neighbour_list(state)
         self.compute_density(state)
         self.compute_acceleration(state)
 
     def build_neighbour_list(self, state: State):
-        """Neighbours within h (1 + skin) of every fluid particle; needs a current grid."""
+        """The hash grid, then the neighbours within h (1 + skin) of every fluid particle.
+
+        Between rebuilds the grid is as stale as the list: no particle has moved more than
+        skin h / 2 since, so a grid query of radius h (1 + skin) around the build-time point
+        still finds every neighbour within h (the overflow and wall-density scans rely on it).
+        """
+        self.build_grid(state)
         wp.launch(
             K.neighbours.build_neighbour_list,
             dim=self.particle_count,
@@ -194,21 +204,24 @@ class PairwiseForceSolver:
                 self.type_is_fluid, self.neighbours, self.neighbour_count, self.reference_positions,
             ],
             device=self.device,
+            block_dim=self.block_dim,
         )
         wp.launch(K.neighbours.set_flag, dim=1, inputs=[self.rebuild_list, 0], device=self.device)
 
     def compute_density(self, state: State):
-        """n and P (sec. 2-3) over the neighbour list; needs a current grid and list."""
+        """n and P (sec. 2-3) over the neighbour list, and the packed pair data; needs the grid and list."""
         c, n, dev = self.constants, self.particle_count, self.device
         wp.launch(
             K.density.compute_density,
             dim=n,
             inputs=[
-                self.grid.id, c, state.positions, self.grid_points, state.types, self.type_is_fluid,
-                self.type_mass, self.type_rho0, self.neighbours, self.neighbour_count,
+                self.grid.id, c, state.positions, state.velocities, self.grid_points, state.types,
+                self.type_is_fluid, self.type_mass, self.type_rho0, self.neighbours, self.neighbour_count,
                 state.number_density, state.pressure, self.pressure_term, self.wall_in_use,
+                self.packed_position, self.packed_velocity,
             ],
             device=dev,
+            block_dim=self.block_dim,
         )
         if self.params.wall_pressure is WallPressure.SUMMATION:
             wp.launch(
@@ -217,7 +230,7 @@ class PairwiseForceSolver:
                 inputs=[
                     self.grid.id, c, state.positions, self.grid_points, state.types, self.type_mass,
                     self.type_rho0, self.wall_in_use, state.number_density, state.pressure,
-                    self.pressure_term,
+                    self.pressure_term, self.packed_position, self.packed_velocity,
                 ],
                 device=dev,
             )
@@ -230,11 +243,12 @@ class PairwiseForceSolver:
             dim=n,
             inputs=[
                 self.grid.id, c, state.positions, self.grid_points, state.velocities, state.number_density,
-                self.pressure_term, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
+                self.pressure_term, self.packed_position, self.packed_velocity, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
                 self.interaction, self.neighbours, self.neighbour_count, state.step, p.ramp_steps,
                 p.relax_steps, state.accelerations, self.acceleration_norm,
             ],
             device=dev,
+            block_dim=self.block_dim,
         )
         src = self.acceleration_norm
         for dst in self._max_levels:
@@ -295,13 +309,12 @@ class PairwiseForceSolver:
                 inputs=[
                     src["sites"], src["velocity"], src["type"], self.reserve_type, src["first_id"], src["capacity"],
                     src["period"], src["start_time"], state.time, state.types, state.ids, state.positions,
-                    state.velocities, state.accelerations,
+                    state.velocities, state.accelerations, self.rebuild_list,
                 ],
                 device=dev,
             )
         if reorder:
             self.reorder(state)
-        self.build_grid(state)
         if self.params.neighbour_skin == 0.0 or reorder or not self.conditional_rebuild:
             self.build_neighbour_list(state)
         else:
