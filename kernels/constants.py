@@ -29,7 +29,6 @@ class SPHConstants:
         kd_a0: quintic normalisation for support h0 [m^-3].
         kd_amp_a, kd_amp_b: amplitudes A, B of the kernel-difference profile.
         viscosity_eps: guard eps added to r in the Morris term [m].
-        gravity: body acceleration [m/s^2].
         lower, upper: domain box [m]; box = upper - lower.
         periodic: per axis 1 if periodic.
         inv_cell: per-axis inverse hash-grid cell width [1/m] (see ``neighbours``).
@@ -52,7 +51,6 @@ class SPHConstants:
     kd_amp_a: float
     kd_amp_b: float
     viscosity_eps: float
-    gravity: wp.vec3
     lower: wp.vec3
     upper: wp.vec3
     box: wp.vec3

@@ -118,6 +118,7 @@ def compute_acceleration(
     type_is_fluid: wp.array[wp.int32],
     type_mass: wp.array[float],
     type_viscosity: wp.array[float],
+    type_gravity: wp.array[wp.vec3],
     interaction: wp.array2d[float],
     neighbours: wp.array2d[wp.int32],
     neighbour_count: wp.array[wp.int32],
@@ -130,7 +131,8 @@ def compute_acceleration(
     """a_i of every fluid particle [m/s^2] (solids: 0) and |a_i| (for the time-step rule).
 
     ``step`` is the device clock (the time level): s is ramped over the first ``ramp_steps``
-    levels and gravity is off during the first ``relax_steps`` (relaxation).
+    levels and gravity (per type: ``type_gravity``) is off during the first ``relax_steps``
+    (relaxation).
     """
     i = wp.tid()
     ti = types[i]
@@ -158,6 +160,6 @@ def compute_acceleration(
                             types, type_is_fluid, type_viscosity, interaction)
     a = f / type_mass[ti]
     if k_step >= relax_steps:
-        a += c.gravity
+        a += type_gravity[ti]
     accelerations[i] = a
     acceleration_norm[i] = wp.length(a)

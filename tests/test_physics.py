@@ -35,6 +35,31 @@ def test_momentum_conserved_free_blob(device):
     assert abs(d1.kinetic_energy - d0.kinetic_energy) > 1e-3 * d0.kinetic_energy
 
 
+def test_per_type_gravity_accelerates_each_blob_by_its_own_g(device):
+    """Two non-interacting blobs of two fluid types with their own g: each centre of mass moves
+    as g_k t (internal forces cancel pairwise), the batched-ensemble use of FluidType.gravity."""
+    x = lattice_ball(3.5 * DX, DX)
+    ga, gb = (2.0, 0.0, -1.0), (0.0, -3.0, 0.5)
+    s = 2e-7
+    types = (ws.FluidType("a", gravity=ga), ws.FluidType("b", gravity=gb))
+    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=types, interaction=((s, 0.0), (0.0, s)), gravity=(0, 0, -9.81))
+    p = p.replace(sound_speed=max(p.min_sound_speed(), 5.0), ramp_steps=20)
+    ps = ws.ParticleSet()
+    ps.add(x, type=0)
+    ps.add(x + np.array([30 * DX, 0.0, 0.0]), type=1)
+    sim = ws.Simulation(p, ps, device=device)
+    sim.run(steps=200)
+    snap = sim.snapshot()
+    t = snap.time
+    assert t > 0.0
+    # the lattice balls shed a few fast particles; the blobs must still be out of each other's reach
+    xa, xb = snap.positions[snap.types == 0], snap.positions[snap.types == 1]
+    assert xb[:, 0].min() - xa[:, 0].max() > p.h
+    for k, g in enumerate((ga, gb)):
+        u = snap.velocities[snap.types == k].mean(axis=0)
+        np.testing.assert_allclose(u, np.array(g) * t, atol=1e-4 * 3.0 * t)
+
+
 def test_free_droplet_relaxes_to_sphere(device):
     """g = 0: a lattice-cut ball relaxes toward a sphere and stays bounded (no particle flung out)."""
     R = 6 * DX

@@ -51,6 +51,9 @@ __all__ = [
     "RelaxationSchedule",
     "measure_laplace",
     "measure_contact_angle",
+    "measure_laplace_batch",
+    "measure_contact_angles",
+    "subset_snapshot",
     "calibrate",
     "reduced_surface_tension",
     "pressure_term_virial",
@@ -282,7 +285,10 @@ def _none_to_nan(o, key=None):
 # =============================================================================================
 
 
-def _window(sim, schedule: RelaxationSchedule, measure: Callable[[Any], Any], trace: list | None = None) -> list:
+def _window(sim, schedule: RelaxationSchedule, measure: Callable[[Any], Any], trace: list | None = None,
+            settle_measure: Callable[[Any], Any] | None = None) -> list:
+    """Relax, settle (tracing ``settle_measure``, default ``measure``), then sample ``measure``."""
+    settle_measure = measure if settle_measure is None else settle_measure
     sim.run(steps=schedule.relax_steps)
     left = schedule.settle_steps
     every = schedule.trace_every if trace is not None and schedule.trace_every > 0 else left
@@ -291,7 +297,7 @@ def _window(sim, schedule: RelaxationSchedule, measure: Callable[[Any], Any], tr
         sim.run(steps=m)
         left -= m
         if trace is not None and schedule.trace_every > 0:
-            trace.append((sim.step_count, sim.time, measure(sim.snapshot())))
+            trace.append((sim.step_count, sim.time, settle_measure(sim.snapshot())))
     out = []
     done = 0
     for k in range(1, schedule.samples + 1):
@@ -355,9 +361,14 @@ def pressure_term_virial(snapshot, params: Parameters, probe: "analysis.ProbePre
     return total / (6.0 * probe.volume)
 
 
-def measure_laplace(
+def measure_laplace(*, radius_over_h: float, **kwargs) -> LaplacePoint:
+    """Laplace test of one droplet; see :func:`measure_laplace_batch` (same arguments)."""
+    return measure_laplace_batch(radii_over_h=[radius_over_h], **kwargs)[0]
+
+
+def measure_laplace_batch(
     *,
-    radius_over_h: float,
+    radii_over_h: Sequence[float],
     h_over_dx: float = 4.0,
     s_ff_scale: float = 1.0,
     dx: float = REFERENCE_DX,
@@ -365,23 +376,33 @@ def measure_laplace(
     device=None,
     probe_radius_over_h: float | None = None,
     **overrides,
-) -> LaplacePoint:
-    """Laplace test (model.md sec. 8 (a)): sigma from P_mech = 2 sigma / R of a free droplet.
+) -> list[LaplacePoint]:
+    """Laplace test (model.md sec. 8 (a)): sigma from P_mech = 2 sigma / R of free droplets.
 
-    The droplet is a lattice ball of radius ``radius_over_h`` h in a closed box with 4 h of
-    room around it, g = 0, s_ff = ``s_ff_scale`` times the first guess for water
-    (:func:`warpsph.scene.first_guess_s_ff`). The probe is centred on the centre of mass, of
-    radius min(R / 2, R - 1.5 h) (at least h / 2) unless given: every particle in it has
-    its whole support inside the droplet's bulk.
+    Every droplet of ``radii_over_h`` (radius in units of h) is a lattice ball in one closed box,
+    in a row along x with 4 h of room around each, g = 0, s_ff = ``s_ff_scale`` times the first
+    guess for water (:func:`warpsph.scene.first_guess_s_ff`). They never interact (4 h > h
+    apart), so one run measures them all: on a GPU that fills the device instead of running
+    small droplets one by one. Each probe is centred on its droplet's centre of mass, of radius
+    min(R / 2, R - 1.5 h) (at least h / 2) unless given: every particle in it has its whole
+    support inside the droplet's bulk.
     """
     from .simulation import Simulation
 
-    if not (math.isfinite(radius_over_h) and radius_over_h >= 1.5):
-        raise ValueError(f"radius_over_h = {radius_over_h!r}; the droplet needs R >= 1.5 h")
+    radii = [float(r) for r in radii_over_h]
+    if not radii:
+        raise ValueError("radii_over_h is empty; give at least one droplet radius / h")
+    for r in radii:
+        if not (math.isfinite(r) and r >= 1.5):
+            raise ValueError(f"radius_over_h = {r!r}; the droplet needs R >= 1.5 h")
     h = h_over_dx * dx
-    R = radius_over_h * h
-    L = 2.0 * R + 8.0 * h
-    dom = lattice_domain(dx, (0.0, 0.0, 0.0), (L, L, L))
+    Rs = [r * h for r in radii]
+    side = 2.0 * max(Rs) + 8.0 * h
+    centres, x0 = [], 4.0 * h
+    for R in Rs:
+        centres.append(x0 + R)
+        x0 += 2.0 * R + 4.0 * h
+    dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
     sigma0 = _sigma_for_scale(s_ff_scale)
     params = water_parameters(
         dx,
@@ -395,43 +416,75 @@ def measure_laplace(
         **overrides,
     )
     b = SceneBuilder(params)
-    b.add_droplet(x=0.5 * L, y=0.5 * L, z=0.5 * L, radius=R)
+    for xc, R in zip(centres, Rs):
+        b.add_droplet(x=xc, y=0.5 * side, z=0.5 * side, radius=R)
     scene = b.build("laplace", t_end=1.0)
     sim = Simulation(scene.params, scene.particles, device=device)
-    rp = probe_radius_over_h * h if probe_radius_over_h is not None else max(min(0.5 * R, R - 1.5 * h), 0.5 * h)
+    label = _nearest_centre_labels(scene.particles.positions, [(xc, 0.5 * side, 0.5 * side) for xc in centres])
+    probe_radii = [
+        probe_radius_over_h * h if probe_radius_over_h is not None else max(min(0.5 * R, R - 1.5 * h), 0.5 * h)
+        for R in Rs
+    ]
+
     def measure(snap):
-        pr = analysis.probe_pressure(snap, params, radius=rp)
-        return pr, pressure_term_virial(snap, params, pr), snap
+        out = []
+        for k, rp in enumerate(probe_radii):
+            sub = subset_snapshot(snap, label[snap.ids] == k)
+            pr = analysis.probe_pressure(sub, params, radius=rp)
+            out.append((pr, pressure_term_virial(sub, params, pr), int(analysis.fluid_mask(sub, params).sum())))
+        return out
 
     samples = _window(sim, schedule, measure)
-    probes = [p for p, _, _ in samples]
-    pv = np.array([v for _, v, _ in samples])
-    P = np.array([v + p.pair_virial + p.kinetic for p, v, _ in samples])
-    last = samples[-1][2]
-    N = int(analysis.fluid_mask(last, params).sum())
-    n_bulk = np.mean([p.count / p.volume for p in probes])
-    R_meas = (3.0 * N / (4.0 * math.pi * n_bulk)) ** (1.0 / 3.0)
     s_ff = params.interaction[0][0]
-    sigma = float(P.mean()) * R_meas / 2.0
-    sh = reduced_surface_tension(sigma, dx=dx, h_over_dx=h_over_dx, normalisation=params.kernel_normalisation)
-    return LaplacePoint(
-        s_ff=s_ff,
-        radius_over_h=float(radius_over_h),
-        radius=float(R_meas),
-        pressure=float(P.mean()),
-        pressure_error=float(P.std(ddof=1) / math.sqrt(len(P))) if len(P) > 1 else math.nan,
-        eos=float(np.mean([p.eos for p in probes])),
-        pair_virial=float(np.mean([p.pair_virial for p in probes])),
-        pressure_virial=float(pv.mean()),
-        pressure_eos_form=float(np.mean([p.total for p in probes])),
-        sigma=float(sigma),
-        sigma_hat=float(sh),
-        coefficient=float(sh / s_ff),
-        count=N,
-        probe_count=probes[-1].count,
-        probe_radius=rp,
-        dx=dx,
-    )
+    points = []
+    for k, r in enumerate(radii):
+        probes = [smp[k][0] for smp in samples]
+        pv = np.array([smp[k][1] for smp in samples])
+        P = np.array([v + p.pair_virial + p.kinetic for p, v in zip(probes, pv)])
+        N = samples[-1][k][2]
+        n_bulk = np.mean([p.count / p.volume for p in probes])
+        R_meas = (3.0 * N / (4.0 * math.pi * n_bulk)) ** (1.0 / 3.0)
+        sigma = float(P.mean()) * R_meas / 2.0
+        sh = reduced_surface_tension(sigma, dx=dx, h_over_dx=h_over_dx, normalisation=params.kernel_normalisation)
+        points.append(LaplacePoint(
+            s_ff=s_ff,
+            radius_over_h=r,
+            radius=float(R_meas),
+            pressure=float(P.mean()),
+            pressure_error=float(P.std(ddof=1) / math.sqrt(len(P))) if len(P) > 1 else math.nan,
+            eos=float(np.mean([p.eos for p in probes])),
+            pair_virial=float(np.mean([p.pair_virial for p in probes])),
+            pressure_virial=float(pv.mean()),
+            pressure_eos_form=float(np.mean([p.total for p in probes])),
+            sigma=float(sigma),
+            sigma_hat=float(sh),
+            coefficient=float(sh / s_ff),
+            count=N,
+            probe_count=probes[-1].count,
+            probe_radius=probe_radii[k],
+            dx=dx,
+        ))
+    return points
+
+
+def subset_snapshot(snapshot, keep: np.ndarray):
+    """The particles of ``snapshot`` where ``keep`` is True (a :class:`~warpsph.Snapshot` copy)."""
+    keep = np.asarray(keep, dtype=bool)
+    fields = {}
+    for f in dataclasses.fields(snapshot):
+        v = getattr(snapshot, f.name)
+        if isinstance(v, np.ndarray) and v.shape[:1] == keep.shape:
+            v = v[keep]
+        fields[f.name] = v
+    return type(snapshot)(**fields)
+
+
+def _nearest_centre_labels(positions, centres) -> np.ndarray:
+    """Index of the nearest of ``centres`` for every particle (indexed by particle id)."""
+    x = np.asarray(positions, dtype=np.float64)
+    c = np.asarray(centres, dtype=np.float64)
+    d2 = ((x[:, None, :] - c[None, :, :]) ** 2).sum(axis=2)
+    return np.argmin(d2, axis=1)
 
 
 def _sigma_for_scale(scale: float) -> float:
@@ -444,51 +497,80 @@ def _sigma_for_scale(scale: float) -> float:
     return WATER_SURFACE_TENSION * scale
 
 
-def measure_contact_angle(
+def measure_contact_angle(*, ratio: float, initial_angle: float | None = None, trace: list | None = None, **kwargs) -> AnglePoint:
+    """Static contact angle of one sessile droplet; see :func:`measure_contact_angles`."""
+    traces = [] if trace is not None else None
+    pt = measure_contact_angles(ratios=[ratio], initial_angles=[initial_angle], traces=traces, **kwargs)[0]
+    if trace is not None:
+        trace.extend((step, t, v[0]) for step, t, v in traces)
+    return pt
+
+
+def measure_contact_angles(
     *,
-    ratio: float,
+    ratios: Sequence[float],
+    initial_angles: Sequence[float | None] | None = None,
     h_over_dx: float = 4.0,
     radius_over_dx: float = 10.0,
     dx: float = REFERENCE_DX,
-    initial_angle: float | None = None,
     schedule: RelaxationSchedule = RelaxationSchedule(),
     device=None,
-    trace: list | None = None,
+    traces: list | None = None,
     **overrides,
-) -> AnglePoint:
-    """Static contact angle of a sessile droplet (g = 0) on a flat wall at s_fs / s_ff = ``ratio``.
+) -> list[AnglePoint]:
+    """Static contact angles of sessile droplets (g = 0) on a flat wall, s_fs / s_ff = ``ratios``.
 
-    The droplet has the volume of a sphere of radius ``radius_over_dx`` dx and starts as a cap
-    of ``initial_angle`` (default the first-guess angle of the ratio, clipped to 25-155 degrees),
-    in a periodic box with room for it to spread to 1.4 times its initial footprint.
+    Droplet k has the volume of a sphere of radius ``radius_over_dx`` dx and starts as a cap of
+    ``initial_angles[k]`` (``None``: the first-guess angle of its ratio, clipped to 25-155
+    degrees). All droplets share one run: the wall is cut into tiles along x, one solid type
+    (its own s_fs) per tile, each tile 2.8 times its droplet's initial footprint plus 2 h wide,
+    so a droplet can spread to 1.4 times its footprint and stays > h from its neighbours. The
+    box is periodic along x and y.
 
     Give ``schedule.settle_steps``: under the damping alone the contact line is overdamped and
     the droplet keeps its initial angle (measured at h = 3 dx: a 90-degree start stays at 90
     degrees for s_fs/s_ff = 0.3 and 0.7). Undamped the contact line moves within ~1 ms but the
     angle rings for several ms (ratio 0.3: a 90-degree start reached 142 degrees in 4000 steps, a
     150-degree start fell to 108 and was back at 120 after 8000), so check that starts from both
-    sides agree.
+    sides agree. With ``traces`` (a list) and ``schedule.trace_every``, one entry
+    (step, t, [(theta_cap, error, theta_2atan, lowest height) per droplet]) is appended per trace
+    point (the cap fit only in the window; during the settling theta_cap is 2 atan(H/a), which
+    needs no neighbour search).
     """
     from .simulation import Simulation
 
-    if not (math.isfinite(ratio) and ratio >= 0.0):
-        raise ValueError(f"ratio = {ratio!r}; s_fs / s_ff must be a finite number >= 0")
+    ratios = [float(q) for q in ratios]
+    if not ratios:
+        raise ValueError("ratios is empty; give at least one s_fs / s_ff")
+    for q in ratios:
+        if not (math.isfinite(q) and q >= 0.0):
+            raise ValueError(f"ratio = {q!r}; s_fs / s_ff must be a finite number >= 0")
+    if initial_angles is None:
+        initial_angles = [None] * len(ratios)
+    if len(initial_angles) != len(ratios):
+        raise ValueError(f"{len(initial_angles)} initial angles for {len(ratios)} ratios; give one per ratio (or None)")
     h = h_over_dx * dx
     V = 4.0 / 3.0 * math.pi * (radius_over_dx * dx) ** 3
-    theta0 = float(np.clip(first_guess_contact_angle(ratio), 25.0, 155.0)) if initial_angle is None else float(initial_angle)
-    Rc = cap_radius(V, theta0)
-    foot = Rc * math.sin(math.radians(theta0)) if theta0 < 90.0 else Rc
-    side = 2.8 * foot + 2.0 * h
+    thetas = [float(np.clip(first_guess_contact_angle(q), 25.0, 155.0)) if a is None else float(a)
+              for q, a in zip(ratios, initial_angles)]
+    for a in thetas:
+        if not (math.isfinite(a) and 0.0 < a <= 180.0):
+            raise ValueError(f"initial angle {a!r} degrees; it must be in (0, 180]")
+    caps = [cap_radius(V, t) for t in thetas]
+    foots = [Rc * math.sin(math.radians(t)) if t < 90.0 else Rc for Rc, t in zip(caps, thetas)]
+    widths = [2.8 * f + 2.0 * h for f in foots]
+    edges = np.concatenate([[0.0], np.cumsum(widths)])
+    side_y = max(widths)
     depth_probe = max(2.0 * h, h + dx)
-    top = Rc * (1.0 - math.cos(math.radians(theta0)))
+    top = max(Rc * (1.0 - math.cos(math.radians(t))) for Rc, t in zip(caps, thetas))
     dom = lattice_domain(
-        dx, (0.0, 0.0, -depth_probe - 2.0 * dx), (side, side, max(top, 2.0 * radius_over_dx * dx) + 4.0 * h),
+        dx, (0.0, 0.0, -depth_probe - 2.0 * dx), (edges[-1], side_y, max(top, 2.0 * radius_over_dx * dx) + 4.0 * h),
         periodic=(True, True, False),
     )
     params = water_parameters(
         dx,
         h_over_dx=h_over_dx,
-        contact_angles=90.0,
+        contact_angles={f"wall{k}": 90.0 for k in range(len(ratios))},
         gravity=0.0,
         domain=dom,
         relax_steps=schedule.relax_steps,
@@ -497,44 +579,76 @@ def measure_contact_angle(
         **overrides,
     )
     s = np.array(params.interaction)
-    s[0, 1] = s[1, 0] = ratio * s[0, 0]
+    for k, q in enumerate(ratios):
+        s[0, 1 + k] = s[1 + k, 0] = q * s[0, 0]
     params = params.replace(interaction=tuple(map(tuple, s)))
     b = SceneBuilder(params)
     nx, ny, _ = b.shape
-    b.add_wall(heightfield.flat(nx, ny, dx, periodic=True), depth=wall_depth(params))
-    b.add_droplet(x=0.5 * dom.size[0], y=0.5 * dom.size[1], volume_ul=V * 1e9, contact_angle=theta0)
+    tiles = edges[:-1] * (dom.size[0] / edges[-1])  # the periodic length was rounded to dx
+
+    def tile_of(x, y):
+        return 1 + np.clip(np.searchsorted(tiles, x, side="right") - 1, 0, len(ratios) - 1)
+
+    b.add_wall(heightfield.flat(nx, ny, dx, periodic=True), depth=wall_depth(params), mask=tile_of)
+    scale = dom.size[0] / edges[-1]
+    centres = [0.5 * (edges[k] + edges[k + 1]) * scale for k in range(len(ratios))]
+    for xc, t in zip(centres, thetas):
+        b.add_droplet(x=xc, y=0.5 * dom.size[1], volume_ul=V * 1e9, contact_angle=t)
     scene = b.build("sessile", t_end=1.0)
     sim = Simulation(scene.params, scene.particles, device=device)
+    x0 = np.asarray(scene.particles.positions)
+    fluid0 = np.isin(np.asarray(scene.particles.types), params.fluid_type_ids)
+    label = np.where(fluid0, _nearest_centre_labels(x0[:, :1], [[c] for c in centres]), -1)
+    counts = [int((label == k).sum()) for k in range(len(ratios))]
 
     # After relaxation the surface particles are pulled in to n ~ n0 (measured: n/n0 >= 0.97
     # everywhere), so the number-density criterion finds no surface; use the centroid offset.
     offset = 0.5 * analysis.centroid_offset_layer_depth(0.22, params.h)
 
-    def measure(snap):
-        surf = analysis.free_surface_mask(snap, params, method="centroid")
-        plane = analysis.wall_plane_from_solids(snap, params)
-        low = float(plane.height(np.asarray(snap.positions)[analysis.fluid_mask(snap, params)]).min())
-        cap = analysis.contact_angle_cap_fit(snap, params, wall=plane, surface=surf, radius_offset=offset)
-        try:
-            hr = analysis.contact_angle_height_radius(snap, params, wall=plane).theta
-        except ValueError:  # no particle in the contact layer: the droplet lifted off
-            hr = math.nan
-        return cap.theta, cap.error, hr, low
+    def droplet(snap, k):
+        keep = (label[snap.ids] == k) | (np.asarray(snap.types) == 1 + k)
+        return subset_snapshot(snap, keep)
 
-    vals = np.array(_window(sim, schedule, measure, trace))
-    N = scene.fluid_count
-    spread = float(vals[:, 0].std(ddof=1)) if len(vals) > 1 else 0.0
-    return AnglePoint(
-        ratio=float(ratio),
-        theta=float(vals[:, 0].mean()),
-        theta_error=float(math.hypot(spread, vals[:, 1].mean())),
-        theta_height_radius=float(vals[:, 2].mean()),
-        initial_angle=theta0,
-        equivalent_radius=(3.0 * N * dx**3 / (4.0 * math.pi)) ** (1.0 / 3.0),
-        count=int(N),
-        dx=dx,
-        lowest_height=float(vals[:, 3].mean()),
-    )
+    def quick(snap):
+        out = []
+        for k in range(len(ratios)):
+            sub = droplet(snap, k)
+            plane = analysis.wall_plane_from_solids(sub, params)
+            low = float(plane.height(np.asarray(sub.positions)[analysis.fluid_mask(sub, params)]).min())
+            try:
+                hr = analysis.contact_angle_height_radius(sub, params, wall=plane).theta
+            except ValueError:  # no particle in the contact layer: the droplet lifted off
+                hr = math.nan
+            out.append((hr, math.nan, hr, low))
+        return out
+
+    def measure(snap):
+        out = []
+        for k, (hr, _, _, low) in enumerate(quick(snap)):
+            sub = droplet(snap, k)
+            plane = analysis.wall_plane_from_solids(sub, params)
+            surf = analysis.free_surface_mask(sub, params, method="centroid")
+            cap = analysis.contact_angle_cap_fit(sub, params, wall=plane, surface=surf, radius_offset=offset)
+            out.append((cap.theta, cap.error, hr, low))
+        return out
+
+    vals = np.array(_window(sim, schedule, measure, traces, settle_measure=quick))  # [sample, droplet, 4]
+    points = []
+    for k, q in enumerate(ratios):
+        v = vals[:, k, :]
+        spread = float(v[:, 0].std(ddof=1)) if len(v) > 1 else 0.0
+        points.append(AnglePoint(
+            ratio=q,
+            theta=float(v[:, 0].mean()),
+            theta_error=float(math.hypot(spread, v[:, 1].mean())),
+            theta_height_radius=float(v[:, 2].mean()),
+            initial_angle=thetas[k],
+            equivalent_radius=(3.0 * counts[k] * dx**3 / (4.0 * math.pi)) ** (1.0 / 3.0),
+            count=counts[k],
+            dx=dx,
+            lowest_height=float(v[:, 3].mean()),
+        ))
+    return points
 
 
 def calibrate(
@@ -544,12 +658,20 @@ def calibrate(
     s_ff_scales: Sequence[float] = (1.0,),
     ratios: Sequence[float] = (),
     droplet_radius_over_dx: float = 10.0,
+    start_offsets: Sequence[float] = (0.0,),
     schedule: RelaxationSchedule = RelaxationSchedule(),
     device=None,
     progress: Callable[[str], None] | None = None,
+    traces: list | None = None,
     **overrides,
 ) -> CalibrationTable:
     """Laplace points for every (radius / h, s_ff scale) and angle points for every ratio.
+
+    All radii of one s_ff scale run as one batch (:func:`measure_laplace_batch`), all sessile
+    droplets as another (:func:`measure_contact_angles`): one droplet per (ratio, start offset),
+    started at the first-guess angle plus the offset [degrees] (clipped to 20-160), so
+    ``start_offsets=(-30, 30)`` approaches each static angle from both sides. ``traces``: see
+    :func:`measure_contact_angles` (one entry per droplet, in that order).
 
     Args:
         radii: Free-droplet radii in units of h (model.md: 6-20).
@@ -572,22 +694,29 @@ def calibrate(
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "warpsph": _version(),
             "sound_speed": "c_min (water_parameters)",
+            "fluid": dataclasses.asdict(probe.types[0]),
         },
     )
-    for r in radii:
-        for sc in s_ff_scales:
-            p = measure_laplace(radius_over_h=r, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=schedule, device=dev, **overrides)
-            table.laplace.append(p)
+    for sc in s_ff_scales if radii else ():
+        pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=schedule,
+                                    device=dev, **overrides)
+        table.laplace.extend(pts)
+        for p in pts:
             if progress:
-                progress(f"h/dx={h_over_dx:g} laplace R={r:g}h s_ff x{sc:g}: P={p.pressure:.4g}+-{p.pressure_error:.2g} Pa "
+                progress(f"h/dx={h_over_dx:g} laplace R={p.radius_over_h:g}h s_ff x{sc:g}: P={p.pressure:.4g}+-{p.pressure_error:.2g} Pa "
                          f"sigma={p.sigma:.4g} N/m C={p.coefficient:.4g}")
-    for q in ratios:
-        a = measure_contact_angle(ratio=q, h_over_dx=h_over_dx, radius_over_dx=droplet_radius_over_dx,
-                                  schedule=schedule, device=dev, **overrides)
-        table.angles.append(a)
-        if progress:
-            progress(f"h/dx={h_over_dx:g} ratio={q:g}: theta={a.theta:.2f}+-{a.theta_error:.2f} deg "
-                     f"(2atan(H/a) {a.theta_height_radius:.2f})")
+    if ratios:
+        qs = [q for q in ratios for _ in start_offsets]
+        starts = [float(np.clip(first_guess_contact_angle(q) + o, 20.0, 160.0)) for q in ratios for o in start_offsets]
+        table.meta["sessile_start_offsets_deg"] = [float(o) for o in start_offsets]
+        pts = measure_contact_angles(ratios=qs, initial_angles=starts, h_over_dx=h_over_dx,
+                                     radius_over_dx=droplet_radius_over_dx, schedule=schedule, device=dev,
+                                     traces=traces, **overrides)
+        table.angles.extend(pts)
+        for a in pts:
+            if progress:
+                progress(f"h/dx={h_over_dx:g} ratio={a.ratio:g} from {a.initial_angle:.0f} deg: theta={a.theta:.2f}+-{a.theta_error:.2f} deg "
+                         f"(2atan(H/a) {a.theta_height_radius:.2f})")
     return table
 
 
@@ -662,9 +791,13 @@ def s_fs_for_angle(table: CalibrationTable, theta: float, s_ff: float, *, params
 def _angle_curve(table: CalibrationTable) -> tuple[np.ndarray, np.ndarray]:
     if len(table.angles) < 2:
         raise ValueError("the calibration table has fewer than 2 contact-angle points; run warpsph calibrate with --ratios")
-    pts = sorted((a.ratio, a.theta) for a in table.angles if math.isfinite(a.theta))
-    r = np.array([p[0] for p in pts])
-    t = _pool_decreasing(np.array([p[1] for p in pts]))
+    pts = [(a.ratio, a.theta) for a in table.angles if math.isfinite(a.theta)]
+    # several starts of one ratio: their mean
+    r = np.unique(np.round([p[0] for p in pts], 12))
+    t = np.array([np.mean([th for q, th in pts if abs(q - v) <= 1e-12]) for v in r])
+    if len(r) < 2:
+        raise ValueError("the calibration table has fewer than 2 distinct ratios with a contact angle")
+    t = _pool_decreasing(t)
     return r, t
 
 

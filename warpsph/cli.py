@@ -84,6 +84,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     import warp as wp
 
     from .calibration import RelaxationSchedule, calibrate, plot_tables
+    from .params import FluidType
 
     _quiet_warp()
     wp.init()
@@ -106,11 +107,15 @@ def _calibrate(args: argparse.Namespace) -> int:
         ratios = args.ratios if args.ratios is not None else [0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.95, 1.1]
         hdx = args.h_over_dx if args.h_over_dx is not None else [3.0, 4.0, 5.0]
         drop = args.droplet_radius if args.droplet_radius is not None else 32.0
+    offsets = args.start_offsets if args.start_offsets is not None else ([0.0] if args.quick else [-30.0, 30.0])
+    extra = {}
     tables = []
     try:
+        if args.viscosity is not None:
+            extra["fluid"] = FluidType("water", viscosity=args.viscosity)
         for h in hdx:
             t = calibrate(h_over_dx=h, radii=radii, ratios=ratios, droplet_radius_over_dx=drop, schedule=schedule,
-                          device=args.device, progress=print)
+                          start_offsets=offsets, device=args.device, progress=print, **extra)
             path = t.save(out / f"calibration_hdx{h:g}.json")
             print(f"wrote {path}  (C = {t.sigma_coefficient:.4g} +- {t.sigma_coefficient_scatter:.2g})")
             tables.append(t)
@@ -150,6 +155,11 @@ def main(argv: Sequence[str] | None = None) -> int:
              "relaxation alone leaves contact lines where they started",
     )
     cal.add_argument("--relax-damping", type=float, default=0.02, help="velocity fraction removed per relaxation step")
+    cal.add_argument("--start-offsets", type=_floats, default=None,
+                     help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
+    cal.add_argument("--viscosity", type=float, default=None,
+                     help="liquid viscosity [Pa s] of the calibration runs (default water's 1e-3); static states do not "
+                          "depend on it, a larger one damps the ringing of the contact angle sooner")
     cal.add_argument("--quick", action="store_true", help="CPU-sized: small droplets, short relaxation (minutes)")
     args = parser.parse_args(argv)
     if args.command == "info":

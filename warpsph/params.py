@@ -93,16 +93,22 @@ class FluidType:
         name: Label used in output and calibration tables.
         density: Reference density rho0 [kg/m^3].
         viscosity: Dynamic viscosity mu [Pa s].
+        gravity: Body acceleration of this liquid [m/s^2] in place of :attr:`Parameters.gravity`
+            (``None``: the global one). For ensembles: independent droplets of one run (separate
+            fluid types that do not interact, more than h apart) under different inclinations.
     """
 
     name: str = "water"
     density: float = 1000.0
     viscosity: float = 1.0e-3
+    gravity: tuple[float, float, float] | None = None
 
     is_fluid = True
 
     def __post_init__(self):
         _check_positive(f"FluidType {self.name!r}: density", self.density, "kg/m^3")
+        if self.gravity is not None:
+            object.__setattr__(self, "gravity", _vec3(f"FluidType {self.name!r}: gravity", self.gravity))
         if not (math.isfinite(self.viscosity) and self.viscosity >= 0.0):
             raise ValueError(
                 f"FluidType {self.name!r}: viscosity = {self.viscosity!r} Pa s; it must be finite and >= 0"
@@ -331,6 +337,12 @@ class Parameters:
     @property
     def type_count(self) -> int:
         return len(self.types)
+
+    def type_gravity(self, k: int) -> tuple[float, float, float]:
+        """Body acceleration [m/s^2] of type ``k``: its own (fluids) or :attr:`gravity`."""
+        t = self.types[k]
+        own = getattr(t, "gravity", None)
+        return self.gravity if own is None else own
 
     @property
     def fluid_type_ids(self) -> tuple[int, ...]:

@@ -102,7 +102,6 @@ class PairwiseForceSolver:
         c.kd_amp_a = p.kd_amplitude_a if c.profile == 1 else 0.0
         c.kd_amp_b = p.kd_b
         c.viscosity_eps = p.viscosity_eps * p.h_s
-        c.gravity = wp.vec3(*p.gravity)
         c.lower = wp.vec3(*domain.lower)
         c.upper = wp.vec3(*domain.upper)
         c.box = wp.vec3(*domain.size)
@@ -130,6 +129,7 @@ class PairwiseForceSolver:
         self.type_viscosity = wp.array(
             [t.viscosity if t.is_fluid else 0.0 for t in p.types] + [0.0], dtype=float, device=dev
         )
+        self.type_gravity = wp.array([p.type_gravity(k) for k in range(nt)] + [(0.0, 0.0, 0.0)], dtype=wp.vec3, device=dev)
         s_ab = np.zeros((nt + 1, nt + 1), dtype=np.float32)
         s_ab[:nt, :nt] = np.asarray(p.interaction)
         self.interaction = wp.array(s_ab, dtype=float, device=dev)
@@ -244,7 +244,7 @@ class PairwiseForceSolver:
             inputs=[
                 self.grid.id, c, state.positions, self.grid_points, state.velocities, state.number_density,
                 self.pressure_term, self.packed_position, self.packed_velocity, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
-                self.interaction, self.neighbours, self.neighbour_count, state.step, p.ramp_steps,
+                self.type_gravity, self.interaction, self.neighbours, self.neighbour_count, state.step, p.ramp_steps,
                 p.relax_steps, state.accelerations, self.acceleration_norm,
             ],
             device=dev,

@@ -1,0 +1,107 @@
+"""Full-size calibration on a GPU (model.md sec. 8): one batched run per measurement and h/dx.
+
+    python validation/run_calibration_gpu.py --part laplace --device cuda --out validation/data
+    python validation/run_calibration_gpu.py --part sessile --device cuda --out validation/data
+
+Laplace (``--part laplace``): all radii of one h/dx in one run (``calibration.measure_laplace_batch``),
+1500 damped relaxation steps, then 600 steps sampled 6 times.
+
+Sessile (``--part sessile``): all ratios, each started from both sides of its first-guess angle
+(-30 and +30 degrees), in one run per h/dx (``calibration.measure_contact_angles``), droplets of
+R = 4 h. Static states do not depend on the viscosity, so the runs use 50 times water's
+(0.05 Pa s, Ohnesorge ~0.1): the contact angle's ringing then decays within a few of its
+periods instead of hundreds. 300 damped steps, then 30 ms of physical time to settle (traced
+every 3 ms with 2 atan(H/a)), then a 6 ms window with 4 cap-fit samples.
+
+Each h/dx's table is written to ``calibration_gpu_hdx{H}.json`` under ``--out`` as soon as a part
+finishes (parts merge into the table already there), so a run cut short keeps what it measured.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import warp as wp
+
+from warpsph.calibration import CalibrationTable, RelaxationSchedule, calibrate
+from warpsph.params import FluidType
+from warpsph.scene import water_parameters
+
+LAPLACE_RADII = {3.0: [6.0, 10.0, 14.0], 4.0: [6.0, 10.0], 5.0: [6.0, 8.0]}
+RATIOS = [0.1, 0.3, 0.5, 0.7, 0.9]
+START_OFFSETS = (-30.0, 30.0)
+DROPLET_RADIUS_OVER_H = 4.0
+SETTLE_VISCOSITY = 0.05  # [Pa s]
+SETTLE_TIME = 0.030  # [s]
+WINDOW_TIME = 0.006  # [s]
+TRACE_TIME = 0.003  # [s]
+
+
+def sessile_schedule(h_over_dx: float) -> RelaxationSchedule:
+    """Steps for SETTLE_TIME / WINDOW_TIME at the adaptive dt's sound limit (the binding one)."""
+    fluid = FluidType("water", viscosity=SETTLE_VISCOSITY)
+    p = water_parameters(1e-4, h_over_dx=h_over_dx, gravity=0.0, fluid=fluid)
+    dt = min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety
+    trace = round(TRACE_TIME / dt)
+    return RelaxationSchedule(relax_steps=300, relax_damping=0.02, ramp_steps=200,
+                              settle_steps=trace * round(SETTLE_TIME / TRACE_TIME),
+                              measure_steps=round(WINDOW_TIME / dt), samples=4, trace_every=trace)
+
+
+LAPLACE_SCHEDULE = RelaxationSchedule(relax_steps=1500, relax_damping=0.02, ramp_steps=200, measure_steps=600, samples=6)
+
+
+def merge(path: Path, new: CalibrationTable, part: str) -> CalibrationTable:
+    if path.exists():
+        old = CalibrationTable.load(path)
+        if part == "laplace":
+            old.laplace = new.laplace
+        else:
+            old.angles = new.angles
+        old.meta.update({f"{part}_{k}": v for k, v in new.meta.items()})
+        return old
+    new.meta = {f"{part}_{k}": v for k, v in new.meta.items()}
+    return new
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--part", choices=("laplace", "sessile"), required=True)
+    ap.add_argument("--device", default="cuda")
+    ap.add_argument("--h-over-dx", type=float, nargs="+", default=[3.0, 4.0, 5.0])
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
+    a = ap.parse_args(argv)
+    wp.config.quiet = True
+    wp.init()
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for hdx in a.h_over_dx:
+        t0 = time.time()
+        traces: list = []
+        if a.part == "laplace":
+            sch = LAPLACE_SCHEDULE
+            t = calibrate(h_over_dx=hdx, radii=LAPLACE_RADII[hdx], schedule=sch, device=a.device, progress=print)
+        else:
+            sch = sessile_schedule(hdx)
+            fluid = FluidType("water", viscosity=SETTLE_VISCOSITY)
+            t = calibrate(h_over_dx=hdx, ratios=RATIOS, start_offsets=START_OFFSETS,
+                          droplet_radius_over_dx=DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,
+                          progress=print, fluid=fluid, traces=traces)
+            t.meta["traces"] = [
+                {"step": s, "time_s": tm, "theta_deg": [v[0] for v in vals], "lowest_height_m": [v[3] for v in vals]}
+                for s, tm, vals in traces
+            ]
+        t.meta["schedule"] = dataclasses.asdict(sch)
+        t.meta["wall_s"] = round(time.time() - t0, 1)
+        path = out / f"calibration_gpu_hdx{hdx:g}.json"
+        merge(path, t, a.part).save(path)
+        print(f"h/dx={hdx:g} {a.part}: wrote {path} ({time.time() - t0:.0f} s)", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
