@@ -1,0 +1,167 @@
+"""Sliding, critical and prewetted droplets (model.md sec. 9 tests 2, 3, 5) as one ensemble run.
+
+    python validation/run_sliding_gpu.py --device cuda --out validation/data
+
+Every (volume, inclination) pair is its own *lane*: a strip of one flat periodic wall along y,
+with its own fluid type whose gravity is rotated by that lane's inclination
+(``FluidType.gravity``; the wall stays horizontal, the droplet slides along +x through the
+periodic length). Fluid types of different lanes do not interact (s = 0) and stay more than
+h apart, so the lanes are independent experiments that share the device: one run of ~10^5
+particles per lane would leave a GPU idle. One more lane repeats the 10 uL droplet at one
+inclination on a wall covered by a one-layer film of its own liquid (test 5).
+
+Recorded every ``--sample`` seconds per lane: the mean x velocity of the droplet bulk
+(particles more than 1.5 dx above the wall: the film and the trailing film are left out), its
+centre of mass along x (periodic mean) and the particles left in the first layer far behind;
+at the end the advancing/receding angles in the symmetry plane. The liquid is 5x as viscous as
+water (mu = 5 mPa s) so that Re stays ~10 (Podgorski et al. 2001 used silicone oils); sigma and
+the contact angle are the first-guess targets (the measured values come from the calibration).
+Written to ``sliding_gpu.json`` under ``--out`` after every sample.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import warp as wp
+
+from warpsph import Simulation, analysis, heightfield
+from warpsph.params import FluidType
+from warpsph.scene import SceneBuilder, cap_radius, lattice_domain, water_parameters
+
+VOLUMES_UL = [5.0, 10.0]
+INCLINATIONS = [10.0, 20.0, 35.0, 50.0, 70.0]
+PREWETTED = (10.0, 50.0)  # (volume [uL], inclination [deg]) of the lane on a film
+CONTACT_ANGLE = 90.0
+VISCOSITY = 5.0e-3  # [Pa s]
+
+
+def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted):
+    lanes = [(v, a, False) for v in volumes for a in inclinations]
+    if prewetted is not None:
+        lanes.append((prewetted[0], prewetted[1], True))
+    h = h_over_dx * dx
+    vmax = max(v for v, _, _ in lanes)
+    R = cap_radius(vmax * 1e-9, CONTACT_ANGLE)
+    foot = R * math.sin(math.radians(CONTACT_ANGLE)) if CONTACT_ANGLE < 90.0 else R
+    width = 2.0 * foot + 6.0 * h
+    length = 4.0 * foot + 6.0 * h
+    height = R * (1.0 - math.cos(math.radians(CONTACT_ANGLE)))
+    dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (length, width * len(lanes), height + max(R, 10.0 * h)),
+                         periodic=(True, True, False))
+    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=CONTACT_ANGLE, gravity=9.81, domain=dom)
+    s_ff, s_fs = base.interaction[0][0], base.interaction[0][1]
+    g = 9.81
+    fluids = tuple(
+        FluidType(f"lane{k}", viscosity=VISCOSITY,
+                  gravity=(g * math.sin(math.radians(a)), 0.0, -g * math.cos(math.radians(a))))
+        for k, (_, a, _) in enumerate(lanes)
+    )
+    n = len(fluids)
+    s = np.zeros((n + 1, n + 1))
+    for k in range(n):
+        s[k, k] = s_ff
+        s[k, n] = s[n, k] = s_fs
+    params = base.replace(types=fluids + (base.types[1],), interaction=tuple(map(tuple, s)))
+    b = SceneBuilder(params)
+    nx, ny, _ = b.shape
+    b.add_wall(heightfield.flat(nx, ny, dx, periodic=True), solid=n)
+    lane_w = dom.size[1] / n
+    centres = []
+    for k, (v, _, wet) in enumerate(lanes):
+        if wet:
+            b.add_film(dx, region=(0.0, dom.size[0], k * lane_w + 2.0 * h, (k + 1) * lane_w - 2.0 * h), fluid=k)
+        xc, yc = foot + 3.0 * h, (k + 0.5) * lane_w
+        b.add_droplet(x=xc, y=yc, volume_ul=v, contact_angle=CONTACT_ANGLE, fluid=k)
+        centres.append((xc, yc))
+    scene = b.build("sliding_lanes", t_end=1.0)
+    return scene, lanes, centres, {"s_ff": s_ff, "s_fs": s_fs, "length": dom.size[0], "lane_width": lane_w}
+
+
+def lane_record(snap, params, k, dx, wall_z, length):
+    x = np.asarray(snap.positions)
+    sel = np.asarray(snap.types) == k
+    z = x[sel, 2] - wall_z
+    bulk = z > 1.5 * dx
+    v = np.asarray(snap.velocities)[sel]
+    ang = 2.0 * math.pi * x[sel, 0][bulk] / length
+    com = (math.atan2(np.sin(ang).mean(), np.cos(ang).mean()) % (2.0 * math.pi)) * length / (2.0 * math.pi)
+    return {
+        "u_bulk": float(v[bulk, 0].mean()) if bulk.any() else math.nan,
+        "u_all": float(v[:, 0].mean()),
+        "com_x": float(com),
+        "bulk_count": int(bulk.sum()),
+        "layer_count": int((~bulk).sum()),
+    }
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--device", default="cuda")
+    ap.add_argument("--dx", type=float, default=8.0e-5)
+    ap.add_argument("--h-over-dx", type=float, default=4.0)
+    ap.add_argument("--t-end", type=float, default=0.030, help="physical time [s] after the relaxation")
+    ap.add_argument("--sample", type=float, default=5.0e-4, help="sampling interval [s]")
+    ap.add_argument("--volumes", type=float, nargs="+", default=VOLUMES_UL)
+    ap.add_argument("--inclinations", type=float, nargs="+", default=INCLINATIONS)
+    ap.add_argument("--no-prewetted", action="store_true")
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
+    a = ap.parse_args(argv)
+    wp.config.quiet = True
+    wp.init()
+    t0 = time.time()
+    scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations, None if a.no_prewetted else PREWETTED)
+    params = scene.params
+    sim = Simulation(params, scene.particles, device=a.device)
+    dev = wp.get_device(a.device)
+    n_fluid = int(np.isin(scene.particles.types, params.fluid_type_ids).sum())
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "sliding_gpu.json"
+    rec = {
+        "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
+        "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": VISCOSITY, "density": 1000.0,
+        "target_surface_tension": 0.0728, "target_contact_angle": CONTACT_ANGLE,
+        "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
+        "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": wet,
+                   "count": int((np.asarray(scene.particles.types) == k).sum())} for k, (v, al, wet) in enumerate(lanes)],
+        **extra, "samples": [],
+    }
+    sim.run(steps=params.relax_steps)
+    snap = sim.snapshot()
+    wall_z = float(np.asarray(snap.positions)[np.asarray(snap.types) == len(lanes), 2].max()) + 0.5 * a.dx
+    rec["wall_plane_z"] = wall_z
+    t_start = time.time()
+    while sim.time < a.t_end - 1e-12:
+        sim.run(t_end=min(a.t_end, sim.time + a.sample))
+        snap = sim.snapshot()
+        rec["samples"].append({"time": snap.time, "step": snap.step,
+                               "lanes": [lane_record(snap, params, k, a.dx, wall_z, extra["length"]) for k in range(len(lanes))]})
+        rec["wall_s"] = round(time.time() - t0, 1)
+        rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
+        path.write_text(json.dumps(rec, indent=1) + "\n")
+    final = []
+    for k in range(len(lanes)):
+        try:
+            d = analysis.advancing_receding_angles(snap, params, mask=np.asarray(snap.types) == k, wall=wall_z)
+            final.append({"advancing": float(d.advancing), "receding": float(d.receding)})
+        except ValueError as e:
+            final.append({"error": str(e)})
+    rec["final_angles"] = final
+    path.write_text(json.dumps(rec, indent=1) + "\n")
+    last = rec["samples"][-1]["lanes"]
+    for k, (v, al, wet) in enumerate(lanes):
+        print(f"lane {k}: {v:g} uL at {al:g} deg{' (film)' if wet else ''}: u_bulk {last[k]['u_bulk']:.4g} m/s, "
+              f"angles {final[k]}", flush=True)
+    print(f"wrote {path} ({time.time() - t0:.0f} s, {rec['steps_per_s']:.0f} steps/s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
