@@ -148,11 +148,20 @@ def main(argv=None) -> int:
         path.write_text(json.dumps(rec, indent=1) + "\n")
     final = []
     for k in range(len(lanes)):
+        sel = np.asarray(snap.types) == k
+        entry = {}
+        if rec["lanes"][k]["prewetted"]:  # the film is part of the lane's liquid: no droplet contact line
+            final.append(entry)
+            continue
         try:
-            d = analysis.advancing_receding_angles(snap, params, mask=np.asarray(snap.types) == k, wall=wall_z)
-            final.append({"advancing": float(d.advancing), "receding": float(d.receding)})
+            geo = analysis.droplet_geometry(snap, params, mask=sel, wall=wall_z)
+            entry.update(contact_length=geo.contact_length, contact_width=geo.contact_width, height=geo.height)
+            d = analysis.advancing_receding_angles(snap, params, mask=sel, wall=wall_z)
+            entry.update(advancing=float(d.advancing), receding=float(d.receding),
+                         advancing_error=float(d.advancing_error), receding_error=float(d.receding_error))
         except ValueError as e:
-            final.append({"error": str(e)})
+            entry["error"] = str(e)
+        final.append(entry)
     rec["final_angles"] = final
     path.write_text(json.dumps(rec, indent=1) + "\n")
     last = rec["samples"][-1]["lanes"]
