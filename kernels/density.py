@@ -82,7 +82,7 @@ def compute_density(
                 if type_is_fluid[types[j]] == 0:
                     wall_in_use[j] = 1
     else:
-        for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
+        for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
             if j != i:
                 d = minimum_image(x - positions[j], c.box, c.periodic)
                 r2 = wp.dot(d, d)
@@ -128,7 +128,7 @@ def compute_wall_density(
     x = positions[i]
     h2 = c.h * c.h
     n = float(0.0)
-    for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
+    for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
         d = minimum_image(x - positions[j], c.box, c.periodic)
         r2 = wp.dot(d, d)
         if r2 < h2:

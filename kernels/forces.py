@@ -155,7 +155,7 @@ def compute_acceleration(
             f += pair_force(j, x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,
                             types, type_is_fluid, type_viscosity, interaction)
     else:
-        for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
+        for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
             f += pair_force(j, x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,
                             types, type_is_fluid, type_viscosity, interaction)
     a = f / type_mass[ti]

@@ -184,18 +184,13 @@ class PairwiseForceSolver:
 
     def compute_forces(self, state: State):
         """Rebuild the grid and the neighbour list, then n, P (sec. 2-3) and a (sec. 4-5)."""
+        self.build_grid(state)
         self.build_neighbour_list(state)
         self.compute_density(state)
         self.compute_acceleration(state)
 
     def build_neighbour_list(self, state: State):
-        """The hash grid, then the neighbours within h (1 + skin) of every fluid particle.
-
-        Between rebuilds the grid is as stale as the list: no particle has moved more than
-        skin h / 2 since, so a grid query of radius h (1 + skin) around the build-time point
-        still finds every neighbour within h (the overflow and wall-density scans rely on it).
-        """
-        self.build_grid(state)
+        """Neighbours within h (1 + skin) of every fluid particle; needs a current grid."""
         wp.launch(
             K.neighbours.build_neighbour_list,
             dim=self.particle_count,
@@ -315,6 +310,9 @@ class PairwiseForceSolver:
             )
         if reorder:
             self.reorder(state)
+        # every step: a hash-grid build cannot sit in a conditional graph node (CUDA refuses to
+        # instantiate it there)
+        self.build_grid(state)
         if self.params.neighbour_skin == 0.0 or reorder or not self.conditional_rebuild:
             self.build_neighbour_list(state)
         else:
