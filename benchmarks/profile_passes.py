@@ -72,7 +72,7 @@ def main(argv=None):
         s, st = sim.solver, sim.state
         passes = {
             "grid": lambda: s.build_grid(st),
-            "grid+list": lambda: s.build_neighbour_list(st),
+            "list": lambda: s.build_neighbour_list(st),
             "density": lambda: s.compute_density(st),
             "forces": lambda: s.compute_acceleration(st),
             "reorder": lambda: s.reorder(st),
@@ -86,7 +86,7 @@ def main(argv=None):
         print(f"{dev} n={sim.particle_count} skin={params.neighbour_skin:g} h: "
               + ", ".join(f"{k} {v * 1e3:.3f} ms" for k, v in row.items()))
         print(f"  list rebuilds: {rebuilds} in {args.count_steps} steps (reorders every {interval} force one); "
-              f"amortised list {row['grid+list'] * rebuilds / args.count_steps * 1e3:.3f} ms/step")
+              f"amortised list {row['list'] * rebuilds / args.count_steps * 1e3:.3f} ms/step")
         print(f"  neighbours listed: mean {s.neighbour_count.numpy().mean():.1f}, capacity {s.neighbours.shape[0]}")
 
 

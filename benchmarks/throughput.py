@@ -148,16 +148,16 @@ def main(argv=None):
     ap.add_argument("--cell-ratios", type=float, nargs="*", default=[], help="also time these grid cell widths / h")
     ap.add_argument("--skins", type=float, nargs="*", default=[], help="also time these Verlet skins (fraction of h)")
     ap.add_argument("--block-dims", type=int, nargs="*", default=[], help="also time these threads per block for the neighbour passes")
-    ap.add_argument("--fast-math", action="store_true", help="compile warpsph's neighbour kernels with CUDA fast math")
+    ap.add_argument("--no-fast-math", action="store_true", help="compile warpsph's neighbour kernels without CUDA fast math")
     args = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
-    if args.fast_math:
+    if args.no_fast_math:
         for m in (ws.kernels.neighbours, ws.kernels.density, ws.kernels.forces):
-            wp.set_module_options({"fast_math": True}, module=m)
+            wp.set_module_options({"fast_math": False}, module=m)
     dev = wp.get_device(args.device)
     name = dev.name if dev.is_cpu else f"{dev.name} ({dev.alias})"
-    print(f"device: {name}; warp {wp.__version__}; h/dx = {args.h_ratio}" + ("; fast math" if args.fast_math else ""))
+    print(f"device: {name}; warp {wp.__version__}; h/dx = {args.h_ratio}" + ("; no fast math" if args.no_fast_math else "; fast math"))
     hdr = f"{'code':<12}{'particles':>10}{'nbrs':>8}{'s/step':>12}{'p-steps/s':>12}{'pairs/s':>12}{'{i,j}/s':>12}"
     print(hdr)
     for size in args.sizes:

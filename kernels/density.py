@@ -16,6 +16,10 @@ from .constants import EOS_TAIT, WALL_SUMMATION, SPHConstants
 from .neighbours import minimum_image
 from .quintic import quintic_w
 
+# CUDA fast math (approximate sqrt, division, flush-to-zero) for the neighbour passes: 22 % off the
+# H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
+wp.set_module_options({"fast_math": True})
+
 __all__ = ["eos_pressure", "compute_density", "compute_wall_density"]
 
 

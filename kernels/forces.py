@@ -16,6 +16,10 @@ from .constants import PROFILE_KERNEL_DIFFERENCE, WALL_MIRRORED, SPHConstants
 from .neighbours import minimum_image
 from .quintic import quintic_dwdr, quintic_w
 
+# CUDA fast math (approximate sqrt, division, flush-to-zero) for the neighbour passes: 22 % off the
+# H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
+wp.set_module_options({"fast_math": True})
+
 __all__ = ["cos_three_half_pi", "interaction_profile", "strength_ramp", "pair_force", "compute_acceleration"]
 
 

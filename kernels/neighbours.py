@@ -23,6 +23,10 @@ import warp as wp
 
 from .constants import SPHConstants
 
+# CUDA fast math (approximate sqrt, division, flush-to-zero) for the neighbour passes: 22 % off the
+# H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
+wp.set_module_options({"fast_math": True})
+
 __all__ = ["minimum_image", "wrap_periodic", "grid_coordinates", "build_neighbour_list", "set_flag"]
 
 

@@ -41,9 +41,9 @@ WINDOW_TIME = 0.006  # [s]
 TRACE_TIME = 0.003  # [s]
 
 
-def sessile_schedule(h_over_dx: float) -> RelaxationSchedule:
+def sessile_schedule(h_over_dx: float, viscosity: float = SETTLE_VISCOSITY) -> RelaxationSchedule:
     """Steps for SETTLE_TIME / WINDOW_TIME at the adaptive dt's sound limit (the binding one)."""
-    fluid = FluidType("water", viscosity=SETTLE_VISCOSITY)
+    fluid = FluidType("water", viscosity=viscosity)
     p = water_parameters(1e-4, h_over_dx=h_over_dx, gravity=0.0, fluid=fluid)
     dt = min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety
     trace = round(TRACE_TIME / dt)
@@ -74,6 +74,9 @@ def main(argv=None) -> int:
     ap.add_argument("--device", default="cuda")
     ap.add_argument("--h-over-dx", type=float, nargs="+", default=[3.0, 4.0, 5.0])
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
+    ap.add_argument("--viscosity", type=float, default=SETTLE_VISCOSITY, help="sessile liquid viscosity [Pa s]")
+    ap.add_argument("--ratios", type=float, nargs="+", default=RATIOS, help="sessile s_fs / s_ff values")
+    ap.add_argument("--tag", default="", help="suffix of the table file name")
     a = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
@@ -86,9 +89,9 @@ def main(argv=None) -> int:
             sch = LAPLACE_SCHEDULE
             t = calibrate(h_over_dx=hdx, radii=LAPLACE_RADII[hdx], schedule=sch, device=a.device, progress=print)
         else:
-            sch = sessile_schedule(hdx)
-            fluid = FluidType("water", viscosity=SETTLE_VISCOSITY)
-            t = calibrate(h_over_dx=hdx, ratios=RATIOS, start_offsets=START_OFFSETS,
+            sch = sessile_schedule(hdx, a.viscosity)
+            fluid = FluidType("water", viscosity=a.viscosity)
+            t = calibrate(h_over_dx=hdx, ratios=a.ratios, start_offsets=START_OFFSETS,
                           droplet_radius_over_dx=DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,
                           progress=print, fluid=fluid, traces=traces)
             t.meta["traces"] = [
@@ -97,7 +100,7 @@ def main(argv=None) -> int:
             ]
         t.meta["schedule"] = dataclasses.asdict(sch)
         t.meta["wall_s"] = round(time.time() - t0, 1)
-        path = out / f"calibration_gpu_hdx{hdx:g}.json"
+        path = out / f"calibration_gpu_hdx{hdx:g}{a.tag}.json"
         merge(path, t, a.part).save(path)
         print(f"h/dx={hdx:g} {a.part}: wrote {path} ({time.time() - t0:.0f} s)", flush=True)
     return 0

@@ -564,7 +564,8 @@ def measure_contact_angles(
     depth_probe = max(2.0 * h, h + dx)
     top = max(Rc * (1.0 - math.cos(math.radians(t))) for Rc, t in zip(caps, thetas))
     dom = lattice_domain(
-        dx, (0.0, 0.0, -depth_probe - 2.0 * dx), (edges[-1], side_y, max(top, 2.0 * radius_over_dx * dx) + 4.0 * h),
+        # 12 h of headroom: a non-wetting droplet can hop off the wall (g = 0) and must not leave the box
+        dx, (0.0, 0.0, -depth_probe - 2.0 * dx), (edges[-1], side_y, max(top, 2.0 * radius_over_dx * dx) + 12.0 * h),
         periodic=(True, True, False),
     )
     params = water_parameters(

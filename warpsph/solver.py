@@ -164,7 +164,7 @@ class PairwiseForceSolver:
         # False rebuilds it every step, as with no skin
         self.conditional_rebuild = True
         # threads per block of the neighbour passes (list build, density, forces)
-        self.block_dim = 256
+        self.block_dim = 128  # H100, 1M particles: 12.1 ms against 13.3 at 256 (benchmarks/results_h100_bench_new.log)
         # chain of block maxima: n -> ceil(n / B) -> ... -> 1 (the last is max |a|)
         self._max_levels = []
         size = n
