@@ -1,0 +1,345 @@
+"""The GPU (full-size) sections of validation/REPORT.md, from validation/data/*gpu*.json.
+
+Used by ``make_report.py``; nothing is simulated here. Each function appends Markdown lines
+through ``w`` and returns what it measured, so the bar table can quote the same numbers.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from warpsph import analysis
+from warpsph.calibration import CalibrationTable
+from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle
+
+HERE = Path(__file__).resolve().parent
+DATA = HERE / "data"
+FIRST_GUESS_C = KIRKWOOD_BUFF_COEFFICIENT / 3.0
+WATER_SIGMA = 0.0728  # [N/m], the target the scene builders' first guess aims at
+BAR_DTHETA = 5.0
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def load(tag: str = "") -> dict[float, CalibrationTable]:
+    out = {}
+    for hdx in (3.0, 4.0, 5.0):
+        p = DATA / f"calibration_gpu_hdx{hdx:g}{tag}.json"
+        if p.exists():
+            out[hdx] = CalibrationTable.load(p)
+    return out
+
+
+def laplace_log_points() -> dict[float, list[dict]]:
+    """Laplace points whose JSON did not come back from the GPU host, read from its log lines."""
+    import re
+
+    out: dict[float, list[dict]] = {}
+    p = DATA / "gpu_logs" / "laplace_call2.log"
+    if not p.exists():
+        return out
+    pat = re.compile(r"h/dx=(\S+) laplace R=(\S+)h s_ff x1: P=(\S+)\+-(\S+) Pa sigma=(\S+) N/m C=(\S+)")
+    for line in p.read_text().splitlines():
+        m = pat.search(line)
+        if m:
+            hdx, r, P, e, s, c = (float(v) for v in m.groups())
+            out.setdefault(hdx, []).append({"radius_over_h": r, "pressure": P, "pressure_error": e, "sigma": s, "coefficient": c})
+    return out
+
+
+@dataclass
+class LaplaceSummary:
+    coefficient: dict[float, list[float]] = field(default_factory=dict)
+
+    def mean(self, hdx: float) -> float:
+        c = self.coefficient.get(hdx, [])
+        return float(np.mean(c)) if c else math.nan
+
+
+def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
+    """Laplace points of the GPU tables (and of the log where the JSON is missing) and a plot."""
+    plt = _plt()
+    logs = laplace_log_points()
+    summary = LaplaceSummary()
+    w("### Surface tension: Laplace test (GPU, R = 6-14 h)")
+    w("")
+    w("All radii of one h/dx in one run (`calibration.measure_laplace_batch`): 1500 damped steps, then 600 undamped")
+    w("steps sampled 6 times; P_mech = exact pressure-term virial + pair virial + kinetic in a probe of radius R/2;")
+    w("sigma = P_mech R / 2, C = sigma / (s_ff n0^2 h^5). s_ff is the first guess for 0.0728 N/m.")
+    w("")
+    w("| h/dx | R/h | N | probe N | P_mech [Pa] | pressure-term virial [Pa] | pair virial [Pa] | sigma [N/m] | C | source |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    fig, ax = plt.subplots(figsize=(5.8, 4.2))
+    for hdx in (3.0, 4.0, 5.0):
+        rows = []
+        t = tables.get(hdx)
+        if t is not None and t.laplace:
+            for p in t.laplace:
+                rows.append((p.radius_over_h, p.radius, p.pressure, p.pressure_error, p.coefficient))
+                w(f"| {hdx:g} | {p.radius_over_h:g} | {p.count} | {p.probe_count} | {p.pressure:.4g} +- {p.pressure_error:.2g} | "
+                  f"{p.pressure_virial:.5g} | {p.pair_virial:.5g} | {p.sigma:.4g} | {p.coefficient:.4g} | table |")
+        else:
+            for p in logs.get(hdx, []):
+                R = p["radius_over_h"] * hdx * 1e-4
+                rows.append((p["radius_over_h"], R, p["pressure"], p["pressure_error"], p["coefficient"]))
+                w(f"| {hdx:g} | {p['radius_over_h']:g} | | | {p['pressure']:.4g} +- {p['pressure_error']:.2g} | | | "
+                  f"{p['sigma']:.4g} | {p['coefficient']:.4g} | log line (JSON not returned) |")
+        if not rows:
+            continue
+        summary.coefficient[hdx] = [r[4] for r in rows]
+        inv = np.array([1.0 / r[1] for r in rows])
+        ax.errorbar(inv * 1e-3, [r[2] for r in rows], yerr=[r[3] for r in rows], marker="o", ls="none", capsize=3,
+                    label=f"h/dx = {hdx:g}")
+    w("")
+    for hdx, cs in summary.coefficient.items():
+        w(f"- h/dx = {hdx:g}: C = " + ", ".join(f"{c:.4g}" for c in cs) + f" (R/h ascending); first guess {FIRST_GUESS_C:.4g}, "
+          f"Kirkwood-Buff {KIRKWOOD_BUFF_COEFFICIENT}.")
+    w("")
+    x = np.linspace(0.0, 1.0 / (6 * 3e-4) * 1.1, 20)
+    for C, ls in ((FIRST_GUESS_C, ":"), (0.0216, "--")):
+        sig = WATER_SIGMA * C / FIRST_GUESS_C
+        ax.plot(x * 1e-3, 2.0 * sig * x, ls, color="gray", lw=1, label=f"2 sigma / R, C = {C:.4g} (sigma = {sig:.3g} N/m)")
+    ax.set_xlabel("1 / R [1/mm]")
+    ax.set_ylabel("probe pressure P_mech [Pa]")
+    ax.set_title("Laplace test on the GPU (g = 0, dx = 0.1 mm)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(HERE / "laplace_gpu.png", dpi=120)
+    plt.close(fig)
+    w("![Laplace GPU](laplace_gpu.png)")
+    w("")
+    return summary
+
+
+@dataclass
+class SessileSummary:
+    # (viscosity, h/dx) -> {ratio: (theta from the low start, theta from the high start)}
+    pairs: dict[tuple[float, float], dict[float, tuple[float, float]]] = field(default_factory=dict)
+
+    def convergence(self, viscosity: float) -> tuple[float, float, list[float]] | None:
+        """(max |mean5 - mean4|, max start spread, ratios) over ratios with 30-150 degree means."""
+        a, b = self.pairs.get((viscosity, 4.0)), self.pairs.get((viscosity, 5.0))
+        if not a or not b:
+            return None
+        common = [q for q in sorted(set(a) & set(b)) if 30.0 <= np.mean(a[q]) <= 150.0]
+        if not common:
+            return None
+        d = max(abs(np.mean(b[q]) - np.mean(a[q])) for q in common)
+        spread = max(max(abs(a[q][1] - a[q][0]), abs(b[q][1] - b[q][0])) for q in common)
+        return d, spread, common
+
+
+def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) -> SessileSummary:
+    plt = _plt()
+    summary = SessileSummary()
+    w("### Static contact angles (GPU, R = 4 h, starts from both sides)")
+    w("")
+    w("One run per h/dx and viscosity (`calibration.measure_contact_angles`): every ratio twice, started 30 degrees")
+    w("below and above its Young-Dupre angle (clipped to 20-160), droplets of the volume of a sphere of R = 4 h, 300")
+    w("damped steps, 30 ms of physical time to settle, then a 6 ms window with 4 cap-fit samples (g = 0). A static")
+    w("angle is established where the two starts end at the same angle.")
+    w("")
+    w("| mu [Pa s] | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | spread [deg] | 2 atan(H/a), low / high [deg] | N |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    fig, axes = plt.subplots(1, max(1, len(runs)), figsize=(5.6 * max(1, len(runs)), 4.2), squeeze=False)
+    for (label, tables), ax in zip(runs, axes[0]):
+        q = np.linspace(0.0, 1.0, 200)
+        ax.plot(q, [first_guess_contact_angle(v) for v in q], "k--", lw=1, label="Young-Dupre")
+        for hdx, t in sorted(tables.items()):
+            if not t.angles:
+                continue
+            mu = t.meta.get("sessile_fluid", {}).get("viscosity", math.nan)
+            by = {}
+            for a in t.angles:
+                by.setdefault(round(a.ratio, 9), []).append(a)
+            pairs = {}
+            for r, pts in sorted(by.items()):
+                pts = sorted(pts, key=lambda p: p.initial_angle)
+                lo, hi = pts[0], pts[-1]
+                pairs[r] = (lo.theta, hi.theta)
+                w(f"| {mu:g} | {hdx:g} | {r:g} | {first_guess_contact_angle(r):.1f} | {lo.theta:.1f} (start {lo.initial_angle:.0f}) | "
+                  f"{hi.theta:.1f} (start {hi.initial_angle:.0f}) | {hi.theta - lo.theta:.1f} | "
+                  f"{lo.theta_height_radius:.1f} / {hi.theta_height_radius:.1f} | {lo.count} |")
+            summary.pairs[(mu, hdx)] = pairs
+            rs = sorted(pairs)
+            lo_t = np.array([pairs[r][0] for r in rs])
+            hi_t = np.array([pairs[r][1] for r in rs])
+            line = ax.plot(rs, 0.5 * (lo_t + hi_t), marker="o", label=f"h/dx = {hdx:g}, mean of the starts")[0]
+            ax.fill_between(rs, lo_t, hi_t, color=line.get_color(), alpha=0.2)
+        ax.set_xlabel("s_fs / s_ff [-]")
+        ax.set_ylabel("contact angle after settling theta [degrees]")
+        ax.set_ylim(0, 180)
+        ax.set_title(f"Sessile droplets, {label} (band: the two starts)", fontsize=9)
+        ax.legend(fontsize=7)
+    w("")
+    fig.tight_layout()
+    fig.savefig(HERE / "contact_angle_gpu.png", dpi=120)
+    plt.close(fig)
+    w("![contact angles GPU](contact_angle_gpu.png)")
+    w("")
+    # traces of the settling (2 atan(H/a)), one panel per run and h/dx
+    panels = [(label, hdx, t) for label, tables in runs for hdx, t in sorted(tables.items()) if t.meta.get("sessile_traces")]
+    if panels:
+        fig, axes = plt.subplots(1, len(panels), figsize=(4.6 * len(panels), 4.0), squeeze=False)
+        for (label, hdx, t), ax in zip(panels, axes[0]):
+            tr = t.meta["sessile_traces"]
+            time = np.array([e["time_s"] for e in tr]) * 1e3
+            th = np.array([e["theta_deg"] for e in tr], dtype=float)
+            for k, a in enumerate(t.angles):
+                ax.plot(time, th[:, k], marker=".", lw=1, label=f"{a.ratio:g} from {a.initial_angle:.0f}")
+            ax.set_xlabel("t [ms]")
+            ax.set_ylabel("2 atan(H/a) [degrees]")
+            ax.set_title(f"{label}, h/dx = {hdx:g}", fontsize=9)
+            ax.set_ylim(0, 180)
+            ax.legend(fontsize=5, ncol=2)
+        fig.tight_layout()
+        fig.savefig(HERE / "contact_angle_traces_gpu.png", dpi=110)
+        plt.close(fig)
+        w("Settling traces (2 atan(H/a) every 3 ms; the window's cap fit is in the table):")
+        w("")
+        w("![traces](contact_angle_traces_gpu.png)")
+        w("")
+    return summary
+
+
+@dataclass
+class SlidingSummary:
+    r2: dict[str, float] = field(default_factory=dict)
+    threshold: dict[str, float] = field(default_factory=dict)
+    runs: int = 0
+    volumes: int = 0
+    angles: int = 0
+    wet_dry: dict[str, float] = field(default_factory=dict)
+    critical: list[str] = field(default_factory=list)
+    k_note: str = ""
+    re_max: float = math.nan
+    reached: int = 0
+
+
+def sliding_section(w, sigma: float) -> SlidingSummary | None:
+    p = DATA / "sliding_gpu.json"
+    if not p.exists():
+        return None
+    plt = _plt()
+    d = json.loads(p.read_text())
+    s = SlidingSummary()
+    t = np.array([e["time"] for e in d["samples"]])
+    mu, rho, g = d["viscosity"], d["density"], 9.81
+    w("### Sliding, critical and prewetted droplets (GPU ensemble)")
+    w("")
+    w(f"`validation/run_sliding_gpu.py`: {len(d['lanes'])} lanes in one run ({d['particles']} particles, {d['fluid_particles']} fluid; "
+      f"{d['device']}; {d['wall_s']:.0f} s, {d['steps_per_s']:.0f} steps/s), dx = {d['dx'] * 1e6:.0f} um, h = {d['h_over_dx']:g} dx, "
+      f"liquid rho = {rho:g} kg/m^3, mu = {mu:g} Pa s, wall target 90 degrees (s_fs/s_ff = 0.5), "
+      f"{t[-1] * 1e3:.0f} ms after a {d['relax_steps']}-step relaxation. U is the mean x velocity of the particles more than")
+    w(f"1.5 dx above the wall. Ca = mu U / sigma and Bo = rho g V^(2/3) / sigma use sigma = {sigma:.4g} N/m (the GPU Laplace")
+    w("C at h/dx = 4 times the first-guess target 0.0728 N/m over the first-guess C); Re = rho U w / mu with w the contact width.")
+    w("`analysis.terminal_velocity` gives the plateau test (last 20 % of the run flat within 2 %) and the asymptote")
+    w("U_inf of an exponential fit.")
+    w("")
+    w("| V [uL] | alpha [deg] | film | Bo sin(alpha) | U(end) [m/s] | U_inf [m/s] | tau [ms] | plateau | Ca(U_inf) | Re | adv / rec [deg] | w [mm] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    rows = []
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    for k, lane in enumerate(d["lanes"]):
+        u = np.array([e["lanes"][k]["u_bulk"] for e in d["samples"]])
+        pl = analysis.terminal_velocity(t, u)
+        V = lane["volume_ul"] * 1e-9
+        bo = rho * g * V ** (2.0 / 3.0) / sigma * math.sin(math.radians(lane["inclination_deg"]))
+        fa = d.get("final_angles", [{}] * len(d["lanes"]))[k]
+        width = fa.get("contact_width", math.nan)
+        re = rho * max(pl.asymptote, pl.value) * width / mu if math.isfinite(width) else math.nan
+        rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re, u=u))
+        ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
+        w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {'yes' if lane['prewetted'] else 'no'} | {bo:.3f} | "
+          f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
+          f"{mu * pl.asymptote / sigma:.3g} | {re:.3g} | {ang} | {width * 1e3:.2f} |")
+        ax.plot(t * 1e3, u, label=f"{lane['volume_ul']:g} uL, {lane['inclination_deg']:g} deg{' film' if lane['prewetted'] else ''}")
+    w("")
+    ax.set_xlabel("t [ms]")
+    ax.set_ylabel("droplet bulk velocity along the slope U [m/s]")
+    ax.set_title("Sliding droplets (one lane each, one run)")
+    ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    fig.savefig(HERE / "sliding_traces_gpu.png", dpi=120)
+    plt.close(fig)
+    dry = [r for r in rows if not r["lane"]["prewetted"]]
+    moving = [r for r in dry if r["u_end"] > 1e-3]
+    s.runs = len(moving)
+    s.volumes = len({r["lane"]["volume_ul"] for r in moving})
+    s.angles = len({r["lane"]["inclination_deg"] for r in moving})
+    s.reached = sum(1 for r in moving if r["reached"])
+    s.re_max = max((r["re"] for r in moving if math.isfinite(r["re"])), default=math.nan)
+    fig, ax = plt.subplots(figsize=(5.8, 4.2))
+    for kind, key, mk in (("U at the end of the run", "u_end", "o"), ("U_inf (exponential fit)", "u_inf", "s")):
+        X = np.array([r["bo"] for r in moving])
+        Y = np.array([mu * r[key] / sigma for r in moving])
+        A = np.polyfit(X, Y, 1)
+        r2 = 1.0 - float(((Y - np.polyval(A, X)) ** 2).sum() / ((Y - Y.mean()) ** 2).sum())
+        s.r2[kind], s.threshold[kind] = r2, float(-A[1] / A[0])
+        line = ax.plot(X, Y, mk, label=f"{kind}: R^2 = {r2:.3f}")[0]
+        xx = np.linspace(0.0, X.max() * 1.05, 10)
+        ax.plot(xx, np.polyval(A, xx), "--", color=line.get_color(), lw=1,
+                label=f"Ca = {A[0]:.3g} (Bo sin alpha - {-A[1] / A[0]:.3g})")
+        w(f"- Podgorski fit, {kind}: Ca = {A[0]:.4g} Bo sin(alpha) {A[1]:+.4g} over {len(X)} runs ({s.volumes} volumes, "
+          f"{s.angles} inclinations): R^2 = {r2:.4f}, threshold Bo sin(alpha) = {-A[1] / A[0]:.4g}.")
+    ax.set_xlabel("Bo sin(alpha) [-]")
+    ax.set_ylabel("Ca = mu U / sigma [-]")
+    ax.set_title("Podgorski collapse (Ca ~ Bo sin(alpha) - threshold)")
+    ax.set_xlim(left=0.0)
+    ax.set_ylim(bottom=0.0)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(HERE / "podgorski_gpu.png", dpi=120)
+    plt.close(fig)
+    # critical droplets: per volume, the steepest pinned and the gentlest sliding lane
+    for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
+        rv = sorted((r for r in dry if r["lane"]["volume_ul"] == vol), key=lambda r: r["lane"]["inclination_deg"])
+        pinned = [r for r in rv if r["u_end"] <= 1e-3]
+        sliding = [r for r in rv if r["u_end"] > 1e-3]
+        lo = pinned[-1]["bo"] if pinned else 0.0
+        hi = sliding[0]["bo"] if sliding else math.inf
+        s.critical.append(f"{vol:g} uL: critical Bo sin(alpha) in ({lo:.3f}, {hi:.3f}]")
+        w(f"- Critical droplet, {vol:g} uL: pinned at " + (", ".join(f"{r['lane']['inclination_deg']:g}" for r in pinned) or "none")
+          + " deg, sliding from " + (f"{sliding[0]['lane']['inclination_deg']:g} deg" if sliding else "none") +
+          f": critical Bo sin(alpha) in ({lo:.3f}, {hi:.3f}].")
+    pin = [r for r in dry if r["u_end"] <= 1e-3 and "advancing" in r["fa"]]
+    if pin:
+        r = pin[-1]
+        fa = r["fa"]
+        dcos = math.cos(math.radians(fa["receding"])) - math.cos(math.radians(fa["advancing"]))
+        err = math.hypot(math.sin(math.radians(fa["receding"])) * math.radians(fa["receding_error"]),
+                         math.sin(math.radians(fa["advancing"])) * math.radians(fa["advancing_error"]))
+        V = r["lane"]["volume_ul"] * 1e-9
+        force = rho * g * V * math.sin(math.radians(r["lane"]["inclination_deg"]))
+        s.k_note = (f"pinned {r['lane']['volume_ul']:g} uL droplet at {r['lane']['inclination_deg']:g} deg: advancing "
+                    f"{fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- {fa['receding_error']:.1f} deg, "
+                    f"cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}; k = rho g V sin(alpha) / (sigma w dcos) = "
+                    + (f"{force / (sigma * fa['contact_width'] * dcos):.3g}" if abs(dcos) > 2 * err else "undetermined (dcos within 2 sigma of 0)"))
+        w(f"- Retention factor: {s.k_note}.")
+    wet = [r for r in rows if r["lane"]["prewetted"]]
+    for r in wet:
+        twin = [q for q in dry if q["lane"]["volume_ul"] == r["lane"]["volume_ul"]
+                and q["lane"]["inclination_deg"] == r["lane"]["inclination_deg"]]
+        if twin:
+            q = twin[0]
+            s.wet_dry = {"end": r["u_end"] / q["u_end"], "asymptote": r["u_inf"] / q["u_inf"]}
+            w(f"- Prewetted vs dry ({r['lane']['volume_ul']:g} uL, {r['lane']['inclination_deg']:g} deg): U_wet / U_dry = "
+              f"{s.wet_dry['end']:.3f} at the end of the run, {s.wet_dry['asymptote']:.3f} by the asymptotes.")
+    w("")
+    w("![Podgorski](podgorski_gpu.png)")
+    w("")
+    w("![sliding traces](sliding_traces_gpu.png)")
+    w("")
+    return s
