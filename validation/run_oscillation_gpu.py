@@ -24,7 +24,7 @@ import numpy as np
 import warp as wp
 
 from warpsph import Simulation, analysis
-from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, SceneBuilder, lattice_domain, water_parameters
+from warpsph.scene import SceneBuilder, lattice_domain, water_parameters
 
 GUESS_C = 0.0216  # Laplace C at h/dx = 4 on the GPU: only sets the sampling and the kick
 
@@ -58,9 +58,9 @@ def main(argv=None) -> int:
     sim = Simulation(scene.params, scene.particles, device=a.device)
     x_init = np.asarray(scene.particles.positions)
     label = np.argmin(np.abs(x_init[:, :1] - np.array(centres)[None, :]), axis=1)
-    sigma_guess = 0.0728 * GUESS_C / (KIRKWOOD_BUFF_COEFFICIENT / 3.0)
     rho = params.types[0].density
     n0 = params.number_density0
+    sigma_guess = GUESS_C * params.interaction[0][0] * n0**2 * h**5
     sim.run(steps=params.relax_steps)
     snap = sim.snapshot()
     v = np.zeros_like(snap.positions)
