@@ -190,6 +190,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     c4 = lap.mean(4.0)
     sigma = G.WATER_SIGMA * c4 / G.FIRST_GUESS_C if math.isfinite(c4) else G.WATER_SIGMA
     sli = G.sliding_section(body.append, sigma)
+    osc = G.oscillation_section(body.append, c4)
 
     w("## Bars of issue 5")
     w("")
@@ -197,17 +198,28 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("| --- | --- | --- |")
     have_gpu = sorted(h for h, t in gl.items() if t.laplace) + sorted(h for h in lap.coefficient if h not in gl or not gl[h].laplace)
     ang_gpu = sorted({h for (_, h) in ses.pairs})
+    met_starts = []
+    for (mu, hdx), pairs in sorted(ses.pairs.items()):
+        ok_r = [q for q, (lo, hi) in sorted(pairs.items()) if abs(hi - lo) < BAR_DTHETA]
+        met_starts.append(f"mu = {mu:g} Pa s, h/dx = {hdx:g}: starts within 5 deg at ratio(s) "
+                          f"{', '.join(f'{q:g}' for q in ok_r) or 'none'} of {', '.join(f'{q:g}' for q in sorted(pairs))}")
     w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met | Laplace on the GPU at h/dx = "
       f"{', '.join(f'{h:g}' for h in sorted(set(have_gpu))) or 'none'} (R = 6-14 h; C per point in the Laplace table, "
-      f"scattered by up to 3x at R = 6 h); sessile angles at h/dx = {', '.join(f'{h:g}' for h in ang_gpu) or 'none'}, but the two "
-      "starts of a ratio do not meet (static-angle table below), so no theta(ratio) table is established |")
-    conv = [(mu, ses.convergence(mu)) for mu in sorted({m for (m, _) in ses.pairs})]
-    conv = [(mu, c) for mu, c in conv if c is not None]
+      f"scattered by up to 3x at R = 6 h; the l = 2 test shows a solid-like droplet, see there); sessile droplets from both "
+      f"sides: {'; '.join(met_starts)}: no theta(ratio) table over the range |")
+    mu_w = 0.001
+    a4, a5 = ses.pairs.get((mu_w, 4.0), {}), ses.pairs.get((mu_w, 5.0), {})
+    parts = []
+    for q in sorted(set(a4) | set(a5)):
+        f = lambda pr: f"{np.mean(pr):.1f} ({pr[0]:.1f} / {pr[1]:.1f})" if pr else "not run"
+        d = f", difference {abs(np.mean(a5[q]) - np.mean(a4[q])):.1f}" if q in a4 and q in a5 else ""
+        parts.append(f"ratio {q:g}: h/dx 4 {f(a4.get(q))}, 5 {f(a5.get(q))}{d}")
+    conv = ses.convergence(mu_w)
     if conv:
-        txt = "; ".join(f"mu = {mu:g} Pa s: max |theta5 - theta4| = {c[0]:.1f} deg (means of the starts, ratios "
-                        f"{', '.join(f'{q:g}' for q in c[2])}), start spread up to {c[1]:.1f} deg" for mu, c in conv)
-        ok = all(c[0] < BAR_DTHETA and c[1] < BAR_DTHETA for _, c in conv)
-        w(f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | {'met' if ok else 'not met'} | {txt} |")
+        ok = conv[0] < BAR_DTHETA and conv[1] < BAR_DTHETA
+        w(f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | {'met' if ok else 'not met'} | water's viscosity, "
+          f"mean of the two starts (low / high start) [deg]: {'; '.join(parts)}; met only at ratio 0.5 (89 deg); the wetting "
+          "ratios have no single angle at h/dx = 4, and h/dx = 5 ran for 0.3 and 0.5 only (GPU budget) |")
     else:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | no h/dx = 4 and 5 sessile pair on the GPU |")
     if sli is not None:
@@ -235,13 +247,14 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("| test | status |")
     w("| --- | --- |")
     w("| 1. static angles vs ratio and resolution | GPU, h/dx = " + (", ".join(f"{h:g}" for h in ang_gpu) or "-") +
-      ", R = 4 h (model.md: >= 8 h): starts from both sides stay apart (hysteresis), see below |")
+      ", R = 4 h (model.md: >= 8 h), starts from both sides: they meet for non-wetting and neutral ratios at water's "
+      "viscosity and stay apart for wetting ones (a spread droplet does not retract), see below |")
     w("| 2. critical droplets on inclines (k) | GPU ensemble: critical inclination bracketed per volume; k not determined |")
     w("| 3. sliding droplets, Podgorski collapse | GPU ensemble, 2 volumes x 5 inclinations, 30 ms each |")
     w("| 4. trailing films | not run as its own test (the ensemble records the first-layer particle count per lane) |")
     w("| 5. prewetted vs dry walls | GPU ensemble, one pair |")
     w("| 6. rough vs smooth walls | not run (GPU budget) |")
-    w("| sec. 8 (b) l = 2 oscillation of a free droplet | not run (GPU budget) |")
+    w(f"| sec. 8 (b) l = 2 oscillation of a free droplet | GPU, h/dx = 4: {osc} |")
     w("")
     w("## Full-size runs on the GPU")
     w("")

@@ -151,7 +151,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
     w("damped steps, 30 ms of physical time to settle, then a 6 ms window with 4 cap-fit samples (g = 0). A static")
     w("angle is established where the two starts end at the same angle.")
     w("")
-    w("| mu [Pa s] | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | spread [deg] | 2 atan(H/a), low / high [deg] | N |")
+    w("| mu [Pa s] | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | high - low [deg] | 2 atan(H/a), low / high [deg] | N |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, axes = plt.subplots(1, max(1, len(runs)), figsize=(5.6 * max(1, len(runs)), 4.2), squeeze=False)
     for (label, tables), ax in zip(runs, axes[0]):
@@ -343,3 +343,59 @@ def sliding_section(w, sigma: float) -> SlidingSummary | None:
     w("![sliding traces](sliding_traces_gpu.png)")
     w("")
     return s
+
+
+def oscillation_section(w, laplace_c4: float) -> str:
+    """The l = 2 test (model.md sec. 8 (b)); returns a one-line status for the test table."""
+    p = DATA / "oscillation_gpu_hdx4.json"
+    if not p.exists():
+        return "not run"
+    plt = _plt()
+    d = json.loads(p.read_text())
+    t = np.array(d["times"])
+    w("### l = 2 oscillation of a free droplet (GPU, h/dx = 4)")
+    w("")
+    w("`validation/run_oscillation_gpu.py`: a free droplet relaxes (1500 damped steps), gets the l = 2 velocity field")
+    w("v = A (-x, -y, 2 z) about its centre (A = 5 % of the expected omega), and the shape measure D")
+    w("(`analysis.l2_shape_measure`: 0 for a sphere, > 0 prolate) is sampled 40 times per expected period.")
+    w("")
+    fig, ax = plt.subplots(figsize=(5.8, 4.0))
+    status = []
+    for dr in d["droplets"]:
+        s = np.array(dr["shape"])
+        i = int(np.argmax(s))
+        try:
+            zc = analysis.oscillation_period(t[i:], s[i:], method="zero_crossing")
+            zc_txt = f"{zc.period * 1e3:.1f} +- {zc.period_error * 1e3:.1f} ms"
+            sig = analysis.sigma_from_l2_period(zc.period, d["density"], dr["radius"])
+        except ValueError as e:
+            zc_txt, sig = f"none ({e})", math.nan
+        fit = dr.get("error") or f"T = {dr['period'] * 1e3:.2f} ms"
+        w(f"- R = {dr['radius_over_h']:g} h (N = {dr['count']}, R = {dr['radius'] * 1e3:.2f} mm): expected period "
+          f"{dr['expected_period'] * 1e3:.1f} ms (Laplace C = {laplace_c4:.4g}); D before the kick "
+          f"{s[0]:.4f}, peak {s.max():.4f} at {t[i] * 1e3:.1f} ms, mean over the last quarter {s[3 * len(s) // 4:].mean():.4f}; "
+          f"damped-cosine fit: {fit}; zero crossings after the peak: {zc_txt} "
+          f"(sigma = rho R^3 omega^2 / 8 = {sig:.3g} N/m if it were the capillary mode).")
+        status.append(f"R = {dr['radius_over_h']:g} h: no capillary oscillation (zero-crossing period {zc_txt} vs "
+                      f"{dr['expected_period'] * 1e3:.1f} ms expected; permanent D = {s[3 * len(s) // 4:].mean():.3f})")
+        ax.plot(t * 1e3, s, marker=".", label=f"R = {dr['radius_over_h']:g} h")
+    w("")
+    w("The droplet does not ring as a liquid: it overshoots once, rings at less than half the expected period, is")
+    w("damped within about two cycles and keeps a permanent prolate deformation (D does not return to its")
+    w("pre-kick value). That is the response of an elastic body: after the damped relaxation from the lattice the")
+    w("particles stay in an ordered, solid-like arrangement that carries shear stress. This also bears on the")
+    w("Laplace test (its interior stress need not be the capillary pressure alone, which would explain the")
+    w("factor-3 outliers at R = 6 h) and on the contact-angle hysteresis above; neither calibration is")
+    w("trustworthy until the relaxed state is shown to be liquid (e.g. a thermalised or longer undamped")
+    w("relaxation, then this test again).")
+    w("")
+    ax.set_xlabel("t after the kick [ms]")
+    ax.set_ylabel("l = 2 shape measure D [-]")
+    ax.set_title("Free droplet after an l = 2 kick (h/dx = 4)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(HERE / "oscillation_gpu.png", dpi=120)
+    plt.close(fig)
+    w("![oscillation](oscillation_gpu.png)")
+    w("")
+    return "; ".join(status)
