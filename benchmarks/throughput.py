@@ -157,7 +157,7 @@ def main(argv=None):
             wp.set_module_options({"fast_math": False}, module=m)
     dev = wp.get_device(args.device)
     name = dev.name if dev.is_cpu else f"{dev.name} ({dev.alias})"
-    print(f"device: {name}; warp {wp.__version__}; h/dx = {args.h_ratio}" + ("; no fast math" if args.no_fast_math else "; fast math"))
+    print(f"device: {name}; warp {wp.__version__}; h/dx = {args.h_ratio}" + ("" if dev.is_cpu else "; no fast math" if args.no_fast_math else "; fast math"))
     hdr = f"{'code':<12}{'particles':>10}{'nbrs':>8}{'s/step':>12}{'p-steps/s':>12}{'pairs/s':>12}{'{i,j}/s':>12}"
     print(hdr)
     for size in args.sizes:

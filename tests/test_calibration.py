@@ -11,7 +11,9 @@ from warpsph.calibration import (
     LaplacePoint,
     RelaxationSchedule,
     angle_for_ratio,
+    measure_contact_angles,
     measure_laplace,
+    measure_laplace_batch,
     ratio_for_angle,
     reduced_surface_tension,
     s_ff_for_sigma,
@@ -152,3 +154,24 @@ def test_laplace_measurement_parts_scale_with_s_ff():
     assert p2.pair_virial / p1.pair_virial == pytest.approx(2.0, rel=0.05)
     assert p2.pressure_virial / p1.pressure_virial == pytest.approx(2.0, rel=0.05)
     assert p2.s_ff == pytest.approx(2.0 * p1.s_ff, rel=1e-12)
+
+
+def test_batched_laplace_droplets_do_not_see_each_other():
+    # two equal droplets in one box (4 h apart): the same state to a few per cent, the same count
+    sch = RelaxationSchedule(relax_steps=300, relax_damping=0.02, ramp_steps=150, measure_steps=60, samples=3)
+    a, b = measure_laplace_batch(radii_over_h=[2.0, 2.0], h_over_dx=3.0, schedule=sch, device="cpu")
+    assert a.count == b.count > 500
+    assert b.pressure_virial == pytest.approx(a.pressure_virial, rel=0.01)
+    assert b.pair_virial == pytest.approx(a.pair_virial, rel=0.01)
+
+
+def test_batched_sessile_droplets_each_wet_their_own_tile():
+    # one run, two wall tiles with s_fs/s_ff = 0.2 and 0.8: the non-wetting droplet stands up, the
+    # wetting one spreads (both from the same 90-degree start), each keeps its particle count
+    sch = RelaxationSchedule(relax_steps=100, relax_damping=0.02, ramp_steps=80, settle_steps=500, measure_steps=60, samples=2)
+    lo, hi = measure_contact_angles(ratios=[0.2, 0.8], initial_angles=[90.0, 90.0], h_over_dx=3.0, radius_over_dx=6.0,
+                                    schedule=sch, device="cpu")
+    n = round(4.0 / 3.0 * math.pi * 6.0**3)
+    assert lo.count == hi.count == n
+    assert lo.theta > hi.theta + 20.0, (lo.theta, hi.theta)
+    assert lo.lowest_height < 2.0 * lo.dx and hi.lowest_height < 2.0 * hi.dx  # both still on their walls

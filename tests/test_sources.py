@@ -49,3 +49,24 @@ def test_source_refuses_supersonic_inflow():
     b = SceneBuilder(water_parameters(DX, h_over_dx=3.0, domain=dom))
     with pytest.raises(ValueError, match="c/10"):
         b.add_source((0.6e-3, 0.4e-3, 1.2e-3), (0.69e-3, 0.49e-3, 1.29e-3), rate_ul_s=1e4, duration=1e-3)
+
+
+def test_emitted_particles_see_their_neighbours_in_the_step_they_appear(device):
+    """An emission forces a Verlet-list rebuild: with a skin, the number density of the particles
+    of a new layer in the step it appears matches skin 0 (a fresh list every step), and so does
+    the state after many emissions."""
+    scene, _ = _scene(duration=1e-3)
+    sims = [ws.Simulation(scene.params.replace(neighbour_skin=skin), scene.particles, device=device) for skin in (0.0, 0.1)]
+    layers = 0
+    counts = [0, 0]
+    for _ in range(400):
+        for k, sim in enumerate(sims):
+            sim.step(1)
+            counts[k] = sim.diagnostics().fluid_count
+        assert counts[0] == counts[1]
+        if counts[0] > 0 and counts[0] != layers:  # a layer appeared in this step
+            layers = counts[0]
+            na, nb = (s.snapshot() for s in sims)
+            fa, fb = na.types == 0, nb.types == 0
+            np.testing.assert_allclose(nb.number_density[fb], na.number_density[fa], rtol=1e-4)
+    assert layers > 0
