@@ -699,7 +699,9 @@ def calibrate(
         },
     )
     for sc in s_ff_scales if radii else ():
-        pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=schedule,
+        # free droplets need no settling phase (no contact line): relax, then sample
+        lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0)
+        pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=lap,
                                     device=dev, **overrides)
         table.laplace.extend(pts)
         for p in pts:
