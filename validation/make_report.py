@@ -191,6 +191,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     sigma = G.WATER_SIGMA * c4 / G.FIRST_GUESS_C if math.isfinite(c4) else G.WATER_SIGMA
     sli = G.sliding_section(body.append, sigma)
     osc = G.oscillation_section(body.append, c4)
+    rough = G.rough_section(body.append)
 
     w("## Bars of issue 5")
     w("")
@@ -253,7 +254,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("| 3. sliding droplets, Podgorski collapse | GPU ensemble, 2 volumes x 5 inclinations, 30 ms each |")
     w("| 4. trailing films | not run as its own test (the ensemble records the first-layer particle count per lane) |")
     w("| 5. prewetted vs dry walls | GPU ensemble, one pair |")
-    w("| 6. rough vs smooth walls | not run (GPU budget) |")
+    w(f"| 6. rough vs smooth walls | {rough} |")
     w(f"| sec. 8 (b) l = 2 oscillation of a free droplet | GPU, h/dx = 4: {osc} |")
     w("")
     w("## Full-size runs on the GPU")

@@ -416,3 +416,57 @@ def oscillation_section(w, laplace_c4: float) -> str:
     w("![oscillation](oscillation_gpu.png)")
     w("")
     return "; ".join(status)
+
+
+def rough_section(w) -> str:
+    """Test 6 (rough vs smooth walls) from rough_cpu.json / rough_cuda.json; returns a status line."""
+    files = [p for p in (DATA / "rough_cuda.json", DATA / "rough_cpu.json") if p.exists()]
+    if not files:
+        return "not run"
+    plt = _plt()
+    d = json.loads(files[0].read_text())
+    if "final" not in d:
+        return "run incomplete"
+    t = np.array([e["time"] for e in d["samples"]])
+    w(f"### Rough vs smooth walls (test 6; {d['device']}, reduced size)")
+    w("")
+    w(f"`validation/run_rough.py`: one lane per RMS amplitude of a self-affine wall (H = {d['hurst']}, the same patch scaled), "
+      f"{d['volume_ul']:g} uL water droplets ({d['counts'][0]} particles, h = {d['h_over_dx']:g} dx, dx = {d['dx'] * 1e6:.0f} um) on "
+      f"a {d['inclination_deg']:g} deg incline, target angle 90 deg, {t[-1] * 1e3:.1f} ms after the relaxation ({d['wall_s']:.0f} s).")
+    w("")
+    w("| RMS [dx] | RMS [um] | U(end) [m/s] | U_inf [m/s] | distance [mm] | U / U_smooth (end) | 2 atan(H/a) against z = 0 at the end [deg] |")
+    w("| --- | --- | --- | --- | --- | --- | --- |")
+    fig, ax = plt.subplots(figsize=(5.6, 4.0))
+    u_s = None
+    parts = []
+    for k, r in enumerate(d["rms_dx"]):
+        u = np.array([e["lanes"][k]["u"] for e in d["samples"]])
+        x = np.array([e["lanes"][k]["com_x"] for e in d["samples"]])
+        pl = analysis.terminal_velocity(t, u)
+        if u_s is None:
+            u_s = pl.value
+        th = d["final"][k].get("theta_2atan", math.nan)
+        dist = float(np.sum(0.5 * (u[1:] + u[:-1]) * np.diff(t)))
+        w(f"| {r:g} | {r * d['dx'] * 1e6:.0f} | {pl.value:.4g} | {pl.asymptote:.4g} | {dist * 1e3:.2f} | {pl.value / u_s:.3f} | {th:.1f} |")
+        parts.append(f"RMS {r:g} dx: U/U_smooth = {pl.value / u_s:.2f}")
+        ax.plot(t * 1e3, u, label=f"RMS {r:g} dx")
+        del x
+    w("")
+    w("At this size and run length the rough lanes are transient-dominated and say nothing yet about sliding")
+    w("on rough walls: every rough-lane droplet accelerated *up* the slope (toward -x, faster for larger RMS)")
+    w("for about 3 ms while the smooth-wall droplet slid down and slowed. All lanes carry the same patch")
+    w("shape, so the droplets are moving to a favoured place on it (a concave region, where a fluid particle")
+    w("has more wall neighbours and so more adhesion), with a force several times the downslope gravity.")
+    w("2 atan(H/a) uses the contact layer above z = 0, which is not a contact angle on a rough wall.")
+    w("")
+    ax.set_xlabel("t [ms]")
+    ax.set_ylabel("droplet centre-of-mass velocity along the slope [m/s]")
+    ax.set_title("Rough vs smooth walls (one lane each, one run)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(HERE / "rough_walls.png", dpi=120)
+    plt.close(fig)
+    w("![rough walls](rough_walls.png)")
+    w("")
+    return (f"{d['device']}, reduced size ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms), transient only: " + "; ".join(parts)
+            + " (rough-lane droplets moved up the slope, see below)")
