@@ -36,6 +36,9 @@ def main(argv=None) -> int:
     ap.add_argument("--radii", type=float, nargs="+", default=[6.0], help="droplet radii / h")
     ap.add_argument("--dx", type=float, default=1.0e-4)
     ap.add_argument("--periods", type=float, default=2.0)
+    ap.add_argument("--relax-steps", type=int, default=1500, help="damped relaxation steps")
+    ap.add_argument("--settle-steps", type=int, default=0, help="undamped steps between the relaxation and the kick")
+    ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
     wp.config.quiet = True
@@ -50,7 +53,8 @@ def main(argv=None) -> int:
         centres.append(x0 + 1.3 * R)
         x0 += 2.6 * R + 4.0 * h
     dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
-    params = water_parameters(dx, h_over_dx=hdx, gravity=0.0, domain=dom)
+    params = water_parameters(dx, h_over_dx=hdx, gravity=0.0, domain=dom, relax_steps=a.relax_steps,
+                              ramp_steps=min(200, max(a.relax_steps, 1)))
     b = SceneBuilder(params)
     for xc, R in zip(centres, Rs):
         b.add_droplet(x=xc, y=0.5 * side, z=0.5 * side, radius=R)
@@ -61,7 +65,7 @@ def main(argv=None) -> int:
     rho = params.types[0].density
     n0 = params.number_density0
     sigma_guess = GUESS_C * params.interaction[0][0] * n0**2 * h**5
-    sim.run(steps=params.relax_steps)
+    sim.run(steps=params.relax_steps + a.settle_steps)
     snap = sim.snapshot()
     v = np.zeros_like(snap.positions)
     info = []
@@ -91,7 +95,8 @@ def main(argv=None) -> int:
         shapes.append([float(analysis.l2_shape_measure(s.positions[label[s.ids] == k])) for k in range(len(Rs))])
     shapes = np.array(shapes)
     rec = {"device": str(wp.get_device(a.device)), "h_over_dx": hdx, "dx": dx, "density": rho,
-           "s_ff": params.interaction[0][0], "relax_steps": params.relax_steps, "times": times,
+           "s_ff": params.interaction[0][0], "relax_steps": params.relax_steps, "settle_steps": a.settle_steps,
+           "times": times,
            "droplets": []}
     for k, d in enumerate(info):
         entry = dict(d, shape=shapes[:, k].tolist())
@@ -114,7 +119,7 @@ def main(argv=None) -> int:
     rec["wall_s"] = round(time.time() - t0, 1)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    path = out / f"oscillation_gpu_hdx{hdx:g}.json"
+    path = out / f"oscillation_{'gpu' if 'cuda' in str(a.device) else 'cpu'}_hdx{hdx:g}{a.tag}.json"
     path.write_text(json.dumps(rec, indent=1) + "\n")
     print(f"wrote {path} ({rec['wall_s']:.0f} s)")
     return 0
