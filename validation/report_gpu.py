@@ -388,6 +388,17 @@ def oscillation_section(w, laplace_c4: float) -> str:
     w("which would explain the factor-3 outliers at R = 6 h) and on the contact-angle hysteresis above; neither")
     w("calibration can be trusted until the relaxed state is shown to relax shear stress.")
     w("")
+    for name, what in (("oscillation_cpu_hdx3.json", "1500 damped steps"),
+                       ("oscillation_cpu_hdx3_settled.json", "300 damped steps, then 4000 undamped steps")):
+        q = DATA / name
+        if q.exists():
+            c = json.loads(q.read_text())
+            for dr in c["droplets"]:
+                s_ = np.array(dr["shape"])
+                w(f"- CPU check, h/dx = {c['h_over_dx']:g}, R = {dr['radius_over_h']:g} h ({dr['count']} particles), {what} before the "
+                  f"kick: D {s_[0]:.4f} before, peak {s_.max():.4f}, mean of the last quarter {s_[3 * len(s_) // 4:].mean():.4f}; "
+                  f"expected period {dr['expected_period'] * 1e3:.2f} ms; the fit: {dr.get('error', 'T = %.2f ms' % (dr.get('period', math.nan) * 1e3))}.")
+    w("")
     ar = DATA / "arrest_cpu.json"
     if ar.exists():
         a = json.loads(ar.read_text())
