@@ -1444,7 +1444,7 @@ def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
     dt = np.diff(t)
     T0 = _fft_period(t, s) if np.ptp(dt) <= 1e-6 * dt.mean() else _zero_crossing_period(t, s)[0]
     if not (math.isfinite(T0) and 0.0 < T0 < 2.0 * span):
-        raise ValueError(f"no oscillation found (start period {T0!r} s over a record of {span!r} s)")
+        raise ValueError(f"no oscillation found (start period {float(T0):.4g} s over a record of {float(span):.4g} s)")
     t0 = t[0]
     tt = t - t0
     w0 = 2.0 * math.pi / T0
