@@ -390,22 +390,40 @@ def oscillation_section(w, laplace_c4: float) -> str:
     w("which would explain the factor-3 outliers at R = 6 h) and on the contact-angle hysteresis above; neither")
     w("calibration can be trusted until the relaxed state is shown to relax shear stress.")
     w("")
-    for name, what in (("oscillation_cpu_hdx3.json", "1500 damped steps"),
-                       ("oscillation_cpu_hdx3_settled.json", "300 damped steps, then 4000 undamped steps")):
-        q = DATA / name
-        if q.exists():
+    variants = sorted(DATA.glob("oscillation_cpu_hdx3*.json"))
+    if variants:
+        w("Model options against the l = 2 response (CPU, R = 3 h, h/dx = 3, 3054 particles, `run_oscillation_gpu.py "
+          "--device cpu --param ...`; the kick and sampling as above):")
+        w("")
+        w("| options | c [m/s] | before the kick | D before | peak | lowest after the peak | last quarter | zero-crossing period [ms] | expected [ms] |")
+        w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+        for q in variants:
             c = json.loads(q.read_text())
-            for dr in c["droplets"]:
-                s_ = np.array(dr["shape"])
-                w(f"- CPU check, h/dx = {c['h_over_dx']:g}, R = {dr['radius_over_h']:g} h ({dr['count']} particles), {what} before the "
-                  f"kick: D {s_[0]:.4f} before, peak {s_.max():.4f}, mean of the last quarter {s_[3 * len(s_) // 4:].mean():.4f}; "
-                  f"expected period {dr['expected_period'] * 1e3:.2f} ms; the fit: {dr.get('error', 'T = %.2f ms' % (dr.get('period', math.nan) * 1e3))}.")
-    w("")
-    ar = DATA / "arrest_cpu.json"
-    if ar.exists():
+            dr = c["droplets"][0]
+            s_ = np.array(dr["shape"])
+            tt = np.array(c["times"])
+            i = int(np.argmax(s_))
+            try:
+                zc = analysis.oscillation_period(tt[i:], s_[i:], method="zero_crossing")
+                zt = f"{zc.period * 1e3:.2f} +- {zc.period_error * 1e3:.2f}"
+            except ValueError:
+                zt = "none"
+            opts = ", ".join(c.get("overrides", [])) or "defaults"
+            before = f"{c['relax_steps']} damped" + (f" + {c.get('settle_steps', 0)} undamped" if c.get("settle_steps") else "")
+            w(f"| {opts} | {('%.1f' % c['sound_speed']) if 'sound_speed' in c else 'c_min'} | {before} | {s_[0]:.4f} | {s_.max():.4f} | {s_[i:].min():.4f} | "
+              f"{s_[3 * len(s_) // 4:].mean():.4f} | {zt} | {dr['expected_period'] * 1e3:.2f} |")
+        w("")
+        w("Only the negative-pressure clamp (`clamp_negative_pressure`, model.md sec. 3, off by default) gives a")
+        w("liquid-like response: the droplet swings through the sphere (D < 0), rings for about four cycles and")
+        w("comes to rest near D = 0; with every other option it stays deformed. Its period (about 3 ms) is shorter")
+        w("than the Laplace-based 5.7 ms, i.e. a larger sigma under the clamp; the calibration has to be redone")
+        w("with it before it can be adopted (next step).")
+        w("")
+    for ar in sorted(DATA.glob("arrest_cpu*.json")):
         a = json.loads(ar.read_text())
         w(f"Particle mobility of a relaxed free droplet (`validation/run_arrest.py`, {a['device']}, R = {a['radius_over_h']:g} h, "
-          f"h/dx = {a['h_over_dx']:g}, {a['count']} particles):")
+          f"h/dx = {a['h_over_dx']:g}, {a['count']} particles, negative-pressure clamp "
+          f"{'on' if a.get('clamp_negative_pressure') else 'off'}):")
         w("")
         w("| state | mean displacement from the lattice site [dx] | mean-square displacement since the relaxation [dx^2] | nearest spacing [dx] |")
         w("| --- | --- | --- | --- |")
@@ -413,12 +431,13 @@ def oscillation_section(w, laplace_c4: float) -> str:
             w(f"| {r['label']} | {r['mean_displacement_from_lattice_dx']:.3f} | {r['msd_since_relaxation_dx2']:.3f} | "
               f"{r['nearest_spacing_mean_dx']:.3f} +- {r['nearest_spacing_std_dx']:.3f} |")
         w("")
-        w("The relaxation leaves the lattice (1.1 dx mean displacement) for a disordered packing whose nearest")
-        w("spacing is 0.7 dx (particles pair up closer than the lattice spacing), and afterwards the mean-square")
-        w("displacement grows ever more slowly (increments 0.07, 0.05, 0.03 dx^2 per 1000 steps): the packing is")
-        w("arresting. An SPH liquid at rest has no thermal motion, so arrest alone does not prove solidity; the")
-        w("permanent deformation of the l = 2 test does point that way.")
         w("")
+    w("Without the clamp the relaxation leaves the lattice (1.1 dx mean displacement) for a disordered packing")
+    w("whose nearest spacing is 0.7 dx (particles pair up closer than the lattice spacing); with it the particles")
+    w("stay nearer their sites (0.3 dx). In both the mean-square displacement grows ever more slowly afterwards.")
+    w("An SPH liquid at rest has no thermal motion, so this mobility test does not tell liquid from solid; the")
+    w("l = 2 response above does.")
+    w("")
     ax.set_xlabel("t after the kick [ms]")
     ax.set_ylabel("l = 2 shape measure D [-]")
     ax.set_title("Free droplet after an l = 2 kick (h/dx = 4)")

@@ -39,6 +39,7 @@ def main(argv=None) -> int:
     ap.add_argument("--device", default="cpu")
     ap.add_argument("--blocks", type=int, default=3)
     ap.add_argument("--block-steps", type=int, default=1000)
+    ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
     a = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
@@ -47,7 +48,7 @@ def main(argv=None) -> int:
     R = 3.0 * h
     L = 2.0 * R + 8.0 * h
     dom = lattice_domain(dx, (0.0, 0.0, 0.0), (L, L, L))
-    p = water_parameters(dx, h_over_dx=hdx, gravity=0.0, domain=dom)
+    p = water_parameters(dx, h_over_dx=hdx, gravity=0.0, domain=dom, clamp_negative_pressure=a.clamp)
     b = SceneBuilder(p)
     b.add_droplet(x=0.5 * L, y=0.5 * L, z=0.5 * L, radius=R)
     scene = b.build("arrest", t_end=1.0)
@@ -72,9 +73,9 @@ def main(argv=None) -> int:
     for k in range(a.blocks):
         sim.run(steps=a.block_steps)
         row(f"+{(k + 1) * a.block_steps} undamped steps", np.asarray(sim.snapshot().positions, dtype=np.float64))
-    out = {"device": str(wp.get_device(a.device)), "h_over_dx": hdx, "dx": dx, "radius_over_h": 3.0,
+    out = {"device": str(wp.get_device(a.device)), "clamp_negative_pressure": a.clamp, "h_over_dx": hdx, "dx": dx, "radius_over_h": 3.0,
            "count": int(len(x0)), "relax_steps": p.relax_steps, "rows": rows, "wall_s": round(time.time() - t0, 1)}
-    path = Path(__file__).resolve().parent / "data" / "arrest_cpu.json"
+    path = Path(__file__).resolve().parent / "data" / f"arrest_cpu{'_clamp' if a.clamp else ''}.json"
     path.write_text(json.dumps(out, indent=1) + "\n")
     print(f"wrote {path}")
     return 0

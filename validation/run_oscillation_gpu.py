@@ -39,6 +39,9 @@ def main(argv=None) -> int:
     ap.add_argument("--relax-steps", type=int, default=1500, help="damped relaxation steps")
     ap.add_argument("--settle-steps", type=int, default=0, help="undamped steps between the relaxation and the kick")
     ap.add_argument("--tag", default="", help="suffix of the output file name")
+    ap.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
+                    help="a water_parameters override (eos=tait, clamp_negative_pressure=1, profile=kernel_difference, "
+                         "max_speed=4.0, ...); repeatable")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
     wp.config.quiet = True
@@ -53,8 +56,14 @@ def main(argv=None) -> int:
         centres.append(x0 + 1.3 * R)
         x0 += 2.6 * R + 4.0 * h
     dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
+    overrides = {}
+    for kv in a.param:
+        key, _, val = kv.partition("=")
+        if not _:
+            raise SystemExit(f"--param {kv!r}: give KEY=VALUE")
+        overrides[key] = float(val) if key == "max_speed" else (val not in ("0", "false", "False") if key.startswith("clamp") else val)
     params = water_parameters(dx, h_over_dx=hdx, gravity=0.0, domain=dom, relax_steps=a.relax_steps,
-                              ramp_steps=min(200, max(a.relax_steps, 1)))
+                              ramp_steps=min(200, max(a.relax_steps, 1)), **overrides)
     b = SceneBuilder(params)
     for xc, R in zip(centres, Rs):
         b.add_droplet(x=xc, y=0.5 * side, z=0.5 * side, radius=R)
@@ -96,6 +105,7 @@ def main(argv=None) -> int:
     shapes = np.array(shapes)
     rec = {"device": str(wp.get_device(a.device)), "h_over_dx": hdx, "dx": dx, "density": rho,
            "s_ff": params.interaction[0][0], "relax_steps": params.relax_steps, "settle_steps": a.settle_steps,
+           "options": params.options(), "sound_speed": params.sound_speed, "overrides": a.param,
            "times": times,
            "droplets": []}
     for k, d in enumerate(info):
