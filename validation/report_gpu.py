@@ -392,11 +392,11 @@ def oscillation_section(w, laplace_c4: float) -> str:
     w("")
     variants = sorted(DATA.glob("oscillation_cpu_hdx3*.json"))
     if variants:
-        w("Model options against the l = 2 response (CPU, R = 3 h, h/dx = 3, 3054 particles, `run_oscillation_gpu.py "
-          "--device cpu --param ...`; the kick and sampling as above):")
+        w("Model options against the l = 2 response (CPU, h/dx = 3, `run_oscillation_gpu.py --device cpu --param ...`;")
+        w("the kick and sampling as above; sigma_l2 = rho R^3 (omega^2 + gamma^2) / 8 from the damped-cosine fit after the peak):")
         w("")
-        w("| options | c [m/s] | before the kick | D before | peak | lowest after the peak | last quarter | zero-crossing period [ms] | expected [ms] |")
-        w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+        w("| options | R/h | c [m/s] | before the kick | D before | peak | lowest after the peak | last quarter | zero-crossing period [ms] | fit period [ms] | sigma_l2 [N/m] | expected period [ms] |")
+        w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
         for q in variants:
             c = json.loads(q.read_text())
             dr = c["droplets"][0]
@@ -408,10 +408,18 @@ def oscillation_section(w, laplace_c4: float) -> str:
                 zt = f"{zc.period * 1e3:.2f} +- {zc.period_error * 1e3:.2f}"
             except ValueError:
                 zt = "none"
+            try:
+                ft = analysis.oscillation_period(tt[i:], s_[i:])
+                g = ft.damping_rate if math.isfinite(ft.damping_rate) else 0.0
+                fp = f"{ft.period * 1e3:.2f} +- {ft.period_error * 1e3:.2f}"
+                sg = f"{analysis.sigma_from_l2_period(ft.period, c['density'], dr['radius'], damping_rate=g):.3g}"
+            except ValueError:
+                fp, sg = "none", "-"
             opts = ", ".join(c.get("overrides", [])) or "defaults"
             before = f"{c['relax_steps']} damped" + (f" + {c.get('settle_steps', 0)} undamped" if c.get("settle_steps") else "")
-            w(f"| {opts} | {('%.1f' % c['sound_speed']) if 'sound_speed' in c else 'c_min'} | {before} | {s_[0]:.4f} | {s_.max():.4f} | {s_[i:].min():.4f} | "
-              f"{s_[3 * len(s_) // 4:].mean():.4f} | {zt} | {dr['expected_period'] * 1e3:.2f} |")
+            w(f"| {opts} | {dr['radius_over_h']:g} | {('%.1f' % c['sound_speed']) if 'sound_speed' in c else 'c_min'} | {before} | "
+              f"{s_[0]:.4f} | {s_.max():.4f} | {s_[i:].min():.4f} | {s_[3 * len(s_) // 4:].mean():.4f} | {zt} | {fp} | {sg} | "
+              f"{dr['expected_period'] * 1e3:.2f} |")
         w("")
         w("Only the negative-pressure clamp (`clamp_negative_pressure`, model.md sec. 3, off by default) gives a")
         w("liquid-like response: the droplet swings through the sphere (D < 0), rings for about four cycles and")
