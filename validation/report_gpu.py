@@ -427,6 +427,14 @@ def oscillation_section(w, laplace_c4: float) -> str:
         w("than the Laplace-based 5.7 ms, i.e. a larger sigma under the clamp; the calibration has to be redone")
         w("with it before it can be adopted (next step).")
         w("")
+    lc = DATA / "laplace_cpu_clamp_hdx3.json"
+    if lc.exists():
+        c = json.loads(lc.read_text())
+        w("Laplace test with the clamp (CPU, h/dx = 3, one batch, same schedule as the GPU Laplace runs): " + "; ".join(
+            f"R = {p['radius_over_h']:g} h (N = {p['count']}): P_mech = {p['pressure']:.4g} +- {p['pressure_error']:.2g} Pa, "
+            f"sigma = {p['sigma']:.4g} N/m, C = {p['coefficient']:.4g}" for p in c["points"])
+            + ". The pressure grows with R, against the Laplace law: at these sizes the clamped model does not pass it either.")
+        w("")
     for ar in sorted(DATA.glob("arrest_cpu*.json")):
         a = json.loads(ar.read_text())
         w(f"Particle mobility of a relaxed free droplet (`validation/run_arrest.py`, {a['device']}, R = {a['radius_over_h']:g} h, "
