@@ -423,9 +423,10 @@ def oscillation_section(w, laplace_c4: float) -> str:
         w("")
         w("Only the negative-pressure clamp (`clamp_negative_pressure`, model.md sec. 3, off by default) gives a")
         w("liquid-like response: the droplet swings through the sphere (D < 0), rings for about four cycles and")
-        w("comes to rest near D = 0; with every other option it stays deformed. Its period (about 3 ms) is shorter")
-        w("than the Laplace-based 5.7 ms, i.e. a larger sigma under the clamp; the calibration has to be redone")
-        w("with it before it can be adopted (next step).")
+        w("comes to rest near D = 0 (at R = 3 h and 4 h); with every other option it stays deformed. But its periods")
+        w("(3.0 ms at R = 3 h, 3.5 ms at 4 h) do not scale as R^1.5 and give sigma_l2 = 0.45 and 0.73 N/m: at these")
+        w("sizes the ringing is not the capillary mode alone. The clamp is the lead to follow (full-size l = 2 and")
+        w("Laplace runs with it on the GPU) before any calibration is adopted.")
         w("")
     lc = DATA / "laplace_cpu_clamp_hdx3.json"
     if lc.exists():
