@@ -428,6 +428,27 @@ def oscillation_section(w, laplace_c4: float) -> str:
         w("sizes the ringing is not the capillary mode alone. The clamp is the lead to follow (full-size l = 2 and")
         w("Laplace runs with it on the GPU) before any calibration is adopted.")
         w("")
+    rows = []
+    for k in (0, 1):
+        q = DATA / f"sessile_cpu_clamp{k}.json"
+        if q.exists():
+            c = json.loads(q.read_text())
+            by: dict = {}
+            for a in c["angles"]:
+                by.setdefault(a["ratio"], []).append(a)
+            for r, pts in sorted(by.items()):
+                pts = sorted(pts, key=lambda p: p["initial_angle"])
+                rows.append(f"| {'on' if k else 'off'} | {r:g} | {pts[0]['theta']:.1f} (start {pts[0]['initial_angle']:.0f}) | "
+                            f"{pts[-1]['theta']:.1f} (start {pts[-1]['initial_angle']:.0f}) | {pts[-1]['theta'] - pts[0]['theta']:.1f} |")
+    if rows:
+        w("Sessile droplets with and without the clamp (CPU, `validation/run_sessile_clamp_cpu.py`: R = 8 dx, h/dx = 3,")
+        w("water, starts 30 degrees either side of Young-Dupre, 10 ms of settling, 2 ms window):")
+        w("")
+        w("| clamp | s_fs/s_ff | from the low start [deg] | from the high start [deg] | high - low [deg] |")
+        w("| --- | --- | --- | --- | --- |")
+        for r in rows:
+            w(r)
+        w("")
     lc = DATA / "laplace_cpu_clamp_hdx3.json"
     if lc.exists():
         c = json.loads(lc.read_text())
