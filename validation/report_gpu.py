@@ -449,6 +449,9 @@ def oscillation_section(w, laplace_c4: float) -> str:
         for r in rows:
             w(r)
         w("")
+        w("The clamp does not change the sessile result: at ratio 0.5 both starts meet either way, at 0.7 the")
+        w("droplet started spread stays spread (34-37 deg) while the one started steep comes down to 64-66 deg.")
+        w("")
     lc = DATA / "laplace_cpu_clamp_hdx3.json"
     if lc.exists():
         c = json.loads(lc.read_text())
