@@ -51,13 +51,12 @@ def compute_density(
     neighbour_count: wp.array[wp.int32],
     number_density: wp.array[float],
     pressure: wp.array[float],
-    pressure_term: wp.array[float],
     wall_in_use: wp.array[wp.int32],
     packed_position: wp.array[wp.vec4],
     packed_velocity: wp.array[wp.vec4],
 ):
-    """n_i, P_i and P_i / n_i^2 (what the pressure term reads) of every fluid particle, summed over
-    its neighbour list (or the grid, if the list overflowed), and the packed (x, P/n^2), (v, n).
+    """n_i and P_i of every fluid particle, summed over its neighbour list (or the grid, if the list
+    overflowed), and the packed (x, P/n^2), (v, n) the force pass reads.
     Under WALL_SUMMATION it also flags each solid neighbour in ``wall_in_use`` (every writer
     writes 1), so :func:`compute_wall_density` visits only the wall the fluid touches. Solids get
     n = P = 0 and v = 0 here.
@@ -68,7 +67,6 @@ def compute_density(
     if type_is_fluid[ti] == 0:
         number_density[i] = 0.0
         pressure[i] = 0.0
-        pressure_term[i] = 0.0
         packed_position[i] = wp.vec4(x[0], x[1], x[2], 0.0)
         packed_velocity[i] = wp.vec4(0.0)
         return
@@ -98,7 +96,6 @@ def compute_density(
     p = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
     pressure[i] = p
     pn = p / (n * n)
-    pressure_term[i] = pn
     v = velocities[i]
     packed_position[i] = wp.vec4(x[0], x[1], x[2], pn)
     packed_velocity[i] = wp.vec4(v[0], v[1], v[2], n)
@@ -116,7 +113,6 @@ def compute_wall_density(
     wall_in_use: wp.array[wp.int32],
     number_density: wp.array[float],
     pressure: wp.array[float],
-    pressure_term: wp.array[float],
     packed_position: wp.array[wp.vec4],
     packed_velocity: wp.array[wp.vec4],
 ):
@@ -142,6 +138,5 @@ def compute_wall_density(
     number_density[i] = n
     pressure[i] = p
     pn = p / (n * n)
-    pressure_term[i] = pn
     packed_position[i] = wp.vec4(x[0], x[1], x[2], pn)
     packed_velocity[i] = wp.vec4(0.0, 0.0, 0.0, n)

@@ -115,7 +115,6 @@ def compute_acceleration(
     grid_points: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
     number_density: wp.array[float],
-    pressure_term: wp.array[float],
     packed_position: wp.array[wp.vec4],
     packed_velocity: wp.array[wp.vec4],
     types: wp.array[wp.int32],
@@ -149,7 +148,7 @@ def compute_acceleration(
     x = positions[i]
     v = velocities[i]
     n_i = number_density[i]
-    pn_i = pressure_term[i]
+    pn_i = packed_position[i][3]
     mu_i = type_viscosity[ti]
     f = wp.vec3(0.0)
     count = neighbour_count[i]

@@ -24,8 +24,9 @@ import numpy as np
 import warp as wp
 
 from warpsph import Simulation, analysis, heightfield
-from warpsph.params import FluidType
 from warpsph.scene import SceneBuilder, cap_radius, lattice_domain, wall_depth, water_parameters
+
+from run_sliding_gpu import lane_parameters  # noqa: E402 (a sibling script)
 
 
 def build(dx, h_over_dx, volume_ul, inclination, rms_dx, theta=90.0):
@@ -39,16 +40,8 @@ def build(dx, h_over_dx, volume_ul, inclination, rms_dx, theta=90.0):
     n = len(rms_dx)
     dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx - top), (length, width * n, height + top + max(R, 10.0 * h)),
                          periodic=(True, True, False))
-    g = 9.81
-    gvec = (g * math.sin(math.radians(inclination)), 0.0, -g * math.cos(math.radians(inclination)))
-    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=theta, gravity=g, domain=dom)
-    s_ff, s_fs = base.interaction[0][0], base.interaction[0][1]
-    fluids = tuple(FluidType(f"lane{k}", viscosity=base.types[0].viscosity, gravity=gvec) for k in range(n))
-    s = np.zeros((n + 1, n + 1))
-    for k in range(n):
-        s[k, k] = s_ff
-        s[k, n] = s[n, k] = s_fs
-    params = base.replace(types=fluids + (base.types[1],), interaction=tuple(map(tuple, s)))
+    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=theta, gravity=9.81, domain=dom)
+    params = lane_parameters(base, [inclination] * n, base.types[0].viscosity)
     b = SceneBuilder(params)
     nx, ny, _ = b.shape
     lane_w = dom.size[1] / n

@@ -33,13 +33,29 @@ import warp as wp
 
 from warpsph import Simulation, analysis, heightfield
 from warpsph.params import FluidType
-from warpsph.scene import SceneBuilder, cap_radius, lattice_domain, water_parameters
+from warpsph.scene import SceneBuilder, cap_radius, inclined_gravity, lattice_domain, water_parameters
 
 VOLUMES_UL = [5.0, 10.0]
 INCLINATIONS = [10.0, 20.0, 35.0, 50.0, 70.0]
 PREWETTED = (10.0, 50.0)  # (volume [uL], inclination [deg]) of the lane on a film
 CONTACT_ANGLE = 90.0
 VISCOSITY = 5.0e-3  # [Pa s]
+
+
+def lane_parameters(base, inclinations, viscosity: float):
+    """``base`` (one liquid, one wall) with one liquid per lane instead: lane k's liquid has its own
+    gravity inclined by ``inclinations[k]`` [degrees], s_ff with itself, s_fs with the wall (the
+    last type) and no interaction with the other lanes' liquids."""
+    s_ff, s_fs = base.interaction[0][0], base.interaction[0][1]
+    g = math.sqrt(sum(c * c for c in base.gravity))
+    fluids = tuple(FluidType(f"lane{k}", viscosity=viscosity, gravity=inclined_gravity(g, a))
+                   for k, a in enumerate(inclinations))
+    n = len(fluids)
+    s = np.zeros((n + 1, n + 1))
+    for k in range(n):
+        s[k, k] = s_ff
+        s[k, n] = s[n, k] = s_fs
+    return base.replace(types=fluids + (base.types[1],), interaction=tuple(map(tuple, s)))
 
 
 def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted):
@@ -57,18 +73,8 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted):
                          periodic=(True, True, False))
     base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=CONTACT_ANGLE, gravity=9.81, domain=dom)
     s_ff, s_fs = base.interaction[0][0], base.interaction[0][1]
-    g = 9.81
-    fluids = tuple(
-        FluidType(f"lane{k}", viscosity=VISCOSITY,
-                  gravity=(g * math.sin(math.radians(a)), 0.0, -g * math.cos(math.radians(a))))
-        for k, (_, a, _) in enumerate(lanes)
-    )
-    n = len(fluids)
-    s = np.zeros((n + 1, n + 1))
-    for k in range(n):
-        s[k, k] = s_ff
-        s[k, n] = s[n, k] = s_fs
-    params = base.replace(types=fluids + (base.types[1],), interaction=tuple(map(tuple, s)))
+    params = lane_parameters(base, [a for _, a, _ in lanes], VISCOSITY)
+    n = len(lanes)
     b = SceneBuilder(params)
     nx, ny, _ = b.shape
     b.add_wall(heightfield.flat(nx, ny, dx, periodic=True), solid=n)

@@ -61,6 +61,7 @@ __all__ = [
     "target_surface_tension",
     "target_contact_angles",
     "inclination_angle",
+    "inclined_gravity",
     "cap_volume",
     "cap_radius",
     "scene_options",
@@ -144,6 +145,13 @@ def target_contact_angles(params: Parameters, fluid: int | None = None) -> dict[
         ratio = params.interaction[f][s] / s_ff if s_ff > 0 else 0.0
         out[params.types[s].name] = first_guess_contact_angle(ratio)
     return out
+
+
+def inclined_gravity(gravity: float, inclination: float) -> tuple[float, float, float]:
+    """g [m/s^2] of magnitude ``gravity`` rotated by ``inclination`` [degrees] about the y axis:
+    |g| (sin alpha, 0, -cos alpha), so a horizontal wall acts as one inclined by alpha along +x."""
+    a = math.radians(inclination)
+    return (gravity * math.sin(a), 0.0, -gravity * math.cos(a))
 
 
 def inclination_angle(params: Parameters) -> float:
@@ -254,8 +262,7 @@ def water_parameters(
     s[0, 0] = s_ff
     for k, (name, theta) in enumerate(solids.items(), start=1):
         s[0, k] = s[k, 0] = s_ff * first_guess_s_fs_ratio(theta)
-    a = math.radians(inclination)
-    g = (gravity * math.sin(a), 0.0, -gravity * math.cos(a))
+    g = inclined_gravity(gravity, inclination)
     dt = overrides.pop("dt", None)
     # c_min depends on s and the lattice only; a provisional c far above it passes validation.
     probe = Parameters(

@@ -153,7 +153,6 @@ class PairwiseForceSolver:
             self.neighbours = wp.zeros((n, cap), dtype=wp.int32, device=dev).transpose()
         self.neighbour_count = wp.zeros(n, dtype=wp.int32, device=dev)
         self.acceleration_norm = wp.zeros(n, dtype=float, device=dev)
-        self.pressure_term = wp.zeros(n, dtype=float, device=dev)
         # what the force pass gathers per neighbour: (x, P/n^2) and (v, n), written by the density pass
         self.packed_position = wp.zeros(n, dtype=wp.vec4, device=dev)
         self.packed_velocity = wp.zeros(n, dtype=wp.vec4, device=dev)
@@ -212,7 +211,7 @@ class PairwiseForceSolver:
             inputs=[
                 self.grid.id, c, state.positions, state.velocities, self.grid_points, state.types,
                 self.type_is_fluid, self.type_mass, self.type_rho0, self.neighbours, self.neighbour_count,
-                state.number_density, state.pressure, self.pressure_term, self.wall_in_use,
+                state.number_density, state.pressure, self.wall_in_use,
                 self.packed_position, self.packed_velocity,
             ],
             device=dev,
@@ -225,7 +224,7 @@ class PairwiseForceSolver:
                 inputs=[
                     self.grid.id, c, state.positions, self.grid_points, state.types, self.type_mass,
                     self.type_rho0, self.wall_in_use, state.number_density, state.pressure,
-                    self.pressure_term, self.packed_position, self.packed_velocity,
+                    self.packed_position, self.packed_velocity,
                 ],
                 device=dev,
             )
@@ -238,9 +237,9 @@ class PairwiseForceSolver:
             dim=n,
             inputs=[
                 self.grid.id, c, state.positions, self.grid_points, state.velocities, state.number_density,
-                self.pressure_term, self.packed_position, self.packed_velocity, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
-                self.type_gravity, self.interaction, self.neighbours, self.neighbour_count, state.step, p.ramp_steps,
-                p.relax_steps, state.accelerations, self.acceleration_norm,
+                self.packed_position, self.packed_velocity, state.types, self.type_is_fluid, self.type_mass,
+                self.type_viscosity, self.type_gravity, self.interaction, self.neighbours, self.neighbour_count,
+                state.step, p.ramp_steps, p.relax_steps, state.accelerations, self.acceleration_norm,
             ],
             device=dev,
             block_dim=self.block_dim,
