@@ -87,7 +87,7 @@ def main(argv=None):
               + ", ".join(f"{k} {v * 1e3:.3f} ms" for k, v in row.items()))
         print(f"  list rebuilds: {rebuilds} in {args.count_steps} steps (reorders every {interval} force one); "
               f"amortised list {row['list'] * rebuilds / args.count_steps * 1e3:.3f} ms/step")
-        print(f"  neighbours listed: mean {s.neighbour_count.numpy().mean():.1f}, capacity {s.neighbours.shape[0]}")
+        print(f"  neighbours listed: mean {s.neighbour_count.numpy().mean():.1f}, capacity {4 * s.neighbours.shape[0]}")
 
 
 if __name__ == "__main__":

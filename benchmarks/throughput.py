@@ -111,15 +111,16 @@ def time_warp_example(sim: ws.Simulation, steps: int) -> float:
 def _count_within(
     c: ws.kernels.SPHConstants,
     positions: wp.array[wp.vec3],
-    neighbours: wp.array2d[wp.int32],
+    neighbours: wp.array2d[wp.vec4i],
     listed: wp.array[wp.int32],
     out: wp.array[wp.int32],
 ):
     i = wp.tid()
     x = positions[i]
     m = int(0)
-    for k in range(wp.min(listed[i], neighbours.shape[0])):
-        d = ws.kernels.neighbours.minimum_image(x - positions[neighbours[k, i]], c.box, c.periodic)
+    for k in range(wp.min(listed[i], 4 * neighbours.shape[0])):
+        j = ws.kernels.neighbours.listed_neighbour(neighbours, k, i)
+        d = ws.kernels.neighbours.minimum_image(x - positions[j], c.box, c.periodic)
         if wp.dot(d, d) < c.h * c.h:
             m += 1
     out[i] = m
@@ -132,7 +133,7 @@ def neighbour_count(sim: ws.Simulation) -> np.ndarray:
     s.build_neighbour_list(st)
     out = wp.zeros(st.particle_count, dtype=wp.int32, device=sim.device)
     wp.launch(_count_within, dim=st.particle_count, inputs=[s.constants, st.positions, s.neighbours, s.neighbour_count, out], device=sim.device)
-    if (s.neighbour_count.numpy() > s.neighbours.shape[0]).any():
+    if (s.neighbour_count.numpy() > 4 * s.neighbours.shape[0]).any():
         raise RuntimeError("neighbour list overflowed; the pair count would be short")
     return out.numpy()
 
@@ -147,6 +148,7 @@ def main(argv=None):
     ap.add_argument("--grid-only", action="store_true", help="also time the force pass scanning the grid (no neighbour list)")
     ap.add_argument("--cell-ratios", type=float, nargs="*", default=[], help="also time these grid cell widths / h")
     ap.add_argument("--skins", type=float, nargs="*", default=[], help="also time these Verlet skins (fraction of h)")
+    ap.add_argument("--reorder-intervals", type=int, nargs="*", default=[], help="also time these steps between cell reorders")
     ap.add_argument("--block-dims", type=int, nargs="*", default=[], help="also time these threads per block for the neighbour passes")
     ap.add_argument("--no-fast-math", action="store_true", help="compile warpsph's neighbour kernels without CUDA fast math")
     args = ap.parse_args(argv)
@@ -182,6 +184,11 @@ def main(argv=None):
             g = ws.Simulation(params.replace(neighbour_skin=skin), ps, device=dev)
             g.restore(sim.snapshot(order="device"))
             rows.insert(1, (f"skin={skin:g}h", time_warpsph(g, args.steps)))
+            del g
+        for every in args.reorder_intervals:
+            g = ws.Simulation(params.replace(reorder_interval=every), ps, device=dev)
+            g.restore(sim.snapshot(order="device"))
+            rows.insert(1, (f"reorder={every}", time_warpsph(g, args.steps)))
             del g
         for bd in args.block_dims:
             g = ws.Simulation(params, ps, device=dev)

@@ -6,8 +6,8 @@
           = c^2 rho0 / 7 [(rho_i / rho0)^7 - 1]             (Tait)
 
 The density pass also packs what the force pass gathers from every neighbour into two vec4
-arrays, (x, P/n^2) and (v, n), so a neighbour costs two 16-byte loads instead of eight scalar
-ones (solids: v = 0, no slip).
+arrays, (x, P/n^2) (x written by the grid pass, which this pass reads too) and (v, n), so a
+neighbour costs two 16-byte loads instead of eight scalar ones (solids: v = 0, no slip).
 """
 
 import warp as wp
@@ -40,14 +40,13 @@ def eos_pressure(rho: float, rho0: float, c: SPHConstants):
 def compute_density(
     grid: wp.uint64,
     c: SPHConstants,
-    positions: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
     grid_points: wp.array[wp.vec3],
     types: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
     type_mass: wp.array[float],
     type_rho0: wp.array[float],
-    neighbours: wp.array2d[wp.int32],
+    neighbours: wp.array2d[wp.vec4i],
     neighbour_count: wp.array[wp.int32],
     number_density: wp.array[float],
     pressure: wp.array[float],
@@ -56,37 +55,43 @@ def compute_density(
     packed_velocity: wp.array[wp.vec4],
 ):
     """n_i and P_i of every fluid particle, summed over its neighbour list (or the grid, if the list
-    overflowed), and the packed (x, P/n^2), (v, n) the force pass reads.
-    Under WALL_SUMMATION it also flags each solid neighbour in ``wall_in_use`` (every writer
-    writes 1), so :func:`compute_wall_density` visits only the wall the fluid touches. Solids get
-    n = P = 0 and v = 0 here.
+    overflowed), and the packed P/n^2 (into (x, P/n^2), whose x the grid pass wrote) and (v, n)
+    the force pass reads. Under WALL_SUMMATION it also flags each solid neighbour in
+    ``wall_in_use`` (every writer writes 1), so :func:`compute_wall_density` visits only the wall
+    the fluid touches. Solids get n = P = 0 and v = 0 here.
     """
     i = wp.tid()
     ti = types[i]
-    x = positions[i]
     if type_is_fluid[ti] == 0:
         number_density[i] = 0.0
         pressure[i] = 0.0
-        packed_position[i] = wp.vec4(x[0], x[1], x[2], 0.0)
+        packed_position[i][3] = 0.0
         packed_velocity[i] = wp.vec4(0.0)
         return
+    xi = packed_position[i]
+    x = wp.vec3(xi[0], xi[1], xi[2])
     h2 = c.h * c.h
     mark_walls = c.wall_pressure == WALL_SUMMATION
     n = quintic_w(0.0, c.h, c.kernel_a)
     count = neighbour_count[i]
-    if count <= neighbours.shape[0]:
-        for k in range(count):
-            j = neighbours[k, i]
-            d = minimum_image(x - positions[j], c.box, c.periodic)
-            r2 = wp.dot(d, d)
-            n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)  # zero beyond h (listed up to r_l)
-            if mark_walls and r2 < h2:
-                if type_is_fluid[types[j]] == 0:
-                    wall_in_use[j] = 1
+    if count <= 4 * neighbours.shape[0]:
+        for chunk in range((count + 3) >> 2):
+            q = neighbours[chunk, i]
+            for lane in range(4):
+                if 4 * chunk + lane < count:
+                    j = q[lane]
+                    xp = packed_position[j]
+                    d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
+                    r2 = wp.dot(d, d)
+                    n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)  # zero beyond h (listed up to r_l)
+                    if mark_walls and r2 < h2:
+                        if type_is_fluid[types[j]] == 0:
+                            wall_in_use[j] = 1
     else:
         for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
             if j != i:
-                d = minimum_image(x - positions[j], c.box, c.periodic)
+                xp = packed_position[j]
+                d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
                 r2 = wp.dot(d, d)
                 if r2 < h2:
                     n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)
@@ -95,9 +100,9 @@ def compute_density(
     number_density[i] = n
     p = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
     pressure[i] = p
-    pn = p / (n * n)
+    # only the last component: other threads read this x concurrently
+    packed_position[i][3] = p / (n * n)
     v = velocities[i]
-    packed_position[i] = wp.vec4(x[0], x[1], x[2], pn)
     packed_velocity[i] = wp.vec4(v[0], v[1], v[2], n)
 
 
@@ -137,6 +142,5 @@ def compute_wall_density(
     p = wp.max(eos_pressure(type_mass[ti] * n, type_rho0[ti], c), 0.0)
     number_density[i] = n
     pressure[i] = p
-    pn = p / (n * n)
-    packed_position[i] = wp.vec4(x[0], x[1], x[2], pn)
+    packed_position[i][3] = p / (n * n)
     packed_velocity[i] = wp.vec4(0.0, 0.0, 0.0, n)

@@ -123,7 +123,7 @@ def compute_acceleration(
     type_viscosity: wp.array[float],
     type_gravity: wp.array[wp.vec3],
     interaction: wp.array2d[float],
-    neighbours: wp.array2d[wp.int32],
+    neighbours: wp.array2d[wp.vec4i],
     neighbour_count: wp.array[wp.int32],
     step: wp.array[wp.int32],
     ramp_steps: int,
@@ -152,11 +152,13 @@ def compute_acceleration(
     mu_i = type_viscosity[ti]
     f = wp.vec3(0.0)
     count = neighbour_count[i]
-    if count <= neighbours.shape[0]:
-        for k in range(count):
-            j = neighbours[k, i]
-            f += pair_force(j, x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,
-                            types, type_is_fluid, type_viscosity, interaction)
+    if count <= 4 * neighbours.shape[0]:
+        for chunk in range((count + 3) >> 2):
+            q = neighbours[chunk, i]
+            for lane in range(4):
+                if 4 * chunk + lane < count:
+                    f += pair_force(q[lane], x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,
+                                    types, type_is_fluid, type_viscosity, interaction)
     else:
         for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
             f += pair_force(j, x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,

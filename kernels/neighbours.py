@@ -9,8 +9,11 @@ max_a(h / w_a) <= 1 visits every cell a neighbour within h can be in, across per
 too. Every pair term then uses the minimum-image separation of the real positions.
 
 Neighbour list (JAX-MD style, fixed capacity). Each fluid particle's neighbours within the
-list radius r_l = h (1 + skin) (self excluded) go into a [capacity, N] array (slot-major on CUDA,
-so a warp's reads coalesce) with their true count; the density and force passes walk it. With
+list radius r_l = h (1 + skin) (self excluded) go, four to an entry, into a [capacity / 4, N] array
+of vec4i (slot-major on CUDA, so a warp's 16-byte reads and writes coalesce) with their true
+count; the density and force passes walk it (:func:`listed_neighbour`). Candidates are read as
+the packed (x, P/n^2) vec4 that :func:`grid_coordinates` refreshes each step: one aligned
+16-byte load per candidate instead of three scalar ones. With
 skin = 0 the list is rebuilt every step. With a skin it is rebuilt only when some particle has
 moved more than skin h / 2 since the last build (a Verlet list: no pair can then have come
 within h unlisted); the drift kernel raises the flag and the rebuild is a conditional graph
@@ -27,7 +30,9 @@ from .constants import SPHConstants
 # H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
 wp.set_module_options({"fast_math": True})
 
-__all__ = ["minimum_image", "wrap_periodic", "grid_coordinates", "build_neighbour_list", "set_flag"]
+__all__ = [
+    "minimum_image", "wrap_periodic", "grid_coordinates", "listed_neighbour", "build_neighbour_list", "set_flag",
+]
 
 
 @wp.func
@@ -70,42 +75,73 @@ def wrap_periodic(x: wp.vec3, lo: wp.vec3, hi: wp.vec3, periodic: wp.vec3i):
 
 @wp.kernel
 def grid_coordinates(
-    positions: wp.array[wp.vec3], lower: wp.vec3, inv_cell: wp.vec3, grid_points: wp.array[wp.vec3]
+    positions: wp.array[wp.vec3],
+    lower: wp.vec3,
+    inv_cell: wp.vec3,
+    grid_points: wp.array[wp.vec3],
+    packed_position: wp.array[wp.vec4],
 ):
-    """u_i = (x_i - lower) / w, per axis (unit hash-grid cells)."""
+    """u_i = (x_i - lower) / w, per axis (unit hash-grid cells), and the packed (x_i, 0) whose last
+    component (P/n^2) the density pass fills."""
     i = wp.tid()
-    grid_points[i] = wp.cw_mul(positions[i] - lower, inv_cell)
+    x = positions[i]
+    grid_points[i] = wp.cw_mul(x - lower, inv_cell)
+    packed_position[i] = wp.vec4(x[0], x[1], x[2], 0.0)
+
+
+@wp.func
+def listed_neighbour(neighbours: wp.array2d[wp.vec4i], k: int, i: int):
+    """The k-th listed neighbour of particle i (entries hold four)."""
+    return neighbours[k >> 2, i][k & 3]
 
 
 @wp.kernel
 def build_neighbour_list(
     grid: wp.uint64,
     c: SPHConstants,
-    positions: wp.array[wp.vec3],
+    packed_position: wp.array[wp.vec4],
     grid_points: wp.array[wp.vec3],
     types: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
-    neighbours: wp.array2d[wp.int32],
+    neighbours: wp.array2d[wp.vec4i],
     neighbour_count: wp.array[wp.int32],
     reference_positions: wp.array[wp.vec3],
 ):
     """List of every fluid particle's neighbours within r_l (self excluded), their count, and the
-    positions the list was built at (for the skin test). Solids get an empty list."""
+    positions the list was built at (for the skin test). Solids get an empty list.
+
+    Neighbours are collected four at a time in registers and stored as one vec4i; the unused
+    lanes of the last entry are never read (the count bounds every walk).
+    """
     i = wp.tid()
     if type_is_fluid[types[i]] == 0:
         neighbour_count[i] = 0
         return
-    x = positions[i]
+    xi = packed_position[i]
+    x = wp.vec3(xi[0], xi[1], xi[2])
     r2_list = c.list_radius * c.list_radius
-    capacity = neighbours.shape[0]
+    capacity = 4 * neighbours.shape[0]
     count = int(0)
+    b0 = int(0)
+    b1 = int(0)
+    b2 = int(0)
     for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
         if j != i:
-            d = minimum_image(x - positions[j], c.box, c.periodic)
+            xp = packed_position[j]
+            d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
             if wp.dot(d, d) < r2_list:
-                if count < capacity:
-                    neighbours[count, i] = j
+                lane = count & 3
+                if lane == 0:
+                    b0 = j
+                elif lane == 1:
+                    b1 = j
+                elif lane == 2:
+                    b2 = j
+                elif count < capacity:
+                    neighbours[count >> 2, i] = wp.vec4i(b0, b1, b2, j)
                 count += 1
+    if (count & 3) != 0 and count < capacity:
+        neighbours[count >> 2, i] = wp.vec4i(b0, b1, b2, 0)
     neighbour_count[i] = count
     reference_positions[i] = x
 

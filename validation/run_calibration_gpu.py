@@ -76,8 +76,11 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     ap.add_argument("--viscosity", type=float, default=SETTLE_VISCOSITY, help="sessile liquid viscosity [Pa s]")
     ap.add_argument("--ratios", type=float, nargs="+", default=RATIOS, help="sessile s_fs / s_ff values")
+    ap.add_argument("--radii", type=float, nargs="+", default=None, help="Laplace radii / h (default: per h/dx)")
+    ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
     ap.add_argument("--tag", default="", help="suffix of the table file name")
     a = ap.parse_args(argv)
+    options = {"clamp_negative_pressure": True} if a.clamp else {}
     wp.config.quiet = True
     wp.init()
     out = Path(a.out)
@@ -87,13 +90,14 @@ def main(argv=None) -> int:
         traces: list = []
         if a.part == "laplace":
             sch = LAPLACE_SCHEDULE
-            t = calibrate(h_over_dx=hdx, radii=LAPLACE_RADII[hdx], schedule=sch, device=a.device, progress=print)
+            radii = a.radii if a.radii else LAPLACE_RADII[hdx]
+            t = calibrate(h_over_dx=hdx, radii=radii, schedule=sch, device=a.device, progress=print, **options)
         else:
             sch = sessile_schedule(hdx, a.viscosity)
             fluid = FluidType("water", viscosity=a.viscosity)
             t = calibrate(h_over_dx=hdx, ratios=a.ratios, start_offsets=START_OFFSETS,
                           droplet_radius_over_dx=DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,
-                          progress=print, fluid=fluid, traces=traces)
+                          progress=print, fluid=fluid, traces=traces, **options)
             t.meta["traces"] = [
                 {"step": s, "time_s": tm, "theta_deg": [v[0] for v in vals], "lowest_height_m": [v[3] for v in vals]}
                 for s, tm, vals in traces

@@ -59,7 +59,8 @@ def grid_dimensions(domain: Domain, h: float) -> tuple[int, int, int]:
 
 
 def neighbour_capacity(params: Parameters) -> int:
-    """Neighbour-list slots per particle: 25 % above a lattice's count within h (1 + skin), plus 16."""
+    """Neighbour-list slots per particle: 25 % above a lattice's count within h (1 + skin), plus 16
+    (the solver rounds it up to a multiple of four)."""
     if params.neighbour_capacity is not None:
         return int(params.neighbour_capacity)
     r = params.h * (1.0 + params.neighbour_skin) / params.dx
@@ -144,13 +145,13 @@ class PairwiseForceSolver:
         self.grid = wp.HashGrid(*dims, device=dev)
         self.grid.reserve(max(n, 1))
         self.grid_points = wp.zeros(n, dtype=wp.vec3, device=dev)
-        # indexed [slot, particle] in the kernels; stored slot-major on CUDA (coalesced across a
-        # warp) and particle-major on CPU (one thread walks its own contiguous row)
-        cap = neighbour_capacity(p)
-        if dev.is_cuda or cap == 0:
-            self.neighbours = wp.zeros((cap, n), dtype=wp.int32, device=dev)
+        # indexed [entry, particle] in the kernels, four neighbours an entry; stored entry-major on
+        # CUDA (coalesced across a warp) and particle-major on CPU (one thread walks its own row)
+        entries = -(-neighbour_capacity(p) // 4)
+        if dev.is_cuda or entries == 0:
+            self.neighbours = wp.zeros((entries, n), dtype=wp.vec4i, device=dev)
         else:
-            self.neighbours = wp.zeros((n, cap), dtype=wp.int32, device=dev).transpose()
+            self.neighbours = wp.zeros((n, entries), dtype=wp.vec4i, device=dev).transpose()
         self.neighbour_count = wp.zeros(n, dtype=wp.int32, device=dev)
         self.acceleration_norm = wp.zeros(n, dtype=float, device=dev)
         # what the force pass gathers per neighbour: (x, P/n^2) and (v, n), written by the density pass
@@ -194,7 +195,7 @@ class PairwiseForceSolver:
             K.neighbours.build_neighbour_list,
             dim=self.particle_count,
             inputs=[
-                self.grid.id, self.constants, state.positions, self.grid_points, state.types,
+                self.grid.id, self.constants, self.packed_position, self.grid_points, state.types,
                 self.type_is_fluid, self.neighbours, self.neighbour_count, self.reference_positions,
             ],
             device=self.device,
@@ -209,7 +210,7 @@ class PairwiseForceSolver:
             K.density.compute_density,
             dim=n,
             inputs=[
-                self.grid.id, c, state.positions, state.velocities, self.grid_points, state.types,
+                self.grid.id, c, state.velocities, self.grid_points, state.types,
                 self.type_is_fluid, self.type_mass, self.type_rho0, self.neighbours, self.neighbour_count,
                 state.number_density, state.pressure, self.wall_in_use,
                 self.packed_position, self.packed_velocity,
@@ -252,12 +253,13 @@ class PairwiseForceSolver:
             src = dst
 
     def build_grid(self, state: State):
-        """Hash grid over the grid coordinates of the current positions (unit cells)."""
+        """Hash grid over the grid coordinates of the current positions (unit cells); refreshes the
+        x of the packed (x, P/n^2) that the list, density and force passes read."""
         c = self.constants
         wp.launch(
             K.neighbours.grid_coordinates,
             dim=self.particle_count,
-            inputs=[state.positions, c.lower, c.inv_cell, self.grid_points],
+            inputs=[state.positions, c.lower, c.inv_cell, self.grid_points, self.packed_position],
             device=self.device,
         )
         self.grid.build(self.grid_points, 1.0)
