@@ -16,7 +16,8 @@ centre of mass along x (periodic mean) and the particles left in the first layer
 at the end the advancing/receding angles in the symmetry plane. The liquid is 5x as viscous as
 water (mu = 5 mPa s) so that Re stays ~10 (Podgorski et al. 2001 used silicone oils); sigma and
 the contact angle are the first-guess targets (the measured values come from the calibration).
-Written to ``sliding_gpu.json`` under ``--out`` after every sample.
+``--viscosity`` changes it (a more viscous liquid reaches its terminal velocity sooner, at lower
+Re). Written to ``sliding_gpu{--tag}.json`` under ``--out`` after every sample.
 """
 
 from __future__ import annotations
@@ -58,7 +59,7 @@ def lane_parameters(base, inclinations, viscosity: float):
     return base.replace(types=fluids + (base.types[1],), interaction=tuple(map(tuple, s)))
 
 
-def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted):
+def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted, viscosity: float = VISCOSITY):
     lanes = [(v, a, False) for v in volumes for a in inclinations]
     if prewetted is not None:
         lanes.append((prewetted[0], prewetted[1], True))
@@ -73,7 +74,7 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted):
                          periodic=(True, True, False))
     base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=CONTACT_ANGLE, gravity=9.81, domain=dom)
     s_ff, s_fs = base.interaction[0][0], base.interaction[0][1]
-    params = lane_parameters(base, [a for _, a, _ in lanes], VISCOSITY)
+    params = lane_parameters(base, [a for _, a, _ in lanes], viscosity)
     n = len(lanes)
     b = SceneBuilder(params)
     nx, ny, _ = b.shape
@@ -117,22 +118,25 @@ def main(argv=None) -> int:
     ap.add_argument("--volumes", type=float, nargs="+", default=VOLUMES_UL)
     ap.add_argument("--inclinations", type=float, nargs="+", default=INCLINATIONS)
     ap.add_argument("--no-prewetted", action="store_true")
+    ap.add_argument("--viscosity", type=float, default=VISCOSITY, help="liquid viscosity [Pa s]")
+    ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
     t0 = time.time()
-    scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations, None if a.no_prewetted else PREWETTED)
+    scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations,
+                                         None if a.no_prewetted else PREWETTED, a.viscosity)
     params = scene.params
     sim = Simulation(params, scene.particles, device=a.device)
     dev = wp.get_device(a.device)
     n_fluid = int(np.isin(scene.particles.types, params.fluid_type_ids).sum())
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    path = out / "sliding_gpu.json"
+    path = out / f"sliding_gpu{a.tag}.json"
     rec = {
         "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
-        "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": VISCOSITY, "density": 1000.0,
+        "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0,
         "target_surface_tension": 0.0728, "target_contact_angle": CONTACT_ANGLE,
         "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
         "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": wet,
