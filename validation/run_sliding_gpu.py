@@ -59,7 +59,7 @@ def lane_parameters(base, inclinations, viscosity: float):
     return base.replace(types=fluids + (base.types[1],), interaction=tuple(map(tuple, s)))
 
 
-def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted, viscosity: float = VISCOSITY):
+def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted, viscosity: float = VISCOSITY, **options):
     lanes = [(v, a, False) for v in volumes for a in inclinations]
     if prewetted is not None:
         lanes.append((prewetted[0], prewetted[1], True))
@@ -72,7 +72,7 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted, viscosi
     height = R * (1.0 - math.cos(math.radians(CONTACT_ANGLE)))
     dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (length, width * len(lanes), height + max(R, 10.0 * h)),
                          periodic=(True, True, False))
-    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=CONTACT_ANGLE, gravity=9.81, domain=dom)
+    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=CONTACT_ANGLE, gravity=9.81, domain=dom, **options)
     s_ff, s_fs = base.interaction[0][0], base.interaction[0][1]
     params = lane_parameters(base, [a for _, a, _ in lanes], viscosity)
     n = len(lanes)
@@ -119,6 +119,7 @@ def main(argv=None) -> int:
     ap.add_argument("--inclinations", type=float, nargs="+", default=INCLINATIONS)
     ap.add_argument("--no-prewetted", action="store_true")
     ap.add_argument("--viscosity", type=float, default=VISCOSITY, help="liquid viscosity [Pa s]")
+    ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
     ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
@@ -126,7 +127,8 @@ def main(argv=None) -> int:
     wp.init()
     t0 = time.time()
     scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations,
-                                         None if a.no_prewetted else PREWETTED, a.viscosity)
+                                         None if a.no_prewetted else PREWETTED, a.viscosity,
+                                         **({"clamp_negative_pressure": True} if a.clamp else {}))
     params = scene.params
     sim = Simulation(params, scene.particles, device=a.device)
     dev = wp.get_device(a.device)
@@ -136,7 +138,7 @@ def main(argv=None) -> int:
     path = out / f"sliding_gpu{a.tag}.json"
     rec = {
         "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
-        "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0,
+        "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0, "clamp_negative_pressure": a.clamp,
         "target_surface_tension": 0.0728, "target_contact_angle": CONTACT_ANGLE,
         "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
         "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": wet,
