@@ -460,6 +460,16 @@ def oscillation_section(w, laplace_c4: float) -> str:
             f"sigma = {p['sigma']:.4g} N/m, C = {p['coefficient']:.4g}" for p in c["points"])
             + ". The pressure grows with R, against the Laplace law: at these sizes the clamped model does not pass it either.")
         w("")
+    lt = DATA / "calibration_cpu_hdx3_clamp.json"
+    if lt.exists():
+        t = CalibrationTable.load(lt)
+        w("The same with the clamp at the model's radii (CPU, h/dx = 3, `run_calibration_gpu.py --device cpu --clamp "
+          "--radii 6 8`): " + "; ".join(
+              f"R = {p.radius_over_h:g} h (N = {p.count}): P_mech = {p.pressure:.4g} +- {p.pressure_error:.2g} Pa, "
+              f"sigma = {p.sigma:.4g} N/m, C = {p.coefficient:.4g}" for p in t.laplace)
+          + ". Here P falls with R, but more slowly than 1/R (R P would be constant): C still differs by "
+          f"{abs(t.laplace[-1].coefficient / t.laplace[0].coefficient - 1) * 100:.0f} % between the two radii.")
+        w("")
     for ar in sorted(DATA.glob("arrest_cpu*.json")):
         a = json.loads(ar.read_text())
         w(f"Particle mobility of a relaxed free droplet (`validation/run_arrest.py`, {a['device']}, R = {a['radius_over_h']:g} h, "
@@ -472,12 +482,24 @@ def oscillation_section(w, laplace_c4: float) -> str:
             w(f"| {r['label']} | {r['mean_displacement_from_lattice_dx']:.3f} | {r['msd_since_relaxation_dx2']:.3f} | "
               f"{r['nearest_spacing_mean_dx']:.3f} +- {r['nearest_spacing_std_dx']:.3f} |")
         w("")
+        ps = a["rows"][0].get("pressure")
+        if ps:
+            w(f"EOS pressure after the relaxation: free-surface particles ({ps['surface']['count']}) median "
+              f"{ps['surface']['P_median']:.0f} Pa (10-90 %: {ps['surface']['P_p10']:.0f}-{ps['surface']['P_p90']:.0f}), "
+              f"n/n0 = {ps['surface']['n_over_n0_median']:.3f}; bulk ({ps['bulk']['count']}) median {ps['bulk']['P_median']:.0f} Pa "
+              f"({ps['bulk']['P_p10']:.0f}-{ps['bulk']['P_p90']:.0f}), n/n0 = {ps['bulk']['n_over_n0_median']:.3f}; pair-cohesion "
+              f"scale |P_pf| = {ps['pair_cohesion_scale']:.0f} Pa.")
+            w("")
         w("")
     w("Without the clamp the relaxation leaves the lattice (1.1 dx mean displacement) for a disordered packing")
     w("whose nearest spacing is 0.7 dx (particles pair up closer than the lattice spacing); with it the particles")
     w("stay nearer their sites (0.3 dx). In both the mean-square displacement grows ever more slowly afterwards.")
     w("An SPH liquid at rest has no thermal motion, so this mobility test does not tell liquid from solid; the")
-    w("l = 2 response above does.")
+    w("l = 2 response above does. The pressures rule out one suspect, a tensile surface layer (negative EOS")
+    w("pressure where the summation density falls at the free surface): after the relaxation the pair attraction")
+    w("has packed the surface layer to n = n0, its pressure is positive (about half the bulk's) with or without")
+    w("the clamp, so the clamp is idle at rest. The bulk pressure scatters from particle to particle by about")
+    w("+-1.5 kPa, some ten times the Laplace pressure the probe has to resolve (2 sigma / R ~ 160 Pa here).")
     w("")
     ax.set_xlabel("t after the kick [ms]")
     ax.set_ylabel("l = 2 shape measure D [-]")

@@ -6,7 +6,9 @@ A free droplet (R = 3 h, h = 3 dx, g = 0, water_parameters) relaxes (1500 damped
 runs undamped. Recorded: the mean displacement from the initial lattice site after the relaxation
 and after each further block of undamped steps, and the spread of the nearest-neighbour spacing
 (its distance to the closest other particle). A liquid keeps rearranging (its mean-square
-displacement grows linearly in time); a solid-like, arrested packing does not. Written to
+displacement grows linearly in time); a solid-like, arrested packing does not. After the
+relaxation the EOS pressure of the free-surface particles and of the bulk is set beside the
+pair-force cohesion scale |P_pf| = 0.299 s_ff n0^2 h^4 (model.md sec. 3). Written to
 validation/data/arrest_cpu.json.
 """
 
@@ -32,6 +34,22 @@ def nearest_spacing(x: np.ndarray, dx: float) -> np.ndarray:
     out = np.full(len(x), np.inf)
     np.minimum.at(out, i[keep], r[keep])
     return out
+
+
+def pressure_split(snap, params) -> dict:
+    """EOS pressure [Pa] of the free-surface particles against the bulk, beside the scale of the
+    pair-force cohesion |P_pf| = 0.299 s_ff n0^2 h^4 (model.md sec. 3) that it should be small against."""
+    surface = analysis.free_surface_mask(snap, params)
+    P = np.asarray(snap.pressure, dtype=np.float64)
+    n = np.asarray(snap.number_density, dtype=np.float64)
+    s_ff = params.interaction[0][0]
+    p_pf = abs(analysis.pair_virial_constant(params)) * s_ff * params.number_density0**2 * params.h**4
+
+    def stats(m):
+        return {"count": int(m.sum()), "P_median": float(np.median(P[m])), "P_p10": float(np.percentile(P[m], 10)),
+                "P_p90": float(np.percentile(P[m], 90)), "n_over_n0_median": float(np.median(n[m]) / params.number_density0)}
+
+    return {"surface": stats(surface), "bulk": stats(~surface), "pair_cohesion_scale": float(p_pf)}
 
 
 def main(argv=None) -> int:
@@ -70,6 +88,8 @@ def main(argv=None) -> int:
         print(rows[-1], flush=True)
 
     row("after relaxation", xr)
+    rows[-1]["pressure"] = pressure_split(sim.snapshot(), scene.params)
+    print(rows[-1]["pressure"], flush=True)
     for k in range(a.blocks):
         sim.run(steps=a.block_steps)
         row(f"+{(k + 1) * a.block_steps} undamped steps", np.asarray(sim.snapshot().positions, dtype=np.float64))

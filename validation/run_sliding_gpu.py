@@ -43,11 +43,13 @@ CONTACT_ANGLE = 90.0
 VISCOSITY = 5.0e-3  # [Pa s]
 
 
-def lane_parameters(base, inclinations, viscosity: float):
+def lane_parameters(base, inclinations, viscosity: float, s_fs=None):
     """``base`` (one liquid, one wall) with one liquid per lane instead: lane k's liquid has its own
     gravity inclined by ``inclinations[k]`` [degrees], s_ff with itself, s_fs with the wall (the
-    last type) and no interaction with the other lanes' liquids."""
-    s_ff, s_fs = base.interaction[0][0], base.interaction[0][1]
+    last type; ``s_fs[k]`` [N] per lane if given, else base's) and no interaction with the other
+    lanes' liquids."""
+    s_ff = base.interaction[0][0]
+    s_fs = [base.interaction[0][1]] * len(inclinations) if s_fs is None else list(s_fs)
     g = math.sqrt(sum(c * c for c in base.gravity))
     fluids = tuple(FluidType(f"lane{k}", viscosity=viscosity, gravity=inclined_gravity(g, a))
                    for k, a in enumerate(inclinations))
@@ -55,7 +57,7 @@ def lane_parameters(base, inclinations, viscosity: float):
     s = np.zeros((n + 1, n + 1))
     for k in range(n):
         s[k, k] = s_ff
-        s[k, n] = s[n, k] = s_fs
+        s[k, n] = s[n, k] = s_fs[k]
     return base.replace(types=fluids + (base.types[1],), interaction=tuple(map(tuple, s)))
 
 
