@@ -189,7 +189,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     ses = G.sessile_section(body.append, runs) if runs else G.SessileSummary()
     c4 = lap.mean(4.0)
     sigma = G.WATER_SIGMA * c4 / G.FIRST_GUESS_C if math.isfinite(c4) else G.WATER_SIGMA
-    sli = G.sliding_section(body.append, sigma)
+    slis = [x for x in (G.sliding_section(body.append, sigma, tag) for tag in G.sliding_runs()) if x is not None]
     osc = G.oscillation_section(body.append, c4)
     rough = G.rough_section(body.append)
 
@@ -223,23 +223,25 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
           "ratios have no single angle at h/dx = 4, and h/dx = 5 ran for 0.3 and 0.5 only (GPU budget) |")
     else:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | no h/dx = 4 and 5 sessile pair on the GPU |")
-    if sli is not None:
+    for sli in slis:
         kinds = list(sli.r2)
         ok = (sli.runs >= 8 and sli.volumes >= 2 and sli.angles >= 4)
         txt = "; ".join(f"{k}: R^2 = {sli.r2[k]:.3f}, threshold {sli.threshold[k]:.3g}" for k in kinds)
         met_inf = ok and sli.r2[kinds[1]] >= 0.95 and sli.threshold[kinds[1]] > 0
         met_end = ok and sli.r2[kinds[0]] >= 0.95 and sli.threshold[kinds[0]] > 0
         status = "met" if (met_inf and met_end and sli.reached == sli.runs) else ("not met" if not met_inf else
-                 "met on the fitted asymptotes only (no run reached its plateau)" if sli.reached == 0 else "partly met")
-        w(f"| Podgorski: R^2 >= 0.95 of Ca vs Bo sin(alpha) over >= 8 runs (>= 2 volumes, >= 4 angles), positive threshold | "
+                 "met on the fitted asymptotes only (no run reached its plateau)" if sli.reached == 0 else
+                 f"met on the fitted asymptotes; {sli.reached} of {sli.runs} runs reached their plateau")
+        w(f"| Podgorski ({sli.label}): R^2 >= 0.95 of Ca vs Bo sin(alpha) over >= 8 runs (>= 2 volumes, >= 4 angles), positive threshold | "
           f"{status} | {sli.runs} runs, {sli.volumes} volumes, {sli.angles} inclinations; {txt}; plateau reached in "
-          f"{sli.reached} of {sli.runs} runs; Re up to {sli.re_max:.0f} (not small) |")
-        w(f"| Critical droplets: retention factor k in 1.2-1.8 | not met | {'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'} |")
+          f"{sli.reached} of {sli.runs} runs; Re up to {sli.re_max:.0f}{' (not small)' if sli.re_max > 10 else ''} |")
+        w(f"| Critical droplets ({sli.label}): retention factor k in 1.2-1.8 | {'met' if 1.2 <= sli.k <= 1.8 else 'not met'} | "
+          f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'} |")
         if sli.wet_dry:
             okw = sli.wet_dry["end"] > 1.0 and sli.wet_dry["asymptote"] > 1.0
-            w(f"| Prewetted / dry velocity ratio > 1 | {'met' if okw else 'not met'} | U_wet / U_dry = {sli.wet_dry['end']:.3f} "
+            w(f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {'met' if okw else 'not met'} | U_wet / U_dry = {sli.wet_dry['end']:.3f} "
               f"(end of run), {sli.wet_dry['asymptote']:.3f} (asymptotes); one pair, 10 uL at 50 deg, one-layer film |")
-    else:
+    if not slis:
         w("| Podgorski | not run | - |")
     w("| REPORT.md states every bar as met / not met with the measured number | met | this table |")
     w("")

@@ -226,10 +226,18 @@ class SlidingSummary:
     k_note: str = ""
     re_max: float = math.nan
     reached: int = 0
+    label: str = ""
+    k: float = math.nan
 
 
-def sliding_section(w, sigma: float) -> SlidingSummary | None:
-    p = DATA / "sliding_gpu.json"
+def sliding_runs() -> list[str]:
+    """Tags of the sliding ensembles on file: "" (sliding_gpu.json) first, then the others."""
+    tags = [p.stem[len("sliding_gpu"):] for p in sorted(DATA.glob("sliding_gpu*.json"))]
+    return sorted(tags, key=lambda t: (t != "", t))
+
+
+def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
+    p = DATA / f"sliding_gpu{tag}.json"
     if not p.exists():
         return None
     plt = _plt()
@@ -237,9 +245,11 @@ def sliding_section(w, sigma: float) -> SlidingSummary | None:
     s = SlidingSummary()
     t = np.array([e["time"] for e in d["samples"]])
     mu, rho, g = d["viscosity"], d["density"], 9.81
-    w("### Sliding, critical and prewetted droplets (GPU ensemble)")
+    clamp = d.get("clamp_negative_pressure", False)
+    s.label = f"mu = {mu:g} Pa s" + (", negative-pressure clamp" if clamp else "")
+    w(f"### Sliding, critical and prewetted droplets (GPU ensemble, {s.label})")
     w("")
-    w(f"`validation/run_sliding_gpu.py`: {len(d['lanes'])} lanes in one run ({d['particles']} particles, {d['fluid_particles']} fluid; "
+    w(f"`validation/run_sliding_gpu.py{' --viscosity %g' % mu if tag else ''}{' --clamp' if clamp else ''}`: {len(d['lanes'])} lanes in one run ({d['particles']} particles, {d['fluid_particles']} fluid; "
       f"{d['device']}; {d['wall_s']:.0f} s, {d['steps_per_s']:.0f} steps/s), dx = {d['dx'] * 1e6:.0f} um, h = {d['h_over_dx']:g} dx, "
       f"liquid rho = {rho:g} kg/m^3, mu = {mu:g} Pa s, wall target 90 degrees (s_fs/s_ff = 0.5), "
       f"{t[-1] * 1e3:.0f} ms after a {d['relax_steps']}-step relaxation. U is the mean x velocity of the particles more than")
@@ -272,7 +282,7 @@ def sliding_section(w, sigma: float) -> SlidingSummary | None:
     ax.set_title("Sliding droplets (one lane each, one run)")
     ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()
-    fig.savefig(HERE / "sliding_traces_gpu.png", dpi=120)
+    fig.savefig(HERE / f"sliding_traces_gpu{tag}.png", dpi=120)
     plt.close(fig)
     dry = [r for r in rows if not r["lane"]["prewetted"]]
     moving = [r for r in dry if r["u_end"] > 1e-3]
@@ -301,7 +311,7 @@ def sliding_section(w, sigma: float) -> SlidingSummary | None:
     ax.set_ylim(bottom=0.0)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(HERE / "podgorski_gpu.png", dpi=120)
+    fig.savefig(HERE / f"podgorski_gpu{tag}.png", dpi=120)
     plt.close(fig)
     # critical droplets: per volume, the steepest pinned and the gentlest sliding lane
     for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
@@ -323,6 +333,8 @@ def sliding_section(w, sigma: float) -> SlidingSummary | None:
                          math.sin(math.radians(fa["advancing"])) * math.radians(fa["advancing_error"]))
         V = r["lane"]["volume_ul"] * 1e-9
         force = rho * g * V * math.sin(math.radians(r["lane"]["inclination_deg"]))
+        if abs(dcos) > 2 * err:
+            s.k = force / (sigma * fa["contact_width"] * dcos)
         s.k_note = (f"pinned {r['lane']['volume_ul']:g} uL droplet at {r['lane']['inclination_deg']:g} deg: advancing "
                     f"{fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- {fa['receding_error']:.1f} deg, "
                     f"cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}; k = rho g V sin(alpha) / (sigma w dcos) = "
@@ -338,9 +350,9 @@ def sliding_section(w, sigma: float) -> SlidingSummary | None:
             w(f"- Prewetted vs dry ({r['lane']['volume_ul']:g} uL, {r['lane']['inclination_deg']:g} deg): U_wet / U_dry = "
               f"{s.wet_dry['end']:.3f} at the end of the run, {s.wet_dry['asymptote']:.3f} by the asymptotes.")
     w("")
-    w("![Podgorski](podgorski_gpu.png)")
+    w(f"![Podgorski](podgorski_gpu{tag}.png)")
     w("")
-    w("![sliding traces](sliding_traces_gpu.png)")
+    w(f"![sliding traces](sliding_traces_gpu{tag}.png)")
     w("")
     return s
 
