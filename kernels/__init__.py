@@ -10,10 +10,11 @@ arrays and scalars, never Python objects. Equation numbers refer to ``shared/mod
 - :mod:`.integrate`: velocity-Verlet kick/drift, time step, clock (sec. 7)
 - :mod:`.reorder`: sorting particle data by grid cell
 - :mod:`.reduce`: block-wise maximum (max |a| for the time step)
+- :mod:`.memory`: 16-byte loads and stores of the packed vec4 and the neighbour entries
 - :mod:`.sources`: inflow sources emitting reserve particles
 """
 
-from . import density, forces, integrate, neighbours, quintic, reduce, reorder, sources
+from . import density, forces, integrate, memory, neighbours, quintic, reduce, reorder, sources
 from .constants import SPHConstants
 
-__all__ = ["SPHConstants", "density", "forces", "integrate", "neighbours", "quintic", "reduce", "reorder", "sources"]
+__all__ = ["SPHConstants", "density", "forces", "integrate", "memory", "neighbours", "quintic", "reduce", "reorder", "sources"]

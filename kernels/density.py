@@ -7,18 +7,19 @@
 
 The density pass also packs what the force pass gathers from every neighbour into two vec4
 arrays, (x, P/n^2) (x written by the grid pass, which this pass reads too) and (v, n), so a
-neighbour costs two 16-byte loads instead of eight scalar ones (solids: v = 0, no slip).
+neighbour costs two 16-byte loads (``memory``) instead of eight scalar ones (solids: v = 0, no slip).
 """
 
 import warp as wp
 
 from .constants import EOS_TAIT, WALL_SUMMATION, SPHConstants
+from .memory import load_entry, load_vec4
 from .neighbours import minimum_image
 from .quintic import quintic_w
 
 # CUDA fast math (approximate sqrt, division, flush-to-zero) for the neighbour passes: 22 % off the
 # H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
-wp.set_module_options({"fast_math": True})
+wp.set_module_options({"fast_math": True, "enable_backward": False})
 
 __all__ = ["eos_pressure", "compute_density", "compute_wall_density"]
 
@@ -68,7 +69,7 @@ def compute_density(
         packed_position[i][3] = 0.0
         packed_velocity[i] = wp.vec4(0.0)
         return
-    xi = packed_position[i]
+    xi = load_vec4(packed_position, i)
     x = wp.vec3(xi[0], xi[1], xi[2])
     h2 = c.h * c.h
     mark_walls = c.wall_pressure == WALL_SUMMATION
@@ -76,11 +77,11 @@ def compute_density(
     count = neighbour_count[i]
     if count <= 4 * neighbours.shape[0]:
         for chunk in range((count + 3) >> 2):
-            q = neighbours[chunk, i]
+            q = load_entry(neighbours, chunk, i)
             for lane in range(4):
                 if 4 * chunk + lane < count:
                     j = q[lane]
-                    xp = packed_position[j]
+                    xp = load_vec4(packed_position, j)
                     d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
                     r2 = wp.dot(d, d)
                     n += quintic_w(wp.sqrt(r2), c.h, c.kernel_a)  # zero beyond h (listed up to r_l)
@@ -90,7 +91,7 @@ def compute_density(
     else:
         for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
             if j != i:
-                xp = packed_position[j]
+                xp = load_vec4(packed_position, j)
                 d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
                 r2 = wp.dot(d, d)
                 if r2 < h2:

@@ -13,12 +13,13 @@ Solid neighbours enter with v_j = 0 (no slip), mu_j = mu_i and, by default, mirr
 import warp as wp
 
 from .constants import PROFILE_KERNEL_DIFFERENCE, WALL_MIRRORED, SPHConstants
+from .memory import load_entry, load_vec4
 from .neighbours import minimum_image
 from .quintic import quintic_dwdr, quintic_w
 
 # CUDA fast math (approximate sqrt, division, flush-to-zero) for the neighbour passes: 22 % off the
 # H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
-wp.set_module_options({"fast_math": True})
+wp.set_module_options({"fast_math": True, "enable_backward": False})
 
 __all__ = ["cos_three_half_pi", "interaction_profile", "strength_ramp", "pair_force", "compute_acceleration"]
 
@@ -84,12 +85,12 @@ def pair_force(
     ``density``; solids carry v = 0). Solids are mirrored (n_j = n_i, P_j = P_i) unless
     WALL_SUMMATION gives them their own n, P.
     """
-    xp = packed_position[j]
+    xp = load_vec4(packed_position, j)
     d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
     r2 = wp.dot(d, d)
     f = wp.vec3(0.0)
     if r2 < c.h * c.h and r2 > 0.0:
-        vp = packed_velocity[j]
+        vp = load_vec4(packed_velocity, j)
         tj = types[j]
         r = wp.sqrt(r2)
         e = d * (1.0 / r)
@@ -154,7 +155,7 @@ def compute_acceleration(
     count = neighbour_count[i]
     if count <= 4 * neighbours.shape[0]:
         for chunk in range((count + 3) >> 2):
-            q = neighbours[chunk, i]
+            q = load_entry(neighbours, chunk, i)
             for lane in range(4):
                 if 4 * chunk + lane < count:
                     f += pair_force(q[lane], x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,

@@ -16,6 +16,8 @@ import warp as wp
 from .constants import SPHConstants
 from .neighbours import minimum_image, wrap_periodic
 
+wp.set_module_options({"enable_backward": False})  # forward simulation only: no adjoint kernels to compile
+
 __all__ = [
     "ERROR_NONE",
     "ERROR_NOT_FINITE",

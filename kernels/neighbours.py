@@ -12,8 +12,8 @@ Neighbour list (JAX-MD style, fixed capacity). Each fluid particle's neighbours 
 list radius r_l = h (1 + skin) (self excluded) go, four to an entry, into a [capacity / 4, N] array
 of vec4i (slot-major on CUDA, so a warp's 16-byte reads and writes coalesce) with their true
 count; the density and force passes walk it (:func:`listed_neighbour`). Candidates are read as
-the packed (x, P/n^2) vec4 that :func:`grid_coordinates` refreshes each step: one aligned
-16-byte load per candidate instead of three scalar ones. With
+the packed (x, P/n^2) vec4 that :func:`grid_coordinates` refreshes each step: on CUDA one
+16-byte load per candidate (``memory``), and one 16-byte load or store per four list entries. With
 skin = 0 the list is rebuilt every step. With a skin it is rebuilt only when some particle has
 moved more than skin h / 2 since the last build (a Verlet list: no pair can then have come
 within h unlisted); the drift kernel raises the flag and the rebuild is a conditional graph
@@ -25,10 +25,11 @@ check inside the step loop.
 import warp as wp
 
 from .constants import SPHConstants
+from .memory import load_entry, load_vec4, store_entry
 
 # CUDA fast math (approximate sqrt, division, flush-to-zero) for the neighbour passes: 22 % off the
 # H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
-wp.set_module_options({"fast_math": True})
+wp.set_module_options({"fast_math": True, "enable_backward": False})
 
 __all__ = [
     "minimum_image", "wrap_periodic", "grid_coordinates", "listed_neighbour", "build_neighbour_list", "set_flag",
@@ -92,7 +93,7 @@ def grid_coordinates(
 @wp.func
 def listed_neighbour(neighbours: wp.array2d[wp.vec4i], k: int, i: int):
     """The k-th listed neighbour of particle i (entries hold four)."""
-    return neighbours[k >> 2, i][k & 3]
+    return load_entry(neighbours, k >> 2, i)[k & 3]
 
 
 @wp.kernel
@@ -117,7 +118,7 @@ def build_neighbour_list(
     if type_is_fluid[types[i]] == 0:
         neighbour_count[i] = 0
         return
-    xi = packed_position[i]
+    xi = load_vec4(packed_position, i)
     x = wp.vec3(xi[0], xi[1], xi[2])
     r2_list = c.list_radius * c.list_radius
     capacity = 4 * neighbours.shape[0]
@@ -127,7 +128,7 @@ def build_neighbour_list(
     b2 = int(0)
     for j in wp.hash_grid_query(grid, grid_points[i], c.list_query_radius):
         if j != i:
-            xp = packed_position[j]
+            xp = load_vec4(packed_position, j)
             d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
             if wp.dot(d, d) < r2_list:
                 lane = count & 3
@@ -138,10 +139,10 @@ def build_neighbour_list(
                 elif lane == 2:
                     b2 = j
                 elif count < capacity:
-                    neighbours[count >> 2, i] = wp.vec4i(b0, b1, b2, j)
+                    store_entry(neighbours, count >> 2, i, wp.vec4i(b0, b1, b2, j))
                 count += 1
     if (count & 3) != 0 and count < capacity:
-        neighbours[count >> 2, i] = wp.vec4i(b0, b1, b2, 0)
+        store_entry(neighbours, count >> 2, i, wp.vec4i(b0, b1, b2, 0))
     neighbour_count[i] = count
     reference_positions[i] = x
 

@@ -9,6 +9,8 @@ import warp as wp
 
 __all__ = ["REDUCE_BLOCK", "block_max"]
 
+wp.set_module_options({"enable_backward": False})  # forward simulation only: no adjoint kernels to compile
+
 REDUCE_BLOCK = 256
 
 

@@ -11,6 +11,8 @@ import warp as wp
 
 __all__ = ["cell_order", "gather"]
 
+wp.set_module_options({"enable_backward": False})  # forward simulation only: no adjoint kernels to compile
+
 
 @wp.kernel
 def cell_order(grid: wp.uint64, order: wp.array[wp.int32]):

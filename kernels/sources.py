@@ -11,6 +11,8 @@ import warp as wp
 
 __all__ = ["emit_particles"]
 
+wp.set_module_options({"enable_backward": False})  # forward simulation only: no adjoint kernels to compile
+
 
 @wp.kernel
 def emit_particles(
