@@ -29,6 +29,8 @@ class SPHConstants:
         kd_a0: quintic normalisation for support h0 [m^-3].
         kd_amp_a, kd_amp_b: amplitudes A, B of the kernel-difference profile.
         viscosity_eps: guard eps added to r in the Morris term [m].
+        wall_repulsion: k c^2 of the fluid-solid repulsion [m^2/s^2] (0: off).
+        wall_repulsion_radius: its range r0 = dx [m].
         lower, upper: domain box [m]; box = upper - lower.
         periodic: per axis 1 if periodic.
         inv_cell: per-axis inverse hash-grid cell width [1/m] (see ``neighbours``).
@@ -51,6 +53,8 @@ class SPHConstants:
     kd_amp_a: float
     kd_amp_b: float
     viscosity_eps: float
+    wall_repulsion: float
+    wall_repulsion_radius: float
     lower: wp.vec3
     upper: wp.vec3
     box: wp.vec3

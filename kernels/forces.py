@@ -3,6 +3,7 @@
     dv_i/dt = -(1/m_i) sum_j (P_i/n_i^2 + P_j/n_j^2) dW/dr(r_ij) e_ij                 pressure
               + (1/m_i) sum_j (mu_i + mu_j) (v_i - v_j) dW/dr(r_ij) / (n_i n_j (r_ij + eps))   viscosity
               + (1/m_i) sum_j s_ab phi(r_ij) e_ij                                      pairwise
+              + sum_{j solid, r_ij < dx} k c^2 / r_ij [(dx/r_ij)^12 - (dx/r_ij)^4] e_ij   wall repulsion (option)
               + g
 
 Every pair term is antisymmetric in i, j, so fluid-fluid momentum is conserved to round-off.
@@ -21,7 +22,9 @@ from .quintic import quintic_dwdr, quintic_w
 # H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
 wp.set_module_options({"fast_math": True, "enable_backward": False})
 
-__all__ = ["cos_three_half_pi", "interaction_profile", "strength_ramp", "pair_force", "compute_acceleration"]
+__all__ = [
+    "cos_three_half_pi", "interaction_profile", "strength_ramp", "wall_repulsion", "pair_force", "compute_acceleration",
+]
 
 
 @wp.func
@@ -62,6 +65,18 @@ def strength_ramp(step: int, ramp_steps: int):
 
 
 @wp.func
+def wall_repulsion(r: float, c: SPHConstants):
+    """Acceleration magnitude [m/s^2] pushing a fluid particle away from a wall particle at r [m]:
+    k c^2 / r [(r0 / r)^12 - (r0 / r)^4] for r < r0 (Monaghan 1994), zero beyond."""
+    if r >= c.wall_repulsion_radius:
+        return 0.0
+    q = wp.min(c.wall_repulsion_radius / r, 4.0)  # bounded: a particle is never put on a wall particle
+    q2 = q * q
+    q4 = q2 * q2
+    return c.wall_repulsion / r * (q4 * q4 * q4 - q4)
+
+
+@wp.func
 def pair_force(
     j: int,
     x: wp.vec3,
@@ -69,6 +84,7 @@ def pair_force(
     n_i: float,
     pn_i: float,
     mu_i: float,
+    m_i: float,
     ti: int,
     ramp: float,
     c: SPHConstants,
@@ -100,10 +116,13 @@ def pair_force(
         mu_j = mu_i
         if type_is_fluid[tj] != 0:
             mu_j = type_viscosity[tj]
-        elif c.wall_pressure == WALL_MIRRORED:
-            n_j = n_i
-            pn_j = pn_i
-        f = (ramp * interaction[ti, tj] * interaction_profile(r, c) - (pn_i + pn_j) * dw) * e
+        else:
+            if c.wall_pressure == WALL_MIRRORED:
+                n_j = n_i
+                pn_j = pn_i
+            if c.wall_repulsion > 0.0:
+                f = m_i * wall_repulsion(r, c) * e
+        f += (ramp * interaction[ti, tj] * interaction_profile(r, c) - (pn_i + pn_j) * dw) * e
         f += (mu_i + mu_j) * dw / (n_i * n_j * (r + c.viscosity_eps)) * (v - wp.vec3(vp[0], vp[1], vp[2]))
     return f
 
@@ -151,6 +170,7 @@ def compute_acceleration(
     n_i = number_density[i]
     pn_i = packed_position[i][3]
     mu_i = type_viscosity[ti]
+    m_i = type_mass[ti]
     f = wp.vec3(0.0)
     count = neighbour_count[i]
     if count <= 4 * neighbours.shape[0]:
@@ -158,13 +178,13 @@ def compute_acceleration(
             q = load_entry(neighbours, chunk, i)
             for lane in range(4):
                 if 4 * chunk + lane < count:
-                    f += pair_force(q[lane], x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,
+                    f += pair_force(q[lane], x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c, packed_position, packed_velocity,
                                     types, type_is_fluid, type_viscosity, interaction)
     else:
         for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
-            f += pair_force(j, x, v, n_i, pn_i, mu_i, ti, ramp, c, packed_position, packed_velocity,
+            f += pair_force(j, x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c, packed_position, packed_velocity,
                             types, type_is_fluid, type_viscosity, interaction)
-    a = f / type_mass[ti]
+    a = f / m_i
     if k_step >= relax_steps:
         a += type_gravity[ti]
     accelerations[i] = a

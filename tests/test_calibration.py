@@ -156,6 +156,7 @@ def test_laplace_measurement_parts_scale_with_s_ff():
     assert p2.s_ff == pytest.approx(2.0 * p1.s_ff, rel=1e-12)
 
 
+@pytest.mark.skipif(not CPU_KERNELS, reason="no CPU kernel compiler on this host")
 def test_batched_laplace_droplets_do_not_see_each_other():
     # two equal droplets in one box (4 h apart): the same state to a few per cent, the same count
     sch = RelaxationSchedule(relax_steps=300, relax_damping=0.02, ramp_steps=150, measure_steps=60, samples=3)
@@ -165,6 +166,7 @@ def test_batched_laplace_droplets_do_not_see_each_other():
     assert b.pair_virial == pytest.approx(a.pair_virial, rel=0.01)
 
 
+@pytest.mark.skipif(not CPU_KERNELS, reason="no CPU kernel compiler on this host")
 def test_batched_sessile_droplets_each_wet_their_own_tile():
     # one run, two wall tiles with s_fs/s_ff = 0.2 and 0.8: the non-wetting droplet stands up, the
     # wetting one spreads (both from the same 90-degree start), each keeps its particle count

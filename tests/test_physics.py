@@ -1,9 +1,13 @@
 """Whole-engine physics checks (model.md sec. 2-7), sized for a 2-core CPU."""
 
+import math
+
 import numpy as np
 import pytest
 
 import warpsph as ws
+from warpsph import heightfield
+from warpsph.scene import SceneBuilder, cap_radius, lattice_domain, water_parameters
 
 from conftest import lattice_ball, lattice_box
 
@@ -249,3 +253,33 @@ def test_verlet_skin_gives_the_same_dynamics(device):
     a, b = out
     assert np.abs(a.positions - b.positions).max() < 1e-5 * 5 * DX
     assert np.abs(a.velocities - b.velocities).max() < 1e-4 * np.abs(a.velocities).max()
+
+
+def test_wall_repulsion_keeps_a_wetting_droplet_out_of_the_wall(device):
+    """A spread, wetting droplet (30 deg cap, s_fs/s_ff = 0.93) at h = 4 dx after its relaxation.
+
+    As written (wall_repulsion = 0) fluid seeps through the gaps of the wall lattice (measured: 65
+    of 300 particles below the wall surface, down to the wall's bottom layer); with the
+    short-range repulsion (k = 0.01, the scene builders' setting) none is below it.
+    """
+    dx, theta, vol = 1e-4, 30.0, 0.3
+    h = 4 * dx
+    foot = cap_radius(vol * 1e-9, theta) * math.sin(math.radians(theta))
+    L = 2 * foot + 6 * h
+    dom = lattice_domain(dx, (0.0, 0.0, -2 * h - 2 * dx), (L, L, 12 * h), periodic=(True, True, False))
+    below = {}
+    for k in (0.0, 0.01):
+        p = water_parameters(dx, h_over_dx=4.0, contact_angles=theta, gravity=0.0, domain=dom, wall_repulsion=k)
+        b = SceneBuilder(p)
+        nx, ny, _ = b.shape
+        b.add_wall(heightfield.flat(nx, ny, dx, periodic=True))
+        b.add_droplet(x=0.5 * L, y=0.5 * L, volume_ul=vol, contact_angle=theta)
+        sc = b.build("seep", t_end=1.0)
+        sim = ws.Simulation(sc.params, sc.particles, device=device)
+        sim.run(steps=sc.params.relax_steps)
+        sn = sim.snapshot()
+        z = sn.positions[sn.types == 0, 2]  # the wall surface is z = 0
+        below[k] = int((z < 0.0).sum())
+        if k > 0.0:
+            assert z.min() > 0.0, z.min() / dx
+    assert below[0.0] > 10 and below[0.01] == 0, below

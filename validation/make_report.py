@@ -192,6 +192,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     slis = [x for x in (G.sliding_section(body.append, sigma, tag) for tag in G.sliding_runs()) if x is not None]
     osc = G.oscillation_section(body.append, c4)
     rough = G.rough_section(body.append)
+    films = G.films_section(body.append)
 
     w("## Bars of issue 5")
     w("")
@@ -254,7 +255,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
       "viscosity and stay apart for wetting ones (a spread droplet does not retract), see below |")
     w("| 2. critical droplets on inclines (k) | GPU ensemble: critical inclination bracketed per volume; k not determined |")
     w("| 3. sliding droplets, Podgorski collapse | GPU ensemble, 2 volumes x 5 inclinations, 30 ms each |")
-    w("| 4. trailing films | not run as its own test (the ensemble records the first-layer particle count per lane) |")
+    w(f"| 4. trailing films | {films} |")
     w("| 5. prewetted vs dry walls | GPU ensemble, one pair |")
     w(f"| 6. rough vs smooth walls | {rough} |")
     w(f"| sec. 8 (b) l = 2 oscillation of a free droplet | GPU, h/dx = 4: {osc} |")

@@ -577,3 +577,47 @@ def rough_section(w) -> str:
     w("")
     return (f"{d['device']}, reduced size ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms), transient only: " + "; ".join(parts)
             + " (rough-lane droplets moved up the slope, see below)")
+
+
+def films_section(w) -> str:
+    """Test 4 (trailing films) from films_cuda.json / films_cpu.json; returns a status line."""
+    files = [p for p in (DATA / "films_cuda.json", DATA / "films_cpu.json") if p.exists()]
+    if not files:
+        return "not run"
+    plt = _plt()
+    d = json.loads(files[0].read_text())
+    t = np.array([e["time"] for e in d["samples"]])
+    dx = d["dx"]
+    w(f"### Trailing films (test 4; {d['device']}, reduced size)")
+    w("")
+    w(f"`validation/run_films.py`: one lane per wall wetting (s_fs from the Young-Dupre first guess for the lane's target "
+      f"angle), {d['volume_ul']:g} uL droplets ({d['counts'][0]} particles, h = {d['h_over_dx']:g} dx, dx = {dx * 1e6:.0f} um, "
+      f"mu = {d['viscosity']:g} Pa s) on a {d['inclination_deg']:g} deg incline, {t[-1] * 1e3:.1f} ms after the relaxation "
+      f"({d.get('wall_s', math.nan):.0f} s{'' if 'final' in d or len(d['samples']) > 1 else ', incomplete'}). Film: "
+      "`analysis.detect_film` (fluid in at most two layers, more than 2 h from the droplet body).")
+    w("")
+    w("| target angle [deg] | s_fs/s_ff | distance travelled [mm] | U(end) [m/s] | film particles at start / end | film mass [ug] | thickness [dx] | film gained per distance [mg/m] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    fig, ax = plt.subplots(figsize=(5.6, 4.0))
+    parts = []
+    for k, a in enumerate(d["angles_deg"]):
+        first, last = d["samples"][0]["lanes"][k], d["samples"][-1]["lanes"][k]
+        dist = last.get("travelled", 0.0)
+        gained = last["film_mass"] - first["film_mass"]
+        per = gained / dist if dist > 2.0 * dx else math.nan
+        w(f"| {a:g} | {d['s_fs_over_s_ff'][k]:.3f} | {dist * 1e3:.3f} | {last['u_body']:.3g} | {first['film_count']} / "
+          f"{last['film_count']} | {last['film_mass'] * 1e9:.3g} | {last['film_thickness'] / dx:.2f} | "
+          + (f"{per * 1e6:.3g}" if math.isfinite(per) else "- (moved < 2 dx)") + " |")
+        parts.append(f"{a:g} deg: {dist * 1e3:.2f} mm, {last['film_count']} film particles")
+        ax.plot(t * 1e3, [e["lanes"][k].get("travelled", 0.0) * 1e3 for e in d["samples"]], marker=".", label=f"{a:g} deg")
+    w("")
+    ax.set_xlabel("t [ms]")
+    ax.set_ylabel("distance travelled by the droplet body [mm]")
+    ax.set_title("Trailing-film lanes")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(HERE / "films.png", dpi=120)
+    plt.close(fig)
+    w("![films](films.png)")
+    w("")
+    return f"{d['device']}, reduced size ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms): " + "; ".join(parts)

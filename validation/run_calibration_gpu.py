@@ -78,9 +78,12 @@ def main(argv=None) -> int:
     ap.add_argument("--ratios", type=float, nargs="+", default=RATIOS, help="sessile s_fs / s_ff values")
     ap.add_argument("--radii", type=float, nargs="+", default=None, help="Laplace radii / h (default: per h/dx)")
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
+    ap.add_argument("--wall-repulsion", type=float, default=0.0, help="Parameters.wall_repulsion k (0: off)")
     ap.add_argument("--tag", default="", help="suffix of the table file name")
     a = ap.parse_args(argv)
     options = {"clamp_negative_pressure": True} if a.clamp else {}
+    if a.wall_repulsion > 0.0:
+        options["wall_repulsion"] = a.wall_repulsion
     wp.config.quiet = True
     wp.init()
     out = Path(a.out)

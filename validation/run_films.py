@@ -32,7 +32,7 @@ from warpsph.scene import SceneBuilder, cap_radius, first_guess_s_fs_ratio, latt
 from run_sliding_gpu import lane_parameters  # noqa: E402 (a sibling script)
 
 
-def build(dx, h_over_dx, volume_ul, inclination, angles, viscosity):
+def build(dx, h_over_dx, volume_ul, inclination, angles, viscosity, **options):
     h = h_over_dx * dx
     wettest = min(angles)
     R = cap_radius(volume_ul * 1e-9, wettest)
@@ -43,7 +43,7 @@ def build(dx, h_over_dx, volume_ul, inclination, angles, viscosity):
     n = len(angles)
     dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (length, width * n, height + 10.0 * h),
                          periodic=(True, True, False))
-    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=90.0, gravity=9.81, domain=dom)
+    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=90.0, gravity=9.81, domain=dom, **options)
     s_ff = base.interaction[0][0]
     s_fs = [s_ff * first_guess_s_fs_ratio(a) for a in angles]
     params = lane_parameters(base, [inclination] * n, viscosity, s_fs=s_fs)
@@ -66,7 +66,8 @@ def lane_state(snap, params, k, wall_z, dom):
     ang = 2.0 * math.pi * (x[:, 0] - dom.lower[0]) / L
     com = (math.atan2(np.sin(ang).mean(), np.cos(ang).mean()) % (2.0 * math.pi)) * L / (2.0 * math.pi)
     u = float(np.asarray(sub.velocities)[body, 0].mean()) if body.any() else math.nan
-    return {"com_x": float(com), "u_body": u, "body_count": int(body.sum()), "film_count": int(film.film.sum()),
+    z = np.asarray(sub.positions, dtype=np.float64)[:, 2] - wall_z
+    return {"below_wall_plane": int((z < 0.0).sum()), "lowest_over_dx": float(z.min() / params.dx),"com_x": float(com), "u_body": u, "body_count": int(body.sum()), "film_count": int(film.film.sum()),
             "film_mass": float(film.mass), "film_thickness": float(film.thickness),
             "film_covered_length": float(film.covered_length), "film_mass_per_length": float(film.mass_per_length)}
 
@@ -82,25 +83,29 @@ def main(argv=None) -> int:
     ap.add_argument("--viscosity", type=float, default=1.0e-3, help="[Pa s]")
     ap.add_argument("--t-end", type=float, default=5.0e-3, help="physical time [s] after the relaxation")
     ap.add_argument("--sample", type=float, default=5.0e-4)
+    ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
+    ap.add_argument("--wall-repulsion", type=float, default=0.0, help="Parameters.wall_repulsion k (0: off)")
+    ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
     t0 = time.time()
-    scene, s_fs = build(a.dx, a.h_over_dx, a.volume, a.inclination, a.angles, a.viscosity)
+    scene, s_fs = build(a.dx, a.h_over_dx, a.volume, a.inclination, a.angles, a.viscosity,
+                        wall_repulsion=a.wall_repulsion, **({"clamp_negative_pressure": True} if a.clamp else {}))
     params = scene.params
     dom = params.domain
     sim = Simulation(params, scene.particles, device=a.device)
     dev = wp.get_device(a.device)
     n = len(a.angles)
     rec = {"device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
-           "volume_ul": a.volume, "inclination_deg": a.inclination, "viscosity": a.viscosity, "angles_deg": a.angles,
+           "volume_ul": a.volume, "inclination_deg": a.inclination, "viscosity": a.viscosity, "clamp_negative_pressure": a.clamp, "wall_repulsion": a.wall_repulsion, "angles_deg": a.angles,
            "s_fs_over_s_ff": [v / params.interaction[0][0] for v in s_fs], "particles": sim.particle_count,
            "counts": [int((scene.particles.types == k).sum()) for k in range(n)],
            "particle_mass": params.type_mass(0), "relax_steps": params.relax_steps, "samples": []}
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    path = out / f"films_{dev.alias.split(':')[0]}.json"
+    path = out / f"films_{dev.alias.split(':')[0]}{a.tag}.json"
     sim.run(steps=params.relax_steps)
     snap = sim.snapshot()
     wall_z = float(np.asarray(snap.positions)[np.asarray(snap.types) == n, 2].max()) + 0.5 * a.dx

@@ -213,6 +213,11 @@ class Parameters:
         dt_safety: Multiplier (0, 1] on the adaptive time step.
         kernel_normalisation, eos, wall_pressure, profile: the model's switches ([choice]s).
         clamp_negative_pressure: P = max(P, 0) (model.md sec. 3); off by default.
+        wall_repulsion: Strength k of a short-range fluid-solid repulsion that keeps fluid out of
+            the gaps of the wall lattice (Monaghan 1994 form, per unit mass of the fluid particle):
+            a = k c^2 / r [(dx / r)^12 - (dx / r)^4] e_ij for r < dx, zero beyond (a fluid
+            particle >= dx from every wall particle feels none). 0 (default) is the model as
+            written, under which wetting liquid at h >= 4 dx seeps into the wall (validation/REPORT.md).
         ramp_steps: Steps over which s is ramped from 0 as 0.5 (1 - cos(pi k / ramp_steps)).
         relax_steps: Steps of relaxation before physical time starts (t stays 0, gravity off,
             velocities damped by ``relax_damping`` per step); the EOS and s ramp run over them.
@@ -246,6 +251,7 @@ class Parameters:
     wall_pressure: WallPressure = WallPressure.MIRRORED
     profile: InteractionProfile = InteractionProfile.COSINE
     clamp_negative_pressure: bool = False
+    wall_repulsion: float = 0.0
     ramp_steps: int = 200
     relax_steps: int = 0
     relax_damping: float = 0.05
@@ -311,6 +317,8 @@ class Parameters:
             raise ValueError(f"neighbour_capacity = {self.neighbour_capacity!r}; it must be an integer >= 0")
         if not (math.isfinite(self.neighbour_skin) and 0.0 <= self.neighbour_skin <= 0.5):
             raise ValueError(f"neighbour_skin = {self.neighbour_skin!r}; the Verlet skin must be in [0, 0.5] (fraction of h)")
+        if not (math.isfinite(self.wall_repulsion) and self.wall_repulsion >= 0.0):
+            raise ValueError(f"wall_repulsion = {self.wall_repulsion!r}; the strength k must be a finite number >= 0")
         if not 0.0 < self.viscosity_eps <= 1.0:
             raise ValueError(f"viscosity_eps = {self.viscosity_eps!r}; it must be in (0, 1]")
         if self.domain is not None and not isinstance(self.domain, Domain):
@@ -439,6 +447,8 @@ class Parameters:
             "profile": self.profile.value,
             "clamp_negative_pressure": self.clamp_negative_pressure,
             "density": "summation",
+            # only when on, so tables measured before the option existed keep matching
+            **({"wall_repulsion": self.wall_repulsion} if self.wall_repulsion > 0.0 else {}),
         }
 
     # -- serialisation (checkpoints, HDF5 attributes) ------------------------------------------

@@ -250,6 +250,13 @@ def water_parameters(
     # 2000-step relaxation, sinking into the wall; with summation it stayed below 0.08 m/s
     # (tests/test_physics.py::test_film_at_rest_on_wall_stays_calm).
     overrides.setdefault("wall_pressure", WallPressure.SUMMATION)
+    # Short-range fluid-solid repulsion (Parameters.wall_repulsion): without it, wetting liquid at
+    # h >= 4 dx seeps through the gaps of the wall lattice (a 30-degree, s_fs/s_ff = 0.93 droplet
+    # lost 65 of 300 particles into the wall during its relaxation; GPU sessile runs at water's
+    # viscosity had fluid down to the wall's bottom layer for every ratio >= 0.5 started spread).
+    # With k = 0.01 none entered, and the sessile angles at h = 4 dx moved by <= 3 degrees
+    # (validation/REPORT.md; tests/test_physics.py::test_wall_repulsion_keeps_a_wetting_droplet_out_of_the_wall).
+    overrides.setdefault("wall_repulsion", 0.01)
     # a long, gentle relaxation: with 400 steps at 5 % damping a wetting film still moved at
     # 0.3-0.5 m/s afterwards; 1500 steps at 2 % left it below 0.07 m/s (CPU, h = 3 dx)
     overrides.setdefault("relax_damping", 0.02)

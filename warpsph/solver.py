@@ -103,6 +103,8 @@ class PairwiseForceSolver:
         c.kd_amp_a = p.kd_amplitude_a if c.profile == 1 else 0.0
         c.kd_amp_b = p.kd_b
         c.viscosity_eps = p.viscosity_eps * p.h_s
+        c.wall_repulsion = p.wall_repulsion * p.sound_speed**2
+        c.wall_repulsion_radius = p.dx
         c.lower = wp.vec3(*domain.lower)
         c.upper = wp.vec3(*domain.upper)
         c.box = wp.vec3(*domain.size)
