@@ -151,8 +151,8 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
     w("damped steps, 30 ms of physical time to settle, then a 6 ms window with 4 cap-fit samples (g = 0). A static")
     w("angle is established where the two starts end at the same angle.")
     w("")
-    w("| mu [Pa s] | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | high - low [deg] | 2 atan(H/a), low / high [deg] | N |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("| mu [Pa s] | wall repulsion k | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | high - low [deg] | 2 atan(H/a), low / high [deg] | N |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, axes = plt.subplots(1, max(1, len(runs)), figsize=(5.6 * max(1, len(runs)), 4.2), squeeze=False)
     for (label, tables), ax in zip(runs, axes[0]):
         q = np.linspace(0.0, 1.0, 200)
@@ -169,10 +169,11 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
                 pts = sorted(pts, key=lambda p: p.initial_angle)
                 lo, hi = pts[0], pts[-1]
                 pairs[r] = (lo.theta, hi.theta)
-                w(f"| {mu:g} | {hdx:g} | {r:g} | {first_guess_contact_angle(r):.1f} | {lo.theta:.1f} (start {lo.initial_angle:.0f}) | "
+                w(f"| {mu:g} | {t.options.get('wall_repulsion', 0.0):g} | {hdx:g} | {r:g} | {first_guess_contact_angle(r):.1f} | {lo.theta:.1f} (start {lo.initial_angle:.0f}) | "
                   f"{hi.theta:.1f} (start {hi.initial_angle:.0f}) | {hi.theta - lo.theta:.1f} | "
                   f"{lo.theta_height_radius:.1f} / {hi.theta_height_radius:.1f} | {lo.count} |")
-            summary.pairs[(mu, hdx)] = pairs
+            k_rep = t.options.get("wall_repulsion", 0.0)
+            summary.pairs[(mu, hdx) if not k_rep else (mu, hdx, f"wall repulsion k = {k_rep:g}")] = pairs
             rs = sorted(pairs)
             lo_t = np.array([pairs[r][0] for r in rs])
             hi_t = np.array([pairs[r][1] for r in rs])
@@ -392,7 +393,7 @@ def oscillation_section(w, laplace_c4: float) -> str:
                       f"{dr['expected_period'] * 1e3:.1f} ms expected; permanent D = {s[3 * len(s) // 4:].mean():.3f})")
         ax.plot(t * 1e3, s, marker=".", label=f"R = {dr['radius_over_h']:g} h")
     w("")
-    w("The droplet does not ring as a liquid: it overshoots once, rings at less than half the expected period, is")
+    w("Without the clamp the droplet does not ring as a liquid: it overshoots once, rings at less than half the expected period, is")
     w("damped within about two cycles and keeps a permanent prolate deformation (D does not return to its")
     w("pre-kick value), and even before the kick the relaxed droplet is not a sphere (D = 0.015). The CPU checks")
     w("at R = 3 h (below) are as heavily damped; one went back to its pre-kick shape, the other kept a larger")
@@ -402,6 +403,21 @@ def oscillation_section(w, laplace_c4: float) -> str:
     w("which would explain the factor-3 outliers at R = 6 h) and on the contact-angle hysteresis above; neither")
     w("calibration can be trusted until the relaxed state is shown to relax shear stress.")
     w("")
+    pc = DATA / "oscillation_gpu_hdx4_clamp.json"
+    if pc.exists():
+        c = json.loads(pc.read_text())
+        tt = np.array(c["times"])
+        for dr in c["droplets"]:
+            s_ = np.array(dr["shape"])
+            i = int(np.argmax(s_))
+            w(f"- With the negative-pressure clamp (same run, {c['device']}): R = {dr['radius_over_h']:g} h: D before the kick "
+              f"{s_[0]:.4f}, peak {s_.max():.4f} at {tt[i] * 1e3:.1f} ms, lowest after it {s_[i:].min():.4f}, last quarter "
+              f"{s_[3 * len(s_) // 4:].mean():.4f}; fit: {dr.get('error') or 'T = %.2f ms' % (dr['period'] * 1e3)}. At full size the "
+              "clamp does not make the droplet ring either: it swings once just through the sphere and settles at D = 0.004 "
+              "(without the clamp it stayed at 0.027).")
+            status.append(f"with the clamp: one swing, no ringing (last-quarter D = {s_[3 * len(s_) // 4:].mean():.3f})")
+            ax.plot(tt * 1e3, s_, marker=".", label=f"R = {dr['radius_over_h']:g} h, clamp")
+        w("")
     variants = sorted(DATA.glob("oscillation_cpu_hdx3*.json"))
     if variants:
         w("Model options against the l = 2 response (CPU, h/dx = 3, `run_oscillation_gpu.py --device cpu --param ...`;")
@@ -590,6 +606,11 @@ def films_section(w) -> str:
     dx = d["dx"]
     w(f"### Trailing films (test 4; {d['device']}, reduced size)")
     w("")
+    if not d.get("wall_repulsion"):
+        w("This run predates the wall repulsion (k = 0): the wetting lanes' fluid seeped into the wall (see \"Fluid")
+        w("inside the wall\" above), and detect_film counts such fluid as film (negative thickness): these are not")
+        w("trailing films, and no droplet moved more than a fraction of a millimetre.")
+        w("")
     w(f"`validation/run_films.py`: one lane per wall wetting (s_fs from the Young-Dupre first guess for the lane's target "
       f"angle), {d['volume_ul']:g} uL droplets ({d['counts'][0]} particles, h = {d['h_over_dx']:g} dx, dx = {dx * 1e6:.0f} um, "
       f"mu = {d['viscosity']:g} Pa s) on a {d['inclination_deg']:g} deg incline, {t[-1] * 1e3:.1f} ms after the relaxation "
@@ -621,3 +642,36 @@ def films_section(w) -> str:
     w("![films](films.png)")
     w("")
     return f"{d['device']}, reduced size ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms): " + "; ".join(parts)
+
+
+def seepage_section(w) -> None:
+    """Fluid below the wall surface in the sessile runs: the lowest particle of each droplet at the
+    end of its settling (traces' lowest height above the wall plane, in dx)."""
+    rows = []
+    for tag in ("", "_water", "_water_wr"):
+        for hdx, t in sorted(load(tag).items()):
+            tr = t.meta.get("sessile_traces")
+            if not tr:
+                continue
+            dx = t.meta.get("sessile_dx_m", 1e-4)
+            mu = t.meta.get("sessile_fluid", {}).get("viscosity", math.nan)
+            k = t.options.get("wall_repulsion", 0.0)
+            for j, a in enumerate(t.angles):
+                low = tr[-1]["lowest_height_m"][j] / dx
+                rows.append(f"| {mu:g} | {k:g} | {hdx:g} | {a.ratio:g} | {a.initial_angle:.0f} | {low:.2f} | {a.theta:.1f} |")
+    if not rows:
+        return
+    w("### Fluid inside the wall (sessile runs)")
+    w("")
+    w("The lowest particle of each sessile droplet at the end of its settling, above the wall surface (the wall is 7-9")
+    w("layers thick: -7.5 dx is its bottom layer at h/dx = 4). Without the wall repulsion, every droplet at water's")
+    w("viscosity with s_fs/s_ff >= 0.5 that started spread has fluid down at the bottom of the wall (it seeped through")
+    w("the gaps of the wall lattice: at h >= 4 dx the summation density barely notices a particle between lattice")
+    w("sites). With `Parameters.wall_repulsion` k = 0.01 (now on in the scene builders) none does, and the angles")
+    w("barely move: the contact-angle hysteresis is not caused by the seepage.")
+    w("")
+    w("| mu [Pa s] | wall repulsion k | h/dx | s_fs/s_ff | start [deg] | lowest particle [dx] | theta [deg] |")
+    w("| --- | --- | --- | --- | --- | --- | --- |")
+    for r in rows:
+        w(r)
+    w("")
