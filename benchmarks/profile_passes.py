@@ -78,6 +78,7 @@ def main(argv=None):
             "reorder": lambda: s.reorder(st),
         }
         row = {name: timed(fn, dev) for name, fn in passes.items()}
+        s.build_grid(st)  # the reorders permuted the particles: grid and list for the new order
         s.build_neighbour_list(st)
         sim.step(1)
         row["step"] = timed(lambda: sim.step(1), dev, repeat=50)

@@ -67,10 +67,12 @@ def strength_ramp(step: int, ramp_steps: int):
 @wp.func
 def wall_repulsion(r: float, c: SPHConstants):
     """Acceleration magnitude [m/s^2] pushing a fluid particle away from a wall particle at r [m]:
-    k c^2 / r [(r0 / r)^12 - (r0 / r)^4] for r < r0 (Monaghan 1994), zero beyond."""
+    k c^2 / r [(r0 / r)^12 - (r0 / r)^4] for r < r0 (Monaghan 1994), zero beyond. It scales with c^2,
+    like the pressure it backs up; below r0 / 4 the bracket is held at its value there (the 1/r
+    factor still grows), and a particle that close sets a short adaptive dt (sec. 7)."""
     if r >= c.wall_repulsion_radius:
         return 0.0
-    q = wp.min(c.wall_repulsion_radius / r, 4.0)  # bounded: a particle is never put on a wall particle
+    q = wp.min(c.wall_repulsion_radius / r, 4.0)  # caps (r0/r)^12 at 4^12 for r < r0 / 4
     q2 = q * q
     q4 = q2 * q2
     return c.wall_repulsion / r * (q4 * q4 * q4 - q4)

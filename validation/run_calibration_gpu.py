@@ -55,17 +55,25 @@ def sessile_schedule(h_over_dx: float, viscosity: float = SETTLE_VISCOSITY) -> R
 LAPLACE_SCHEDULE = RelaxationSchedule(relax_steps=1500, relax_damping=0.02, ramp_steps=200, measure_steps=600, samples=6)
 
 
-def merge(path: Path, new: CalibrationTable, part: str) -> CalibrationTable:
+def merge(path: Path, new: CalibrationTable, part: str) -> tuple[Path, CalibrationTable]:
+    """The table to write and where: the new part merged into the file at ``path`` when that holds
+    the same h/dx and model options, else the new part alone under a name of its own (the old
+    file is never relabelled with options its points were not measured with)."""
     if path.exists():
         old = CalibrationTable.load(path)
+        if old.options != new.options:
+            alt = path.with_name(f"{path.stem}_{time.strftime('%Y%m%d-%H%M%S')}{path.suffix}")
+            print(f"{path} holds other model options ({old.options}); writing this part to {alt}", flush=True)
+            new.meta = {f"{part}_{k}": v for k, v in new.meta.items()}
+            return alt, new
         if part == "laplace":
             old.laplace = new.laplace
         else:
             old.angles = new.angles
         old.meta.update({f"{part}_{k}": v for k, v in new.meta.items()})
-        return old
+        return path, old
     new.meta = {f"{part}_{k}": v for k, v in new.meta.items()}
-    return new
+    return path, new
 
 
 def main(argv=None) -> int:
@@ -78,11 +86,12 @@ def main(argv=None) -> int:
     ap.add_argument("--ratios", type=float, nargs="+", default=RATIOS, help="sessile s_fs / s_ff values")
     ap.add_argument("--radii", type=float, nargs="+", default=None, help="Laplace radii / h (default: per h/dx)")
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
-    ap.add_argument("--wall-repulsion", type=float, default=0.0, help="Parameters.wall_repulsion k (0: off)")
+    ap.add_argument("--wall-repulsion", type=float, default=None,
+                    help="Parameters.wall_repulsion k (0: off; default: the scene builders' 0.01)")
     ap.add_argument("--tag", default="", help="suffix of the table file name")
     a = ap.parse_args(argv)
     options = {"clamp_negative_pressure": True} if a.clamp else {}
-    if a.wall_repulsion > 0.0:
+    if a.wall_repulsion is not None:
         options["wall_repulsion"] = a.wall_repulsion
     wp.config.quiet = True
     wp.init()
@@ -108,7 +117,8 @@ def main(argv=None) -> int:
         t.meta["schedule"] = dataclasses.asdict(sch)
         t.meta["wall_s"] = round(time.time() - t0, 1)
         path = out / f"calibration_gpu_hdx{hdx:g}{a.tag}.json"
-        merge(path, t, a.part).save(path)
+        path, table = merge(path, t, a.part)
+        table.save(path)
         print(f"h/dx={hdx:g} {a.part}: wrote {path} ({time.time() - t0:.0f} s)", flush=True)
     return 0
 

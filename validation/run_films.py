@@ -84,7 +84,8 @@ def main(argv=None) -> int:
     ap.add_argument("--t-end", type=float, default=5.0e-3, help="physical time [s] after the relaxation")
     ap.add_argument("--sample", type=float, default=5.0e-4)
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
-    ap.add_argument("--wall-repulsion", type=float, default=0.0, help="Parameters.wall_repulsion k (0: off)")
+    ap.add_argument("--wall-repulsion", type=float, default=None,
+                    help="Parameters.wall_repulsion k (0: off; default: the scene builders' 0.01)")
     ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
@@ -92,14 +93,15 @@ def main(argv=None) -> int:
     wp.init()
     t0 = time.time()
     scene, s_fs = build(a.dx, a.h_over_dx, a.volume, a.inclination, a.angles, a.viscosity,
-                        wall_repulsion=a.wall_repulsion, **({"clamp_negative_pressure": True} if a.clamp else {}))
+                        **({"clamp_negative_pressure": True} if a.clamp else {}),
+                        **({"wall_repulsion": a.wall_repulsion} if a.wall_repulsion is not None else {}))
     params = scene.params
     dom = params.domain
     sim = Simulation(params, scene.particles, device=a.device)
     dev = wp.get_device(a.device)
     n = len(a.angles)
     rec = {"device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
-           "volume_ul": a.volume, "inclination_deg": a.inclination, "viscosity": a.viscosity, "clamp_negative_pressure": a.clamp, "wall_repulsion": a.wall_repulsion, "angles_deg": a.angles,
+           "volume_ul": a.volume, "inclination_deg": a.inclination, "viscosity": a.viscosity, "clamp_negative_pressure": a.clamp, "wall_repulsion": params.wall_repulsion, "options": params.options(), "angles_deg": a.angles,
            "s_fs_over_s_ff": [v / params.interaction[0][0] for v in s_fs], "particles": sim.particle_count,
            "counts": [int((scene.particles.types == k).sum()) for k in range(n)],
            "particle_mass": params.type_mass(0), "relax_steps": params.relax_steps, "samples": []}

@@ -140,7 +140,7 @@ def main(argv=None) -> int:
     path = out / f"sliding_gpu{a.tag}.json"
     rec = {
         "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
-        "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0, "clamp_negative_pressure": a.clamp,
+        "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0, "clamp_negative_pressure": a.clamp, "options": params.options(),
         "target_surface_tension": 0.0728, "target_contact_angle": CONTACT_ANGLE,
         "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
         "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": wet,
