@@ -255,6 +255,33 @@ def test_verlet_skin_gives_the_same_dynamics(device):
     assert np.abs(a.velocities - b.velocities).max() < 1e-4 * np.abs(a.velocities).max()
 
 
+@pytest.mark.parametrize("capacity", [0, 112])
+def test_list_overflow_falls_back_to_the_grid(device, capacity):
+    """Particles with more neighbours than list slots scan the grid instead (capacity 0: all of
+    them; 112 slots: the dense interior overflows, the surface does not): 50 steps agree with the
+    default list to round-off."""
+    x = lattice_ball(4.5 * DX, DX)
+    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((5e-7,),),
+                      gravity=(0, 0, -9.81), ramp_steps=20, relax_steps=20)
+    p = p.replace(sound_speed=p.min_sound_speed())
+    ps = ws.ParticleSet()
+    ps.add(x, type=0)
+    out = []
+    for cap in (None, capacity):
+        sim = ws.Simulation(p.replace(neighbour_capacity=cap), ps, device=device)
+        sim.run(steps=50)
+        out.append(sim.snapshot())
+        counts = sim.solver.neighbour_count.numpy()
+        slots = 4 * sim.solver.neighbours.shape[0]
+        if cap is None:
+            assert counts.max() <= slots
+        elif cap > 0:
+            assert (counts > slots).any() and (counts <= slots).any(), (counts.min(), counts.max(), slots)
+    a, b = out
+    assert np.abs(a.number_density - b.number_density).max() < 1e-5 * a.number_density.max()
+    assert np.abs(a.velocities - b.velocities).max() < 1e-4 * np.abs(a.velocities).max()
+
+
 def test_wall_repulsion_keeps_a_wetting_droplet_out_of_the_wall(device):
     """A spread, wetting droplet (30 deg cap, s_fs/s_ff = 0.93) at h = 4 dx after its relaxation.
 
