@@ -641,6 +641,11 @@ def films_section(w) -> str:
     plt.close(fig)
     w("![films](films.png)")
     w("")
+    moved = max(abs(d["samples"][-1]["lanes"][k].get("travelled", 0.0)) for k in range(len(d["angles_deg"])))
+    if moved < 5.0 * dx:
+        w(f"No droplet slid (the farthest moved {moved * 1e3:.3f} mm, {moved / dx:.1f} dx), so no trail could form: at this")
+        w("reduced size the droplets stay pinned on the incline; the test needs the full-size run (GPU).")
+        w("")
     return f"{d['device']}, reduced size ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms): " + "; ".join(parts)
 
 
