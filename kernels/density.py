@@ -65,8 +65,7 @@ def compute_density(
     ti = types[i]
     if type_is_fluid[ti] == 0:
         number_density[i] = 0.0
-        pressure[i] = 0.0
-        packed_position[i][3] = 0.0
+        pressure[i] = 0.0  # P/n^2 in packed_position stays the grid pass's 0
         packed_velocity[i] = wp.vec4(0.0)
         return
     xi = load_vec4(packed_position, i)

@@ -237,14 +237,18 @@ def test_restore_continues_bit_for_bit(device, skin):
     assert np.abs(r.velocities).max() > 1e-3
 
 
+def _falling_blob(radius: float, relax_steps: int):
+    """A lattice ball of water (h = 3 dx, s = 5e-7 N) under gravity, and its parameters."""
+    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((5e-7,),),
+                      gravity=(0, 0, -9.81), ramp_steps=20, relax_steps=relax_steps)
+    ps = ws.ParticleSet()
+    ps.add(lattice_ball(radius, DX), type=0)
+    return p.replace(sound_speed=p.min_sound_speed()), ps
+
+
 def test_verlet_skin_gives_the_same_dynamics(device):
     """A skin only changes when the list is rebuilt: 100 steps agree with skin 0 to round-off."""
-    x = lattice_ball(5 * DX, DX)
-    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((5e-7,),),
-                      gravity=(0, 0, -9.81), ramp_steps=20, relax_steps=30)
-    p = p.replace(sound_speed=p.min_sound_speed())
-    ps = ws.ParticleSet()
-    ps.add(x, type=0)
+    p, ps = _falling_blob(5 * DX, relax_steps=30)
     out = []
     for skin in (0.0, 0.2):
         sim = ws.Simulation(p.replace(neighbour_skin=skin), ps, device=device)
@@ -260,12 +264,7 @@ def test_list_overflow_falls_back_to_the_grid(device, capacity):
     """Particles with more neighbours than list slots scan the grid instead (capacity 0: all of
     them; 112 slots: the dense interior overflows, the surface does not): 50 steps agree with the
     default list to round-off."""
-    x = lattice_ball(4.5 * DX, DX)
-    p = ws.Parameters(dx=DX, h=3 * DX, sound_speed=100.0, types=(water(),), interaction=((5e-7,),),
-                      gravity=(0, 0, -9.81), ramp_steps=20, relax_steps=20)
-    p = p.replace(sound_speed=p.min_sound_speed())
-    ps = ws.ParticleSet()
-    ps.add(x, type=0)
+    p, ps = _falling_blob(4.5 * DX, relax_steps=20)
     out = []
     for cap in (None, capacity):
         sim = ws.Simulation(p.replace(neighbour_capacity=cap), ps, device=device)

@@ -18,6 +18,9 @@ from warpsph.calibration import CalibrationTable, plot_tables
 from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle, first_guess_surface_tension
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from report_gpu import save_figure  # noqa: E402 (a sibling module)
+
 DATA = HERE / "data"
 
 BAR_DTHETA = 5.0  # degrees, theta change between h/dx = 4 and 5 over 30..150 degrees
@@ -63,9 +66,7 @@ def _plots(tables: dict[float, CalibrationTable]) -> list[str]:
     ax.set_ylabel("probe pressure P_mech [Pa]")
     ax.set_title("Laplace test (free droplets, g = 0)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(HERE / "laplace.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, "laplace.png")
     files.append("laplace.png")
 
     # angles: resolution comparison, and cap fit vs 2 atan(H/a)
@@ -83,9 +84,7 @@ def _plots(tables: dict[float, CalibrationTable]) -> list[str]:
     ax.set_ylim(0, 180)
     ax.set_title("Sessile droplets (g = 0), equivalent radius 10 dx")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(HERE / "contact_angle.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, "contact_angle.png")
     files.append("contact_angle.png")
     return files
 
@@ -137,9 +136,7 @@ def _undamped(w):
     ax.set_ylabel("cap-fit contact angle theta [degrees]")
     ax.set_title("Undamped settling, h/dx = 3 (dotted: Young-Dupre)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(HERE / "undamped_traces.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, "undamped_traces.png")
     w("#### Undamped settling (h/dx = 3)")
     w("")
     w("300 damped steps, then physical time with water's viscosity (no damping); theta traced every 500 steps.")

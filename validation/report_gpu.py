@@ -33,6 +33,15 @@ def _plt():
     return plt
 
 
+def save_figure(fig, name, dpi: int = 120) -> None:
+    """Lay out ``fig``, write it to validation/``name`` and close it."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(HERE / name, dpi=dpi)
+    plt.close(fig)
+
+
 def load(tag: str = "") -> dict[float, CalibrationTable]:
     out = {}
     for hdx in (3.0, 4.0, 5.0):
@@ -115,9 +124,7 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
     ax.set_ylabel("probe pressure P_mech [Pa]")
     ax.set_title("Laplace test on the GPU (g = 0, dx = 0.1 mm)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(HERE / "laplace_gpu.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, "laplace_gpu.png")
     w("![Laplace GPU](laplace_gpu.png)")
     w("")
     return summary
@@ -185,9 +192,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
         ax.set_title(f"Sessile droplets, {label} (band: the two starts)", fontsize=9)
         ax.legend(fontsize=7)
     w("")
-    fig.tight_layout()
-    fig.savefig(HERE / "contact_angle_gpu.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, "contact_angle_gpu.png")
     w("![contact angles GPU](contact_angle_gpu.png)")
     w("")
     # traces of the settling (2 atan(H/a)), one panel per run and h/dx
@@ -205,9 +210,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
             ax.set_title(f"{label}, h/dx = {hdx:g}", fontsize=9)
             ax.set_ylim(0, 180)
             ax.legend(fontsize=5, ncol=2)
-        fig.tight_layout()
-        fig.savefig(HERE / "contact_angle_traces_gpu.png", dpi=110)
-        plt.close(fig)
+        save_figure(fig, "contact_angle_traces_gpu.png", dpi=110)
         w("Settling traces (2 atan(H/a) every 3 ms; the window's cap fit is in the table):")
         w("")
         w("![traces](contact_angle_traces_gpu.png)")
@@ -282,9 +285,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     ax.set_ylabel("droplet bulk velocity along the slope U [m/s]")
     ax.set_title("Sliding droplets (one lane each, one run)")
     ax.legend(fontsize=6, ncol=2)
-    fig.tight_layout()
-    fig.savefig(HERE / f"sliding_traces_gpu{tag}.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, f"sliding_traces_gpu{tag}.png")
     dry = [r for r in rows if not r["lane"]["prewetted"]]
     moving = [r for r in dry if r["u_end"] > 1e-3]
     s.runs = len(moving)
@@ -311,9 +312,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     ax.set_xlim(left=0.0)
     ax.set_ylim(bottom=0.0)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(HERE / f"podgorski_gpu{tag}.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, f"podgorski_gpu{tag}.png")
     # critical droplets: per volume, the steepest pinned and the gentlest sliding lane
     for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
         rv = sorted((r for r in dry if r["lane"]["volume_ul"] == vol), key=lambda r: r["lane"]["inclination_deg"])
@@ -533,9 +532,7 @@ def oscillation_section(w, laplace_c4: float) -> str:
     ax.set_ylabel("l = 2 shape measure D [-]")
     ax.set_title("Free droplet after an l = 2 kick (h/dx = 4)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(HERE / "oscillation_gpu.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, "oscillation_gpu.png")
     w("![oscillation](oscillation_gpu.png)")
     w("")
     return "; ".join(status)
@@ -586,9 +583,7 @@ def rough_section(w) -> str:
     ax.set_ylabel("droplet centre-of-mass velocity along the slope [m/s]")
     ax.set_title("Rough vs smooth walls (one lane each, one run)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(HERE / "rough_walls.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, "rough_walls.png")
     w("![rough walls](rough_walls.png)")
     w("")
     return (f"{d['device']}, reduced size ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms), transient only: " + "; ".join(parts)
@@ -636,9 +631,7 @@ def films_section(w) -> str:
     ax.set_ylabel("distance travelled by the droplet body [mm]")
     ax.set_title("Trailing-film lanes")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(HERE / "films.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, "films.png")
     w("![films](films.png)")
     w("")
     moved = max(abs(d["samples"][-1]["lanes"][k].get("travelled", 0.0)) for k in range(len(d["angles_deg"])))

@@ -61,13 +61,11 @@ def lane_state(snap, params, k, wall_z, dom):
     sub = subset_snapshot(snap, sel)
     film = analysis.detect_film(sub, params, wall=wall_z, domain=dom)
     body = film.body
-    x = np.asarray(sub.positions, dtype=np.float64)[body]
-    L = dom.size[0]
-    ang = 2.0 * math.pi * (x[:, 0] - dom.lower[0]) / L
-    com = (math.atan2(np.sin(ang).mean(), np.cos(ang).mean()) % (2.0 * math.pi)) * L / (2.0 * math.pi)
+    com = analysis.centre_of_mass(sub, params, mask=body, domain=dom)[0]  # periodic mean along x
     u = float(np.asarray(sub.velocities)[body, 0].mean()) if body.any() else math.nan
     z = np.asarray(sub.positions, dtype=np.float64)[:, 2] - wall_z
-    return {"below_wall_plane": int((z < 0.0).sum()), "lowest_over_dx": float(z.min() / params.dx),"com_x": float(com), "u_body": u, "body_count": int(body.sum()), "film_count": int(film.film.sum()),
+    return {"below_wall_plane": int((z < 0.0).sum()), "lowest_over_dx": float(z.min() / params.dx),
+            "com_x": float(com), "u_body": u, "body_count": int(body.sum()), "film_count": int(film.film.sum()),
             "film_mass": float(film.mass), "film_thickness": float(film.thickness),
             "film_covered_length": float(film.covered_length), "film_mass_per_length": float(film.mass_per_length)}
 

@@ -93,14 +93,16 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted, viscosi
     return scene, lanes, centres, {"s_ff": s_ff, "s_fs": s_fs, "length": dom.size[0], "lane_width": lane_w}
 
 
-def lane_record(snap, params, k, dx, wall_z, length):
+def lane_record(snap, params, k, dx, wall_z):
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - wall_z
     bulk = z > 1.5 * dx
     v = np.asarray(snap.velocities)[sel]
-    ang = 2.0 * math.pi * x[sel, 0][bulk] / length
-    com = (math.atan2(np.sin(ang).mean(), np.cos(ang).mean()) % (2.0 * math.pi)) * length / (2.0 * math.pi)
+    in_bulk = sel.copy()
+    in_bulk[sel] = bulk
+    # periodic (circular) mean along x
+    com = analysis.centre_of_mass(snap, params, mask=in_bulk)[0] if bulk.any() else math.nan
     return {
         "u_bulk": float(v[bulk, 0].mean()) if bulk.any() else math.nan,
         "u_all": float(v[:, 0].mean()),
@@ -156,7 +158,7 @@ def main(argv=None) -> int:
         sim.run(t_end=min(a.t_end, sim.time + a.sample))
         snap = sim.snapshot()
         rec["samples"].append({"time": snap.time, "step": snap.step,
-                               "lanes": [lane_record(snap, params, k, a.dx, wall_z, extra["length"]) for k in range(len(lanes))]})
+                               "lanes": [lane_record(snap, params, k, a.dx, wall_z) for k in range(len(lanes))]})
         rec["wall_s"] = round(time.time() - t0, 1)
         rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
         path.write_text(json.dumps(rec, indent=1) + "\n")
