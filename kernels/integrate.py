@@ -84,20 +84,36 @@ def kick_drift(
             wp.atomic_min(error_key, 0, ids[i] * 4 + code)
 
 
+@wp.func
+def langevin_kick(v: wp.vec3, friction: float, speed: float, rng: wp.uint32):
+    """Ornstein-Uhlenbeck step v <- (1 - a) v + sqrt(a (2 - a)) u xi (xi ~ N(0, 1) per component):
+    keeps <v_x^2> = u^2 once settled, whatever a. Returns the new v."""
+    state = rng
+    xi = wp.vec3(wp.randn(state), wp.randn(state), wp.randn(state))
+    return v * (1.0 - friction) + (wp.sqrt(friction * (2.0 - friction)) * speed) * xi
+
+
 @wp.kernel
 def kick(
     types: wp.array[wp.int32],
+    ids: wp.array[wp.int32],
     type_is_fluid: wp.array[wp.int32],
     accelerations: wp.array[wp.vec3],
     dt: wp.array[float],
     step: wp.array[wp.int32],
     relax_steps: int,
     relax_damping: float,
+    anneal_steps: int,
+    anneal_speed: float,
+    anneal_seed: int,
     velocities: wp.array[wp.vec3],
 ):
     """v += dt/2 a, closing a step (``step`` already advanced to the new time level).
 
-    During relaxation v is damped by (1 - relax_damping) per step and zeroed by its last step.
+    During relaxation v is damped by (1 - relax_damping) per step and zeroed by its last step; in
+    its last ``anneal_steps`` steps the damping is a Langevin kick instead (:func:`langevin_kick`,
+    a = relax_damping, u = anneal_speed sqrt((relax_steps - k) / anneal_steps), noise seeded by
+    (anneal_seed + k, particle id), so it does not depend on the particle order or the device).
     """
     i = wp.tid()
     if type_is_fluid[types[i]] == 0:
@@ -107,7 +123,12 @@ def kick(
     if k == relax_steps:
         v = wp.vec3(0.0)
     elif k < relax_steps:
-        v = v * (1.0 - relax_damping)
+        left = relax_steps - k
+        if left <= anneal_steps:
+            u = anneal_speed * wp.sqrt(float(left) / float(anneal_steps))
+            v = langevin_kick(v, relax_damping, u, wp.rand_init(anneal_seed + k, ids[i]))
+        else:
+            v = v * (1.0 - relax_damping)
     velocities[i] = v
 
 

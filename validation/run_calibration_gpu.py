@@ -13,6 +13,11 @@ R = 4 h. Static states do not depend on the viscosity, so the runs use 50 times 
 periods instead of hundreds. 300 damped steps, then 30 ms of physical time to settle (traced
 every 3 ms with 2 atan(H/a)), then a 6 ms window with 4 cap-fit samples.
 
+``--anneal-ms T --anneal-mach M`` (both parts) appends a Langevin anneal of T ms to the relaxation
+(``Parameters.anneal_steps``): noise of RMS speed M c per component, its temperature falling
+linearly to 0, which shakes droplets out of the arrangement they froze in (their angle otherwise
+depends on their start); ``--settle-ms`` sets the sessile settling after it.
+
 Each h/dx's table is written to ``calibration_gpu_hdx{H}.json`` under ``--out`` as soon as a part
 finishes (parts merge into the table already there), so a run cut short keeps what it measured.
 """
@@ -41,15 +46,29 @@ WINDOW_TIME = 0.006  # [s]
 TRACE_TIME = 0.003  # [s]
 
 
-def sessile_schedule(h_over_dx: float, viscosity: float = SETTLE_VISCOSITY) -> RelaxationSchedule:
-    """Steps for SETTLE_TIME / WINDOW_TIME at the adaptive dt's sound limit (the binding one)."""
-    fluid = FluidType("water", viscosity=viscosity)
-    p = water_parameters(1e-4, h_over_dx=h_over_dx, gravity=0.0, fluid=fluid)
-    dt = min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety
+def _water(h_over_dx: float, viscosity: float):
+    p = water_parameters(1e-4, h_over_dx=h_over_dx, gravity=0.0, fluid=FluidType("water", viscosity=viscosity))
+    return p, min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety
+
+
+def sessile_schedule(h_over_dx: float, viscosity: float = SETTLE_VISCOSITY, settle_time: float = SETTLE_TIME) -> RelaxationSchedule:
+    """Steps for ``settle_time`` / WINDOW_TIME at the adaptive dt's sound limit (the binding one)."""
+    _, dt = _water(h_over_dx, viscosity)
     trace = round(TRACE_TIME / dt)
     return RelaxationSchedule(relax_steps=300, relax_damping=0.02, ramp_steps=200,
-                              settle_steps=trace * round(SETTLE_TIME / TRACE_TIME),
+                              settle_steps=trace * max(round(settle_time / TRACE_TIME), 1),
                               measure_steps=round(WINDOW_TIME / dt), samples=4, trace_every=trace)
+
+
+def with_anneal(schedule: RelaxationSchedule, h_over_dx: float, viscosity: float, anneal_time: float,
+                mach: float) -> RelaxationSchedule:
+    """``schedule`` with ``anneal_time`` [s] of anneal at RMS speed ``mach`` c appended to its relaxation."""
+    if anneal_time <= 0.0:
+        return schedule
+    p, dt = _water(h_over_dx, viscosity)
+    steps = round(anneal_time / dt)
+    return dataclasses.replace(schedule, relax_steps=schedule.relax_steps + steps, anneal_steps=steps,
+                               anneal_speed=mach * p.sound_speed)
 
 
 LAPLACE_SCHEDULE = RelaxationSchedule(relax_steps=1500, relax_damping=0.02, ramp_steps=200, measure_steps=600, samples=6)
@@ -88,6 +107,9 @@ def main(argv=None) -> int:
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
     ap.add_argument("--wall-repulsion", type=float, default=None,
                     help="Parameters.wall_repulsion k (0: off; default: the scene builders' 0.01)")
+    ap.add_argument("--anneal-ms", type=float, default=0.0, help="Langevin anneal appended to the relaxation [ms]")
+    ap.add_argument("--anneal-mach", type=float, default=0.13, help="RMS noise speed at the anneal's start / c")
+    ap.add_argument("--settle-ms", type=float, default=SETTLE_TIME * 1e3, help="sessile settling after the relaxation [ms]")
     ap.add_argument("--tag", default="", help="suffix of the table file name")
     a = ap.parse_args(argv)
     options = {"clamp_negative_pressure": True} if a.clamp else {}
@@ -101,17 +123,19 @@ def main(argv=None) -> int:
         t0 = time.time()
         traces: list = []
         if a.part == "laplace":
-            sch = LAPLACE_SCHEDULE
+            sch = with_anneal(LAPLACE_SCHEDULE, hdx, 1e-3, a.anneal_ms * 1e-3, a.anneal_mach)
             radii = a.radii if a.radii else LAPLACE_RADII[hdx]
             t = calibrate(h_over_dx=hdx, radii=radii, schedule=sch, device=a.device, progress=print, **options)
         else:
-            sch = sessile_schedule(hdx, a.viscosity)
+            sch = with_anneal(sessile_schedule(hdx, a.viscosity, a.settle_ms * 1e-3), hdx, a.viscosity,
+                              a.anneal_ms * 1e-3, a.anneal_mach)
             fluid = FluidType("water", viscosity=a.viscosity)
             t = calibrate(h_over_dx=hdx, ratios=a.ratios, start_offsets=START_OFFSETS,
                           droplet_radius_over_dx=DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,
                           progress=print, fluid=fluid, traces=traces, **options)
             t.meta["traces"] = [
-                {"step": s, "time_s": tm, "theta_deg": [v[0] for v in vals], "lowest_height_m": [v[3] for v in vals]}
+                {"step": s, "time_s": tm, "theta_deg": [v[0] for v in vals], "lowest_height_m": [v[3] for v in vals],
+                 "detached": [v[4] for v in vals]}
                 for s, tm, vals in traces
             ]
         t.meta["schedule"] = dataclasses.asdict(sch)

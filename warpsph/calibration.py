@@ -75,7 +75,13 @@ class RelaxationSchedule:
 
     Attributes:
         relax_steps: Damped relaxation steps (s and the EOS ramp over the first ``ramp_steps``).
-        relax_damping: Velocity fraction removed per relaxation step.
+        relax_damping: Velocity fraction removed per relaxation step (the friction of the anneal).
+        anneal_steps: The last this many relaxation steps are a Langevin anneal
+            (:attr:`warpsph.Parameters.anneal_steps`): noise of RMS speed ``anneal_speed`` [m/s]
+            per component at its start, its temperature falling linearly to 0. It shakes the
+            droplet out of the arrangement it froze in, which otherwise fixes its contact angle
+            near its start (validation/REPORT.md). 0: none.
+        anneal_speed: [m/s].
         ramp_steps: Steps of the s ramp.
         settle_steps: Undamped (viscous, physical-time) steps between the relaxation and the window.
             Needed for contact angles: under the damping the contact line is overdamped and stays
@@ -89,6 +95,8 @@ class RelaxationSchedule:
     relax_steps: int = 1500
     relax_damping: float = 0.02
     ramp_steps: int = 200
+    anneal_steps: int = 0
+    anneal_speed: float = 0.0
     measure_steps: int = 300
     samples: int = 6
     settle_steps: int = 0
@@ -158,6 +166,8 @@ class AnglePoint:
         dx: Lattice spacing [m].
         lowest_height: Window mean of the lowest fluid particle's height above the wall plane [m]
             (about dx / 2 for a droplet in contact; more means it lifted off).
+        detached: Fluid particles of the droplet with summation density below n0 / 2 at the
+            window's last sample (evaporated by an anneal, or flung out), excluded from no fit.
     """
 
     ratio: float
@@ -169,6 +179,7 @@ class AnglePoint:
     count: int
     dx: float
     lowest_height: float = math.nan
+    detached: int = 0
 
 
 @dataclass
@@ -413,6 +424,8 @@ def measure_laplace_batch(
         relax_steps=schedule.relax_steps,
         ramp_steps=schedule.ramp_steps,
         relax_damping=schedule.relax_damping,
+        anneal_steps=schedule.anneal_steps,
+        anneal_speed=schedule.anneal_speed,
         **overrides,
     )
     b = SceneBuilder(params)
@@ -577,6 +590,8 @@ def measure_contact_angles(
         relax_steps=schedule.relax_steps,
         ramp_steps=schedule.ramp_steps,
         relax_damping=schedule.relax_damping,
+        anneal_steps=schedule.anneal_steps,
+        anneal_speed=schedule.anneal_speed,
         **overrides,
     )
     s = np.array(params.interaction)
@@ -620,20 +635,22 @@ def measure_contact_angles(
                 hr = analysis.contact_angle_height_radius(sub, params, wall=plane).theta
             except ValueError:  # no particle in the contact layer: the droplet lifted off
                 hr = math.nan
-            out.append((hr, math.nan, hr, low))
+            fl = analysis.fluid_mask(sub, params)
+            gone = int(np.sum(np.asarray(sub.number_density)[fl] < 0.5 * params.number_density0))
+            out.append((hr, math.nan, hr, low, gone))
         return out
 
     def measure(snap):
         out = []
-        for k, (hr, _, _, low) in enumerate(quick(snap)):
+        for k, (hr, _, _, low, gone) in enumerate(quick(snap)):
             sub = droplet(snap, k)
             plane = analysis.wall_plane_from_solids(sub, params)
             surf = analysis.free_surface_mask(sub, params, method="centroid")
             cap = analysis.contact_angle_cap_fit(sub, params, wall=plane, surface=surf, radius_offset=offset)
-            out.append((cap.theta, cap.error, hr, low))
+            out.append((cap.theta, cap.error, hr, low, gone))
         return out
 
-    vals = np.array(_window(sim, schedule, measure, traces, settle_measure=quick))  # [sample, droplet, 4]
+    vals = np.array(_window(sim, schedule, measure, traces, settle_measure=quick))  # [sample, droplet, 5]
     points = []
     for k, q in enumerate(ratios):
         v = vals[:, k, :]
@@ -648,6 +665,7 @@ def measure_contact_angles(
             count=counts[k],
             dx=dx,
             lowest_height=float(v[:, 3].mean()),
+            detached=int(v[-1, 4]),
         ))
     return points
 

@@ -222,6 +222,17 @@ class Parameters:
         relax_steps: Steps of relaxation before physical time starts (t stays 0, gravity off,
             velocities damped by ``relax_damping`` per step); the EOS and s ramp run over them.
         relax_damping: Fraction of the velocity removed per relaxation step, in [0, 1).
+        anneal_steps: The last this many relaxation steps anneal instead of damping (0: none): a
+            Langevin (Ornstein-Uhlenbeck) kick per fluid particle and step,
+            v <- (1 - a) v + sqrt(a (2 - a)) u_k xi, a = ``relax_damping``, xi standard normal per
+            component, with u_k = ``anneal_speed`` sqrt((relax_steps - k) / anneal_steps) falling to 0
+            (the kinetic temperature falls linearly), and v = 0 when the relaxation ends. Without
+            thermal motion a relaxed droplet holds its particle arrangement like a solid (its
+            contact angle depends on its start, validation/REPORT.md); the noise shakes it into a
+            lower-energy state, as vibration does to a real droplet. A preparation protocol, not part
+            of the model: physical time starts after it.
+        anneal_speed: u_0, the RMS velocity per component the noise drives at the anneal's start [m/s].
+        anneal_seed: Seed of the noise (the same seed gives the same noise on every device).
         kd_h0_ratio, kd_a, kd_b: Kernel-difference profile phi = h^3 [A W(r, h0) - B W(r, h)] with
             h0 = kd_h0_ratio h; ``kd_a = None`` picks A so that phi(h/3) = 0 as for the cosine.
         viscosity_eps: Guard eps of the Morris term, as a fraction of h/3 inside (r + eps).
@@ -255,6 +266,9 @@ class Parameters:
     ramp_steps: int = 200
     relax_steps: int = 0
     relax_damping: float = 0.05
+    anneal_steps: int = 0
+    anneal_speed: float = 0.0
+    anneal_seed: int = 0
     kd_h0_ratio: float = 0.5
     kd_a: float | None = None
     kd_b: float = 1.0
@@ -303,12 +317,26 @@ class Parameters:
         object.__setattr__(self, "eos", EquationOfState(self.eos))
         object.__setattr__(self, "wall_pressure", WallPressure(self.wall_pressure))
         object.__setattr__(self, "profile", InteractionProfile(self.profile))
-        for name in ("ramp_steps", "relax_steps", "reorder_interval"):
+        for name in ("ramp_steps", "relax_steps", "reorder_interval", "anneal_steps"):
             v = getattr(self, name)
             if int(v) != v or v < 0:
                 raise ValueError(f"{name} = {v!r}; it must be an integer >= 0")
         if not 0.0 <= self.relax_damping < 1.0:
             raise ValueError(f"relax_damping = {self.relax_damping!r}; it must be in [0, 1)")
+        if self.anneal_steps > self.relax_steps:
+            raise ValueError(
+                f"anneal_steps = {self.anneal_steps!r} > relax_steps = {self.relax_steps!r}; the anneal is the "
+                "last part of the relaxation"
+            )
+        if not (math.isfinite(self.anneal_speed) and self.anneal_speed >= 0.0):
+            raise ValueError(f"anneal_speed = {self.anneal_speed!r}; the noise's RMS speed must be a finite number >= 0 m/s")
+        if self.anneal_steps > 0 and (self.anneal_speed == 0.0 or self.relax_damping == 0.0):
+            raise ValueError(
+                f"anneal_steps = {self.anneal_steps!r} with anneal_speed = {self.anneal_speed!r} m/s and relax_damping = "
+                f"{self.relax_damping!r}; an anneal needs both > 0 (noise speed and friction)"
+            )
+        if int(self.anneal_seed) != self.anneal_seed or not 0 <= self.anneal_seed < 2**31:
+            raise ValueError(f"anneal_seed = {self.anneal_seed!r}; it must be an integer in [0, 2^31)")
         if not 0.0 < self.kd_h0_ratio < 1.0:
             raise ValueError(f"kd_h0_ratio = {self.kd_h0_ratio!r}; h0/h must be in (0, 1)")
         if self.neighbour_capacity is not None and (

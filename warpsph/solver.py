@@ -326,8 +326,8 @@ class PairwiseForceSolver:
             K.integrate.kick,
             dim=n,
             inputs=[
-                state.types, self.type_is_fluid, state.accelerations, state.dt, state.step,
-                p.relax_steps, p.relax_damping, state.velocities,
+                state.types, state.ids, self.type_is_fluid, state.accelerations, state.dt, state.step,
+                p.relax_steps, p.relax_damping, p.anneal_steps, p.anneal_speed, p.anneal_seed, state.velocities,
             ],
             device=dev,
         )
