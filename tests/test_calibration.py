@@ -177,3 +177,21 @@ def test_batched_sessile_droplets_each_wet_their_own_tile():
     assert lo.count == hi.count == n
     assert lo.theta > hi.theta + 20.0, (lo.theta, hi.theta)
     assert lo.lowest_height < 2.0 * lo.dx and hi.lowest_height < 2.0 * hi.dx  # both still on their walls
+
+
+@pytest.mark.skipif(not CPU_KERNELS, reason="no CPU kernel compiler on this host")
+def test_annealed_sessile_droplet_reaches_one_angle_from_both_sides():
+    # s_fs/s_ff = 0.7 (Young-Dupre 66.4 deg), R = 6 dx at h = 3 dx, water, g = 0, started at 36 and
+    # 96 deg. Without the anneal the spread start stays spread (R = 8 dx, 12 ms: 36.7 against
+    # 65.8 deg, validation/REPORT.md); after 8 ms of anneal (u0 = 3 m/s) both end within 5 degrees of
+    # each other (measured 70.6 and 70.0 deg) and near Young-Dupre, with no particle evaporated.
+    p = water_parameters(DX, h_over_dx=3.0, gravity=0.0)
+    dt = min(p.dt_limit_sound(), p.dt_limit_viscous())
+    anneal = round(8e-3 / dt)
+    sch = RelaxationSchedule(relax_steps=300 + anneal, relax_damping=0.02, ramp_steps=200, anneal_steps=anneal,
+                             anneal_speed=3.0, settle_steps=round(1e-3 / dt), measure_steps=round(0.5e-3 / dt), samples=2)
+    lo, hi = measure_contact_angles(ratios=[0.7, 0.7], initial_angles=[36.4, 96.4], h_over_dx=3.0, radius_over_dx=6.0,
+                                    schedule=sch, device="cpu")
+    assert abs(hi.theta - lo.theta) < 5.0, (lo.theta, hi.theta)
+    assert lo.theta == pytest.approx(first_guess_contact_angle(0.7), abs=10.0)
+    assert lo.detached == hi.detached == 0

@@ -673,3 +673,42 @@ def seepage_section(w) -> None:
     for r in rows:
         w(r)
     w("")
+
+
+def anneal_section(w) -> None:
+    """The anneal's effect on sessile droplets started from both sides (validation/run_anneal.py)."""
+    runs = []
+    for p in sorted(DATA.glob("anneal*.json")):
+        runs += json.loads(p.read_text())["runs"]
+    if not runs:
+        return
+    w("### Annealed sessile droplets (`validation/run_anneal.py`)")
+    w("")
+    w("Without thermal motion a relaxed droplet keeps the arrangement its particles froze in, and its angle stays")
+    w("near its start (tables above). `Parameters.anneal_steps` ends the relaxation with a Langevin anneal instead:")
+    w("each fluid particle gets v <- (1 - a) v + sqrt(a (2 - a)) u_k xi per step (a = 0.02, xi standard normal),")
+    w("u_k falling from u0 so that the temperature falls linearly to 0 over the anneal, then v = 0 and an undamped")
+    w("settling and window follow (water's viscosity, g = 0). The noise plays the part of the vibration used on real")
+    w("droplets to find the most stable angle; it is a preparation protocol, not part of the model.")
+    w("")
+    w("| device | h/dx | R [dx] | s_fs/s_ff | Young-Dupre [deg] | u0 [m/s] | u0 / c | anneal [ms] | settle + window [ms] | from low start [deg] | from high start [deg] | high - low [deg] | detached | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    from warpsph.scene import water_parameters
+
+    for r in sorted(runs, key=lambda r: (r["h_over_dx"], r["radius_over_dx"], r["angles"][0]["ratio"], r["anneal_speed"],
+                                          r["schedule"]["anneal_steps"])):
+        sch, dt = r["schedule"], r["dt"]
+        c = water_parameters(r["dx"], h_over_dx=r["h_over_dx"], gravity=0.0).sound_speed
+        by: dict[float, list] = {}
+        for a in r["angles"]:
+            by.setdefault(round(a["ratio"], 9), []).append(a)
+        for q, pts in sorted(by.items()):
+            lo, hi = sorted(pts, key=lambda a: a["initial_angle"])[0], sorted(pts, key=lambda a: a["initial_angle"])[-1]
+            det = "-" if "detached" not in lo else f"{lo['detached']} / {hi['detached']}"
+            w(f"| {r['device'].split(' (')[0]} | {r['h_over_dx']:g} | {r['radius_over_dx']:g} | {q:g} | "
+              f"{first_guess_contact_angle(q):.1f} | {r['anneal_speed']:g} | {r['anneal_speed'] / c:.3f} | "
+              f"{sch['anneal_steps'] * dt * 1e3:.1f} | {(sch['settle_steps'] + sch['measure_steps']) * dt * 1e3:.1f} | "
+              f"{lo['theta']:.1f} +- {lo['theta_error']:.1f} (start {lo['initial_angle']:.0f}) | "
+              f"{hi['theta']:.1f} +- {hi['theta_error']:.1f} (start {hi['initial_angle']:.0f}) | {hi['theta'] - lo['theta']:.1f} | "
+              f"{det} | {r['wall_s']:.0f} |")
+    w("")

@@ -110,6 +110,8 @@ def main(argv=None) -> int:
     ap.add_argument("--anneal-ms", type=float, default=0.0, help="Langevin anneal appended to the relaxation [ms]")
     ap.add_argument("--anneal-mach", type=float, default=0.13, help="RMS noise speed at the anneal's start / c")
     ap.add_argument("--settle-ms", type=float, default=SETTLE_TIME * 1e3, help="sessile settling after the relaxation [ms]")
+    ap.add_argument("--droplet-radius-dx", type=float, default=None,
+                    help="sessile equivalent radius / dx (default: R = 4 h at every h/dx)")
     ap.add_argument("--tag", default="", help="suffix of the table file name")
     a = ap.parse_args(argv)
     options = {"clamp_negative_pressure": True} if a.clamp else {}
@@ -131,7 +133,7 @@ def main(argv=None) -> int:
                               a.anneal_ms * 1e-3, a.anneal_mach)
             fluid = FluidType("water", viscosity=a.viscosity)
             t = calibrate(h_over_dx=hdx, ratios=a.ratios, start_offsets=START_OFFSETS,
-                          droplet_radius_over_dx=DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,
+                          droplet_radius_over_dx=a.droplet_radius_dx or DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,
                           progress=print, fluid=fluid, traces=traces, **options)
             t.meta["traces"] = [
                 {"step": s, "time_s": tm, "theta_deg": [v[0] for v in vals], "lowest_height_m": [v[3] for v in vals],
