@@ -345,3 +345,15 @@ def test_anneal_noise_has_the_ornstein_uhlenbeck_variance(device):
     for interval in (0, 1):
         np.testing.assert_allclose(run(k_stop, interval), v, rtol=0, atol=1e-6 * math.sqrt(var))
     assert np.all(run(relax) == 0.0)
+
+
+def test_anneal_parameters_are_checked():
+    base = dict(dx=DX, h=3 * DX, sound_speed=20.0, types=(water(),), interaction=((2e-7,),), relax_steps=100)
+    with pytest.raises(ValueError, match="anneal_steps = 200 > relax_steps = 100"):
+        ws.Parameters(**base, anneal_steps=200, anneal_speed=1.0)
+    with pytest.raises(ValueError, match="anneal_speed = 0.0"):
+        ws.Parameters(**base, anneal_steps=50)
+    with pytest.raises(ValueError, match="relax_damping = 0.0"):
+        ws.Parameters(**base, anneal_steps=50, anneal_speed=1.0, relax_damping=0.0)
+    with pytest.raises(ValueError, match="anneal_speed = nan"):
+        ws.Parameters(**base, anneal_steps=50, anneal_speed=float("nan"))

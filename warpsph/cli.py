@@ -13,6 +13,7 @@ h/dx and ``calibration.png`` (needs matplotlib) into ``--out``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib.util
 import platform
 import sys
@@ -107,6 +108,10 @@ def _calibrate(args: argparse.Namespace) -> int:
         ratios = args.ratios if args.ratios is not None else [0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.95, 1.1]
         hdx = args.h_over_dx if args.h_over_dx is not None else [3.0, 4.0, 5.0]
         drop = args.droplet_radius if args.droplet_radius is not None else 32.0
+    if args.anneal_steps:
+        # appended to the relaxation: its last anneal_steps steps are the anneal
+        schedule = dataclasses.replace(schedule, relax_steps=schedule.relax_steps + args.anneal_steps,
+                                       anneal_steps=args.anneal_steps, anneal_speed=args.anneal_speed)
     offsets = args.start_offsets if args.start_offsets is not None else ([0.0] if args.quick else [-30.0, 30.0])
     extra = {}
     tables = []
@@ -155,6 +160,12 @@ def main(argv: Sequence[str] | None = None) -> int:
              "relaxation alone leaves contact lines where they started",
     )
     cal.add_argument("--relax-damping", type=float, default=0.02, help="velocity fraction removed per relaxation step")
+    cal.add_argument("--anneal-steps", type=int, default=0,
+                     help="Langevin anneal appended to the relaxation [steps] (default 0: none). Without it a relaxed "
+                          "droplet's angle stays near its start; 12 ms of it gave one angle from starts 60 degrees apart "
+                          "(validation/REPORT.md)")
+    cal.add_argument("--anneal-speed", type=float, default=3.0,
+                     help="RMS noise speed per component at the anneal's start [m/s] (default 3, about 0.13 c for water)")
     cal.add_argument("--start-offsets", type=_floats, default=None,
                      help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
     cal.add_argument("--viscosity", type=float, default=None,
