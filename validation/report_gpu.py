@@ -130,14 +130,50 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
     return summary
 
 
+def anneal_of(t: CalibrationTable, hdx: float) -> str:
+    """'T at u' of a sessile table's anneal ('' for none), T in ms from the schedule's steps."""
+    sch = t.meta.get("sessile_schedule", {})
+    if not sch.get("anneal_steps"):
+        return ""
+    from warpsph.params import FluidType
+    from warpsph.scene import water_parameters
+
+    mu = t.meta.get("sessile_fluid", {}).get("viscosity", 1e-3)
+    p = water_parameters(t.meta.get("sessile_dx_m", 1e-4), h_over_dx=hdx, gravity=0.0, fluid=FluidType("water", viscosity=mu))
+    dt = min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety
+    return f"{sch['anneal_steps'] * dt * 1e3:.0f} at {sch['anneal_speed']:.2f}"
+
+
+LIFT_OFF_DX = 0.5  # lowest particle this far above the wall plane [dx]: no contact layer (in contact: 0.19-0.33 dx)
+
+
+def lifted_off(p) -> bool:
+    """A sessile droplet that left the wall (g = 0): its angle is not a contact angle."""
+    return math.isfinite(p.lowest_height) and p.lowest_height > LIFT_OFF_DX * p.dx
+
+
+def run_key(t: CalibrationTable, hdx: float) -> tuple:
+    """(viscosity, h/dx[, what else sets the run apart]) of a sessile table."""
+    mu = t.meta.get("sessile_fluid", {}).get("viscosity", math.nan)
+    parts = []
+    if t.options.get("wall_repulsion"):
+        parts.append(f"wall repulsion k = {t.options['wall_repulsion']:g}")
+    if anneal_of(t, hdx):
+        parts.append(f"annealed {anneal_of(t, hdx).split(' at ')[0]} ms")
+    return (mu, hdx, ", ".join(parts)) if parts else (mu, hdx)
+
+
 @dataclass
 class SessileSummary:
     # (viscosity, h/dx) -> {ratio: (theta from the low start, theta from the high start)}
     pairs: dict[tuple[float, float], dict[float, tuple[float, float]]] = field(default_factory=dict)
+    # same keys -> ratios left out of ``pairs`` because a droplet lifted off the wall
+    lifted: dict[tuple, list[float]] = field(default_factory=dict)
 
-    def convergence(self, viscosity: float) -> tuple[float, float, list[float]] | None:
+    def convergence(self, viscosity: float, label: str | None = None) -> tuple[float, float, list[float]] | None:
         """(max |mean5 - mean4|, max start spread, ratios) over ratios with 30-150 degree means."""
-        a, b = self.pairs.get((viscosity, 4.0)), self.pairs.get((viscosity, 5.0))
+        key = lambda hdx: (viscosity, hdx) if label is None else (viscosity, hdx, label)
+        a, b = self.pairs.get(key(4.0)), self.pairs.get(key(5.0))
         if not a or not b:
             return None
         common = [q for q in sorted(set(a) & set(b)) if 30.0 <= np.mean(a[q]) <= 150.0]
@@ -158,8 +194,11 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
     w("damped steps, 30 ms of physical time to settle, then a 6 ms window with 4 cap-fit samples (g = 0). A static")
     w("angle is established where the two starts end at the same angle.")
     w("")
-    w("| mu [Pa s] | wall repulsion k | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | high - low [deg] | 2 atan(H/a), low / high [deg] | N |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("Annealed runs (anneal column): the relaxation ends with a Langevin anneal of that length (see \"Annealed sessile")
+    w("droplets\" below), then 6 ms of settling and the window.")
+    w("")
+    w("| mu [Pa s] | wall repulsion k | anneal [ms] at u0 [m/s] | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | high - low [deg] | 2 atan(H/a), low / high [deg] | N | detached |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, axes = plt.subplots(1, max(1, len(runs)), figsize=(5.6 * max(1, len(runs)), 4.2), squeeze=False)
     for (label, tables), ax in zip(runs, axes[0]):
         q = np.linspace(0.0, 1.0, 200)
@@ -168,6 +207,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
             if not t.angles:
                 continue
             mu = t.meta.get("sessile_fluid", {}).get("viscosity", math.nan)
+            anneal = anneal_of(t, hdx)
             by = {}
             for a in t.angles:
                 by.setdefault(round(a.ratio, 9), []).append(a)
@@ -175,12 +215,18 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
             for r, pts in sorted(by.items()):
                 pts = sorted(pts, key=lambda p: p.initial_angle)
                 lo, hi = pts[0], pts[-1]
-                pairs[r] = (lo.theta, hi.theta)
-                w(f"| {mu:g} | {t.options.get('wall_repulsion', 0.0):g} | {hdx:g} | {r:g} | {first_guess_contact_angle(r):.1f} | {lo.theta:.1f} (start {lo.initial_angle:.0f}) | "
+                off = [p for p in (lo, hi) if lifted_off(p)]
+                if off:
+                    summary.lifted.setdefault(run_key(t, hdx), []).append(r)
+                else:
+                    pairs[r] = (lo.theta, hi.theta)
+                w(f"| {mu:g} | {t.options.get('wall_repulsion', 0.0):g} | {anneal or '-'} | {hdx:g} | {r:g} | {first_guess_contact_angle(r):.1f} | "
+                  f"{lo.theta:.1f} (start {lo.initial_angle:.0f}) | "
                   f"{hi.theta:.1f} (start {hi.initial_angle:.0f}) | {hi.theta - lo.theta:.1f} | "
-                  f"{lo.theta_height_radius:.1f} / {hi.theta_height_radius:.1f} | {lo.count} |")
-            k_rep = t.options.get("wall_repulsion", 0.0)
-            summary.pairs[(mu, hdx) if not k_rep else (mu, hdx, f"wall repulsion k = {k_rep:g}")] = pairs
+                  f"{lo.theta_height_radius:.1f} / {hi.theta_height_radius:.1f} | {lo.count} | "
+                  f"{lo.detached} / {hi.detached}" + ("; lifted off, lowest particle " + " / ".join(
+                      f"{p.lowest_height / p.dx:.2f} dx" for p in (lo, hi)) if off else "") + " |")
+            summary.pairs[run_key(t, hdx)] = pairs
             rs = sorted(pairs)
             lo_t = np.array([pairs[r][0] for r in rs])
             hi_t = np.array([pairs[r][1] for r in rs])
@@ -646,7 +692,7 @@ def seepage_section(w) -> None:
     """Fluid below the wall surface in the sessile runs: the lowest particle of each droplet at the
     end of its settling (traces' lowest height above the wall plane, in dx)."""
     rows = []
-    for tag in ("", "_water", "_water_wr"):
+    for tag in ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56"):
         for hdx, t in sorted(load(tag).items()):
             tr = t.meta.get("sessile_traces")
             if not tr:
@@ -711,4 +757,24 @@ def anneal_section(w) -> None:
               f"{lo['theta']:.1f} +- {lo['theta_error']:.1f} (start {lo['initial_angle']:.0f}) | "
               f"{hi['theta']:.1f} +- {hi['theta_error']:.1f} (start {hi['initial_angle']:.0f}) | {hi['theta'] - lo['theta']:.1f} | "
               f"{det} | {r['wall_s']:.0f} |")
+    w("")
+    lap = DATA / "laplace_cpu_anneal_hdx3.json"
+    if lap.exists():
+        t = CalibrationTable.load(lap)
+        w("The Laplace test after an anneal (cpu, h/dx = 3, 6 ms at u0 = 0.13 c, then the usual 600-step window): "
+          + "; ".join(f"R = {p.radius_over_h:g} h: P_mech = {p.pressure:.4g} +- {p.pressure_error:.2g} Pa, C = {p.coefficient:.4g}"
+                      for p in t.laplace)
+          + ". Right after the anneal the window mean is not a Laplace pressure (at R = 4 h it is negative, and its"
+          " standard error at 3 h exceeds the mean): with this short window the anneal does not make the Laplace test usable.")
+        w("")
+    w("Findings. The anneal removes most of the start dependence that the plain settling leaves (a spread wetting")
+    w("droplet now retracts, a steep one spreads), and the longer it runs the closer the two starts end: at R = 8 dx")
+    w("(cpu) ratio 0.7 ended 2 deg apart after 3 and 6 ms and 1 deg apart after 12 ms, while the common angle rose")
+    w("towards Young-Dupre (60, 64, 67 deg against 66.4). On the GPU (R = 16 dx) the starts met within 5 deg at ratios")
+    w("0.5-0.95 after 56 ms (not yet after 28 ms), and the mean of the two starts agreed between h/dx = 4 and 5 within")
+    w("4.4 deg for every ratio 0.3-0.95 (table above). It does not reach the whole range: wetting droplets contract")
+    w("under the noise (ratio 0.95, Young-Dupre 26 deg, ends at 51-53 deg), and non-wetting ones (ratio <= 0.2) leave")
+    w("the wall; at ratio 0.3 the two starts stay 8-12 deg apart, the steep start ending lower. What is measured is")
+    w("therefore the angle of a droplet shaken and slowly frozen with this protocol (u0 = 0.13 c, temperature falling")
+    w("linearly over the stated time), recorded with each table's schedule; it is not a zero-temperature equilibrium.")
     w("")
