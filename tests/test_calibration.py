@@ -1,5 +1,6 @@
 """Calibration tables: JSON round trip, inverse maps, and one tiny real Laplace measurement."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -195,3 +196,18 @@ def test_annealed_sessile_droplet_reaches_one_angle_from_both_sides():
     assert abs(hi.theta - lo.theta) < 5.0, (lo.theta, hi.theta)
     assert lo.theta == pytest.approx(first_guess_contact_angle(0.7), abs=10.0)
     assert lo.detached == hi.detached == 0
+
+
+def test_droplets_that_left_the_wall_are_not_in_the_angle_curve():
+    # a droplet whose lowest particle is > dx / 2 above the wall has no contact layer: its
+    # 'angle' (here 175 deg at ratio 0.1) must not enter theta(ratio) or its inverse
+    t = _table()
+    in_contact = [dataclasses.replace(a, lowest_height=0.25 * DX) for a in t.angles]
+    off = dataclasses.replace(in_contact[0], theta=175.0, lowest_height=3.0 * DX)
+    assert off.lifted_off and not in_contact[0].lifted_off
+    t.angles = [off] + in_contact[1:]
+    with pytest.raises(ValueError, match="outside the table's range"):
+        angle_for_ratio(t, 0.1)
+    with pytest.raises(ValueError, match="outside the table's range"):
+        ratio_for_angle(t, 150.0)
+    assert ratio_for_angle(t, first_guess_contact_angle(0.5)) == pytest.approx(0.5, abs=1e-9)

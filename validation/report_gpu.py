@@ -144,14 +144,6 @@ def anneal_of(t: CalibrationTable, hdx: float) -> str:
     return f"{sch['anneal_steps'] * dt * 1e3:.0f} at {sch['anneal_speed']:.2f}"
 
 
-LIFT_OFF_DX = 0.5  # lowest particle this far above the wall plane [dx]: no contact layer (in contact: 0.19-0.33 dx)
-
-
-def lifted_off(p) -> bool:
-    """A sessile droplet that left the wall (g = 0): its angle is not a contact angle."""
-    return math.isfinite(p.lowest_height) and p.lowest_height > LIFT_OFF_DX * p.dx
-
-
 def run_key(t: CalibrationTable, hdx: float) -> tuple:
     """(viscosity, h/dx[, what else sets the run apart]) of a sessile table."""
     mu = t.meta.get("sessile_fluid", {}).get("viscosity", math.nan)
@@ -215,7 +207,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
             for r, pts in sorted(by.items()):
                 pts = sorted(pts, key=lambda p: p.initial_angle)
                 lo, hi = pts[0], pts[-1]
-                off = [p for p in (lo, hi) if lifted_off(p)]
+                off = [p for p in (lo, hi) if p.lifted_off]
                 if off:
                     summary.lifted.setdefault(run_key(t, hdx), []).append(r)
                 else:

@@ -181,6 +181,15 @@ class AnglePoint:
     lowest_height: float = math.nan
     detached: int = 0
 
+    #: lowest particle this far above the wall plane [dx]: no contact layer left (droplets in
+    #: contact measured 0.19-0.33 dx on the GPU; ones that left the wall 0.55-13 dx)
+    LIFT_OFF = 0.5
+
+    @property
+    def lifted_off(self) -> bool:
+        """The droplet left the wall (g = 0): its angle is not a contact angle."""
+        return math.isfinite(self.lowest_height) and self.lowest_height > self.LIFT_OFF * self.dx
+
 
 @dataclass
 class CalibrationTable:
@@ -812,8 +821,8 @@ def s_fs_for_angle(table: CalibrationTable, theta: float, s_ff: float, *, params
 def _angle_curve(table: CalibrationTable) -> tuple[np.ndarray, np.ndarray]:
     if len(table.angles) < 2:
         raise ValueError("the calibration table has fewer than 2 contact-angle points; run warpsph calibrate with --ratios")
-    pts = [(a.ratio, a.theta) for a in table.angles if math.isfinite(a.theta)]
-    # several starts of one ratio: their mean
+    # droplets that left the wall have no contact angle; several starts of one ratio: their mean
+    pts = [(a.ratio, a.theta) for a in table.angles if math.isfinite(a.theta) and not a.lifted_off]
     r = np.unique(np.round([p[0] for p in pts], 12))
     t = np.array([np.mean([th for q, th in pts if abs(q - v) <= 1e-12]) for v in r])
     if len(r) < 2:
