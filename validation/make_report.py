@@ -289,8 +289,10 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("| test | status |")
     w("| --- | --- |")
     w("| 1. static angles vs ratio and resolution | GPU, h/dx = " + (", ".join(f"{h:g}" for h in ang_gpu) or "-") +
-      ", R = 4 h (model.md: >= 8 h), starts from both sides: they meet for non-wetting and neutral ratios at water's "
-      "viscosity and stay apart for wetting ones (a spread droplet does not retract), see below |")
+      ", R = 4 h (model.md: >= 8 h), starts from both sides: after plain settling they meet for non-wetting and neutral "
+      "ratios at water's viscosity and stay apart for wetting ones (a spread droplet does not retract); after a 56 ms "
+      "anneal (R = 16 dx) they meet at ratios 0.5-0.95 and h/dx = 4 and 5 agree within 4.4 deg over 51-133 deg; "
+      "see below |")
     w("| 2. critical droplets on inclines (k) | GPU ensemble: critical inclination bracketed per volume; k not determined |")
     w(f"| 3. sliding droplets, Podgorski collapse | GPU ensembles ({'; '.join(x.label for x in slis)}), 2 volumes x 5 "
       "inclinations, 30 ms each |")
