@@ -110,10 +110,12 @@ def kick(
 ):
     """v += dt/2 a, closing a step (``step`` already advanced to the new time level).
 
-    During relaxation v is damped by (1 - relax_damping) per step and zeroed by its last step; in
-    its last ``anneal_steps`` steps the damping is a Langevin kick instead (:func:`langevin_kick`,
-    a = relax_damping, u = anneal_speed sqrt((relax_steps - k) / anneal_steps), noise seeded by
-    (anneal_seed + k, particle id), so it does not depend on the particle order or the device).
+    During relaxation v is damped by (1 - relax_damping) per step and zeroed by its last step; on
+    the steps k = relax_steps - anneal_steps ... relax_steps - 1 the damping is a Langevin kick
+    instead (:func:`langevin_kick`, a = relax_damping, u = anneal_speed sqrt((relax_steps - k) /
+    anneal_steps)), its noise keyed by (anneal_seed, k, particle id): independent of the particle
+    order, so a restored run continues the same noise (statistically, not bitwise, the same on
+    CPU and CUDA).
     """
     i = wp.tid()
     if type_is_fluid[types[i]] == 0:
@@ -126,7 +128,8 @@ def kick(
         left = relax_steps - k
         if left <= anneal_steps:
             u = anneal_speed * wp.sqrt(float(left) / float(anneal_steps))
-            v = langevin_kick(v, relax_damping, u, wp.rand_init(anneal_seed + k, ids[i]))
+            step_key = wp.randi(wp.rand_init(anneal_seed, k))  # a hash of (seed, step): seeds s and s + 1 differ
+            v = langevin_kick(v, relax_damping, u, wp.rand_init(step_key, ids[i]))
         else:
             v = v * (1.0 - relax_damping)
     velocities[i] = v

@@ -313,37 +313,49 @@ def test_wall_repulsion_keeps_a_wetting_droplet_out_of_the_wall(device):
 
 def test_anneal_noise_has_the_ornstein_uhlenbeck_variance(device):
     """Isolated fluid particles (2 h apart: no pair, pressure or viscous force) under the anneal:
-    each velocity component follows var_k = (1 - a)^2 var_(k-1) + a (2 - a) u_k^2 with
-    u_k = u0 sqrt((relax_steps - k) / anneal_steps); the noise is keyed by particle id (the same
-    velocities whether the solver sorts its particles every step or never) and the relaxation's
-    last step leaves v = 0."""
+    each velocity component follows var_k = (1 - a)^2 var_(k-1) + a (2 - a) u_k^2 on the annealed
+    steps k = relax - anneal ... relax - 1, u_k = u0 sqrt((relax - k) / anneal), independently per
+    component; the noise is keyed by particle id (the same velocities whether the solver sorts
+    its particles every step or never), the seed changes it, and the relaxation's last step
+    leaves v = 0."""
     h = 3 * DX
-    g = np.arange(16) * 2.0 * h
+    g = np.arange(32) * 2.0 * h
     x = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
-    relax, anneal, u0, a = 120, 100, 0.5, 0.05
+    relax, anneal, u0, a = 120, 100, 0.5, 0.2  # a(2 - a) = 0.36 against 2a = 0.4: a wrong factor shows
     p = ws.Parameters(dx=DX, h=h, sound_speed=20.0, types=(water(),), interaction=((2e-7,),), gravity=(0, 0, 0),
                       relax_steps=relax, anneal_steps=anneal, anneal_speed=u0, relax_damping=a, anneal_seed=7)
 
-    def run(steps, reorder_interval=25):
+    def run(steps, **changes):
         ps = ws.ParticleSet()
         ps.add(x, type=0)
-        sim = ws.Simulation(p.replace(reorder_interval=reorder_interval), ps, device=device)
+        sim = ws.Simulation(p.replace(**changes), ps, device=device)
         sim.run(steps=steps)
         return sim.snapshot().velocities
 
+    def expected(k_stop):
+        var = 0.0
+        for k in range(1, k_stop + 1):  # the kick closing step k sees the clock at k
+            left = relax - k
+            var = var * (1 - a) ** 2 + (a * (2 - a) * u0 * u0 * left / anneal if left <= anneal else 0.0)
+        return var
+
+    first = relax - anneal
+    assert np.all(run(first - 1) == 0.0)  # damping only before the anneal
+    # 3 * 32768 samples: relative standard error of a variance sqrt(2 / 98304) = 0.45 %
+    v1 = run(first)
+    assert float(np.mean(v1**2)) == pytest.approx(a * (2 - a) * u0 * u0, rel=0.02)
     k_stop = 60
     v = run(k_stop)
-    var = 0.0
-    for k in range(1, k_stop + 1):  # the kick closing step k sees the clock at k
-        left = relax - k
-        u = u0 * math.sqrt(left / anneal) if left <= anneal else 0.0
-        var = var * (1 - a) ** 2 + (a * (2 - a) * u * u if left <= anneal else 0.0)
-    measured = float(np.mean(v**2))
-    # 3 * 4096 samples: relative standard error of the variance sqrt(2 / 12288) = 1.3 %
-    assert measured == pytest.approx(var, rel=0.05), (measured, var)
+    var = expected(k_stop)
+    for c in range(3):
+        assert float(np.mean(v[:, c] ** 2)) == pytest.approx(var, rel=0.03), (c, var)
+    for c, d in ((0, 1), (0, 2), (1, 2)):
+        assert abs(float(np.mean(v[:, c] * v[:, d]))) < 0.02 * var
     assert abs(float(np.mean(v))) < 4 * math.sqrt(var / v.size)
     for interval in (0, 1):
-        np.testing.assert_allclose(run(k_stop, interval), v, rtol=0, atol=1e-6 * math.sqrt(var))
+        np.testing.assert_allclose(run(k_stop, reorder_interval=interval), v, rtol=0, atol=1e-6 * math.sqrt(var))
+    other = run(k_stop, anneal_seed=8)
+    assert abs(float(np.mean(other[:, 0] * v[:, 0]))) < 0.02 * var  # another seed: uncorrelated noise
     assert np.all(run(relax) == 0.0)
 
 

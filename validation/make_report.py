@@ -215,6 +215,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
       f"scattered by up to 3x at R = 6 h; the l = 2 test shows a solid-like droplet, see there); sessile droplets from both "
       f"sides: {'; '.join(met_starts)}: no theta(ratio) table over the range |")
     mu_w = 0.001
+    conv_numbers = []
 
     def convergence_line(label, key4, key5, note):
         a4, a5 = ses.pairs.get(key4, {}), ses.pairs.get(key5, {})
@@ -235,20 +236,26 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                   f"not met over 30-150 deg; met over {lo:.0f}-{hi:.0f} deg" if ok else "not met")
         lifted = sorted(set(ses.lifted.get(key4, [])) | set(ses.lifted.get(key5, [])))
         lift = (f"; ratio(s) {', '.join(f'{q:g}' for q in lifted)} lifted off the wall (no contact angle)" if lifted else "")
+        met_starts_q = [q for q in common if abs(a4[q][1] - a4[q][0]) < BAR_DTHETA and abs(a5[q][1] - a5[q][0]) < BAR_DTHETA]
+        conv_numbers.append((label, max(diffs.values()), lo, hi, met_starts_q))
         return (f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg ({label}) | {status} | mean of the two starts "
                 f"(low / high start) [deg]: {'; '.join(parts)}; largest difference {max(diffs.values()):.1f} deg{lift}; "
                 f"{note} |")
 
-    an = "wall repulsion k = 0.01, annealed 56 ms"
+    # the longest anneal run at both h/dx = 4 and 5 (keys: (mu, h/dx, "..., annealed T ms"))
+    annealed = sorted({k[2] for k in ses.pairs if len(k) > 2 and "annealed" in k[2] and k[0] == mu_w
+                       and (mu_w, 4.0, k[2]) in ses.pairs and (mu_w, 5.0, k[2]) in ses.pairs},
+                      key=lambda lab: float(lab.split("annealed ")[1].split(" ms")[0]))
     lines = [
         convergence_line("water's viscosity, 30 ms of settling", (mu_w, 4.0), (mu_w, 5.0),
                          "the wetting ratios have no single angle (a spread start stays spread) and h/dx = 5 ran for 0.3 "
                          "and 0.5 only"),
-        convergence_line("water's viscosity, 56 ms anneal", (mu_w, 4.0, an), (mu_w, 5.0, an),
-                         "R = 16 dx at both h/dx; the starts themselves meet within 5 deg at ratios 0.5-0.95 and stay "
-                         "8-12 deg apart at 0.3; no ratio up to 0.95 gave an angle below 50 deg after the anneal, and ratio "
-                         "0.2 (and 0.1 after 28 ms) left the wall, so 30-50 and 135-150 deg are not covered"),
     ]
+    if annealed:
+        an = annealed[-1]
+        lines.append(convergence_line(f"water's viscosity, {an}", (mu_w, 4.0, an), (mu_w, 5.0, an),
+                                      "R = 16 dx at both h/dx; the lowest annealed angle is the most wetting ratio's, the "
+                                      "highest the least wetting ratio still on the wall"))
     lines = [x for x in lines if x]
     for x in lines:
         w(x)
@@ -290,9 +297,10 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("| --- | --- |")
     w("| 1. static angles vs ratio and resolution | GPU, h/dx = " + (", ".join(f"{h:g}" for h in ang_gpu) or "-") +
       ", R = 4 h (model.md: >= 8 h), starts from both sides: after plain settling they meet for non-wetting and neutral "
-      "ratios at water's viscosity and stay apart for wetting ones (a spread droplet does not retract); after a 56 ms "
-      "anneal (R = 16 dx) they meet at ratios 0.5-0.95 and h/dx = 4 and 5 agree within 4.4 deg over 51-133 deg; "
-      "see below |")
+      "ratios at water's viscosity and stay apart for wetting ones (a spread droplet does not retract)"
+      + "".join(f"; {lab}: starts within 5 deg at ratios {', '.join(f'{q:g}' for q in ok_q)} at both h/dx, h/dx = 4 and 5 "
+                f"within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q in conv_numbers if "anneal" in lab)
+      + "; see below |")
     w("| 2. critical droplets on inclines (k) | GPU ensemble: critical inclination bracketed per volume; k not determined |")
     w(f"| 3. sliding droplets, Podgorski collapse | GPU ensembles ({'; '.join(x.label for x in slis)}), 2 volumes x 5 "
       "inclinations, 30 ms each |")

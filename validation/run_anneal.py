@@ -36,6 +36,8 @@ def main(argv=None) -> int:
     ap.add_argument("--ratios", type=float, nargs="+", default=[0.7])
     ap.add_argument("--speeds", type=float, nargs="+", default=[0.0, 1.0], help="anneal_speed [m/s]")
     ap.add_argument("--offsets", type=float, nargs="+", default=[-30.0, 30.0], help="starts about Young-Dupre [deg]")
+    ap.add_argument("--starts", type=float, nargs="+", default=None,
+                    help="absolute start angles [deg], used for every ratio instead of --offsets")
     ap.add_argument("--anneal-ms", type=float, default=3.0)
     ap.add_argument("--settle-ms", type=float, default=2.0)
     ap.add_argument("--window-ms", type=float, default=1.0)
@@ -47,8 +49,12 @@ def main(argv=None) -> int:
     fluid = FluidType("water", viscosity=a.viscosity)
     p = water_parameters(a.dx, h_over_dx=a.h_over_dx, gravity=0.0, fluid=fluid)
     dt = min(p.dt_limit_sound(), p.dt_limit_viscous())
-    ratios = [q for q in a.ratios for _ in a.offsets]
-    starts = [first_guess_contact_angle(q) + o for q in a.ratios for o in a.offsets]
+    if a.starts:
+        ratios = [q for q in a.ratios for _ in a.starts]
+        starts = [t for _ in a.ratios for t in a.starts]
+    else:
+        ratios = [q for q in a.ratios for _ in a.offsets]
+        starts = [first_guess_contact_angle(q) + o for q in a.ratios for o in a.offsets]
     path = Path(__file__).resolve().parent / "data" / f"anneal{a.tag}.json"
     out = json.loads(path.read_text()) if path.exists() else {"runs": []}
     for u in a.speeds:

@@ -165,7 +165,7 @@ class AnglePoint:
         count: Fluid particles.
         dx: Lattice spacing [m].
         lowest_height: Window mean of the lowest fluid particle's height above the wall plane [m]
-            (about dx / 2 for a droplet in contact; more means it lifted off).
+            (0.19-0.33 dx for droplets in contact on the GPU; above ``LIFT_OFF`` dx it left the wall).
         detached: Fluid particles of the droplet with summation density below n0 / 2 at the
             window's last sample (evaporated by an anneal, or flung out), excluded from no fit.
     """
@@ -698,7 +698,9 @@ def calibrate(
     All radii of one s_ff scale run as one batch (:func:`measure_laplace_batch`), all sessile
     droplets as another (:func:`measure_contact_angles`): one droplet per (ratio, start offset),
     started at the first-guess angle plus the offset [degrees] (clipped to 20-160), so
-    ``start_offsets=(-30, 30)`` approaches each static angle from both sides. ``traces``: see
+    ``start_offsets=(-30, 30)`` approaches each static angle from both sides. The schedule's anneal
+    (its last ``anneal_steps`` relaxation steps) applies to the sessile droplets only; the Laplace
+    droplets relax without it. ``traces``: see
     :func:`measure_contact_angles` (one entry per droplet, in that order).
 
     Args:
@@ -726,8 +728,10 @@ def calibrate(
         },
     )
     for sc in s_ff_scales if radii else ():
-        # free droplets need no settling phase (no contact line): relax, then sample
-        lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0)
+        # free droplets need no settling phase (no contact line): relax, then sample; and no anneal
+        # (right after one the probe pressure is no Laplace pressure: validation/REPORT.md)
+        lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0, anneal_steps=0, anneal_speed=0.0,
+                                  relax_steps=schedule.relax_steps - schedule.anneal_steps)
         pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=lap,
                                     device=dev, **overrides)
         table.laplace.extend(pts)
@@ -821,8 +825,10 @@ def s_fs_for_angle(table: CalibrationTable, theta: float, s_ff: float, *, params
 def _angle_curve(table: CalibrationTable) -> tuple[np.ndarray, np.ndarray]:
     if len(table.angles) < 2:
         raise ValueError("the calibration table has fewer than 2 contact-angle points; run warpsph calibrate with --ratios")
-    # droplets that left the wall have no contact angle; several starts of one ratio: their mean
-    pts = [(a.ratio, a.theta) for a in table.angles if math.isfinite(a.theta) and not a.lifted_off]
+    # a ratio where a droplet left the wall has no contact angle (the report drops it too: its other
+    # start alone would bias it); several starts of one ratio: their mean
+    gone = {round(a.ratio, 12) for a in table.angles if a.lifted_off}
+    pts = [(a.ratio, a.theta) for a in table.angles if math.isfinite(a.theta) and round(a.ratio, 12) not in gone]
     r = np.unique(np.round([p[0] for p in pts], 12))
     t = np.array([np.mean([th for q, th in pts if abs(q - v) <= 1e-12]) for v in r])
     if len(r) < 2:

@@ -84,8 +84,9 @@ def _floats(text: str) -> list[float]:
 def _calibrate(args: argparse.Namespace) -> int:
     import warp as wp
 
-    from .calibration import RelaxationSchedule, calibrate, plot_tables
+    from .calibration import REFERENCE_DX, RelaxationSchedule, calibrate, plot_tables
     from .params import FluidType
+    from .scene import water_parameters
 
     _quiet_warp()
     wp.init()
@@ -108,10 +109,6 @@ def _calibrate(args: argparse.Namespace) -> int:
         ratios = args.ratios if args.ratios is not None else [0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.95, 1.1]
         hdx = args.h_over_dx if args.h_over_dx is not None else [3.0, 4.0, 5.0]
         drop = args.droplet_radius if args.droplet_radius is not None else 32.0
-    if args.anneal_steps:
-        # appended to the relaxation: its last anneal_steps steps are the anneal
-        schedule = dataclasses.replace(schedule, relax_steps=schedule.relax_steps + args.anneal_steps,
-                                       anneal_steps=args.anneal_steps, anneal_speed=args.anneal_speed)
     offsets = args.start_offsets if args.start_offsets is not None else ([0.0] if args.quick else [-30.0, 30.0])
     extra = {}
     tables = []
@@ -119,7 +116,15 @@ def _calibrate(args: argparse.Namespace) -> int:
         if args.viscosity is not None:
             extra["fluid"] = FluidType("water", viscosity=args.viscosity)
         for h in hdx:
-            t = calibrate(h_over_dx=h, radii=radii, ratios=ratios, droplet_radius_over_dx=drop, schedule=schedule,
+            sch = schedule
+            if args.anneal_ms > 0.0:
+                # appended to the relaxation (its last steps are the anneal), in physical time at this h/dx's dt
+                p = water_parameters(REFERENCE_DX, h_over_dx=h, gravity=0.0, **extra)
+                steps = round(args.anneal_ms * 1e-3 / (min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety))
+                sch = dataclasses.replace(schedule, relax_steps=schedule.relax_steps + steps, anneal_steps=steps,
+                                          anneal_speed=args.anneal_mach * p.sound_speed)
+                print(f"h/dx = {h:g}: {steps} anneal steps ({args.anneal_ms:g} ms) at u0 = {sch.anneal_speed:.3g} m/s")
+            t = calibrate(h_over_dx=h, radii=radii, ratios=ratios, droplet_radius_over_dx=drop, schedule=sch,
                           start_offsets=offsets, device=args.device, progress=print, **extra)
             path = t.save(out / f"calibration_hdx{h:g}.json")
             print(f"wrote {path}  (C = {t.sigma_coefficient:.4g} +- {t.sigma_coefficient_scatter:.2g})")
@@ -160,12 +165,13 @@ def main(argv: Sequence[str] | None = None) -> int:
              "relaxation alone leaves contact lines where they started",
     )
     cal.add_argument("--relax-damping", type=float, default=0.02, help="velocity fraction removed per relaxation step")
-    cal.add_argument("--anneal-steps", type=int, default=0,
-                     help="Langevin anneal appended to the relaxation [steps] (default 0: none). Without it a relaxed "
-                          "droplet's angle stays near its start; 12 ms of it gave one angle from starts 60 degrees apart "
-                          "(validation/REPORT.md)")
-    cal.add_argument("--anneal-speed", type=float, default=3.0,
-                     help="RMS noise speed per component at the anneal's start [m/s] (default 3, about 0.13 c for water)")
+    cal.add_argument("--anneal-ms", type=float, default=0.0,
+                     help="Langevin anneal appended to the sessile droplets' relaxation [ms] (default 0: none). Without "
+                          "it a relaxed droplet's angle stays near its start; on a GPU, 56 ms of it brought starts 60 "
+                          "degrees apart within 5 degrees for R = 16 dx (28 ms did not; validation/REPORT.md)")
+    cal.add_argument("--anneal-mach", type=float, default=0.13,
+                     help="RMS noise speed per component at the anneal's start, as a fraction of the sound speed c "
+                          "(default 0.13)")
     cal.add_argument("--start-offsets", type=_floats, default=None,
                      help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
     cal.add_argument("--viscosity", type=float, default=None,
@@ -173,6 +179,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                           "depend on it, a larger one damps the ringing of the contact angle sooner")
     cal.add_argument("--quick", action="store_true", help="CPU-sized: small droplets, short relaxation (minutes)")
     args = parser.parse_args(argv)
+    if args.command == "calibrate":
+        import math
+
+        if not (math.isfinite(args.anneal_ms) and args.anneal_ms >= 0.0):
+            parser.error(f"--anneal-ms {args.anneal_ms!r}: the anneal's length must be a finite number >= 0 ms")
+        if not (math.isfinite(args.anneal_mach) and args.anneal_mach > 0.0):
+            parser.error(f"--anneal-mach {args.anneal_mach!r}: the noise speed / c must be a finite number > 0")
     if args.command == "info":
         return _info()
     if args.command == "calibrate":

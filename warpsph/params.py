@@ -222,7 +222,8 @@ class Parameters:
         relax_steps: Steps of relaxation before physical time starts (t stays 0, gravity off,
             velocities damped by ``relax_damping`` per step); the EOS and s ramp run over them.
         relax_damping: Fraction of the velocity removed per relaxation step, in [0, 1).
-        anneal_steps: The last this many relaxation steps anneal instead of damping (0: none): a
+        anneal_steps: Relaxation steps k = relax_steps - anneal_steps ... relax_steps - 1 anneal
+            instead of damping (0: none): a
             Langevin (Ornstein-Uhlenbeck) kick per fluid particle and step,
             v <- (1 - a) v + sqrt(a (2 - a)) u_k xi, a = ``relax_damping``, xi standard normal per
             component, with u_k = ``anneal_speed`` sqrt((relax_steps - k) / anneal_steps) falling to 0
@@ -232,7 +233,8 @@ class Parameters:
             lower-energy state, as vibration does to a real droplet. A preparation protocol, not part
             of the model: physical time starts after it.
         anneal_speed: u_0, the RMS velocity per component the noise drives at the anneal's start [m/s].
-        anneal_seed: Seed of the noise (the same seed gives the same noise on every device).
+        anneal_seed: Seed of the noise (the same seed gives the same noise on one device; CPU and CUDA
+            draw statistically equivalent noise, not bitwise the same).
         kd_h0_ratio, kd_a, kd_b: Kernel-difference profile phi = h^3 [A W(r, h0) - B W(r, h)] with
             h0 = kd_h0_ratio h; ``kd_a = None`` picks A so that phi(h/3) = 0 as for the cosine.
         viscosity_eps: Guard eps of the Morris term, as a fraction of h/3 inside (r + eps).
