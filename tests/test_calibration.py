@@ -211,3 +211,21 @@ def test_droplets_that_left_the_wall_are_not_in_the_angle_curve():
     with pytest.raises(ValueError, match="outside the table's range"):
         ratio_for_angle(t, 150.0)
     assert ratio_for_angle(t, first_guess_contact_angle(0.5)) == pytest.approx(0.5, abs=1e-9)
+
+
+def test_calibrate_anneals_the_laplace_droplets_only_when_asked(monkeypatch):
+    import warpsph.calibration as cal
+
+    seen = []
+
+    def fake_batch(*, schedule, **kw):
+        seen.append(schedule)
+        return []
+
+    monkeypatch.setattr(cal, "measure_laplace_batch", fake_batch)
+    sch = RelaxationSchedule(relax_steps=1300, anneal_steps=1000, anneal_speed=2.0)
+    for flag in (False, True):
+        cal.calibrate(h_over_dx=3.0, radii=[3.0], schedule=sch, device="cpu", anneal_laplace=flag)
+    plain, annealed = seen
+    assert (plain.relax_steps, plain.anneal_steps, plain.anneal_speed) == (300, 0, 0.0)
+    assert (annealed.relax_steps, annealed.anneal_steps, annealed.anneal_speed) == (1300, 1000, 2.0)

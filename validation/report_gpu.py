@@ -750,14 +750,22 @@ def anneal_section(w) -> None:
               f"{hi['theta']:.1f} +- {hi['theta_error']:.1f} (start {hi['initial_angle']:.0f}) | {hi['theta'] - lo['theta']:.1f} | "
               f"{det} | {r['wall_s']:.0f} |")
     w("")
-    lap = DATA / "laplace_cpu_anneal_hdx3.json"
-    if lap.exists():
-        t = CalibrationTable.load(lap)
-        w("The Laplace test after an anneal (cpu, h/dx = 3, 6 ms at u0 = 0.13 c, then the usual 600-step window): "
-          + "; ".join(f"R = {p.radius_over_h:g} h: P_mech = {p.pressure:.4g} +- {p.pressure_error:.2g} Pa, C = {p.coefficient:.4g}"
-                      for p in t.laplace)
-          + ". Right after the anneal the window mean is not a Laplace pressure (at R = 4 h it is negative, and its"
-          " standard error at 3 h exceeds the mean): with this short window the anneal does not make the Laplace test usable.")
+    laps = sorted(DATA.glob("laplace_cpu_*anneal*_hdx3.json"))
+    if laps:
+        w("The Laplace test with and without an anneal (cpu, h/dx = 3, free droplets of R = 3 and 4 h in one batch, 1500")
+        w("damped steps, then the anneal if any, then the window; 2 sigma / R ~ 160 and 120 Pa at sigma ~ 0.07 N/m):")
+        w("")
+        w("| anneal [ms] at u0 [m/s] | window [steps] | R/h | P_mech [Pa] | C |")
+        w("| --- | --- | --- | --- | --- |")
+        for path in laps:
+            t = CalibrationTable.load(path)
+            sch = t.meta.get("laplace_schedule", {})
+            p0 = water_parameters(1e-4, h_over_dx=3.0, gravity=0.0)
+            ms = sch.get("anneal_steps", 0) * min(p0.dt_limit_sound(), p0.dt_limit_viscous()) * 1e3
+            an = f"{ms:.0f} at {sch.get('anneal_speed', 0.0):.2f}" if sch.get("anneal_steps") else "-"
+            for p in t.laplace:
+                w(f"| {an} | {sch.get('measure_steps', '?')} | {p.radius_over_h:g} | {p.pressure:.4g} +- {p.pressure_error:.2g} | "
+                  f"{p.coefficient:.4g} |")
         w("")
     w("Findings. The anneal removes most of the start dependence that the plain settling leaves (on the GPU a spread")
     w("wetting droplet now retracts and a steep one spreads; on the CPU at R = 8 dx a ratio-0.9 droplet started at 7 deg")

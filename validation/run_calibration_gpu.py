@@ -110,6 +110,8 @@ def main(argv=None) -> int:
     ap.add_argument("--anneal-ms", type=float, default=0.0, help="Langevin anneal appended to the relaxation [ms]")
     ap.add_argument("--anneal-mach", type=float, default=0.13, help="RMS noise speed at the anneal's start / c")
     ap.add_argument("--settle-ms", type=float, default=SETTLE_TIME * 1e3, help="sessile settling after the relaxation [ms]")
+    ap.add_argument("--laplace-window-steps", type=int, default=LAPLACE_SCHEDULE.measure_steps,
+                    help="steps of the Laplace window after the relaxation (6 samples)")
     ap.add_argument("--droplet-radius-dx", type=float, default=None,
                     help="sessile equivalent radius / dx (default: R = 4 h at every h/dx)")
     ap.add_argument("--tag", default="", help="suffix of the table file name")
@@ -125,9 +127,11 @@ def main(argv=None) -> int:
         t0 = time.time()
         traces: list = []
         if a.part == "laplace":
-            sch = with_anneal(LAPLACE_SCHEDULE, hdx, 1e-3, a.anneal_ms * 1e-3, a.anneal_mach)
+            sch = with_anneal(dataclasses.replace(LAPLACE_SCHEDULE, measure_steps=a.laplace_window_steps), hdx, 1e-3,
+                              a.anneal_ms * 1e-3, a.anneal_mach)
             radii = a.radii if a.radii else LAPLACE_RADII[hdx]
-            t = calibrate(h_over_dx=hdx, radii=radii, schedule=sch, device=a.device, progress=print, **options)
+            t = calibrate(h_over_dx=hdx, radii=radii, schedule=sch, device=a.device, progress=print,
+                          anneal_laplace=a.anneal_ms > 0.0, **options)
         else:
             sch = with_anneal(sessile_schedule(hdx, a.viscosity, a.settle_ms * 1e-3), hdx, a.viscosity,
                               a.anneal_ms * 1e-3, a.anneal_mach)

@@ -691,6 +691,7 @@ def calibrate(
     device=None,
     progress: Callable[[str], None] | None = None,
     traces: list | None = None,
+    anneal_laplace: bool = False,
     **overrides,
 ) -> CalibrationTable:
     """Laplace points for every (radius / h, s_ff scale) and angle points for every ratio.
@@ -699,8 +700,8 @@ def calibrate(
     droplets as another (:func:`measure_contact_angles`): one droplet per (ratio, start offset),
     started at the first-guess angle plus the offset [degrees] (clipped to 20-160), so
     ``start_offsets=(-30, 30)`` approaches each static angle from both sides. The schedule's anneal
-    (its last ``anneal_steps`` relaxation steps) applies to the sessile droplets only; the Laplace
-    droplets relax without it. ``traces``: see
+    (its last ``anneal_steps`` relaxation steps) applies to the sessile droplets, and to the Laplace
+    droplets only with ``anneal_laplace``. ``traces``: see
     :func:`measure_contact_angles` (one entry per droplet, in that order).
 
     Args:
@@ -729,9 +730,11 @@ def calibrate(
     )
     for sc in s_ff_scales if radii else ():
         # free droplets need no settling phase (no contact line): relax, then sample; and no anneal
-        # (right after one the probe pressure is no Laplace pressure: validation/REPORT.md)
-        lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0, anneal_steps=0, anneal_speed=0.0,
-                                  relax_steps=schedule.relax_steps - schedule.anneal_steps)
+        # unless asked (after a short one the probe pressure was no Laplace pressure: validation/REPORT.md)
+        lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0)
+        if not anneal_laplace:
+            lap = dataclasses.replace(lap, anneal_steps=0, anneal_speed=0.0,
+                                      relax_steps=schedule.relax_steps - schedule.anneal_steps)
         pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=lap,
                                     device=dev, **overrides)
         table.laplace.extend(pts)
