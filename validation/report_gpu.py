@@ -768,7 +768,7 @@ def anneal_section(w) -> None:
                   f"{p.coefficient:.4g} |")
         w("")
         w("Without the anneal the window means are precise (+-2 Pa) but fall by 10 % from R = 3 h to 4 h instead of 25 %;")
-        w("after it they are nearer 2 sigma / R but scatter by 50-250 Pa, so neither gives a sigma (not met, as on the GPU).")
+        w("after it they are nearer 2 sigma / R but their standard errors are 35-250 Pa, so neither gives a sigma (not met, as on the GPU).")
         w("")
     w("Findings. The anneal removes most of the start dependence that the plain settling leaves (on the GPU a spread")
     w("wetting droplet now retracts and a steep one spreads; on the CPU at R = 8 dx a ratio-0.9 droplet started at 7 deg")
