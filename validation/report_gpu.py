@@ -140,7 +140,7 @@ def anneal_of(t: CalibrationTable, hdx: float) -> str:
 
     mu = t.meta.get("sessile_fluid", {}).get("viscosity", 1e-3)
     p = water_parameters(t.meta.get("sessile_dx_m", 1e-4), h_over_dx=hdx, gravity=0.0, fluid=FluidType("water", viscosity=mu))
-    dt = min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety
+    dt = p.nominal_dt()
     return f"{sch['anneal_steps'] * dt * 1e3:.0f} at {sch['anneal_speed']:.2f}"
 
 
@@ -576,13 +576,20 @@ def oscillation_section(w, laplace_c4: float) -> str:
     return "; ".join(status)
 
 
+def lane_data(name: str) -> dict | None:
+    """validation/data/{name}_cuda.json (full size) if there, else {name}_cpu.json, else None."""
+    for p in (DATA / f"{name}_cuda.json", DATA / f"{name}_cpu.json"):
+        if p.exists():
+            return json.loads(p.read_text())
+    return None
+
+
 def rough_section(w) -> str:
     """Test 6 (rough vs smooth walls) from rough_cpu.json / rough_cuda.json; returns a status line."""
-    files = [p for p in (DATA / "rough_cuda.json", DATA / "rough_cpu.json") if p.exists()]
-    if not files:
+    d = lane_data("rough")
+    if d is None:
         return "not run"
     plt = _plt()
-    d = json.loads(files[0].read_text())
     if "final" not in d:
         return "run incomplete"
     t = np.array([e["time"] for e in d["samples"]])
@@ -599,7 +606,6 @@ def rough_section(w) -> str:
     parts = []
     for k, r in enumerate(d["rms_dx"]):
         u = np.array([e["lanes"][k]["u"] for e in d["samples"]])
-        x = np.array([e["lanes"][k]["com_x"] for e in d["samples"]])
         pl = analysis.terminal_velocity(t, u)
         if u_s is None:
             u_s = pl.value
@@ -608,7 +614,6 @@ def rough_section(w) -> str:
         w(f"| {r:g} | {r * d['dx'] * 1e6:.0f} | {pl.value:.4g} | {pl.asymptote:.4g} | {dist * 1e3:.2f} | {pl.value / u_s:.3f} | {th:.1f} |")
         parts.append(f"RMS {r:g} dx: U/U_smooth = {pl.value / u_s:.2f}")
         ax.plot(t * 1e3, u, label=f"RMS {r:g} dx")
-        del x
     w("")
     w("At this size and run length the rough lanes are transient-dominated and say nothing yet about sliding")
     w("on rough walls: every rough-lane droplet accelerated *up* the slope (toward -x, faster for larger RMS)")
@@ -630,11 +635,10 @@ def rough_section(w) -> str:
 
 def films_section(w) -> str:
     """Test 4 (trailing films) from films_cuda.json / films_cpu.json; returns a status line."""
-    files = [p for p in (DATA / "films_cuda.json", DATA / "films_cpu.json") if p.exists()]
-    if not files:
+    d = lane_data("films")
+    if d is None:
         return "not run"
     plt = _plt()
-    d = json.loads(files[0].read_text())
     t = np.array([e["time"] for e in d["samples"]])
     dx = d["dx"]
     w(f"### Trailing films (test 4; {d['device']}, reduced size)")
@@ -761,7 +765,7 @@ def anneal_section(w) -> None:
             t = CalibrationTable.load(path)
             sch = t.meta.get("laplace_schedule", {})
             p0 = water_parameters(1e-4, h_over_dx=3.0, gravity=0.0)
-            ms = sch.get("anneal_steps", 0) * min(p0.dt_limit_sound(), p0.dt_limit_viscous()) * 1e3
+            ms = sch.get("anneal_steps", 0) * p0.nominal_dt() * 1e3
             an = f"{ms:.0f} at {sch.get('anneal_speed', 0.0):.2f}" if sch.get("anneal_steps") else "-"
             for p in t.laplace:
                 w(f"| {an} | {sch.get('measure_steps', '?')} | {p.radius_over_h:g} | {p.pressure:.4g} +- {p.pressure_error:.2g} | "

@@ -48,7 +48,7 @@ def main(argv=None) -> int:
     wp.init()
     fluid = FluidType("water", viscosity=a.viscosity)
     p = water_parameters(a.dx, h_over_dx=a.h_over_dx, gravity=0.0, fluid=fluid)
-    dt = min(p.dt_limit_sound(), p.dt_limit_viscous())
+    dt = p.nominal_dt()
     if a.starts:
         ratios = [q for q in a.ratios for _ in a.starts]
         starts = [t for _ in a.ratios for t in a.starts]

@@ -47,28 +47,17 @@ TRACE_TIME = 0.003  # [s]
 
 
 def _water(h_over_dx: float, viscosity: float):
-    p = water_parameters(1e-4, h_over_dx=h_over_dx, gravity=0.0, fluid=FluidType("water", viscosity=viscosity))
-    return p, min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety
+    return water_parameters(1e-4, h_over_dx=h_over_dx, gravity=0.0, fluid=FluidType("water", viscosity=viscosity))
 
 
 def sessile_schedule(h_over_dx: float, viscosity: float = SETTLE_VISCOSITY, settle_time: float = SETTLE_TIME) -> RelaxationSchedule:
     """Steps for ``settle_time`` / WINDOW_TIME at the adaptive dt's sound limit (the binding one)."""
-    _, dt = _water(h_over_dx, viscosity)
+    dt = _water(h_over_dx, viscosity).nominal_dt()
     trace = round(TRACE_TIME / dt)
     return RelaxationSchedule(relax_steps=300, relax_damping=0.02, ramp_steps=200,
                               settle_steps=trace * max(round(settle_time / TRACE_TIME), 1),
                               measure_steps=round(WINDOW_TIME / dt), samples=4, trace_every=trace)
 
-
-def with_anneal(schedule: RelaxationSchedule, h_over_dx: float, viscosity: float, anneal_time: float,
-                mach: float) -> RelaxationSchedule:
-    """``schedule`` with ``anneal_time`` [s] of anneal at RMS speed ``mach`` c appended to its relaxation."""
-    if anneal_time <= 0.0:
-        return schedule
-    p, dt = _water(h_over_dx, viscosity)
-    steps = round(anneal_time / dt)
-    return dataclasses.replace(schedule, relax_steps=schedule.relax_steps + steps, anneal_steps=steps,
-                               anneal_speed=mach * p.sound_speed)
 
 
 LAPLACE_SCHEDULE = RelaxationSchedule(relax_steps=1500, relax_damping=0.02, ramp_steps=200, measure_steps=600, samples=6)
@@ -127,14 +116,14 @@ def main(argv=None) -> int:
         t0 = time.time()
         traces: list = []
         if a.part == "laplace":
-            sch = with_anneal(dataclasses.replace(LAPLACE_SCHEDULE, measure_steps=a.laplace_window_steps), hdx, 1e-3,
-                              a.anneal_ms * 1e-3, a.anneal_mach)
+            sch = dataclasses.replace(LAPLACE_SCHEDULE, measure_steps=a.laplace_window_steps).with_anneal(
+                _water(hdx, 1e-3), a.anneal_ms * 1e-3, a.anneal_mach)
             radii = a.radii if a.radii else LAPLACE_RADII[hdx]
             t = calibrate(h_over_dx=hdx, radii=radii, schedule=sch, device=a.device, progress=print,
                           anneal_laplace=a.anneal_ms > 0.0, **options)
         else:
-            sch = with_anneal(sessile_schedule(hdx, a.viscosity, a.settle_ms * 1e-3), hdx, a.viscosity,
-                              a.anneal_ms * 1e-3, a.anneal_mach)
+            sch = sessile_schedule(hdx, a.viscosity, a.settle_ms * 1e-3).with_anneal(
+                _water(hdx, a.viscosity), a.anneal_ms * 1e-3, a.anneal_mach)
             fluid = FluidType("water", viscosity=a.viscosity)
             t = calibrate(h_over_dx=hdx, ratios=a.ratios, start_offsets=START_OFFSETS,
                           droplet_radius_over_dx=a.droplet_radius_dx or DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,

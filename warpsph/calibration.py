@@ -102,6 +102,15 @@ class RelaxationSchedule:
     settle_steps: int = 0
     trace_every: int = 0
 
+    def with_anneal(self, params: Parameters, duration: float, mach: float) -> "RelaxationSchedule":
+        """This schedule with ``duration`` [s] of anneal appended to its relaxation: steps at
+        ``params.nominal_dt()``, noise u0 = ``mach`` c (``params.sound_speed``). ``duration`` 0: unchanged."""
+        if duration <= 0.0:
+            return self
+        steps = round(duration / params.nominal_dt())
+        return dataclasses.replace(self, relax_steps=self.relax_steps + steps, anneal_steps=steps,
+                                   anneal_speed=mach * params.sound_speed)
+
     def __post_init__(self):
         if self.samples < 1 or self.measure_steps < self.samples:
             raise ValueError(

@@ -13,7 +13,6 @@ h/dx and ``calibration.png`` (needs matplotlib) into ``--out``.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import importlib.util
 import platform
 import sys
@@ -116,14 +115,11 @@ def _calibrate(args: argparse.Namespace) -> int:
         if args.viscosity is not None:
             extra["fluid"] = FluidType("water", viscosity=args.viscosity)
         for h in hdx:
-            sch = schedule
-            if args.anneal_ms > 0.0:
-                # appended to the relaxation (its last steps are the anneal), in physical time at this h/dx's dt
-                p = water_parameters(REFERENCE_DX, h_over_dx=h, gravity=0.0, **extra)
-                steps = round(args.anneal_ms * 1e-3 / (min(p.dt_limit_sound(), p.dt_limit_viscous()) * p.dt_safety))
-                sch = dataclasses.replace(schedule, relax_steps=schedule.relax_steps + steps, anneal_steps=steps,
-                                          anneal_speed=args.anneal_mach * p.sound_speed)
-                print(f"h/dx = {h:g}: {steps} anneal steps ({args.anneal_ms:g} ms) at u0 = {sch.anneal_speed:.3g} m/s")
+            # the same physical anneal at every h/dx (its dt and c differ)
+            p = water_parameters(REFERENCE_DX, h_over_dx=h, gravity=0.0, **extra)
+            sch = schedule.with_anneal(p, args.anneal_ms * 1e-3, args.anneal_mach)
+            if sch.anneal_steps:
+                print(f"h/dx = {h:g}: {sch.anneal_steps} anneal steps ({args.anneal_ms:g} ms) at u0 = {sch.anneal_speed:.3g} m/s")
             t = calibrate(h_over_dx=h, radii=radii, ratios=ratios, droplet_radius_over_dx=drop, schedule=sch,
                           start_offsets=offsets, device=args.device, progress=print, **extra)
             path = t.save(out / f"calibration_hdx{h:g}.json")

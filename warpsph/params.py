@@ -439,6 +439,13 @@ class Parameters:
                 "(model.md sec. 3 keeps the Mach number under 0.1)"
             )
 
+    def nominal_dt(self) -> float:
+        """The fixed dt, or the adaptive one where the acceleration limit does not bind:
+        dt_safety min(0.25 h_s / c, 0.125 h_s^2 rho0 / mu) [s]; turns physical times into step counts."""
+        if self.dt is not None:
+            return float(self.dt)
+        return self.dt_safety * min(self.dt_limit_sound(), self.dt_limit_viscous())
+
     def dt_limit_sound(self) -> float:
         """0.25 h_s / c [s]."""
         return 0.25 * self.h_s / self.sound_speed

@@ -139,9 +139,8 @@ class PairwiseForceSolver:
         self.sources: list[dict] = []
 
         self.adaptive = p.dt is None
-        self.dt_static = (
-            min(p.dt_limit_sound(), p.dt_limit_viscous()) if self.adaptive else float(p.dt)
-        )
+        # the step-independent limits (dt_safety is applied per step) or the fixed dt
+        self.dt_static = min(p.dt_limit_sound(), p.dt_limit_viscous()) if self.adaptive else float(p.dt)
 
         n = self.particle_count
         self.grid = wp.HashGrid(*dims, device=dev)
