@@ -103,6 +103,9 @@ def main(argv=None) -> int:
                     help="steps of the Laplace window after the relaxation (6 samples)")
     ap.add_argument("--droplet-radius-dx", type=float, default=None,
                     help="sessile equivalent radius / dx (default: R = 4 h at every h/dx)")
+    ap.add_argument("--start-offsets", type=float, nargs=2, default=list(START_OFFSETS), metavar=("LOW", "HIGH"),
+                    help="sessile starts: first-guess angle + these [deg], clipped to 20-160 (ratios >= 1 have a "
+                         "first guess of 0, so -30 30 starts both at 20-30 deg; give e.g. -30 60)")
     ap.add_argument("--tag", default="", help="suffix of the table file name")
     a = ap.parse_args(argv)
     options = {"clamp_negative_pressure": True} if a.clamp else {}
@@ -125,7 +128,7 @@ def main(argv=None) -> int:
             sch = sessile_schedule(hdx, a.viscosity, a.settle_ms * 1e-3).with_anneal(
                 _water(hdx, a.viscosity), a.anneal_ms * 1e-3, a.anneal_mach)
             fluid = FluidType("water", viscosity=a.viscosity)
-            t = calibrate(h_over_dx=hdx, ratios=a.ratios, start_offsets=START_OFFSETS,
+            t = calibrate(h_over_dx=hdx, ratios=a.ratios, start_offsets=tuple(a.start_offsets),
                           droplet_radius_over_dx=a.droplet_radius_dx or DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,
                           progress=print, fluid=fluid, traces=traces, **options)
             t.meta["traces"] = [
