@@ -106,13 +106,14 @@ def kick(
     anneal_steps: int,
     anneal_speed: float,
     anneal_seed: int,
+    quench_steps: int,
     velocities: wp.array[wp.vec3],
 ):
     """v += dt/2 a, closing a step (``step`` already advanced to the new time level).
 
     During relaxation v is damped by (1 - relax_damping) per step and zeroed by its last step; on
-    the steps k = relax_steps - anneal_steps ... relax_steps - 1 the damping is a Langevin kick
-    instead (:func:`langevin_kick`, a = relax_damping, u = anneal_speed sqrt((relax_steps - k) /
+    the steps k = K - anneal_steps ... K - 1, K = relax_steps - quench_steps, the damping is a
+    Langevin kick instead (:func:`langevin_kick`, a = relax_damping, u = anneal_speed sqrt((K - k) /
     anneal_steps)), its noise keyed by (anneal_seed, k, particle id): independent of the particle
     order, so a restored run continues the same noise (statistically, not bitwise, the same on
     CPU and CUDA).
@@ -125,8 +126,8 @@ def kick(
     if k == relax_steps:
         v = wp.vec3(0.0)
     elif k < relax_steps:
-        left = relax_steps - k
-        if left <= anneal_steps:
+        left = relax_steps - quench_steps - k
+        if left > 0 and left <= anneal_steps:
             u = anneal_speed * wp.sqrt(float(left) / float(anneal_steps))
             step_key = wp.randi(wp.rand_init(anneal_seed, k))  # a hash of (seed, step): seeds s and s + 1 differ
             v = langevin_kick(v, relax_damping, u, wp.rand_init(step_key, ids[i]))

@@ -223,9 +223,19 @@ def test_calibrate_anneals_the_laplace_droplets_only_when_asked(monkeypatch):
         return []
 
     monkeypatch.setattr(cal, "measure_laplace_batch", fake_batch)
-    sch = RelaxationSchedule(relax_steps=1300, anneal_steps=1000, anneal_speed=2.0)
+    sch = RelaxationSchedule(relax_steps=1500, anneal_steps=1000, anneal_speed=2.0, quench_steps=200)
     for flag in (False, True):
         cal.calibrate(h_over_dx=3.0, radii=[3.0], schedule=sch, device="cpu", anneal_laplace=flag)
     plain, annealed = seen
-    assert (plain.relax_steps, plain.anneal_steps, plain.anneal_speed) == (300, 0, 0.0)
-    assert (annealed.relax_steps, annealed.anneal_steps, annealed.anneal_speed) == (1300, 1000, 2.0)
+    assert (plain.relax_steps, plain.anneal_steps, plain.anneal_speed, plain.quench_steps) == (300, 0, 0.0, 0)
+    assert (annealed.relax_steps, annealed.anneal_steps, annealed.anneal_speed, annealed.quench_steps) == (1500, 1000, 2.0, 200)
+
+
+def test_with_anneal_appends_the_anneal_and_its_quench():
+    p = water_parameters(1e-4, h_over_dx=4.0, gravity=0.0)
+    base = RelaxationSchedule(relax_steps=300)
+    sch = base.with_anneal(p, 2e-3, 0.1, quench_steps=400)
+    n = round(2e-3 / p.nominal_dt())
+    assert (sch.relax_steps, sch.anneal_steps, sch.quench_steps) == (300 + n + 400, n, 400)
+    assert sch.anneal_speed == pytest.approx(0.1 * p.sound_speed)
+    assert base.with_anneal(p, 0.0, 0.1, quench_steps=400) == base

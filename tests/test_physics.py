@@ -357,12 +357,24 @@ def test_anneal_noise_has_the_ornstein_uhlenbeck_variance(device):
     other = run(k_stop, anneal_seed=8)
     assert abs(float(np.mean(other[:, 0] * v[:, 0]))) < 0.02 * var  # another seed: uncorrelated noise
     assert np.all(run(relax) == 0.0)
+    # a quench of q damped steps after the anneal: the anneal keeps its steps (relax_steps - q is
+    # the old relax_steps), then v falls by (1 - a) per step (no force on isolated particles) to 0
+    q = 20
+    quenched = dict(relax_steps=relax + q, quench_steps=q)
+    last = run(relax - 1, **quenched)
+    np.testing.assert_array_equal(last, run(relax - 1))
+    np.testing.assert_allclose(run(relax + 9, **quenched), (1 - a) ** 10 * last, rtol=1e-5, atol=1e-9)
+    assert np.all(run(relax + q, **quenched) == 0.0)
 
 
 def test_anneal_parameters_are_checked():
     base = dict(dx=DX, h=3 * DX, sound_speed=20.0, types=(water(),), interaction=((2e-7,),), relax_steps=100)
-    with pytest.raises(ValueError, match="anneal_steps = 200 > relax_steps = 100"):
+    with pytest.raises(ValueError, match=r"anneal_steps \+ quench_steps = 200 \+ 0 > relax_steps = 100"):
         ws.Parameters(**base, anneal_steps=200, anneal_speed=1.0)
+    with pytest.raises(ValueError, match=r"anneal_steps \+ quench_steps = 60 \+ 50 > relax_steps = 100"):
+        ws.Parameters(**base, anneal_steps=60, anneal_speed=1.0, quench_steps=50)
+    with pytest.raises(ValueError, match="quench_steps = 50 without an anneal"):
+        ws.Parameters(**base, quench_steps=50)
     with pytest.raises(ValueError, match="anneal_speed = 0.0"):
         ws.Parameters(**base, anneal_steps=50)
     with pytest.raises(ValueError, match="relax_damping = 0.0"):

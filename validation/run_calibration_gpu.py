@@ -98,6 +98,8 @@ def main(argv=None) -> int:
                     help="Parameters.wall_repulsion k (0: off; default: the scene builders' 0.01)")
     ap.add_argument("--anneal-ms", type=float, default=0.0, help="Langevin anneal appended to the relaxation [ms]")
     ap.add_argument("--anneal-mach", type=float, default=0.13, help="RMS noise speed at the anneal's start / c")
+    ap.add_argument("--quench-steps", type=int, default=0,
+                    help="damped relaxation steps after the anneal (Parameters.quench_steps): they damp out the sound it leaves")
     ap.add_argument("--settle-ms", type=float, default=SETTLE_TIME * 1e3, help="sessile settling after the relaxation [ms]")
     ap.add_argument("--laplace-window-steps", type=int, default=LAPLACE_SCHEDULE.measure_steps,
                     help="steps of the Laplace window after the relaxation (6 samples)")
@@ -120,13 +122,13 @@ def main(argv=None) -> int:
         traces: list = []
         if a.part == "laplace":
             sch = dataclasses.replace(LAPLACE_SCHEDULE, measure_steps=a.laplace_window_steps).with_anneal(
-                _water(hdx, 1e-3), a.anneal_ms * 1e-3, a.anneal_mach)
+                _water(hdx, 1e-3), a.anneal_ms * 1e-3, a.anneal_mach, a.quench_steps)
             radii = a.radii if a.radii else LAPLACE_RADII[hdx]
             t = calibrate(h_over_dx=hdx, radii=radii, schedule=sch, device=a.device, progress=print,
                           anneal_laplace=a.anneal_ms > 0.0, **options)
         else:
             sch = sessile_schedule(hdx, a.viscosity, a.settle_ms * 1e-3).with_anneal(
-                _water(hdx, a.viscosity), a.anneal_ms * 1e-3, a.anneal_mach)
+                _water(hdx, a.viscosity), a.anneal_ms * 1e-3, a.anneal_mach, a.quench_steps)
             fluid = FluidType("water", viscosity=a.viscosity)
             t = calibrate(h_over_dx=hdx, ratios=a.ratios, start_offsets=tuple(a.start_offsets),
                           droplet_radius_over_dx=a.droplet_radius_dx or DROPLET_RADIUS_OVER_H * hdx, schedule=sch, device=a.device,

@@ -82,6 +82,8 @@ class RelaxationSchedule:
             droplet out of the arrangement it froze in, which otherwise fixes its contact angle
             near its start (validation/REPORT.md). 0: none.
         anneal_speed: [m/s].
+        quench_steps: Damped steps after the anneal, the relaxation's last
+            (:attr:`warpsph.Parameters.quench_steps`): they damp out the sound the anneal leaves.
         ramp_steps: Steps of the s ramp.
         settle_steps: Undamped (viscous, physical-time) steps between the relaxation and the window.
             Needed for contact angles: under the damping the contact line is overdamped and stays
@@ -97,19 +99,21 @@ class RelaxationSchedule:
     ramp_steps: int = 200
     anneal_steps: int = 0
     anneal_speed: float = 0.0
+    quench_steps: int = 0
     measure_steps: int = 300
     samples: int = 6
     settle_steps: int = 0
     trace_every: int = 0
 
-    def with_anneal(self, params: Parameters, duration: float, mach: float) -> "RelaxationSchedule":
-        """This schedule with ``duration`` [s] of anneal appended to its relaxation: steps at
-        ``params.nominal_dt()``, noise u0 = ``mach`` c (``params.sound_speed``). ``duration`` 0: unchanged."""
+    def with_anneal(self, params: Parameters, duration: float, mach: float, quench_steps: int = 0) -> "RelaxationSchedule":
+        """This schedule with ``duration`` [s] of anneal and then ``quench_steps`` damped steps appended
+        to its relaxation: anneal steps at ``params.nominal_dt()``, noise u0 = ``mach`` c
+        (``params.sound_speed``). ``duration`` 0: unchanged (and no quench)."""
         if duration <= 0.0:
             return self
         steps = round(duration / params.nominal_dt())
-        return dataclasses.replace(self, relax_steps=self.relax_steps + steps, anneal_steps=steps,
-                                   anneal_speed=mach * params.sound_speed)
+        return dataclasses.replace(self, relax_steps=self.relax_steps + steps + quench_steps, anneal_steps=steps,
+                                   anneal_speed=mach * params.sound_speed, quench_steps=quench_steps)
 
     def __post_init__(self):
         if self.samples < 1 or self.measure_steps < self.samples:
@@ -444,6 +448,7 @@ def measure_laplace_batch(
         relax_damping=schedule.relax_damping,
         anneal_steps=schedule.anneal_steps,
         anneal_speed=schedule.anneal_speed,
+        quench_steps=schedule.quench_steps,
         **overrides,
     )
     b = SceneBuilder(params)
@@ -610,6 +615,7 @@ def measure_contact_angles(
         relax_damping=schedule.relax_damping,
         anneal_steps=schedule.anneal_steps,
         anneal_speed=schedule.anneal_speed,
+        quench_steps=schedule.quench_steps,
         **overrides,
     )
     s = np.array(params.interaction)
@@ -742,8 +748,8 @@ def calibrate(
         # unless asked (after a short one the probe pressure was no Laplace pressure: validation/REPORT.md)
         lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0)
         if not anneal_laplace:
-            lap = dataclasses.replace(lap, anneal_steps=0, anneal_speed=0.0,
-                                      relax_steps=schedule.relax_steps - schedule.anneal_steps)
+            lap = dataclasses.replace(lap, anneal_steps=0, anneal_speed=0.0, quench_steps=0,
+                                      relax_steps=schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps)
         pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=lap,
                                     device=dev, **overrides)
         table.laplace.extend(pts)

@@ -231,7 +231,14 @@ class Parameters:
             thermal motion a relaxed droplet holds its particle arrangement like a solid (its
             contact angle depends on its start, validation/REPORT.md); the noise shakes it into a
             lower-energy state, as vibration does to a real droplet. A preparation protocol, not part
-            of the model: physical time starts after it.
+            of the model: physical time starts after it (or after the quench).
+        quench_steps: Damped relaxation steps after the anneal (0: none, the anneal ends the
+            relaxation): the anneal then runs on the steps k = relax_steps - quench_steps -
+            anneal_steps ... relax_steps - quench_steps - 1 (u_k as above with relax_steps -
+            quench_steps in place of relax_steps). Zeroing v at the anneal's end removes its kinetic
+            energy but not the potential energy of the density fluctuations it left; these ring on as
+            sound (undamped at water's viscosity) and scatter the probe pressure of a Laplace droplet
+            (validation/REPORT.md). Under the damping every mode's amplitude falls by (1 - a)^(n/2).
         anneal_speed: u_0, the RMS velocity per component the noise drives at the anneal's start [m/s].
         anneal_seed: Seed of the noise (the same seed gives the same noise on one device; CPU and CUDA
             draw statistically equivalent noise, not bitwise the same).
@@ -271,6 +278,7 @@ class Parameters:
     anneal_steps: int = 0
     anneal_speed: float = 0.0
     anneal_seed: int = 0
+    quench_steps: int = 0
     kd_h0_ratio: float = 0.5
     kd_a: float | None = None
     kd_b: float = 1.0
@@ -319,17 +327,20 @@ class Parameters:
         object.__setattr__(self, "eos", EquationOfState(self.eos))
         object.__setattr__(self, "wall_pressure", WallPressure(self.wall_pressure))
         object.__setattr__(self, "profile", InteractionProfile(self.profile))
-        for name in ("ramp_steps", "relax_steps", "reorder_interval", "anneal_steps"):
+        for name in ("ramp_steps", "relax_steps", "reorder_interval", "anneal_steps", "quench_steps"):
             v = getattr(self, name)
             if int(v) != v or v < 0:
                 raise ValueError(f"{name} = {v!r}; it must be an integer >= 0")
         if not 0.0 <= self.relax_damping < 1.0:
             raise ValueError(f"relax_damping = {self.relax_damping!r}; it must be in [0, 1)")
-        if self.anneal_steps > self.relax_steps:
+        if self.anneal_steps + self.quench_steps > self.relax_steps:
             raise ValueError(
-                f"anneal_steps = {self.anneal_steps!r} > relax_steps = {self.relax_steps!r}; the anneal is the "
-                "last part of the relaxation"
+                f"anneal_steps + quench_steps = {self.anneal_steps!r} + {self.quench_steps!r} > relax_steps = "
+                f"{self.relax_steps!r}; the anneal and its quench are the last part of the relaxation"
             )
+        if self.quench_steps > 0 and self.anneal_steps == 0:
+            raise ValueError(f"quench_steps = {self.quench_steps!r} without an anneal (anneal_steps = 0): the quench "
+                             "is the damping after an anneal; lengthen relax_steps instead")
         if not (math.isfinite(self.anneal_speed) and self.anneal_speed >= 0.0):
             raise ValueError(f"anneal_speed = {self.anneal_speed!r}; the noise's RMS speed must be a finite number >= 0 m/s")
         if self.anneal_steps > 0 and (self.anneal_speed == 0.0 or self.relax_damping == 0.0):

@@ -326,7 +326,8 @@ class PairwiseForceSolver:
             dim=n,
             inputs=[
                 state.types, state.ids, self.type_is_fluid, state.accelerations, state.dt, state.step,
-                p.relax_steps, p.relax_damping, p.anneal_steps, p.anneal_speed, p.anneal_seed, state.velocities,
+                p.relax_steps, p.relax_damping, p.anneal_steps, p.anneal_speed, p.anneal_seed, p.quench_steps,
+                state.velocities,
             ],
             device=dev,
         )
