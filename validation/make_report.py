@@ -178,16 +178,13 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("(2 cores, Warp CPU backend), kept below as measured. Nothing was tuned to meet a bar.")
     w("")
     gl = G.load("")
-    gw = G.load("_water")
-    gwr = G.load("_water_wr")
-    gwa28 = G.load("_water_anneal28")
-    gwa56 = G.load("_water_anneal56")
+    sessile = [G.load(tag) for tag in G.SESSILE_TAGS]
     body: list[str] = []
     lap = G.laplace_section(body.append, gl)
     runs = [(f"mu = {t.meta.get('sessile_fluid', {}).get('viscosity', float('nan')):g} Pa s"
              + (f", wall repulsion k = {t.options['wall_repulsion']:g}" if t.options.get("wall_repulsion") else "")
-             + (f", annealed {G.anneal_of(t, h).split(' at ')[0]} ms" if G.anneal_of(t, h) else ""), tabs)
-            for tabs in (gl, gw, gwr, gwa28, gwa56) for h, t in list(tabs.items())[:1] if any(x.angles for x in tabs.values())]
+             + (f", {G.anneal_label(t, h)}" if G.anneal_of(t, h) else ""), tabs)
+            for tabs in sessile for h, t in list(tabs.items())[:1] if any(x.angles for x in tabs.values())]
     ses = G.sessile_section(body.append, runs) if runs else G.SessileSummary()
     G.seepage_section(body.append)
     G.anneal_section(body.append)
@@ -210,10 +207,26 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         ok_r = [q for q, (lo, hi) in sorted(pairs.items()) if abs(hi - lo) < BAR_DTHETA]
         met_starts.append(f"mu = {mu:g} Pa s{', ' + key[2] if len(key) > 2 else ''}, h/dx = {hdx:g}: starts within 5 deg at ratio(s) "
                           f"{', '.join(f'{q:g}' for q in ok_r) or 'none'} of {', '.join(f'{q:g}' for q in sorted(pairs))}")
-    w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met | Laplace on the GPU at h/dx = "
+    # theta(ratio) tables: the anneal protocol run at the most h/dx (the sessile tables are CalibrationTable files)
+    protos: dict[tuple, list[float]] = {}
+    for key in ses.pairs:
+        if len(key) > 2 and "annealed" in key[2]:
+            protos.setdefault((key[0], key[2]), []).append(key[1])
+    theta_txt = "no annealed theta(ratio) table"
+    if protos:
+        best = max(protos, key=lambda k: (len(protos[k]), sum(len(ses.pairs[(k[0], h, k[1])]) for h in protos[k])))
+        rows = []
+        for hdx in sorted(protos[best]):
+            pr = ses.pairs[(best[0], hdx, best[1])]
+            m = [np.mean(v) for v in pr.values()]
+            rows.append(f"h/dx {hdx:g}: ratios {min(pr):g}-{max(pr):g}, {min(m):.0f}-{max(m):.0f} deg")
+        theta_txt = (f"theta(ratio) tables (mu = {best[0]:g} Pa s, {best[1]}, mean of the two starts; `warpsph.calibration.ratio_for_angle`): "
+                     + "; ".join(rows))
+    w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met (no sigma(s_ff)) | {theta_txt}; "
+      f"Laplace on the GPU at h/dx = "
       f"{', '.join(f'{h:g}' for h in sorted(set(have_gpu))) or 'none'} (R = 6-14 h; C per point in the Laplace table, "
       f"scattered by up to 3x at R = 6 h; the l = 2 test shows a solid-like droplet, see there); sessile droplets from both "
-      f"sides: {'; '.join(met_starts)}: no theta(ratio) table over the range |")
+      f"sides: {'; '.join(met_starts)} |")
     mu_w = 0.001
     conv_numbers = []
 
@@ -232,30 +245,47 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         lo, hi = min(means), max(means)
         ok = max(diffs.values()) < BAR_DTHETA
         covered = lo <= 30.0 and hi >= 150.0
-        status = ("met" if ok and covered else
-                  f"not met over 30-150 deg; met over {lo:.0f}-{hi:.0f} deg" if ok else "not met")
+        # an angle is established where both starts end within 5 deg of each other at both h/dx
+        met_starts_q = [q for q in common if abs(a4[q][1] - a4[q][0]) < BAR_DTHETA and abs(a5[q][1] - a5[q][0]) < BAR_DTHETA]
+        est = [np.mean(a4[q]) for q in met_starts_q] + [np.mean(a5[q]) for q in met_starts_q]
+        ok_est = bool(met_starts_q) and max(diffs[q] for q in met_starts_q) < BAR_DTHETA
+        span = f"over {min(est):.0f}-{max(est):.0f}" if est and round(min(est)) != round(max(est)) else f"at {np.mean(est):.0f}" if est else ""
+        est_txt = (f"; where both starts agree (ratios {', '.join(f'{q:g}' for q in met_starts_q)}): met {span} deg" if ok_est else "; no ratio with both starts within 5 deg at both h/dx"
+                   if not met_starts_q else "")
+        if ok and covered and len(met_starts_q) == len(common):
+            status = "met"
+        elif ok:
+            status = f"not met over 30-150 deg; on the means of the two starts met over {lo:.0f}-{hi:.0f} deg{est_txt}"
+        else:
+            status = "not met" + est_txt
         lifted = sorted(set(ses.lifted.get(key4, [])) | set(ses.lifted.get(key5, [])))
         lift = (f"; ratio(s) {', '.join(f'{q:g}' for q in lifted)} lifted off the wall (no contact angle)" if lifted else "")
-        met_starts_q = [q for q in common if abs(a4[q][1] - a4[q][0]) < BAR_DTHETA and abs(a5[q][1] - a5[q][0]) < BAR_DTHETA]
         conv_numbers.append((label, max(diffs.values()), lo, hi, met_starts_q))
         return (f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg ({label}) | {status} | mean of the two starts "
                 f"(low / high start) [deg]: {'; '.join(parts)}; largest difference {max(diffs.values()):.1f} deg{lift}; "
                 f"{note} |")
 
-    # the longest anneal run at both h/dx = 4 and 5 (keys: (mu, h/dx, "..., annealed T ms"))
+    # every anneal protocol run at both h/dx = 4 and 5 (keys: (mu, h/dx, "..., annealed T ms at u0 = M c")),
+    # by noise speed, then length
+    def protocol(lab):
+        t, m = lab.split("annealed ")[1].split(" ms at u0 = ")
+        return -float(m.split(" c")[0]), float(t)
+
     annealed = sorted({k[2] for k in ses.pairs if len(k) > 2 and "annealed" in k[2] and k[0] == mu_w
-                       and (mu_w, 4.0, k[2]) in ses.pairs and (mu_w, 5.0, k[2]) in ses.pairs},
-                      key=lambda lab: float(lab.split("annealed ")[1].split(" ms")[0]))
+                       and (mu_w, 4.0, k[2]) in ses.pairs and (mu_w, 5.0, k[2]) in ses.pairs}, key=protocol)
     lines = [
         convergence_line("water's viscosity, 30 ms of settling", (mu_w, 4.0), (mu_w, 5.0),
                          "the wetting ratios have no single angle (a spread start stays spread) and h/dx = 5 ran for 0.3 "
                          "and 0.5 only"),
     ]
-    if annealed:
-        an = annealed[-1]
+    for an in annealed:
+        slow = -protocol(an)[0] < 0.1
         lines.append(convergence_line(f"water's viscosity, {an}", (mu_w, 4.0, an), (mu_w, 5.0, an),
-                                      "R = 16 dx at both h/dx; the lowest annealed angle is the most wetting ratio's, the "
-                                      "highest the least wetting ratio still on the wall"))
+                                      "R = 16 dx at both h/dx; " + (
+                                          "non-wetting ratios only (the gentler noise for the ratios that leave the wall "
+                                          "at 0.13 c)" if slow else
+                                          "the lowest annealed angle is the most wetting ratio's, the highest the least "
+                                          "wetting ratio still on the wall")))
     lines = [x for x in lines if x]
     for x in lines:
         w(x)

@@ -130,18 +130,33 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
     return summary
 
 
-def anneal_of(t: CalibrationTable, hdx: float) -> str:
-    """'T at u' of a sessile table's anneal ('' for none), T in ms from the schedule's steps."""
-    sch = t.meta.get("sessile_schedule", {})
-    if not sch.get("anneal_steps"):
-        return ""
+SESSILE_TAGS = ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56", "_water_anneal56lo", "_water_anneal112lo")
+"""File tags (calibration_gpu_hdx{H}{tag}.json) of the GPU sessile runs, in the report's order."""
+
+
+def _sessile_water(t: CalibrationTable, hdx: float):
     from warpsph.params import FluidType
     from warpsph.scene import water_parameters
 
     mu = t.meta.get("sessile_fluid", {}).get("viscosity", 1e-3)
-    p = water_parameters(t.meta.get("sessile_dx_m", 1e-4), h_over_dx=hdx, gravity=0.0, fluid=FluidType("water", viscosity=mu))
-    dt = p.nominal_dt()
+    return water_parameters(t.meta.get("sessile_dx_m", 1e-4), h_over_dx=hdx, gravity=0.0, fluid=FluidType("water", viscosity=mu))
+
+
+def anneal_of(t: CalibrationTable, hdx: float) -> str:
+    """'T at u' of a sessile table's anneal ('' for none), T in ms from the schedule's steps, u in m/s."""
+    sch = t.meta.get("sessile_schedule", {})
+    if not sch.get("anneal_steps"):
+        return ""
+    dt = _sessile_water(t, hdx).nominal_dt()
     return f"{sch['anneal_steps'] * dt * 1e3:.0f} at {sch['anneal_speed']:.2f}"
+
+
+def anneal_label(t: CalibrationTable, hdx: float) -> str:
+    """'annealed T ms at u0 = M c' of a sessile table ('' for none): the same at every h/dx for one protocol."""
+    if not anneal_of(t, hdx):
+        return ""
+    mach = t.meta["sessile_schedule"]["anneal_speed"] / _sessile_water(t, hdx).sound_speed
+    return f"annealed {anneal_of(t, hdx).split(' at ')[0]} ms at u0 = {mach:.2g} c"
 
 
 def run_key(t: CalibrationTable, hdx: float) -> tuple:
@@ -151,7 +166,7 @@ def run_key(t: CalibrationTable, hdx: float) -> tuple:
     if t.options.get("wall_repulsion"):
         parts.append(f"wall repulsion k = {t.options['wall_repulsion']:g}")
     if anneal_of(t, hdx):
-        parts.append(f"annealed {anneal_of(t, hdx).split(' at ')[0]} ms")
+        parts.append(anneal_label(t, hdx))
     return (mu, hdx, ", ".join(parts)) if parts else (mu, hdx)
 
 
@@ -193,7 +208,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, axes = plt.subplots(1, max(1, len(runs)), figsize=(5.6 * max(1, len(runs)), 4.2), squeeze=False)
     for (label, tables), ax in zip(runs, axes[0]):
-        q = np.linspace(0.0, 1.0, 200)
+        q = np.linspace(0.0, 1.25, 200)
         ax.plot(q, [first_guess_contact_angle(v) for v in q], "k--", lw=1, label="Young-Dupre")
         for hdx, t in sorted(tables.items()):
             if not t.angles:
@@ -688,7 +703,7 @@ def seepage_section(w) -> None:
     """Fluid below the wall surface in the sessile runs: the lowest particle of each droplet at the
     end of its settling (traces' lowest height above the wall plane, in dx)."""
     rows = []
-    for tag in ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56"):
+    for tag in SESSILE_TAGS:
         for hdx, t in sorted(load(tag).items()):
             tr = t.meta.get("sessile_traces")
             if not tr:
@@ -757,10 +772,11 @@ def anneal_section(w) -> None:
     laps = sorted(DATA.glob("laplace_cpu_*anneal*_hdx3.json"))
     if laps:
         w("The Laplace test with and without an anneal (cpu, h/dx = 3, free droplets of R = 3 and 4 h in one batch, 1500")
-        w("damped steps, then the anneal if any, then the window; 2 sigma / R ~ 160 and 120 Pa at sigma ~ 0.07 N/m):")
+        w("damped steps, then the anneal if any and its quench (damped steps after it, `Parameters.quench_steps`), then")
+        w("the window; 2 sigma / R ~ 160 and 120 Pa at sigma ~ 0.07 N/m):")
         w("")
-        w("| anneal [ms] at u0 [m/s] | window [steps] | R/h | P_mech [Pa] | C |")
-        w("| --- | --- | --- | --- | --- |")
+        w("| anneal [ms] at u0 [m/s] | quench [steps] | window [steps] | R/h | P_mech [Pa] | C |")
+        w("| --- | --- | --- | --- | --- | --- |")
         for path in laps:
             t = CalibrationTable.load(path)
             sch = t.meta.get("laplace_schedule", {})
@@ -768,11 +784,15 @@ def anneal_section(w) -> None:
             ms = sch.get("anneal_steps", 0) * p0.nominal_dt() * 1e3
             an = f"{ms:.0f} at {sch.get('anneal_speed', 0.0):.2f}" if sch.get("anneal_steps") else "-"
             for p in t.laplace:
-                w(f"| {an} | {sch.get('measure_steps', '?')} | {p.radius_over_h:g} | {p.pressure:.4g} +- {p.pressure_error:.2g} | "
+                w(f"| {an} | {sch.get('quench_steps', 0) if sch.get('anneal_steps') else '-'} | {sch.get('measure_steps', '?')} | {p.radius_over_h:g} | {p.pressure:.4g} +- {p.pressure_error:.2g} | "
                   f"{p.coefficient:.4g} |")
         w("")
         w("Without the anneal the window means are precise (+-2 Pa) but fall by 10 % from R = 3 h to 4 h instead of 25 %;")
-        w("after it they are nearer 2 sigma / R but their standard errors are 35-250 Pa, so neither gives a sigma (not met, as on the GPU).")
+        w("right after it their standard errors are 35-250 Pa: the anneal's end zeroes the velocities but not the density")
+        w("fluctuations, which ring on as sound. A quench of 500 or 1500 damped steps after the anneal removes that noise")
+        w("(+-6-8 Pa), but the pressure then *rises* with R (48-60 Pa at R = 3 h, 86-89 Pa at 4 h) where Laplace wants it")
+        w("to fall as 1 / R: the quenched droplet again holds a frozen stress of tens of Pa, which the probe reads. None")
+        w("of the four protocols gives a sigma (not met, as on the GPU).")
         w("")
     w("Findings. The anneal removes most of the start dependence that the plain settling leaves (on the GPU a spread")
     w("wetting droplet now retracts and a steep one spreads; on the CPU at R = 8 dx a ratio-0.9 droplet started at 7 deg")
