@@ -202,12 +202,19 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
     w("angle is established where the two starts end at the same angle.")
     w("")
     w("Annealed runs (anneal column): the relaxation ends with a Langevin anneal of that length (see \"Annealed sessile")
-    w("droplets\" below), then 6 ms of settling and the window.")
+    w("droplets\" below), then 6 ms of settling and the window; droplets of R = 16 dx at every h/dx; ratios >= 1 (first")
+    w("guess 0 deg) and the h/dx = 3 run start -30 and +60 deg from the first guess (`run_calibration_gpu.py --start-offsets`).")
     w("")
     w("| mu [Pa s] | wall repulsion k | anneal [ms] at u0 [m/s] | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | high - low [deg] | 2 atan(H/a), low / high [deg] | N | detached |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    fig, axes = plt.subplots(1, max(1, len(runs)), figsize=(5.6 * max(1, len(runs)), 4.2), squeeze=False)
-    for (label, tables), ax in zip(runs, axes[0]):
+    import textwrap
+
+    ncol = min(4, max(1, len(runs)))
+    nrow = -(-max(1, len(runs)) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(5.6 * ncol, 4.4 * nrow), squeeze=False)
+    for ax in axes.flat[len(runs):]:
+        ax.set_visible(False)
+    for (label, tables), ax in zip(runs, axes.flat):
         q = np.linspace(0.0, 1.25, 200)
         ax.plot(q, [first_guess_contact_angle(v) for v in q], "k--", lw=1, label="Young-Dupre")
         for hdx, t in sorted(tables.items()):
@@ -242,7 +249,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
         ax.set_xlabel("s_fs / s_ff [-]")
         ax.set_ylabel("contact angle after settling theta [degrees]")
         ax.set_ylim(0, 180)
-        ax.set_title(f"Sessile droplets, {label} (band: the two starts)", fontsize=9)
+        ax.set_title("\n".join(textwrap.wrap(f"Sessile droplets, {label} (band: the two starts)", 60)), fontsize=9)
         ax.legend(fontsize=7)
     w("")
     save_figure(fig, "contact_angle_gpu.png")
@@ -251,8 +258,12 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
     # traces of the settling (2 atan(H/a)), one panel per run and h/dx
     panels = [(label, hdx, t) for label, tables in runs for hdx, t in sorted(tables.items()) if t.meta.get("sessile_traces")]
     if panels:
-        fig, axes = plt.subplots(1, len(panels), figsize=(4.6 * len(panels), 4.0), squeeze=False)
-        for (label, hdx, t), ax in zip(panels, axes[0]):
+        ncol = min(5, len(panels))
+        nrow = -(-len(panels) // ncol)
+        fig, axes = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, 4.2 * nrow), squeeze=False)
+        for ax in axes.flat[len(panels):]:
+            ax.set_visible(False)
+        for (label, hdx, t), ax in zip(panels, axes.flat):
             tr = t.meta["sessile_traces"]
             time = np.array([e["time_s"] for e in tr]) * 1e3
             th = np.array([e["theta_deg"] for e in tr], dtype=float)
@@ -260,7 +271,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
                 ax.plot(time, th[:, k], marker=".", lw=1, label=f"{a.ratio:g} from {a.initial_angle:.0f}")
             ax.set_xlabel("t [ms]")
             ax.set_ylabel("2 atan(H/a) [degrees]")
-            ax.set_title(f"{label}, h/dx = {hdx:g}", fontsize=9)
+            ax.set_title("\n".join(textwrap.wrap(f"{label}, h/dx = {hdx:g}", 50)), fontsize=8)
             ax.set_ylim(0, 180)
             ax.legend(fontsize=5, ncol=2)
         save_figure(fig, "contact_angle_traces_gpu.png", dpi=110)
@@ -798,13 +809,20 @@ def anneal_section(w) -> None:
     w("wetting droplet now retracts and a steep one spreads; on the CPU at R = 8 dx a ratio-0.9 droplet started at 7 deg")
     w("still ended 26 deg below its steep twin after 12 ms), and the longer it runs the closer the two starts end: at")
     w("R = 8 dx (cpu) ratio 0.7 ended 2 deg apart after 3 and 6 ms and 1 deg apart after 12 ms, while the common angle")
-    w("rose towards Young-Dupre (61, 64, 67 deg against 66.4). On the GPU (R = 16 dx) the starts met within 5 deg at ratios")
-    w("0.5-0.95 after 56 ms (not yet after 28 ms), and the mean of the two starts agreed between h/dx = 4 and 5 within")
-    w("4.4 deg for every ratio 0.3-0.95 (table above). The GPU runs do not span 30-150 deg: ratio 0.95 (Young-Dupre")
-    w("26 deg) ends at 51-53 deg, so angles near 30 deg need ratios above 1 (on the CPU, h/dx = 3, R = 8 dx, ratio 1.1")
-    w("ended at 33.0 and 33.3 deg from 20 and 60 deg; not run on the GPU), and at u0 = 0.13 c droplets with ratio <= 0.2")
-    w("left the wall (on the CPU at u0 = 0.066 c a ratio-0.2 droplet stayed on it, its starts 12 deg apart). At ratio")
-    w("0.3 the two starts stay 8-12 deg apart, the steep start ending lower. What is measured is")
+    w("rose towards Young-Dupre (61, 64, 67 deg against 66.4). On the GPU (R = 16 dx) after 56 ms at u0 = 0.13 c (not yet")
+    w("after 28 ms) the starts met within 5 deg at every ratio 0.5-1.2 at h/dx = 4 and 5 (largest 3.7 deg), and the means of")
+    w("the two starts agreed between h/dx = 4 and 5 within 2.1 deg over those ratios (24-88 deg) and within 4.4 deg at")
+    w("ratio 0.3 (129-133 deg), whose starts stay 8-12 deg apart. Ratios above 1 reach the low end: 1.0, 1.1 and 1.2 end")
+    w("at 45-47, 35-37 and 24-26 deg, where Young-Dupre gives 0 for every ratio >= 1 (the first guess is 20-50 deg off on")
+    w("the wetting side). At h/dx = 3 (same protocol and R, starts -30 / +60 deg from the first guess) the means are 124,")
+    w("94 (starts 12 deg apart), 66, 50 and 37 deg at ratios 0.3, 0.5, 0.7, 0.9 and 1.1. The non-wetting end does not")
+    w("converge: at 0.13 c droplets with ratio <= 0.2 left the wall; with gentler noise (0.066 c) ratio 0.3 ends at 127 /")
+    w("129 deg (h/dx = 4 / 5, within 2-4 deg of the 0.13 c protocol: there the angle does not hinge on the noise), but")
+    w("ratio 0.25's starts end 15-19 deg apart after 56 ms and 7 / 4 deg apart after 112 ms, at 137 and 145 deg (8 deg")
+    w("between h/dx = 4 and 5), and ratio 0.2 left the wall at every protocol (lowest particle 0.55-0.97 dx above it).")
+    w("So the resolution bar holds over 24-88 deg where the angle is established and over 24-133 deg on the means of the")
+    w("starts, not up to 150 deg. On the non-wetting side the spread start ends *above* the steep one (ratio 0.3 at")
+    w("h/dx = 4: 135 against 123 deg), the opposite of pinning. What is measured is")
     w("therefore the angle of a droplet shaken and slowly frozen with this protocol (u0 = 0.13 c, temperature falling")
     w("linearly over the stated time), recorded with each table's schedule; it is not a zero-temperature equilibrium.")
     w("")
