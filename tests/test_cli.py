@@ -342,17 +342,18 @@ def test_calibrate_anneal_is_given_in_ms_per_h_over_dx(tmp_path, monkeypatch, ca
     monkeypatch.setattr(cal, "calibrate", fake_calibrate)
     for h in (3.0, 5.0):
         assert cli.main(["calibrate", "--quick", "--h-over-dx", f"{h:g}", "--anneal-ms", "2", "--anneal-mach", "0.1",
-                         "--out", str(tmp_path)]) == 2
+                         "--quench-steps", "50", "--out", str(tmp_path)]) == 2
     for h, sch in seen:
         p = water_parameters(cal.REFERENCE_DX, h_over_dx=h, gravity=0.0)
         dt = min(p.dt_limit_sound(), p.dt_limit_viscous())
         assert sch.anneal_steps == round(2e-3 / dt)
-        assert sch.relax_steps == 300 + sch.anneal_steps  # --quick relaxes 300 steps before it
+        assert sch.relax_steps == 300 + sch.anneal_steps + 50  # --quick relaxes 300 steps before it, 50 after
+        assert sch.quench_steps == 50
         assert sch.anneal_speed == pytest.approx(0.1 * p.sound_speed)
     assert seen[0][1].anneal_steps != seen[1][1].anneal_steps
-    for bad in (["--anneal-ms", "-1"], ["--anneal-mach", "0"]):
+    for bad in (["--anneal-ms", "-1"], ["--anneal-mach", "0"], ["--quench-steps", "10"], ["--anneal-ms", "1", "--quench-steps", "-1"]):
         with pytest.raises(SystemExit) as e:
             cli.main(["calibrate", "--quick", "--out", str(tmp_path / "x"), *bad])
         assert e.value.code == 2
-        assert bad[0] in capsys.readouterr().err
+        assert bad[-2] in capsys.readouterr().err
     assert not (tmp_path / "x").exists()

@@ -117,9 +117,10 @@ def _calibrate(args: argparse.Namespace) -> int:
         for h in hdx:
             # the same physical anneal at every h/dx (its dt and c differ)
             p = water_parameters(REFERENCE_DX, h_over_dx=h, gravity=0.0, **extra)
-            sch = schedule.with_anneal(p, args.anneal_ms * 1e-3, args.anneal_mach)
+            sch = schedule.with_anneal(p, args.anneal_ms * 1e-3, args.anneal_mach, args.quench_steps)
             if sch.anneal_steps:
-                print(f"h/dx = {h:g}: {sch.anneal_steps} anneal steps ({args.anneal_ms:g} ms) at u0 = {sch.anneal_speed:.3g} m/s")
+                print(f"h/dx = {h:g}: {sch.anneal_steps} anneal steps ({args.anneal_ms:g} ms) at u0 = {sch.anneal_speed:.3g} m/s"
+                      + (f", then {sch.quench_steps} damped steps" if sch.quench_steps else ""))
             t = calibrate(h_over_dx=h, radii=radii, ratios=ratios, droplet_radius_over_dx=drop, schedule=sch,
                           start_offsets=offsets, device=args.device, progress=print, **extra)
             path = t.save(out / f"calibration_hdx{h:g}.json")
@@ -168,6 +169,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     cal.add_argument("--anneal-mach", type=float, default=0.13,
                      help="RMS noise speed per component at the anneal's start, as a fraction of the sound speed c "
                           "(default 0.13)")
+    cal.add_argument("--quench-steps", type=int, default=0,
+                     help="damped relaxation steps after the anneal (default 0): they damp out the sound the anneal "
+                          "leaves, which otherwise scatters the Laplace probe pressure")
     cal.add_argument("--start-offsets", type=_floats, default=None,
                      help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
     cal.add_argument("--viscosity", type=float, default=None,
@@ -182,6 +186,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.error(f"--anneal-ms {args.anneal_ms!r}: the anneal's length must be a finite number >= 0 ms")
         if not (math.isfinite(args.anneal_mach) and args.anneal_mach > 0.0):
             parser.error(f"--anneal-mach {args.anneal_mach!r}: the noise speed / c must be a finite number > 0")
+        if args.quench_steps < 0 or (args.quench_steps > 0 and args.anneal_ms == 0.0):
+            parser.error(f"--quench-steps {args.quench_steps!r}: the quench is a number >= 0 of damped steps after an "
+                         "anneal (give --anneal-ms too)")
     if args.command == "info":
         return _info()
     if args.command == "calibrate":
