@@ -328,8 +328,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("| 1. static angles vs ratio and resolution | GPU, h/dx = " + (", ".join(f"{h:g}" for h in ang_gpu) or "-") +
       ", R = 4 h (model.md: >= 8 h), starts from both sides: after plain settling they meet for non-wetting and neutral "
       "ratios at water's viscosity and stay apart for wetting ones (a spread droplet does not retract)"
-      + "".join(f"; {lab}: starts within 5 deg at ratios {', '.join(f'{q:g}' for q in ok_q)} at both h/dx, h/dx = 4 and 5 "
-                f"within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q in conv_numbers if "anneal" in lab)
+      + "".join(f"; {lab} (R = 16 dx): starts within 5 deg at both h/dx at ratio(s) {', '.join(f'{q:g}' for q in ok_q) or 'none'}, "
+                f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q in conv_numbers
+                if "anneal" in lab)
       + "; see below |")
     w("| 2. critical droplets on inclines (k) | GPU ensemble: critical inclination bracketed per volume; k not determined |")
     w(f"| 3. sliding droplets, Podgorski collapse | GPU ensembles ({'; '.join(x.label for x in slis)}), 2 volumes x 5 "
