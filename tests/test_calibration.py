@@ -238,4 +238,10 @@ def test_with_anneal_appends_the_anneal_and_its_quench():
     n = round(2e-3 / p.nominal_dt())
     assert (sch.relax_steps, sch.anneal_steps, sch.quench_steps) == (300 + n + 400, n, 400)
     assert sch.anneal_speed == pytest.approx(0.1 * p.sound_speed)
-    assert base.with_anneal(p, 0.0, 0.1, quench_steps=400) == base
+    assert base.with_anneal(p, 0.0, 0.1) == base
+    with pytest.raises(ValueError, match="a quench needs an anneal"):
+        base.with_anneal(p, 0.0, 0.1, quench_steps=400)
+    with pytest.raises(ValueError, match="a quench needs an anneal"):
+        base.with_anneal(p, 1e-9, 0.1, quench_steps=400)  # rounds to 0 anneal steps
+    with pytest.raises(ValueError, match="quench_steps = -1"):
+        RelaxationSchedule(quench_steps=-1)

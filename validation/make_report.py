@@ -219,10 +219,13 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         for hdx in sorted(protos[best]):
             pr = ses.pairs[(best[0], hdx, best[1])]
             m = [np.mean(v) for v in pr.values()]
-            rows.append(f"h/dx {hdx:g}: ratios {min(pr):g}-{max(pr):g}, {min(m):.0f}-{max(m):.0f} deg")
+            apart = [q for q, (a, b) in sorted(pr.items()) if abs(b - a) >= BAR_DTHETA]
+            rows.append(f"h/dx {hdx:g}: ratios {min(pr):g}-{max(pr):g}, {min(m):.0f}-{max(m):.0f} deg"
+                        + (f" (starts >= 5 deg apart at {', '.join(f'{q:g}' for q in apart)})" if apart else ""))
         theta_txt = (f"theta(ratio) tables (mu = {best[0]:g} Pa s, {best[1]}, mean of the two starts; `warpsph.calibration.ratio_for_angle`): "
-                     + "; ".join(rows))
-    w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met (no sigma(s_ff)) | {theta_txt}; "
+                     + "; ".join(rows) + "; below ratio 0.3 no GPU ratio both stays on the wall and converges between h/dx (see the rows below)")
+    w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met (no sigma(s_ff); theta(ratio) short of "
+      f"0.1-1.2 and 30-150 deg) | {theta_txt}; "
       f"Laplace on the GPU at h/dx = "
       f"{', '.join(f'{h:g}' for h in sorted(set(have_gpu))) or 'none'} (R = 6-14 h; C per point in the Laplace table, "
       f"scattered by up to 3x at R = 6 h; the l = 2 test shows a solid-like droplet, see there); sessile droplets from both "
@@ -247,17 +250,23 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         covered = lo <= 30.0 and hi >= 150.0
         # an angle is established where both starts end within 5 deg of each other at both h/dx
         met_starts_q = [q for q in common if abs(a4[q][1] - a4[q][0]) < BAR_DTHETA and abs(a5[q][1] - a5[q][0]) < BAR_DTHETA]
+        others = [q for q in common if q not in met_starts_q]
         est = [np.mean(a4[q]) for q in met_starts_q] + [np.mean(a5[q]) for q in met_starts_q]
+        est_lo, est_hi = (min(est), max(est)) if est else (math.nan, math.nan)
         ok_est = bool(met_starts_q) and max(diffs[q] for q in met_starts_q) < BAR_DTHETA
-        span = f"over {min(est):.0f}-{max(est):.0f}" if est and round(min(est)) != round(max(est)) else f"at {np.mean(est):.0f}" if est else ""
-        est_txt = (f"; where both starts agree (ratios {', '.join(f'{q:g}' for q in met_starts_q)}): met {span} deg" if ok_est else "; no ratio with both starts within 5 deg at both h/dx"
-                   if not met_starts_q else "")
-        if ok and covered and len(met_starts_q) == len(common):
+        qs = lambda v: ", ".join(f"{q:g}" for q in v)
+        if not met_starts_q:
+            status = "not met: at no ratio are both starts within 5 deg at both h/dx"
+        elif ok_est and est_lo <= 30.0 and est_hi >= 150.0:
             status = "met"
-        elif ok:
-            status = f"not met over 30-150 deg; on the means of the two starts met over {lo:.0f}-{hi:.0f} deg{est_txt}"
         else:
-            status = "not met" + est_txt
+            span = (f"over {est_lo:.0f}-{est_hi:.0f} deg" if round(est_lo) != round(est_hi) else f"at {est_lo:.0f} deg")
+            status = ((f"not met over 30-150 deg; met {span}" if ok_est else f"not met {span}")
+                      + f" (ratio(s) {qs(met_starts_q)}: both starts within 5 deg at both h/dx)")
+        if others:
+            spread = max(max(abs(a4[q][1] - a4[q][0]), abs(a5[q][1] - a5[q][0])) for q in others)
+            status += (f"; ratio(s) {qs(others)}: starts up to {spread:.0f} deg apart (no established angle), means of the "
+                       f"two starts up to {max(diffs[q] for q in others):.1f} deg apart between h/dx")
         lifted = sorted(set(ses.lifted.get(key4, [])) | set(ses.lifted.get(key5, [])))
         lift = (f"; ratio(s) {', '.join(f'{q:g}' for q in lifted)} lifted off the wall (no contact angle)" if lifted else "")
         conv_numbers.append((label, max(diffs.values()), lo, hi, met_starts_q))

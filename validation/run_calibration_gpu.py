@@ -7,7 +7,8 @@ Laplace (``--part laplace``): all radii of one h/dx in one run (``calibration.me
 1500 damped relaxation steps, then 600 steps sampled 6 times.
 
 Sessile (``--part sessile``): all ratios, each started from both sides of its first-guess angle
-(-30 and +30 degrees), in one run per h/dx (``calibration.measure_contact_angles``), droplets of
+(-30 and +30 degrees; ``--start-offsets`` changes them, e.g. -30 60 for ratios >= 1 whose first
+guess is 0 degrees), in one run per h/dx (``calibration.measure_contact_angles``), droplets of
 R = 4 h. Static states do not depend on the viscosity, so the runs use 50 times water's
 (0.05 Pa s, Ohnesorge ~0.1): the contact angle's ringing then decays within a few of its
 periods instead of hundreds. 300 damped steps, then 30 ms of physical time to settle (traced
@@ -16,7 +17,8 @@ every 3 ms with 2 atan(H/a)), then a 6 ms window with 4 cap-fit samples.
 ``--anneal-ms T --anneal-mach M`` (both parts) appends a Langevin anneal of T ms to the relaxation
 (``Parameters.anneal_steps``): noise of RMS speed M c per component, its temperature falling
 linearly to 0, which shakes droplets out of the arrangement they froze in (their angle otherwise
-depends on their start); ``--settle-ms`` sets the sessile settling after it.
+depends on their start); ``--quench-steps N`` adds N damped steps after it (``Parameters.quench_steps``:
+they damp out the sound it leaves); ``--settle-ms`` sets the sessile settling after it.
 
 Each h/dx's table is written to ``calibration_gpu_hdx{H}.json`` under ``--out`` as soon as a part
 finishes (parts merge into the table already there), so a run cut short keeps what it measured.

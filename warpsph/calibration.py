@@ -76,7 +76,7 @@ class RelaxationSchedule:
     Attributes:
         relax_steps: Damped relaxation steps (s and the EOS ramp over the first ``ramp_steps``).
         relax_damping: Velocity fraction removed per relaxation step (the friction of the anneal).
-        anneal_steps: The last this many relaxation steps are a Langevin anneal
+        anneal_steps: The last this many relaxation steps before the quench are a Langevin anneal
             (:attr:`warpsph.Parameters.anneal_steps`): noise of RMS speed ``anneal_speed`` [m/s]
             per component at its start, its temperature falling linearly to 0. It shakes the
             droplet out of the arrangement it froze in, which otherwise fixes its contact angle
@@ -109,13 +109,19 @@ class RelaxationSchedule:
         """This schedule with ``duration`` [s] of anneal and then ``quench_steps`` damped steps appended
         to its relaxation: anneal steps at ``params.nominal_dt()``, noise u0 = ``mach`` c
         (``params.sound_speed``). ``duration`` 0: unchanged (and no quench)."""
-        if duration <= 0.0:
+        if duration <= 0.0 and quench_steps == 0:
             return self
-        steps = round(duration / params.nominal_dt())
+        steps = round(duration / params.nominal_dt()) if duration > 0.0 else 0
+        if steps == 0 or quench_steps < 0:
+            raise ValueError(f"anneal of {duration!r} s ({steps} steps of {params.nominal_dt():.3g} s) with quench_steps = "
+                             f"{quench_steps!r}: a quench needs an anneal of at least one step and a count >= 0")
         return dataclasses.replace(self, relax_steps=self.relax_steps + steps + quench_steps, anneal_steps=steps,
                                    anneal_speed=mach * params.sound_speed, quench_steps=quench_steps)
 
     def __post_init__(self):
+        for name in ("relax_steps", "anneal_steps", "quench_steps", "settle_steps", "trace_every"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} = {getattr(self, name)!r}; it must be >= 0")
         if self.samples < 1 or self.measure_steps < self.samples:
             raise ValueError(
                 f"samples = {self.samples!r}, measure_steps = {self.measure_steps!r}; need 1 <= samples <= measure_steps"
@@ -715,8 +721,8 @@ def calibrate(
     droplets as another (:func:`measure_contact_angles`): one droplet per (ratio, start offset),
     started at the first-guess angle plus the offset [degrees] (clipped to 20-160), so
     ``start_offsets=(-30, 30)`` approaches each static angle from both sides. The schedule's anneal
-    (its last ``anneal_steps`` relaxation steps) applies to the sessile droplets, and to the Laplace
-    droplets only with ``anneal_laplace``. ``traces``: see
+    and quench (its last ``anneal_steps + quench_steps`` relaxation steps) apply to the sessile
+    droplets, and to the Laplace droplets only with ``anneal_laplace``. ``traces``: see
     :func:`measure_contact_angles` (one entry per droplet, in that order).
 
     Args:

@@ -170,8 +170,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                      help="RMS noise speed per component at the anneal's start, as a fraction of the sound speed c "
                           "(default 0.13)")
     cal.add_argument("--quench-steps", type=int, default=0,
-                     help="damped relaxation steps after the anneal (default 0): they damp out the sound the anneal "
-                          "leaves, which otherwise scatters the Laplace probe pressure")
+                     help="damped relaxation steps after the sessile droplets' anneal (default 0): they damp out the "
+                          "sound the anneal leaves (the Laplace droplets of this command are not annealed)")
     cal.add_argument("--start-offsets", type=_floats, default=None,
                      help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
     cal.add_argument("--viscosity", type=float, default=None,

@@ -238,7 +238,8 @@ class Parameters:
             quench_steps in place of relax_steps). Zeroing v at the anneal's end removes its kinetic
             energy but not the potential energy of the density fluctuations it left; these ring on as
             sound (undamped at water's viscosity) and scatter the probe pressure of a Laplace droplet
-            (validation/REPORT.md). Under the damping every mode's amplitude falls by (1 - a)^(n/2).
+            (validation/REPORT.md). Under the damping an underdamped mode's amplitude falls by about (1 - a)^(n/2)
+            over n steps.
         anneal_speed: u_0, the RMS velocity per component the noise drives at the anneal's start [m/s].
         anneal_seed: Seed of the noise (the same seed gives the same noise on one device; CPU and CUDA
             draw statistically equivalent noise, not bitwise the same).
