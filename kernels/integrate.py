@@ -107,14 +107,15 @@ def kick(
     anneal_speed: float,
     anneal_seed: int,
     quench_steps: int,
+    anneal_cool_steps: int,
     velocities: wp.array[wp.vec3],
 ):
     """v += dt/2 a, closing a step (``step`` already advanced to the new time level).
 
     During relaxation v is damped by (1 - relax_damping) per step and zeroed by its last step; on
     the steps k = K - anneal_steps ... K - 1, K = relax_steps - quench_steps, the damping is a
-    Langevin kick instead (:func:`langevin_kick`, a = relax_damping, u = anneal_speed sqrt((K - k) /
-    anneal_steps)), its noise keyed by (anneal_seed, k, particle id): independent of the particle
+    Langevin kick instead (:func:`langevin_kick`, a = relax_damping, u = anneal_speed
+    sqrt(min(1, (K - k) / C)), C = anneal_cool_steps, or anneal_steps where that is 0), its noise keyed by (anneal_seed, k, particle id): independent of the particle
     order, so a restored run continues the same noise (statistically, not bitwise, the same on
     CPU and CUDA).
     """
@@ -128,7 +129,10 @@ def kick(
     elif k < relax_steps:
         left = relax_steps - quench_steps - k
         if left > 0 and left <= anneal_steps:
-            u = anneal_speed * wp.sqrt(float(left) / float(anneal_steps))
+            cool = anneal_steps
+            if anneal_cool_steps > 0:
+                cool = anneal_cool_steps
+            u = anneal_speed * wp.sqrt(wp.min(1.0, float(left) / float(cool)))
             step_key = wp.randi(wp.rand_init(anneal_seed, k))  # a hash of (seed, step): seeds s and s + 1 differ
             v = langevin_kick(v, relax_damping, u, wp.rand_init(step_key, ids[i]))
         else:

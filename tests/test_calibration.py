@@ -231,6 +231,26 @@ def test_calibrate_anneals_the_laplace_droplets_only_when_asked(monkeypatch):
     assert (annealed.relax_steps, annealed.anneal_steps, annealed.anneal_speed, annealed.quench_steps) == (1500, 1000, 2.0, 200)
 
 
+@pytest.mark.skipif(not CPU_KERNELS, reason="needs Warp's CPU kernels")
+def test_thermal_laplace_window_holds_the_noise_temperature():
+    """Under measure_laplace_thermal's constant noise the probe's kinetic pressure is rho u0^2
+    (equipartition, u0^2 per component: (1 / 3V) sum m |v|^2 = n m u0^2), and the argument checks
+    refuse a window too short for two blocks."""
+    from warpsph.calibration import measure_laplace_thermal
+
+    mach = 0.03
+    (pt,) = measure_laplace_thermal(radii_over_h=[2.5], mach=mach, h_over_dx=3.0, relax_steps=300, equilibrate_steps=300,
+                                    window_steps=400, sample_every=20, block=5, device="cpu")
+    u0 = mach * water_parameters(1e-4, h_over_dx=3.0, gravity=0.0).sound_speed
+    kinetic = pt.pressure - pt.pressure_virial - pt.pair_virial
+    assert kinetic == pytest.approx(1000.0 * u0 * u0, rel=0.15)
+    assert math.isfinite(pt.pressure_error) and pt.pressure_error > 0.0
+    with pytest.raises(ValueError, match="need at least 2 blocks"):
+        measure_laplace_thermal(radii_over_h=[2.5], mach=mach, window_steps=100, sample_every=20, block=5)
+    with pytest.raises(ValueError, match="mach = 0.0"):
+        measure_laplace_thermal(radii_over_h=[2.5], mach=0.0)
+
+
 def test_with_anneal_appends_the_anneal_and_its_quench():
     p = water_parameters(1e-4, h_over_dx=4.0, gravity=0.0)
     base = RelaxationSchedule(relax_steps=300)

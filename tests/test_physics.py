@@ -365,6 +365,16 @@ def test_anneal_noise_has_the_ornstein_uhlenbeck_variance(device):
     np.testing.assert_array_equal(last, run(relax - 1))
     np.testing.assert_allclose(run(relax + 9, **quenched), (1 - a) ** 10 * last, rtol=1e-5, atol=1e-9)
     assert np.all(run(relax + q, **quenched) == 0.0)
+    # anneal_cool_steps C: u_k = u0 until the last C anneal steps (constant temperature), then cooling
+    cool = 30
+    var = 0.0
+    for k in range(1, k_stop + 1):
+        left = relax - k
+        var = var * (1 - a) ** 2 + (a * (2 - a) * u0 * u0 * min(1.0, left / cool) if left <= anneal else 0.0)
+    held = run(k_stop, anneal_cool_steps=cool)
+    assert var > 0.9 * u0 * u0  # near the plateau's u0^2, not the cooling run's
+    for c in range(3):
+        assert float(np.mean(held[:, c] ** 2)) == pytest.approx(var, rel=0.03), (c, var)
 
 
 def test_anneal_parameters_are_checked():
@@ -373,6 +383,8 @@ def test_anneal_parameters_are_checked():
         ws.Parameters(**base, anneal_steps=200, anneal_speed=1.0)
     with pytest.raises(ValueError, match=r"anneal_steps \+ quench_steps = 60 \+ 50 > relax_steps = 100"):
         ws.Parameters(**base, anneal_steps=60, anneal_speed=1.0, quench_steps=50)
+    with pytest.raises(ValueError, match="anneal_cool_steps = 60 > anneal_steps = 50"):
+        ws.Parameters(**base, anneal_steps=50, anneal_speed=1.0, anneal_cool_steps=60)
     with pytest.raises(ValueError, match="quench_steps = 50 without an anneal"):
         ws.Parameters(**base, quench_steps=50)
     with pytest.raises(ValueError, match="anneal_speed = 0.0"):

@@ -57,6 +57,7 @@ __all__ = [
     "calibrate",
     "reduced_surface_tension",
     "pressure_term_virial",
+    "measure_laplace_thermal",
     "s_ff_for_sigma",
     "ratio_for_angle",
     "s_fs_for_angle",
@@ -137,7 +138,8 @@ class LaplacePoint:
         radius_over_h: Requested radius / h.
         radius: Measured radius (3 N / (4 pi n_probe))^(1/3) [m].
         pressure: Window mean of P_mech in the central probe [Pa].
-        pressure_error: Standard error of that mean [Pa] (samples treated as independent).
+        pressure_error: Standard error of that mean [Pa] (samples treated as independent;
+            :func:`measure_laplace_thermal`: from block means).
         eos: Window mean of (1/V) sum P_i / n_i [Pa], the EOS form of the pressure-term part
             that :func:`warpsph.analysis.probe_pressure` uses.
         pair_virial: Window mean of the pairwise-force virial [Pa].
@@ -424,89 +426,148 @@ def measure_laplace_batch(
     apart), so one run measures them all: on a GPU that fills the device instead of running
     small droplets one by one. Each probe is centred on its droplet's centre of mass, of radius
     min(R / 2, R - 1.5 h) (at least h / 2) unless given: every particle in it has its whole
-    support inside the droplet's bulk.
+    support inside the droplet's bulk. The window's samples follow the relaxation (and the
+    schedule's anneal and quench); ``pressure_error`` treats them as independent.
     """
-    from .simulation import Simulation
+    run = _LaplaceRun(radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, dict(
+        relax_steps=schedule.relax_steps, ramp_steps=schedule.ramp_steps, relax_damping=schedule.relax_damping,
+        anneal_steps=schedule.anneal_steps, anneal_speed=schedule.anneal_speed, quench_steps=schedule.quench_steps,
+        **overrides))
+    samples = _window(run.sim, schedule, run.measure)
+    return run.points(samples, lambda P: float(P.std(ddof=1) / math.sqrt(len(P))) if len(P) > 1 else math.nan)
 
-    radii = [float(r) for r in radii_over_h]
-    if not radii:
-        raise ValueError("radii_over_h is empty; give at least one droplet radius / h")
-    for r in radii:
-        if not (math.isfinite(r) and r >= 1.5):
-            raise ValueError(f"radius_over_h = {r!r}; the droplet needs R >= 1.5 h")
-    h = h_over_dx * dx
-    Rs = [r * h for r in radii]
-    side = 2.0 * max(Rs) + 8.0 * h
-    centres, x0 = [], 4.0 * h
-    for R in Rs:
-        centres.append(x0 + R)
-        x0 += 2.0 * R + 4.0 * h
-    dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
-    sigma0 = _sigma_for_scale(s_ff_scale)
-    params = water_parameters(
-        dx,
-        h_over_dx=h_over_dx,
-        sigma=sigma0,
-        gravity=0.0,
-        domain=dom,
-        relax_steps=schedule.relax_steps,
-        ramp_steps=schedule.ramp_steps,
-        relax_damping=schedule.relax_damping,
-        anneal_steps=schedule.anneal_steps,
-        anneal_speed=schedule.anneal_speed,
-        quench_steps=schedule.quench_steps,
-        **overrides,
-    )
-    b = SceneBuilder(params)
-    for xc, R in zip(centres, Rs):
-        b.add_droplet(x=xc, y=0.5 * side, z=0.5 * side, radius=R)
-    scene = b.build("laplace", t_end=1.0)
-    sim = Simulation(scene.params, scene.particles, device=device)
-    label = _nearest_centre_labels(scene.particles.positions, [(xc, 0.5 * side, 0.5 * side) for xc in centres])
-    probe_radii = [
-        probe_radius_over_h * h if probe_radius_over_h is not None else max(min(0.5 * R, R - 1.5 * h), 0.5 * h)
-        for R in Rs
-    ]
 
-    def measure(snap):
+def measure_laplace_thermal(
+    *,
+    radii_over_h: Sequence[float],
+    mach: float,
+    h_over_dx: float = 4.0,
+    s_ff_scale: float = 1.0,
+    dx: float = REFERENCE_DX,
+    relax_steps: int = 1500,
+    equilibrate_steps: int = 3000,
+    window_steps: int = 20000,
+    sample_every: int = 100,
+    block: int = 10,
+    device=None,
+    probe_radius_over_h: float | None = None,
+    **overrides,
+) -> list[LaplacePoint]:
+    """Laplace test of a liquid at constant temperature: P_mech time-averaged under the anneal's noise.
+
+    A relaxed PF-SPH droplet at rest holds the stress of the arrangement it froze in, and its
+    probe pressure is no Laplace pressure (validation/REPORT.md: it even rises with R). Here the
+    droplets of :func:`measure_laplace_batch` relax ``relax_steps`` damped steps, then stay under
+    the Langevin noise of the anneal at a constant RMS speed u0 = ``mach`` c per component
+    (:attr:`warpsph.Parameters.anneal_cool_steps` = 1: no cooling within the window) for
+    ``equilibrate_steps``, then P_mech (kinetic term included) is sampled every ``sample_every``
+    steps over ``window_steps``; mechanical equilibrium of a liquid then gives <P_mech> = 2 sigma(T) / R
+    (vacuum outside), sigma at that temperature. ``pressure_error`` is the standard error of the
+    means of blocks of ``block`` samples (successive samples are correlated). The run never leaves
+    the relaxation (t stays 0).
+    """
+    if not (math.isfinite(mach) and mach > 0.0):
+        raise ValueError(f"mach = {mach!r}; the noise speed / c must be a finite number > 0")
+    for name, v in (("relax_steps", relax_steps), ("equilibrate_steps", equilibrate_steps),
+                    ("window_steps", window_steps), ("sample_every", sample_every), ("block", block)):
+        if int(v) != v or v < (0 if name in ("relax_steps", "equilibrate_steps") else 1):
+            raise ValueError(f"{name} = {v!r}; it must be a whole number >= {0 if name in ('relax_steps', 'equilibrate_steps') else 1}")
+    n_samples = window_steps // sample_every
+    if n_samples < 2 * block:
+        raise ValueError(f"window_steps // sample_every = {n_samples} samples; need at least 2 blocks of {block}")
+    hot = equilibrate_steps + window_steps + 1
+    c = water_parameters(dx, h_over_dx=h_over_dx, gravity=0.0).sound_speed
+    run = _LaplaceRun(radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, dict(
+        relax_steps=relax_steps + hot, ramp_steps=min(200, relax_steps), relax_damping=0.02, anneal_steps=hot,
+        anneal_cool_steps=1, anneal_speed=mach * c, **overrides))
+    run.sim.run(steps=relax_steps + equilibrate_steps)
+    samples = []
+    for _ in range(n_samples):
+        run.sim.run(steps=sample_every)
+        samples.append(run.measure(run.sim.snapshot()))
+
+    def block_error(P):
+        nb = len(P) // block
+        means = P[: nb * block].reshape(nb, block).mean(axis=1)
+        return float(means.std(ddof=1) / math.sqrt(nb))
+
+    return run.points(samples, block_error)
+
+
+class _LaplaceRun:
+    """The free droplets of a Laplace batch, their simulation and their probe measurement."""
+
+    def __init__(self, radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, params_kw):
+        from .simulation import Simulation
+
+        radii = [float(r) for r in radii_over_h]
+        if not radii:
+            raise ValueError("radii_over_h is empty; give at least one droplet radius / h")
+        for r in radii:
+            if not (math.isfinite(r) and r >= 1.5):
+                raise ValueError(f"radius_over_h = {r!r}; the droplet needs R >= 1.5 h")
+        h = h_over_dx * dx
+        Rs = [r * h for r in radii]
+        side = 2.0 * max(Rs) + 8.0 * h
+        centres, x0 = [], 4.0 * h
+        for R in Rs:
+            centres.append(x0 + R)
+            x0 += 2.0 * R + 4.0 * h
+        dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
+        self.params = water_parameters(dx, h_over_dx=h_over_dx, sigma=_sigma_for_scale(s_ff_scale), gravity=0.0,
+                                       domain=dom, **params_kw)
+        b = SceneBuilder(self.params)
+        for xc, R in zip(centres, Rs):
+            b.add_droplet(x=xc, y=0.5 * side, z=0.5 * side, radius=R)
+        scene = b.build("laplace", t_end=1.0)
+        self.sim = Simulation(scene.params, scene.particles, device=device)
+        self.label = _nearest_centre_labels(scene.particles.positions, [(xc, 0.5 * side, 0.5 * side) for xc in centres])
+        self.probe_radii = [
+            probe_radius_over_h * h if probe_radius_over_h is not None else max(min(0.5 * R, R - 1.5 * h), 0.5 * h)
+            for R in Rs
+        ]
+        self.radii, self.dx, self.h_over_dx = radii, dx, h_over_dx
+
+    def measure(self, snap):
         out = []
-        for k, rp in enumerate(probe_radii):
-            sub = subset_snapshot(snap, label[snap.ids] == k)
-            pr = analysis.probe_pressure(sub, params, radius=rp)
-            out.append((pr, pressure_term_virial(sub, params, pr), int(analysis.fluid_mask(sub, params).sum())))
+        for k, rp in enumerate(self.probe_radii):
+            sub = subset_snapshot(snap, self.label[snap.ids] == k)
+            pr = analysis.probe_pressure(sub, self.params, radius=rp)
+            out.append((pr, pressure_term_virial(sub, self.params, pr), int(analysis.fluid_mask(sub, self.params).sum())))
         return out
 
-    samples = _window(sim, schedule, measure)
-    s_ff = params.interaction[0][0]
-    points = []
-    for k, r in enumerate(radii):
-        probes = [smp[k][0] for smp in samples]
-        pv = np.array([smp[k][1] for smp in samples])
-        P = np.array([v + p.pair_virial + p.kinetic for p, v in zip(probes, pv)])
-        N = samples[-1][k][2]
-        n_bulk = np.mean([p.count / p.volume for p in probes])
-        R_meas = (3.0 * N / (4.0 * math.pi * n_bulk)) ** (1.0 / 3.0)
-        sigma = float(P.mean()) * R_meas / 2.0
-        sh = reduced_surface_tension(sigma, dx=dx, h_over_dx=h_over_dx, normalisation=params.kernel_normalisation)
-        points.append(LaplacePoint(
-            s_ff=s_ff,
-            radius_over_h=r,
-            radius=float(R_meas),
-            pressure=float(P.mean()),
-            pressure_error=float(P.std(ddof=1) / math.sqrt(len(P))) if len(P) > 1 else math.nan,
-            eos=float(np.mean([p.eos for p in probes])),
-            pair_virial=float(np.mean([p.pair_virial for p in probes])),
-            pressure_virial=float(pv.mean()),
-            pressure_eos_form=float(np.mean([p.total for p in probes])),
-            sigma=float(sigma),
-            sigma_hat=float(sh),
-            coefficient=float(sh / s_ff),
-            count=N,
-            probe_count=probes[-1].count,
-            probe_radius=probe_radii[k],
-            dx=dx,
-        ))
-    return points
+    def points(self, samples, error: Callable[[np.ndarray], float]) -> list[LaplacePoint]:
+        params, dx = self.params, self.dx
+        s_ff = params.interaction[0][0]
+        points = []
+        for k, r in enumerate(self.radii):
+            probes = [smp[k][0] for smp in samples]
+            pv = np.array([smp[k][1] for smp in samples])
+            P = np.array([v + p.pair_virial + p.kinetic for p, v in zip(probes, pv)])
+            N = samples[-1][k][2]
+            n_bulk = np.mean([p.count / p.volume for p in probes])
+            R_meas = (3.0 * N / (4.0 * math.pi * n_bulk)) ** (1.0 / 3.0)
+            sigma = float(P.mean()) * R_meas / 2.0
+            sh = reduced_surface_tension(sigma, dx=dx, h_over_dx=self.h_over_dx, normalisation=params.kernel_normalisation)
+            points.append(LaplacePoint(
+                s_ff=s_ff,
+                radius_over_h=r,
+                radius=float(R_meas),
+                pressure=float(P.mean()),
+                pressure_error=error(P),
+                eos=float(np.mean([p.eos for p in probes])),
+                pair_virial=float(np.mean([p.pair_virial for p in probes])),
+                pressure_virial=float(pv.mean()),
+                pressure_eos_form=float(np.mean([p.total for p in probes])),
+                sigma=float(sigma),
+                sigma_hat=float(sh),
+                coefficient=float(sh / s_ff),
+                count=N,
+                probe_count=probes[-1].count,
+                probe_radius=self.probe_radii[k],
+                dx=dx,
+            ))
+        return points
 
 
 def subset_snapshot(snapshot, keep: np.ndarray):

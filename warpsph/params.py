@@ -232,6 +232,10 @@ class Parameters:
             contact angle depends on its start, validation/REPORT.md); the noise shakes it into a
             lower-energy state, as vibration does to a real droplet. A preparation protocol, not part
             of the model: physical time starts after it (or after the quench).
+        anneal_cool_steps: The anneal's last this many steps cool (u_k as above with
+            anneal_cool_steps in place of anneal_steps); before them the noise holds u_0, a constant
+            temperature (:func:`warpsph.calibration.measure_laplace_thermal` samples there).
+            0 (default): the whole anneal cools.
         quench_steps: Damped relaxation steps after the anneal (0: none, the anneal ends the
             relaxation): the anneal then runs on the steps k = relax_steps - quench_steps -
             anneal_steps ... relax_steps - quench_steps - 1 (u_k as above with relax_steps -
@@ -279,6 +283,7 @@ class Parameters:
     anneal_steps: int = 0
     anneal_speed: float = 0.0
     anneal_seed: int = 0
+    anneal_cool_steps: int = 0
     quench_steps: int = 0
     kd_h0_ratio: float = 0.5
     kd_a: float | None = None
@@ -328,7 +333,8 @@ class Parameters:
         object.__setattr__(self, "eos", EquationOfState(self.eos))
         object.__setattr__(self, "wall_pressure", WallPressure(self.wall_pressure))
         object.__setattr__(self, "profile", InteractionProfile(self.profile))
-        for name in ("ramp_steps", "relax_steps", "reorder_interval", "anneal_steps", "quench_steps"):
+        for name in ("ramp_steps", "relax_steps", "reorder_interval", "anneal_steps", "quench_steps",
+                     "anneal_cool_steps"):
             v = getattr(self, name)
             if int(v) != v or v < 0:
                 raise ValueError(f"{name} = {v!r}; it must be an integer >= 0")
@@ -339,6 +345,9 @@ class Parameters:
                 f"anneal_steps + quench_steps = {self.anneal_steps!r} + {self.quench_steps!r} > relax_steps = "
                 f"{self.relax_steps!r}; the anneal and its quench are the last part of the relaxation"
             )
+        if self.anneal_cool_steps > self.anneal_steps:
+            raise ValueError(f"anneal_cool_steps = {self.anneal_cool_steps!r} > anneal_steps = {self.anneal_steps!r}; the "
+                             "cooling is the last part of the anneal")
         if self.quench_steps > 0 and self.anneal_steps == 0:
             raise ValueError(f"quench_steps = {self.quench_steps!r} without an anneal (anneal_steps = 0): the quench "
                              "is the damping after an anneal; lengthen relax_steps instead")

@@ -327,7 +327,7 @@ class PairwiseForceSolver:
             inputs=[
                 state.types, state.ids, self.type_is_fluid, state.accelerations, state.dt, state.step,
                 p.relax_steps, p.relax_damping, p.anneal_steps, p.anneal_speed, p.anneal_seed, p.quench_steps,
-                state.velocities,
+                p.anneal_cool_steps, state.velocities,
             ],
             device=dev,
         )
