@@ -188,6 +188,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     ses = G.sessile_section(body.append, runs) if runs else G.SessileSummary()
     G.seepage_section(body.append)
     G.anneal_section(body.append)
+    thermal = G.thermal_laplace_section(body.append)
     c4 = lap.mean(4.0)
     sigma = G.WATER_SIGMA * c4 / G.FIRST_GUESS_C if math.isfinite(c4) else G.WATER_SIGMA
     slis = [x for x in (G.sliding_section(body.append, sigma, tag) for tag in G.sliding_runs()) if x is not None]
@@ -224,8 +225,12 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                         + (f" (starts >= 5 deg apart at {', '.join(f'{q:g}' for q in apart)})" if apart else ""))
         theta_txt = (f"theta(ratio) tables (mu = {best[0]:g} Pa s, {best[1]}, mean of the two starts; `warpsph.calibration.ratio_for_angle`): "
                      + "; ".join(rows) + "; below ratio 0.3 no GPU ratio both stays on the wall and converges between h/dx (see the rows below)")
+    therm = ("; Laplace at constant temperature (" + thermal.where + ", R = 3, 4 h only): " + "; ".join(
+        f"u0 = {m:g} c: sigma = {', '.join(f'{s:.3g} +- {e:.2g}' for _, s, e in pts)} N/m, radii "
+        + ("agree" if thermal.consistent(m) else "disagree") for m, pts in sorted(thermal.sigma.items()))
+        if thermal.sigma else "")
     w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met (no sigma(s_ff); theta(ratio) short of "
-      f"0.1-1.2 and 30-150 deg) | {theta_txt}; "
+      f"0.1-1.2 and 30-150 deg) | {theta_txt}{therm}; "
       f"Laplace on the GPU at h/dx = "
       f"{', '.join(f'{h:g}' for h in sorted(set(have_gpu))) or 'none'} (R = 6-14 h; C per point in the Laplace table, "
       f"scattered by up to 3x at R = 6 h; the l = 2 test shows a solid-like droplet, see there); sessile droplets from both "

@@ -743,6 +743,59 @@ def seepage_section(w) -> None:
     w("")
 
 
+@dataclass
+class ThermalSummary:
+    # u0 / c -> [(R/h, sigma, sigma error)]
+    sigma: dict[float, list[tuple[float, float, float]]] = field(default_factory=dict)
+    where: str = ""
+
+    def consistent(self, mach: float) -> bool:
+        """Whether every pair of radii at this noise speed agrees within 2 combined standard errors."""
+        pts = self.sigma.get(mach, [])
+        return len(pts) > 1 and all(abs(a[1] - b[1]) <= 2.0 * math.hypot(a[2], b[2]) for i, a in enumerate(pts) for b in pts[i + 1:])
+
+
+def thermal_laplace_section(w) -> ThermalSummary:
+    """The Laplace test at constant temperature (validation/run_laplace_thermal.py)."""
+    out = ThermalSummary()
+    paths = sorted(DATA.glob("laplace_thermal_*.json"))
+    if not paths:
+        return out
+    tables = sorted((CalibrationTable.load(p) for p in paths), key=lambda t: (t.h_over_dx, t.meta["thermal"]["mach"]))
+    th0 = tables[0].meta["thermal"]
+    w("### Surface tension at constant temperature (`validation/run_laplace_thermal.py`)")
+    w("")
+    w("A relaxed droplet at rest is solid-like: its probe pressure holds the stress of the arrangement it froze in")
+    w("(the tables above: with a quench it even rises with R). `calibration.measure_laplace_thermal` keeps the free")
+    w("droplets under the anneal's Langevin noise at a constant RMS speed u0 per component (`Parameters.anneal_cool_steps`")
+    w(f"= 1) and averages P_mech, kinetic part included: {th0['relax_steps']} damped steps, {th0['equilibrate_steps']} steps "
+      f"under the noise, then {th0['window_steps']} steps")
+    w(f"sampled every {th0['sample_every']} (errors: standard error of the means of blocks of {th0['block']} samples). A liquid "
+      "in mechanical equilibrium with vacuum")
+    w("then has <P_mech> = 2 sigma(T) / R at that temperature, whatever its particle arrangement.")
+    w("")
+    w("| device | h/dx | u0 / c | u0 [m/s] | R/h | R [m] | P_mech [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for t in tables:
+        th = t.meta["thermal"]
+        for p in t.laplace:
+            err = p.pressure_error * p.radius / 2.0
+            out.sigma.setdefault(th["mach"], []).append((p.radius_over_h, p.sigma, err))
+            w(f"| {t.meta['device'].split(' (')[0]} | {t.h_over_dx:g} | {th['mach']:g} | {th['anneal_speed']:.3g} | "
+              f"{p.radius_over_h:g} | {p.radius:.4g} | {p.pressure:.4g} +- {p.pressure_error:.2g} | "
+              f"{p.pressure - p.pressure_virial - p.pair_virial:.4g} | {p.sigma:.3g} +- {err:.2g} | {p.coefficient:.4g} | "
+              f"{t.meta.get('wall_s', math.nan):.0f} |")
+    w("")
+    out.where = f"{tables[0].meta['device'].split(' (')[0]}, h/dx = {', '.join(sorted({f'{t.h_over_dx:g}' for t in tables}))}"
+    for m, pts in sorted(out.sigma.items()):
+        w(f"- u0 = {m:g} c: sigma = " + ", ".join(f"{s:.3g} +- {e:.2g}" for _, s, e in pts)
+          + f" N/m at R = {', '.join(f'{r:g}' for r, _, _ in pts)} h: "
+          + ("one radius only" if len(pts) < 2 else "the radii agree within 2 standard errors" if out.consistent(m)
+             else "the radii disagree by more than 2 standard errors"))
+    w("")
+    return out
+
+
 def anneal_section(w) -> None:
     """The anneal's effect on sessile droplets started from both sides (validation/run_anneal.py)."""
     runs = []
