@@ -24,6 +24,7 @@ wp.set_module_options({"fast_math": True, "enable_backward": False})
 
 __all__ = [
     "cos_three_half_pi", "interaction_profile", "strength_ramp", "wall_repulsion", "pair_force", "compute_acceleration",
+    "pair_virials",
 ]
 
 
@@ -191,3 +192,54 @@ def compute_acceleration(
         a += type_gravity[ti]
     accelerations[i] = a
     acceleration_norm[i] = wp.length(a)
+
+
+@wp.kernel
+def pair_virials(
+    grid: wp.uint64,
+    c: SPHConstants,
+    grid_points: wp.array[wp.vec3],
+    packed_position: wp.array[wp.vec4],
+    types: wp.array[wp.int32],
+    type_is_fluid: wp.array[wp.int32],
+    interaction: wp.array2d[float],
+    step: wp.array[wp.int32],
+    ramp_steps: int,
+    pairwise: wp.array[float],
+    pressure_term: wp.array[float],
+):
+    """Per fluid particle i, the virials sum_j r_ij . F_ij [N m] of two of its pair forces (solids: 0):
+
+        pairwise:      sum_j s_ab ramp phi(r_ij) r_ij
+        pressure_term: -sum_j (P_i / n_i^2 + P_j / n_j^2) dW/dr(r_ij) r_ij
+
+    with the force passes' data (``packed_position`` = (x_j, P_j / n_j^2), solids mirrored unless
+    WALL_SUMMATION), so they are those of the forces the step applied. A probe's mechanical
+    pressure takes (1 / (6 V)) times their sum over its particles (warpsph.analysis.probe_pressure).
+    """
+    i = wp.tid()
+    ti = types[i]
+    if type_is_fluid[ti] == 0:
+        pairwise[i] = 0.0
+        pressure_term[i] = 0.0
+        return
+    ramp = strength_ramp(step[0], ramp_steps)
+    xi = load_vec4(packed_position, i)
+    x = wp.vec3(xi[0], xi[1], xi[2])
+    pn_i = xi[3]
+    vp = float(0.0)
+    vq = float(0.0)
+    for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
+        xp = load_vec4(packed_position, j)
+        d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
+        r2 = wp.dot(d, d)
+        if r2 < c.h * c.h and r2 > 0.0:
+            tj = types[j]
+            r = wp.sqrt(r2)
+            pn_j = xp[3]
+            if type_is_fluid[tj] == 0 and c.wall_pressure == WALL_MIRRORED:
+                pn_j = pn_i
+            vp += ramp * interaction[ti, tj] * interaction_profile(r, c) * r
+            vq -= (pn_i + pn_j) * quintic_dwdr(r, c.h, c.kernel_a) * r
+    pairwise[i] = vp
+    pressure_term[i] = vq

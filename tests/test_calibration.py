@@ -139,6 +139,41 @@ def test_pressure_term_virial_equals_eos_form_on_a_uniform_lattice():
     assert pressure_term_virial(snap, p, pr) == pytest.approx(1234.0, rel=2e-3)
 
 
+def test_device_pair_virials_equal_the_host_neighbour_sums(device):
+    """Simulation.pair_virials (a kernel over the step's own grid and packed data) gives the probe
+    the same pairwise and pressure-term virials as the host neighbour search, on a relaxing droplet
+    with a wall below it (own-summation wall pressure, as in the scene builders)."""
+    from warpsph import Simulation, analysis, heightfield
+    from warpsph.calibration import pressure_term_virial
+    from warpsph.scene import SceneBuilder, lattice_domain
+
+    dx, h = DX, 3.0 * DX
+    L = 24 * dx
+    dom = lattice_domain(dx, (0.0, 0.0, -2 * h - 2 * dx), (L, L, 8 * h), periodic=(True, True, False))
+    p = water_parameters(dx, h_over_dx=3.0, contact_angles=70.0, gravity=0.0, domain=dom, relax_steps=200, ramp_steps=50)
+    b = SceneBuilder(p)
+    nx, ny, _ = b.shape
+    b.add_wall(heightfield.flat(nx, ny, dx, periodic=True))
+    b.add_droplet(x=0.5 * L, y=0.5 * L, volume_ul=0.3, contact_angle=70.0)
+    sc = b.build("virials", t_end=1.0)
+    sim = Simulation(sc.params, sc.particles, device=device)
+    sim.run(steps=40)  # still in the ramp: the device sums carry it, the host sums get it as a scale
+    snap = sim.snapshot()
+    pair, press = sim.pair_virials()
+    assert pair.shape == press.shape == (len(snap.ids),)
+    assert np.all(pair[snap.types != 0] == 0.0)  # solids carry none
+    c = analysis.centre_of_mass(snap, p)
+    c[2] = 0.5 * h  # the probe reaches into the wall's neighbourhood
+    ramp = 0.5 * (1.0 - math.cos(math.pi * 40 / 50))
+    host = analysis.probe_pressure(snap, p, radius=2.0 * h, centre=c, interaction_scale=ramp)
+    dev = analysis.probe_pressure(snap, p, radius=2.0 * h, centre=c, pair_virials=pair)
+    assert host.count == dev.count > 100
+    assert dev.pair_virial == pytest.approx(host.pair_virial, rel=1e-4)
+    assert pressure_term_virial(snap, p, host, per_particle=press) == pytest.approx(pressure_term_virial(snap, p, host), rel=1e-4)
+    with pytest.raises(ValueError, match="pair_virials has shape"):
+        analysis.probe_pressure(snap, p, radius=2.0 * h, centre=c, pair_virials=pair[:-1])
+
+
 @pytest.mark.skipif(not CPU_KERNELS, reason="no CPU kernel compiler on this host")
 def test_laplace_measurement_parts_scale_with_s_ff():
     # R = 2 h at h = 3 dx (~900 particles), a short relaxation. Measured (CPU) with this schedule:

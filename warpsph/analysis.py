@@ -1617,6 +1617,7 @@ def probe_pressure(
     include_kinetic: bool = True,
     interaction_scale: float = 1.0,
     domain: Domain | None = None,
+    pair_virials: np.ndarray | None = None,
 ) -> ProbePressure:
     """Mechanical pressure in a spherical probe: EOS part plus the pair-force virial.
 
@@ -1645,6 +1646,10 @@ def probe_pressure(
         include_kinetic: Add the kinetic (thermal) part.
         interaction_scale: Factor on s_ab (the ramp value if measured during the ramp).
         domain: Periodic box (default ``params.domain``).
+        pair_virials: Per-particle sum_j r_ij . F_ij of the pairwise force [N m], aligned with the
+            snapshot (:meth:`warpsph.Simulation.pair_virials`, computed on the device with the
+            applied ramp): used instead of the host neighbour search (``interaction_scale`` must
+            then stay 1).
     """
     radius = _positive("radius", radius, "m")
     if volume not in ("particles", "sphere"):
@@ -1670,9 +1675,20 @@ def probe_pressure(
         raise ValueError(f"number_density[{bad}] = {snapshot.number_density[bad]!r} m^-3 in the probe; it must be > 0")
     V = float(np.sum(1.0 / n)) if volume == "particles" else 4.0 / 3.0 * math.pi * radius**3
     eos = float(np.sum(P / n)) / V
+    if pair_virials is not None:
+        if interaction_scale != 1.0:
+            raise ValueError(f"interaction_scale = {interaction_scale!r} with pair_virials: the device virials carry the "
+                             "applied ramp already")
+        pv = np.asarray(pair_virials, dtype=np.float64)
+        if pv.shape != (len(x),):
+            raise ValueError(f"pair_virials has shape {pv.shape}; it must be ({len(x)},), one value per snapshot particle")
+        pair_iter = ()
+        virial = float(np.sum(pv[idx]))
+    else:
+        pair_iter = iter_neighbour_pairs(x, params.h, queries=x[idx], domain=dom)
+        virial = 0.0
     s = np.asarray(params.interaction, dtype=np.float64) * float(interaction_scale)
-    virial = 0.0
-    for i, j, dij in iter_neighbour_pairs(x, params.h, queries=x[idx], domain=dom):
+    for i, j, dij in pair_iter:
         gi = idx[i]
         keep = gi != j
         gi, j, dij = gi[keep], j[keep], dij[keep]

@@ -366,7 +366,8 @@ def _quintic_dw_dr(r: np.ndarray, h: float, a: float) -> np.ndarray:
     return -15.0 * a / h * d
 
 
-def pressure_term_virial(snapshot, params: Parameters, probe: "analysis.ProbePressure") -> float:
+def pressure_term_virial(snapshot, params: Parameters, probe: "analysis.ProbePressure",
+                         per_particle: np.ndarray | None = None) -> float:
     """Exact Irving-Kirkwood virial of the SPH pressure term (model.md sec. 4) in ``probe`` [Pa].
 
         P_p = (1 / (6 V)) sum_{i in V} sum_j r_ij . F^p_ij,
@@ -375,7 +376,10 @@ def pressure_term_virial(snapshot, params: Parameters, probe: "analysis.ProbePre
     with the probe's V and particles. In a uniform lattice this equals (1/V) sum P_i / n_i
     (sum_j r W'(r) = -3 n), the form :func:`warpsph.analysis.probe_pressure` uses; in a relaxed,
     disordered droplet the two differ by ~1 % of P_i, as much as the Laplace pressure itself.
-    Solid neighbours enter with their own n and P (own-summation walls).
+    Solid neighbours enter with their own n and P (own-summation walls). ``per_particle``: the
+    per-particle sums -sum_j (P_i/n_i^2 + P_j/n_j^2) dW/dr r_ij [N m] aligned with the snapshot
+    (:meth:`warpsph.Simulation.pair_virials`, computed on the device; solids there mirrored unless
+    WALL_SUMMATION), summed over the probe instead of the host neighbour search.
     """
     from .params import kernel_constant
 
@@ -390,6 +394,8 @@ def pressure_term_virial(snapshot, params: Parameters, probe: "analysis.ProbePre
                 d[:, k] -= dom.size[k] * np.rint(d[:, k] / dom.size[k])
     fl = analysis.fluid_mask(snapshot, params)
     idx = np.flatnonzero(fl & (np.einsum("ij,ij->i", d, d) < probe.radius**2))
+    if per_particle is not None:
+        return float(np.sum(np.asarray(per_particle, dtype=np.float64)[idx])) / (6.0 * probe.volume)
     a = kernel_constant(params.h, params.kernel_normalisation)
     pn2 = np.where(n > 0.0, P / np.where(n > 0.0, n, 1.0) ** 2, 0.0)
     total = 0.0
@@ -529,11 +535,16 @@ class _LaplaceRun:
         self.radii, self.dx, self.h_over_dx = radii, dx, h_over_dx
 
     def measure(self, snap):
+        """Probe pressure parts of every droplet in ``snap`` (the simulation's current snapshot);
+        the pair sums come from the device (:meth:`warpsph.Simulation.pair_virials`)."""
+        pair, press = self.sim.pair_virials()
         out = []
         for k, rp in enumerate(self.probe_radii):
-            sub = subset_snapshot(snap, self.label[snap.ids] == k)
-            pr = analysis.probe_pressure(sub, self.params, radius=rp)
-            out.append((pr, pressure_term_virial(sub, self.params, pr), int(analysis.fluid_mask(sub, self.params).sum())))
+            mine = self.label[snap.ids] == k
+            sub = subset_snapshot(snap, mine)
+            pr = analysis.probe_pressure(sub, self.params, radius=rp, pair_virials=pair[mine])
+            out.append((pr, pressure_term_virial(sub, self.params, pr, per_particle=press[mine]),
+                        int(analysis.fluid_mask(sub, self.params).sum())))
         return out
 
     def points(self, samples, error: Callable[[np.ndarray], float]) -> list[LaplacePoint]:

@@ -317,13 +317,7 @@ class Simulation:
         ids = st.ids.numpy()
         types = st.types.numpy()
         n = st.number_density.numpy()
-        if order == "id":
-            perm = np.argsort(ids, kind="stable")
-            perm = perm[types[perm] < self.params.type_count]  # source reserves are not output
-        elif order == "device":
-            perm = slice(None)
-        else:
-            raise ValueError(f"order = {order!r}; use 'id' or 'device'")
+        perm = self._order(order, ids, types)
         mass = np.array([self.params.type_mass(k) for k in range(self.params.type_count)] + [0.0])
         return Snapshot(
             time=self.time,
@@ -339,6 +333,23 @@ class Simulation:
             relaxing=self.relaxing,
             accelerations=st.accelerations.numpy()[perm],
         )
+
+    def _order(self, order: str, ids: np.ndarray, types: np.ndarray):
+        if order == "id":
+            perm = np.argsort(ids, kind="stable")
+            return perm[types[perm] < self.params.type_count]  # source reserves are not output
+        if order == "device":
+            return slice(None)
+        raise ValueError(f"order = {order!r}; use 'id' or 'device'")
+
+    def pair_virials(self, *, order: str = "id") -> tuple[np.ndarray, np.ndarray]:
+        """Per-particle virials [N m] of the pairwise and the pressure-term forces at the current time
+        level, sum_j r_ij . F_ij (``kernels.forces.pair_virials``; solids 0), in the order of
+        :meth:`snapshot` with the same ``order``. Computed on the device: the probe pressure of
+        :func:`warpsph.analysis.probe_pressure` then needs no neighbour search on the host."""
+        pair, press = self.solver.pair_virials(self.state)
+        perm = self._order(order, self.state.ids.numpy(), self.state.types.numpy())
+        return pair.numpy()[perm].astype(np.float64), press.numpy()[perm].astype(np.float64)
 
     def diagnostics(self) -> Diagnostics:
         """Kinetic energy, momentum, max speed, density range and dt of the fluid (host copy)."""

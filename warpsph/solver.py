@@ -161,6 +161,7 @@ class PairwiseForceSolver:
         self.wall_in_use = wp.zeros(n, dtype=wp.int32, device=dev)
         self.reference_positions = wp.zeros(n, dtype=wp.vec3, device=dev)
         self.rebuild_list = wp.ones(1, dtype=wp.int32, device=dev)
+        self._virials: tuple[wp.array, wp.array] | None = None  # pair_virials' outputs, made on first use
         # rebuild the list only when rebuild_list is set (a conditional graph node on CUDA);
         # False rebuilds it every step, as with no skin
         self.conditional_rebuild = True
@@ -252,6 +253,23 @@ class PairwiseForceSolver:
                 K.reduce.block_max, dim=[dst.shape[0]], inputs=[src, dst], block_dim=K.reduce.REDUCE_BLOCK, device=dev
             )
             src = dst
+
+    def pair_virials(self, state: State) -> tuple[wp.array, wp.array]:
+        """Per-particle virials of the pairwise and pressure-term forces (``K.forces.pair_virials``) at
+        the current time level; needs the grid and packed data of the last step (device order)."""
+        if self._virials is None or self._virials[0].shape[0] != self.particle_count:
+            self._virials = (wp.zeros(self.particle_count, dtype=float, device=self.device),
+                             wp.zeros(self.particle_count, dtype=float, device=self.device))
+        wp.launch(
+            K.forces.pair_virials,
+            dim=self.particle_count,
+            inputs=[
+                self.grid.id, self.constants, self.grid_points, self.packed_position, state.types, self.type_is_fluid,
+                self.interaction, state.step, self.params.ramp_steps, *self._virials,
+            ],
+            device=self.device,
+        )
+        return self._virials
 
     def build_grid(self, state: State):
         """Hash grid over the grid coordinates of the current positions (unit cells); refreshes the
