@@ -474,15 +474,15 @@ def measure_laplace_thermal(
     """
     if not (math.isfinite(mach) and mach > 0.0):
         raise ValueError(f"mach = {mach!r}; the noise speed / c must be a finite number > 0")
-    for name, v in (("relax_steps", relax_steps), ("equilibrate_steps", equilibrate_steps),
-                    ("window_steps", window_steps), ("sample_every", sample_every), ("block", block)):
-        if int(v) != v or v < (0 if name in ("relax_steps", "equilibrate_steps") else 1):
-            raise ValueError(f"{name} = {v!r}; it must be a whole number >= {0 if name in ('relax_steps', 'equilibrate_steps') else 1}")
+    for name, v, least in (("relax_steps", relax_steps, 0), ("equilibrate_steps", equilibrate_steps, 0),
+                           ("window_steps", window_steps, 1), ("sample_every", sample_every, 1), ("block", block, 1)):
+        if int(v) != v or v < least:
+            raise ValueError(f"{name} = {v!r}; it must be a whole number >= {least}")
     n_samples = window_steps // sample_every
     if n_samples < 2 * block:
         raise ValueError(f"window_steps // sample_every = {n_samples} samples; need at least 2 blocks of {block}")
     hot = equilibrate_steps + window_steps + 1
-    c = water_parameters(dx, h_over_dx=h_over_dx, gravity=0.0).sound_speed
+    c = water_parameters(dx, h_over_dx=h_over_dx, sigma=_sigma_for_scale(s_ff_scale), gravity=0.0, **overrides).sound_speed
     run = _LaplaceRun(radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, dict(
         relax_steps=relax_steps + hot, ramp_steps=min(200, relax_steps), relax_damping=0.02, anneal_steps=hot,
         anneal_cool_steps=1, anneal_speed=mach * c, **overrides))
