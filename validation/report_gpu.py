@@ -770,9 +770,9 @@ def thermal_laplace_section(w) -> ThermalSummary:
     w("droplets under the anneal's Langevin noise at a constant RMS speed u0 per component (`Parameters.anneal_cool_steps`")
     w(f"= 1) and averages P_mech, kinetic part included: {th0['relax_steps']} damped steps, {th0['equilibrate_steps']} steps "
       f"under the noise, then {th0['window_steps']} steps")
-    w(f"sampled every {th0['sample_every']} (errors: standard error of the means of blocks of {th0['block']} samples). A liquid "
-      "in mechanical equilibrium with vacuum")
-    w("then has <P_mech> = 2 sigma(T) / R at that temperature, whatever its particle arrangement.")
+    w(f"sampled every {th0['sample_every']} (errors: standard error of the means of blocks of {th0['block']} samples).")
+    w("A liquid in mechanical equilibrium with vacuum then has <P_mech> = 2 sigma(T) / R at that temperature, whatever")
+    w("its particle arrangement.")
     w("")
     w("| device | h/dx | u0 / c | u0 [m/s] | R/h | R [m] | P_mech [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -787,11 +787,31 @@ def thermal_laplace_section(w) -> ThermalSummary:
               f"{t.meta.get('wall_s', math.nan):.0f} |")
     w("")
     out.where = f"{tables[0].meta['device'].split(' (')[0]}, h/dx = {', '.join(sorted({f'{t.h_over_dx:g}' for t in tables}))}"
-    for m, pts in sorted(out.sigma.items()):
-        w(f"- u0 = {m:g} c: sigma = " + ", ".join(f"{s:.3g} +- {e:.2g}" for _, s, e in pts)
-          + f" N/m at R = {', '.join(f'{r:g}' for r, _, _ in pts)} h: "
-          + ("one radius only" if len(pts) < 2 else "the radii agree within 2 standard errors" if out.consistent(m)
-             else "the radii disagree by more than 2 standard errors"))
+    for t in tables:
+        m = t.meta["thermal"]["mach"]
+        pts = out.sigma[m]
+        line = (f"- u0 = {m:g} c: sigma = P R / 2 = " + ", ".join(f"{s:.3g} +- {e:.2g}" for _, s, e in pts)
+                + f" N/m at R = {', '.join(f'{r:g}' for r, _, _ in pts)} h: "
+                + ("one radius only" if len(pts) < 2 else "the radii agree within 2 standard errors" if out.consistent(m)
+                   else "the radii disagree by more than 2 standard errors"))
+        if len(t.laplace) >= 2:
+            # P = P0 + 2 sigma / R, weighted least squares over the radii (P0: what does not scale with 1 / R)
+            x = np.array([2.0 / p.radius for p in t.laplace])
+            y = np.array([p.pressure for p in t.laplace])
+            wt = np.array([1.0 / p.pressure_error**2 for p in t.laplace])
+            A = np.stack([np.ones_like(x), x], axis=1) * np.sqrt(wt)[:, None]
+            cov = np.linalg.inv(A.T @ A)
+            p0, sg = cov @ (A.T @ (y * np.sqrt(wt)))
+            line += (f"; P = P0 + 2 sigma / R through the radii: sigma = {sg:.3g} +- {math.sqrt(cov[1, 1]):.2g} N/m, "
+                     f"P0 = {p0:.3g} +- {math.sqrt(cov[0, 0]):.2g} Pa")
+        w(line)
+    w("")
+    w("Findings. Under constant noise the probe pressure is steady and its window mean precise (+-13-27 Pa over 20000")
+    w("steps), but it is not yet a Laplace pressure: P R / 2 grows with the noise temperature (0.12-0.15 N/m at 0.01 c,")
+    w("0.19 at 0.02 c), which a liquid's surface tension does not, and at 0.01 c the two radii disagree. Two radii 1 h")
+    w("apart cannot separate 2 sigma / R from a pressure that does not scale with 1 / R: the fit leaves sigma to")
+    w("+-0.03-0.06 N/m and, at 0.01 c, an offset P0 = 198 +- 66 Pa. The issue's radii (6-20 h) need the GPU, where the")
+    w("probe virials now come from the device (`Simulation.pair_virials`); they were not run. No sigma (not met).")
     w("")
     return out
 
