@@ -774,17 +774,19 @@ def thermal_laplace_section(w) -> ThermalSummary:
     w("A liquid in mechanical equilibrium with vacuum then has <P_mech> = 2 sigma(T) / R at that temperature, whatever")
     w("its particle arrangement.")
     w("")
-    w("| device | h/dx | u0 / c | u0 [m/s] | R/h | R [m] | P_mech [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] |")
+    w("| device | h/dx | u0 / c | u0 [m/s] | R/h | R [m] | P_mech [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] (per run) |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for t in tables:
         th = t.meta["thermal"]
+        wall = t.meta.get("wall_s", math.nan)
+        wall = " + ".join(f"{v:.0f}" for v in wall) if isinstance(wall, list) else f"{wall:.0f}"
         for p in t.laplace:
             err = p.pressure_error * p.radius / 2.0
             out.sigma.setdefault(th["mach"], []).append((p.radius_over_h, p.sigma, err))
             w(f"| {t.meta['device'].split(' (')[0]} | {t.h_over_dx:g} | {th['mach']:g} | {th['anneal_speed']:.3g} | "
               f"{p.radius_over_h:g} | {p.radius:.4g} | {p.pressure:.4g} +- {p.pressure_error:.2g} | "
               f"{p.pressure - p.pressure_virial - p.pair_virial:.4g} | {p.sigma:.3g} +- {err:.2g} | {p.coefficient:.4g} | "
-              f"{t.meta.get('wall_s', math.nan):.0f} |")
+              f"{wall} |")
     w("")
     out.where = f"{tables[0].meta['device'].split(' (')[0]}, h/dx = {', '.join(sorted({f'{t.h_over_dx:g}' for t in tables}))}"
     for t in tables:

@@ -36,6 +36,8 @@ def main(argv=None) -> int:
     ap.add_argument("--sample-every", type=int, default=100)
     ap.add_argument("--block", type=int, default=10, help="samples per block of the error estimate")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
+    ap.add_argument("--merge", action="store_true",
+                    help="add the points to the file of the same device, h/dx and speed if it is there (its settings must match)")
     a = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
@@ -57,7 +59,18 @@ def main(argv=None) -> int:
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "wall_s": round(time.time() - t0, 1),
         })
-        path = table.save(out / f"laplace_thermal_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}_m{m:g}.json")
+        path = out / f"laplace_thermal_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}_m{m:g}.json"
+        if a.merge and path.exists():
+            old = CalibrationTable.load(path)
+            if old.meta.get("thermal") != table.meta["thermal"] or old.options != table.options:
+                raise SystemExit(f"{path} holds other settings ({old.meta.get('thermal')}); not merged, nothing written")
+            old.laplace.extend(pts)
+            old.meta["wall_s"] = [*(old.meta["wall_s"] if isinstance(old.meta["wall_s"], list) else [old.meta["wall_s"]]),
+                                  table.meta["wall_s"]]
+            old.meta["created"] = [*(old.meta["created"] if isinstance(old.meta["created"], list) else [old.meta["created"]]),
+                                   table.meta["created"]]
+            table = old
+        table.save(path)
         for p in pts:
             print(f"u0 = {m:g} c, R = {p.radius_over_h:g} h: P = {p.pressure:.4g} +- {p.pressure_error:.2g} Pa, "
                   f"sigma = {p.sigma:.4g} N/m, C = {p.coefficient:.4g}", flush=True)
