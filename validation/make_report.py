@@ -225,7 +225,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                         + (f" (starts >= 5 deg apart at {', '.join(f'{q:g}' for q in apart)})" if apart else ""))
         theta_txt = (f"theta(ratio) tables (mu = {best[0]:g} Pa s, {best[1]}, mean of the two starts; `warpsph.calibration.ratio_for_angle`): "
                      + "; ".join(rows) + "; below ratio 0.3 no GPU ratio both stays on the wall and converges between h/dx (see the rows below)")
-    therm = ("; Laplace at constant temperature (" + thermal.where + ", R = 3, 4 h only): " + "; ".join(
+    radii_t = sorted({r for pts in thermal.sigma.values() for r, _, _ in pts})
+    therm = ("; Laplace at constant temperature (" + thermal.where + f", R = {', '.join(f'{r:g}' for r in radii_t)} h only): " + "; ".join(
         f"u0 = {m:g} c: sigma = {', '.join(f'{s:.3g} +- {e:.2g}' for _, s, e in pts)} N/m, radii "
         + ("agree" if thermal.consistent(m) else "disagree") for m, pts in sorted(thermal.sigma.items()))
         if thermal.sigma else "")
