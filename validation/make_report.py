@@ -252,8 +252,6 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         diffs = {q: abs(np.mean(a5[q]) - np.mean(a4[q])) for q in common}
         means = [np.mean(a4[q]) for q in common] + [np.mean(a5[q]) for q in common]
         lo, hi = min(means), max(means)
-        ok = max(diffs.values()) < BAR_DTHETA
-        covered = lo <= 30.0 and hi >= 150.0
         # an angle is established where both starts end within 5 deg of each other at both h/dx
         met_starts_q = [q for q in common if abs(a4[q][1] - a4[q][0]) < BAR_DTHETA and abs(a5[q][1] - a5[q][0]) < BAR_DTHETA]
         others = [q for q in common if q not in met_starts_q]

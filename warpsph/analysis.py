@@ -1682,19 +1682,17 @@ def probe_pressure(
         pv = np.asarray(pair_virials, dtype=np.float64)
         if pv.shape != (len(x),):
             raise ValueError(f"pair_virials has shape {pv.shape}; it must be ({len(x)},), one value per snapshot particle")
-        pair_iter = ()
         virial = float(np.sum(pv[idx]))
     else:
-        pair_iter = iter_neighbour_pairs(x, params.h, queries=x[idx], domain=dom)
+        s = np.asarray(params.interaction, dtype=np.float64) * float(interaction_scale)
         virial = 0.0
-    s = np.asarray(params.interaction, dtype=np.float64) * float(interaction_scale)
-    for i, j, dij in pair_iter:
-        gi = idx[i]
-        keep = gi != j
-        gi, j, dij = gi[keep], j[keep], dij[keep]
-        r = np.sqrt(np.einsum("ij,ij->i", dij, dij))
-        # r_ij . F_ij = s phi(r) r
-        virial += float(np.sum(s[types[gi], types[j]] * pair_force_profile(r, params) * r))
+        for i, j, dij in iter_neighbour_pairs(x, params.h, queries=x[idx], domain=dom):
+            gi = idx[i]
+            keep = gi != j
+            gi, j, dij = gi[keep], j[keep], dij[keep]
+            r = np.sqrt(np.einsum("ij,ij->i", dij, dij))
+            # r_ij . F_ij = s phi(r) r
+            virial += float(np.sum(s[types[gi], types[j]] * pair_force_profile(r, params) * r))
     pf = virial / (6.0 * V)
     kin = 0.0
     if include_kinetic:

@@ -257,7 +257,7 @@ class PairwiseForceSolver:
     def pair_virials(self, state: State) -> tuple[wp.array, wp.array]:
         """Per-particle virials of the pairwise and pressure-term forces (``K.forces.pair_virials``) at
         the current time level; needs the grid and packed data of the last step (device order)."""
-        if self._virials is None or self._virials[0].shape[0] != self.particle_count:
+        if self._virials is None:
             self._virials = (wp.zeros(self.particle_count, dtype=float, device=self.device),
                              wp.zeros(self.particle_count, dtype=float, device=self.device))
         wp.launch(
