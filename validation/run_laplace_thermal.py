@@ -6,7 +6,7 @@ A relaxed droplet at rest is solid-like and its probe pressure is no Laplace pre
 (validation/REPORT.md); here the free droplets of one batch stay under the anneal's Langevin
 noise at RMS speed ``--mach`` c per component while P_mech (kinetic part included) is sampled,
 so the liquid can flow and <P_mech> = 2 sigma(T) / R. One run per noise speed; each is written to
-validation/data/laplace_thermal_{device}_hdx{H}_m{mach}.json (a CalibrationTable: Laplace points
+validation/data/laplace_thermal_{device}_hdx{H}_m{mach}[_s{scale}].json (a CalibrationTable: Laplace points
 plus the settings in its meta) as soon as it finishes.
 """
 
@@ -21,7 +21,7 @@ from pathlib import Path
 import warp as wp
 
 from warpsph.calibration import REFERENCE_DX, CalibrationTable, measure_laplace_thermal
-from warpsph.scene import water_parameters
+from warpsph.scene import WATER_SURFACE_TENSION, water_parameters
 
 
 def main(argv=None) -> int:
@@ -30,6 +30,8 @@ def main(argv=None) -> int:
     ap.add_argument("--h-over-dx", type=float, default=3.0)
     ap.add_argument("--radii", type=float, nargs="+", default=[3.0, 4.0], help="droplet radii / h")
     ap.add_argument("--mach", type=float, nargs="+", default=[0.02], help="RMS noise speed per component / c")
+    ap.add_argument("--s-ff-scale", type=float, default=1.0,
+                    help="s_ff / its first guess for water (the file name gets _s{scale} when it is not 1)")
     ap.add_argument("--relax-steps", type=int, default=1500)
     ap.add_argument("--equilibrate-steps", type=int, default=3000)
     ap.add_argument("--window-steps", type=int, default=20000)
@@ -44,22 +46,26 @@ def main(argv=None) -> int:
     dev = wp.get_device(a.device)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    probe = water_parameters(REFERENCE_DX, h_over_dx=a.h_over_dx, gravity=0.0)
+    # options and c only (c_min depends on s_ff, so on the scale)
+    probe = water_parameters(REFERENCE_DX, h_over_dx=a.h_over_dx, sigma=WATER_SURFACE_TENSION * a.s_ff_scale, gravity=0.0)
     for m in a.mach:
         t0 = time.time()
-        pts = measure_laplace_thermal(radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx, relax_steps=a.relax_steps,
+        pts = measure_laplace_thermal(radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx, s_ff_scale=a.s_ff_scale,
+                                      relax_steps=a.relax_steps,
                                       equilibrate_steps=a.equilibrate_steps, window_steps=a.window_steps,
                                       sample_every=a.sample_every, block=a.block, device=dev)
         table = CalibrationTable(h_over_dx=a.h_over_dx, options=probe.options(), laplace=pts, meta={
             "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
-            "thermal": {"mach": m, "anneal_speed": m * probe.sound_speed, "relax_steps": a.relax_steps,
+            "thermal": {"mach": m, **({"s_ff_scale": a.s_ff_scale} if a.s_ff_scale != 1.0 else {}),
+                        "anneal_speed": m * probe.sound_speed, "relax_steps": a.relax_steps,
                         "equilibrate_steps": a.equilibrate_steps, "window_steps": a.window_steps,
                         "sample_every": a.sample_every, "block": a.block},
             "dx_m": REFERENCE_DX,
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "wall_s": round(time.time() - t0, 1),
         })
-        path = out / f"laplace_thermal_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}_m{m:g}.json"
+        scale = f"_s{a.s_ff_scale:g}" if a.s_ff_scale != 1.0 else ""
+        path = out / f"laplace_thermal_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}_m{m:g}{scale}.json"
         if a.merge and path.exists():
             old = CalibrationTable.load(path)
             if old.meta.get("thermal") != table.meta["thermal"] or old.options != table.options:
@@ -73,7 +79,7 @@ def main(argv=None) -> int:
         table.save(path)
         for p in pts:
             print(f"u0 = {m:g} c, R = {p.radius_over_h:g} h: P = {p.pressure:.4g} +- {p.pressure_error:.2g} Pa, "
-                  f"sigma = {p.sigma:.4g} N/m, C = {p.coefficient:.4g}", flush=True)
+                  f"drift {p.pressure_drift:+.2g} Pa, sigma = {p.sigma:.4g} N/m, C = {p.coefficient:.4g}", flush=True)
         print(f"wrote {path} ({time.time() - t0:.0f} s)", flush=True)
     return 0
 

@@ -152,6 +152,9 @@ class LaplacePoint:
         count: Fluid particles; probe_count: particles in the probe (last sample).
         probe_radius: [m].
         dx: Lattice spacing [m].
+        pressure_drift: Mean of P_mech over the window's second half minus its first half [Pa]
+            (a drift well beyond ``pressure_error`` says the window did not sample a steady state;
+            nan in tables written before it was recorded).
     """
 
     s_ff: float
@@ -170,6 +173,7 @@ class LaplacePoint:
     probe_count: int
     probe_radius: float
     dx: float
+    pressure_drift: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -577,6 +581,7 @@ class _LaplaceRun:
                 probe_count=probes[-1].count,
                 probe_radius=self.probe_radii[k],
                 dx=dx,
+                pressure_drift=float(P[len(P) // 2:].mean() - P[: len(P) // 2].mean()) if len(P) >= 2 else math.nan,
             ))
         return points
 
