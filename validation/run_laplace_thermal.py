@@ -48,6 +48,24 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     # options and c only (c_min depends on s_ff, so on the scale)
     probe = water_parameters(REFERENCE_DX, h_over_dx=a.h_over_dx, sigma=WATER_SURFACE_TENSION * a.s_ff_scale, gravity=0.0)
+    scale = f"_s{a.s_ff_scale:g}" if a.s_ff_scale != 1.0 else ""
+
+    def settings(m):
+        return {"mach": m, **({"s_ff_scale": a.s_ff_scale} if a.s_ff_scale != 1.0 else {}),
+                "anneal_speed": m * probe.sound_speed, "relax_steps": a.relax_steps,
+                "equilibrate_steps": a.equilibrate_steps, "window_steps": a.window_steps,
+                "sample_every": a.sample_every, "block": a.block}
+
+    # refuse before any run what could not be written (nothing computed is lost, nothing kept is overwritten)
+    paths = {m: out / f"laplace_thermal_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}_m{m:g}{scale}.json" for m in a.mach}
+    for m, path in paths.items():
+        if not path.exists():
+            continue
+        if not a.merge:
+            raise SystemExit(f"{path} exists; pass --merge to add these radii to it, or move it away")
+        old = CalibrationTable.load(path)
+        if old.meta.get("thermal") != settings(m) or old.options != probe.options():
+            raise SystemExit(f"{path} holds other settings ({old.meta.get('thermal')}, not {settings(m)}); nothing run")
     for m in a.mach:
         t0 = time.time()
         pts = measure_laplace_thermal(radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx, s_ff_scale=a.s_ff_scale,
@@ -56,20 +74,14 @@ def main(argv=None) -> int:
                                       sample_every=a.sample_every, block=a.block, device=dev)
         table = CalibrationTable(h_over_dx=a.h_over_dx, options=probe.options(), laplace=pts, meta={
             "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
-            "thermal": {"mach": m, **({"s_ff_scale": a.s_ff_scale} if a.s_ff_scale != 1.0 else {}),
-                        "anneal_speed": m * probe.sound_speed, "relax_steps": a.relax_steps,
-                        "equilibrate_steps": a.equilibrate_steps, "window_steps": a.window_steps,
-                        "sample_every": a.sample_every, "block": a.block},
+            "thermal": settings(m),
             "dx_m": REFERENCE_DX,
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "wall_s": round(time.time() - t0, 1),
         })
-        scale = f"_s{a.s_ff_scale:g}" if a.s_ff_scale != 1.0 else ""
-        path = out / f"laplace_thermal_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}_m{m:g}{scale}.json"
-        if a.merge and path.exists():
+        path = paths[m]
+        if path.exists():  # --merge, settings checked above
             old = CalibrationTable.load(path)
-            if old.meta.get("thermal") != table.meta["thermal"] or old.options != table.options:
-                raise SystemExit(f"{path} holds other settings ({old.meta.get('thermal')}); not merged, nothing written")
             old.laplace.extend(pts)
             old.meta["wall_s"] = [*(old.meta["wall_s"] if isinstance(old.meta["wall_s"], list) else [old.meta["wall_s"]]),
                                   table.meta["wall_s"]]
