@@ -266,6 +266,33 @@ def test_calibrate_anneals_the_laplace_droplets_only_when_asked(monkeypatch):
     assert (annealed.relax_steps, annealed.anneal_steps, annealed.anneal_speed, annealed.quench_steps) == (1500, 1000, 2.0, 200)
 
 
+def test_calibrate_laplace_noise_takes_the_constant_temperature_test(monkeypatch):
+    """laplace_noise > 0 measures the Laplace points at constant noise, after the schedule's damped
+    steps only, per s_ff scale; its settings go into the table's meta; it refuses an anneal too."""
+    import warpsph.calibration as cal
+
+    calls = []
+
+    def fake_thermal(**kw):
+        calls.append(kw)
+        return []
+
+    monkeypatch.setattr(cal, "measure_laplace_thermal", fake_thermal)
+    monkeypatch.setattr(cal, "measure_laplace_batch", lambda **kw: pytest.fail("the relaxed Laplace test ran"))
+    sch = RelaxationSchedule(relax_steps=1500, anneal_steps=1000, anneal_speed=2.0, quench_steps=200)
+    t = cal.calibrate(h_over_dx=3.0, radii=[3.0, 4.0], s_ff_scales=(0.5, 2.0), schedule=sch, device="cpu",
+                      laplace_noise=0.02, laplace_equilibrate_steps=700, laplace_window_steps=4000)
+    assert [c["s_ff_scale"] for c in calls] == [0.5, 2.0]
+    for c in calls:
+        assert (c["mach"], c["relax_steps"], c["equilibrate_steps"], c["window_steps"], c["sample_every"], c["block"]) == (
+            0.02, 300, 700, 4000, 20, 10)
+        assert c["radii_over_h"] == [3.0, 4.0]
+    assert t.meta["laplace_thermal"] == {"mach": 0.02, "equilibrate_steps": 700, "window_steps": 4000, "sample_every": 20,
+                                         "block": 10}
+    with pytest.raises(ValueError, match="exclusive"):
+        cal.calibrate(h_over_dx=3.0, radii=[3.0], schedule=sch, device="cpu", anneal_laplace=True, laplace_noise=0.02)
+
+
 @pytest.mark.skipif(not CPU_KERNELS, reason="needs Warp's CPU kernels")
 def test_thermal_laplace_window_holds_the_noise_temperature():
     """Under measure_laplace_thermal's constant noise the probe's kinetic pressure is rho u0^2

@@ -790,6 +790,9 @@ def calibrate(
     progress: Callable[[str], None] | None = None,
     traces: list | None = None,
     anneal_laplace: bool = False,
+    laplace_noise: float = 0.0,
+    laplace_equilibrate_steps: int = 3000,
+    laplace_window_steps: int = 20000,
     **overrides,
 ) -> CalibrationTable:
     """Laplace points for every (radius / h, s_ff scale) and angle points for every ratio.
@@ -801,6 +804,13 @@ def calibrate(
     and quench (its last ``anneal_steps + quench_steps`` relaxation steps) apply to the sessile
     droplets, and to the Laplace droplets only with ``anneal_laplace``. ``traces``: see
     :func:`measure_contact_angles` (one entry per droplet, in that order).
+
+    With ``laplace_noise`` = u0 / c > 0 the Laplace points come from :func:`measure_laplace_thermal`
+    instead: the schedule's damped relaxation steps, then ``laplace_equilibrate_steps`` under
+    Langevin noise at RMS speed u0 per component and a ``laplace_window_steps`` window under the
+    same noise (sampled every window / 200 steps, blocks of 10 samples), so sigma is that of the
+    liquid at this noise temperature. u0 / c fixed keeps m u0^2 / s_ff fixed (c^2 scales with
+    s_ff), so one u0 / c is one reduced temperature at every s_ff scale.
 
     Args:
         radii: Free-droplet radii in units of h (model.md: 6-20).
@@ -826,7 +836,26 @@ def calibrate(
             "fluid": dataclasses.asdict(probe.types[0]),
         },
     )
+    if laplace_noise and anneal_laplace:
+        raise ValueError("anneal_laplace and laplace_noise are exclusive: the constant-noise Laplace test has no anneal")
+    if laplace_noise and radii:
+        every = max(1, int(laplace_window_steps) // 200)
+        table.meta["laplace_thermal"] = {"mach": float(laplace_noise), "equilibrate_steps": int(laplace_equilibrate_steps),
+                                         "window_steps": int(laplace_window_steps), "sample_every": every, "block": 10}
     for sc in s_ff_scales if radii else ():
+        if laplace_noise:
+            pts = measure_laplace_thermal(
+                radii_over_h=radii, mach=laplace_noise, h_over_dx=h_over_dx, s_ff_scale=sc,
+                relax_steps=schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps,
+                equilibrate_steps=laplace_equilibrate_steps, window_steps=laplace_window_steps,
+                sample_every=table.meta["laplace_thermal"]["sample_every"], block=10, device=dev, **overrides)
+            table.laplace.extend(pts)
+            for p in pts:
+                if progress:
+                    progress(f"h/dx={h_over_dx:g} laplace R={p.radius_over_h:g}h s_ff x{sc:g} u0={laplace_noise:g}c: "
+                             f"P={p.pressure:.4g}+-{p.pressure_error:.2g} Pa (drift {p.pressure_drift:+.2g}) "
+                             f"sigma={p.sigma:.4g} N/m C={p.coefficient:.4g}")
+            continue
         # free droplets need no settling phase (no contact line): relax, then sample; and no anneal
         # unless asked (after a short one the probe pressure was no Laplace pressure: validation/REPORT.md)
         lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0)

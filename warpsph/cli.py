@@ -5,8 +5,9 @@ runs the scene with :func:`warpsph.runner.run_scene` (the same path a scene scri
 ``main_for_scene`` takes). Exit status: 0 done, 1 the simulation blew up (the frames written
 before are kept and readable), 2 bad arguments, scene file, output directory or checkpoint.
 
-``warpsph calibrate`` measures sigma(s_ff) (Laplace test) and theta(s_fs / s_ff) (sessile
-droplets) per h/dx with :mod:`warpsph.calibration` and writes ``calibration_hdx{H}.json`` per
+``warpsph calibrate`` measures sigma(s_ff) (Laplace test, by default under constant Langevin noise:
+:func:`warpsph.calibration.measure_laplace_thermal`) and theta(s_fs / s_ff) (sessile droplets)
+per h/dx with :mod:`warpsph.calibration` and writes ``calibration_hdx{H}.json`` per
 h/dx and ``calibration.png`` (needs matplotlib) into ``--out``.
 """
 
@@ -109,6 +110,9 @@ def _calibrate(args: argparse.Namespace) -> int:
         hdx = args.h_over_dx if args.h_over_dx is not None else [3.0, 4.0, 5.0]
         drop = args.droplet_radius if args.droplet_radius is not None else 32.0
     offsets = args.start_offsets if args.start_offsets is not None else ([0.0] if args.quick else [-30.0, 30.0])
+    lap_window = args.laplace_window_steps if args.laplace_window_steps is not None else (2000 if args.quick else 20000)
+    lap_noise = dict(laplace_noise=args.laplace_noise, laplace_window_steps=lap_window,
+                     laplace_equilibrate_steps=500 if args.quick else 3000)
     extra = {}
     tables = []
     try:
@@ -122,7 +126,7 @@ def _calibrate(args: argparse.Namespace) -> int:
                 print(f"h/dx = {h:g}: {sch.anneal_steps} anneal steps ({args.anneal_ms:g} ms) at u0 = {sch.anneal_speed:.3g} m/s"
                       + (f", then {sch.quench_steps} damped steps" if sch.quench_steps else ""))
             t = calibrate(h_over_dx=h, radii=radii, ratios=ratios, droplet_radius_over_dx=drop, schedule=sch,
-                          start_offsets=offsets, device=args.device, progress=print, **extra)
+                          start_offsets=offsets, device=args.device, progress=print, **lap_noise, **extra)
             path = t.save(out / f"calibration_hdx{h:g}.json")
             print(f"wrote {path}  (C = {t.sigma_coefficient:.4g} +- {t.sigma_coefficient_scatter:.2g})")
             tables.append(t)
@@ -172,6 +176,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     cal.add_argument("--quench-steps", type=int, default=0,
                      help="damped relaxation steps after the sessile droplets' anneal (default 0): they damp out the "
                           "sound the anneal leaves (the Laplace droplets of this command are not annealed)")
+    cal.add_argument("--laplace-noise", type=float, default=0.02,
+                     help="Laplace test at constant temperature: RMS noise speed per component as a fraction of c "
+                          "(default 0.02, where P_mech followed 2 sigma / R over R = 3-5 h at s_ff x 0.5, 1, 2; "
+                          "validation/REPORT.md); 0: the relaxed droplets at rest, whose probe pressure holds a frozen "
+                          "stress and is no Laplace pressure")
+    cal.add_argument("--laplace-window-steps", type=int, default=None,
+                     help="steps of the constant-noise Laplace window (default 20000, --quick 2000), after 3000 "
+                          "(--quick 500) steps under the noise")
     cal.add_argument("--start-offsets", type=_floats, default=None,
                      help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
     cal.add_argument("--viscosity", type=float, default=None,
@@ -189,6 +201,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.quench_steps < 0 or (args.quench_steps > 0 and args.anneal_ms == 0.0):
             parser.error(f"--quench-steps {args.quench_steps!r}: the quench is a number >= 0 of damped steps after an "
                          "anneal (give --anneal-ms too)")
+        if not (math.isfinite(args.laplace_noise) and args.laplace_noise >= 0.0):
+            parser.error(f"--laplace-noise {args.laplace_noise!r}: the noise speed / c must be a finite number >= 0 "
+                         "(0: no noise)")
+        if args.laplace_window_steps is not None and args.laplace_window_steps < 200:
+            parser.error(f"--laplace-window-steps {args.laplace_window_steps!r}: the window needs >= 200 steps "
+                         "(200 samples in blocks of 10)")
     if args.command == "info":
         return _info()
     if args.command == "calibrate":
