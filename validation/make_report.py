@@ -225,14 +225,13 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                         + (f" (starts >= 5 deg apart at {', '.join(f'{q:g}' for q in apart)})" if apart else ""))
         theta_txt = (f"theta(ratio) tables (mu = {best[0]:g} Pa s, {best[1]}, mean of the two starts; `warpsph.calibration.ratio_for_angle`): "
                      + "; ".join(rows) + "; below ratio 0.3 no GPU ratio both stays on the wall and converges between h/dx (see the rows below)")
-    radii_t = sorted({r for pts in thermal.sigma.values() for r, _, _ in pts})
-    therm = ("; Laplace at constant temperature (" + thermal.where + f", R = {', '.join(f'{r:g}' for r in radii_t)} h only): " + "; ".join(
-        f"u0 = {m:g} c: sigma = {', '.join(f'{s:.3g} +- {e:.2g}' for _, s, e in pts)} N/m, radii "
-        + ("agree" if thermal.consistent(m) else "disagree") for m, pts in sorted(thermal.sigma.items()))
-        if thermal.sigma else "")
-    w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met (no sigma(s_ff); theta(ratio) short of "
+    therm = ("; Laplace at constant temperature: " + "; ".join(g.summary() for g in thermal.groups)) if thermal.groups else ""
+    cover = thermal.coverage(0.02)
+    sig_status = (f"sigma(s_ff) tables at one noise temperature, u0 = 0.02 c ({cover}; short of 6-20 h)" if cover
+                  else "no sigma(s_ff)")
+    w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met ({sig_status}; theta(ratio) short of "
       f"0.1-1.2 and 30-150 deg) | {theta_txt}{therm}; "
-      f"Laplace on the GPU at h/dx = "
+      f"relaxed (noise-free) Laplace on the GPU at h/dx = "
       f"{', '.join(f'{h:g}' for h in sorted(set(have_gpu))) or 'none'} (R = 6-14 h; C per point in the Laplace table, "
       f"scattered by up to 3x at R = 6 h; the l = 2 test shows a solid-like droplet, see there); sessile droplets from both "
       f"sides: {'; '.join(met_starts)} |")

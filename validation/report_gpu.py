@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from warpsph import analysis
-from warpsph.calibration import CalibrationTable
+from warpsph.calibration import CalibrationTable, reduced_surface_tension
 from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle
 
 HERE = Path(__file__).resolve().parent
@@ -744,81 +744,185 @@ def seepage_section(w) -> None:
 
 
 @dataclass
-class ThermalSummary:
-    # u0 / c -> [(R/h, sigma, sigma error)]
-    sigma: dict[float, list[tuple[float, float, float]]] = field(default_factory=dict)
-    where: str = ""
+class ThermalGroup:
+    """One run_laplace_thermal table: one device, h/dx, noise speed and s_ff scale, several radii."""
 
-    def consistent(self, mach: float) -> bool:
-        """Whether every pair of radii at this noise speed agrees within 2 combined standard errors."""
-        pts = self.sigma.get(mach, [])
+    table: CalibrationTable
+
+    @property
+    def device(self) -> str:
+        return self.table.meta["device"].split(" (")[0]
+
+    @property
+    def mach(self) -> float:
+        return self.table.meta["thermal"]["mach"]
+
+    @property
+    def scale(self) -> float:
+        return self.table.meta["thermal"].get("s_ff_scale", 1.0)
+
+    @property
+    def label(self) -> str:
+        return (f"{self.device}, h/dx = {self.table.h_over_dx:g}, u0 = {self.mach:g} c"
+                + (f", s_ff x {self.scale:g}" if self.scale != 1.0 else ""))
+
+    @property
+    def points(self):
+        return sorted(self.table.laplace, key=lambda p: p.radius_over_h)
+
+    def sigma_points(self) -> list[tuple[float, float, float]]:
+        """(R/h, sigma = P R / 2, its standard error) per radius."""
+        return [(p.radius_over_h, p.sigma, p.pressure_error * p.radius / 2.0) for p in self.points]
+
+    def consistent(self) -> bool:
+        """Whether every pair of radii agrees in P R / 2 within 2 combined standard errors."""
+        pts = self.sigma_points()
         return len(pts) > 1 and all(abs(a[1] - b[1]) <= 2.0 * math.hypot(a[2], b[2]) for i, a in enumerate(pts) for b in pts[i + 1:])
+
+    def fit(self):
+        """P = P0 + 2 sigma / R by weighted least squares over the radii: (sigma, its error [N/m], P0, its error [Pa],
+        C of the fitted sigma), or None for fewer than 2 radii."""
+        pts = self.points
+        if len(pts) < 2:
+            return None
+        x = np.array([2.0 / p.radius for p in pts])
+        y = np.array([p.pressure for p in pts])
+        sw = 1.0 / np.array([p.pressure_error for p in pts])
+        A = np.stack([np.ones_like(x), x], axis=1) * sw[:, None]
+        cov = np.linalg.inv(A.T @ A)
+        p0, sg = cov @ (A.T @ (y * sw))
+        t = self.table
+        c = reduced_surface_tension(sg, dx=pts[0].dx, h_over_dx=t.h_over_dx,
+                                    normalisation=t.options.get("kernel_normalisation", "exact")) / pts[0].s_ff
+        return float(sg), math.sqrt(cov[1, 1]), float(p0), math.sqrt(cov[0, 0]), float(c)
+
+    def summary(self) -> str:
+        pts = self.sigma_points()
+        line = (f"{self.label}: sigma = P R / 2 = " + ", ".join(f"{s:.3g} +- {e:.2g}" for _, s, e in pts)
+                + f" N/m at R = {', '.join(f'{r:g}' for r, _, _ in pts)} h ("
+                + ("one radius" if len(pts) < 2 else "radii agree within 2 standard errors" if self.consistent()
+                   else "radii disagree by more than 2 standard errors") + ")")
+        f = self.fit()
+        if f is not None:
+            line += (f"; P = P0 + 2 sigma / R: sigma = {f[0]:.3g} +- {f[1]:.2g} N/m, P0 = {f[2]:.3g} +- {f[3]:.2g} Pa, "
+                     f"C = {f[4]:.4g}")
+        return line
+
+
+@dataclass
+class ThermalSummary:
+    groups: list[ThermalGroup] = field(default_factory=list)
+
+    def coverage(self, mach: float) -> str:
+        """Per h/dx: the radii measured at noise speed ``mach`` (all devices together), per s_ff scale."""
+        by: dict[float, dict[float, set]] = {}
+        for g in self.groups:
+            if math.isclose(g.mach, mach):
+                by.setdefault(g.table.h_over_dx, {}).setdefault(g.scale, set()).update(p.radius_over_h for p in g.points)
+
+        def span(r):
+            return f"{min(r):g}-{max(r):g} h" if len(r) > 1 else f"{min(r):g} h"
+
+        return "; ".join(f"h/dx {h:g}: R = {span(sc.get(1.0, set()) or set().union(*sc.values()))}"
+                         + "".join(f", s_ff x {x:g} at {span(r)}" for x, r in sorted(sc.items()) if x != 1.0)
+                         for h, sc in sorted(by.items()))
 
 
 def thermal_laplace_section(w) -> ThermalSummary:
-    """The Laplace test at constant temperature (validation/run_laplace_thermal.py)."""
+    """The Laplace test at constant temperature (validation/run_laplace_thermal.py): table, fits, figure."""
     out = ThermalSummary()
     paths = sorted(DATA.glob("laplace_thermal_*.json"))
     if not paths:
         return out
-    tables = sorted((CalibrationTable.load(p) for p in paths), key=lambda t: (t.h_over_dx, t.meta["thermal"]["mach"]))
-    th0 = tables[0].meta["thermal"]
+    out.groups = sorted((ThermalGroup(CalibrationTable.load(p)) for p in paths),
+                        key=lambda g: (g.table.h_over_dx, g.device, g.mach, g.scale))
     w("### Surface tension at constant temperature (`validation/run_laplace_thermal.py`)")
     w("")
     w("A relaxed droplet at rest is solid-like: its probe pressure holds the stress of the arrangement it froze in")
     w("(the tables above: with a quench it even rises with R). `calibration.measure_laplace_thermal` keeps the free")
     w("droplets under the anneal's Langevin noise at a constant RMS speed u0 per component (`Parameters.anneal_cool_steps`")
-    w(f"= 1) and averages P_mech, kinetic part included: {th0['relax_steps']} damped steps, {th0['equilibrate_steps']} steps "
-      f"under the noise, then {th0['window_steps']} steps")
-    w(f"sampled every {th0['sample_every']} (errors: standard error of the means of blocks of {th0['block']} samples).")
-    w("A liquid in mechanical equilibrium with vacuum then has <P_mech> = 2 sigma(T) / R at that temperature, whatever")
-    w("its particle arrangement.")
+    w("= 1) and averages P_mech, kinetic part included, after damped relaxation steps and steps under the noise")
+    w("(steps per table below; errors: standard error of the means of blocks of 10 samples; drift: mean of the window's")
+    w("second half minus its first). A liquid in mechanical equilibrium with vacuum then has <P_mech> = 2 sigma(T) / R")
+    w("at that temperature, whatever its particle arrangement.")
     w("")
-    w("| device | h/dx | u0 / c | u0 [m/s] | R/h | R [m] | P_mech [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] (per run) |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for t in tables:
-        th = t.meta["thermal"]
+    w("| device | h/dx | s_ff [N] | u0 / c | u0 [m/s] | steps (relax + noise + window) | R/h | R [m] | particles | P_mech [Pa] | drift [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] (per run) |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for g in out.groups:
+        t, th = g.table, g.table.meta["thermal"]
         wall = t.meta.get("wall_s", math.nan)
         wall = " + ".join(f"{v:.0f}" for v in wall) if isinstance(wall, list) else f"{wall:.0f}"
-        for p in t.laplace:
+        for p in g.points:
             err = p.pressure_error * p.radius / 2.0
-            out.sigma.setdefault(th["mach"], []).append((p.radius_over_h, p.sigma, err))
-            w(f"| {t.meta['device'].split(' (')[0]} | {t.h_over_dx:g} | {th['mach']:g} | {th['anneal_speed']:.3g} | "
-              f"{p.radius_over_h:g} | {p.radius:.4g} | {p.pressure:.4g} +- {p.pressure_error:.2g} | "
-              f"{p.pressure - p.pressure_virial - p.pair_virial:.4g} | {p.sigma:.3g} +- {err:.2g} | {p.coefficient:.4g} | "
-              f"{wall} |")
+            w(f"| {g.device} | {t.h_over_dx:g} | {p.s_ff:.3g} | {g.mach:g} | {th['anneal_speed']:.3g} | "
+              f"{th['relax_steps']} + {th['equilibrate_steps']} + {th['window_steps']} | {p.radius_over_h:g} | {p.radius:.4g} | "
+              f"{p.count} | {p.pressure:.4g} +- {p.pressure_error:.2g} | {p.pressure_drift:+.2g} | "
+              f"{p.pressure - p.pressure_virial - p.pair_virial:.4g} | {p.sigma:.3g} +- {err:.2g} | {p.coefficient:.4g} | {wall} |")
     w("")
-    out.where = f"{tables[0].meta['device'].split(' (')[0]}, h/dx = {', '.join(sorted({f'{t.h_over_dx:g}' for t in tables}))}"
-    for t in tables:
-        m = t.meta["thermal"]["mach"]
-        pts = out.sigma[m]
-        line = (f"- u0 = {m:g} c: sigma = P R / 2 = " + ", ".join(f"{s:.3g} +- {e:.2g}" for _, s, e in pts)
-                + f" N/m at R = {', '.join(f'{r:g}' for r, _, _ in pts)} h: "
-                + ("one radius only" if len(pts) < 2 else "the radii agree within 2 standard errors" if out.consistent(m)
-                   else "the radii disagree by more than 2 standard errors"))
-        if len(t.laplace) >= 2:
-            # P = P0 + 2 sigma / R, weighted least squares over the radii (P0: what does not scale with 1 / R)
-            x = np.array([2.0 / p.radius for p in t.laplace])
-            y = np.array([p.pressure for p in t.laplace])
-            wt = np.array([1.0 / p.pressure_error**2 for p in t.laplace])
-            A = np.stack([np.ones_like(x), x], axis=1) * np.sqrt(wt)[:, None]
-            cov = np.linalg.inv(A.T @ A)
-            p0, sg = cov @ (A.T @ (y * np.sqrt(wt)))
-            line += (f"; P = P0 + 2 sigma / R through the radii: sigma = {sg:.3g} +- {math.sqrt(cov[1, 1]):.2g} N/m, "
-                     f"P0 = {p0:.3g} +- {math.sqrt(cov[0, 0]):.2g} Pa")
-        w(line)
+    for g in out.groups:
+        w("- " + g.summary())
     w("")
-    w("Findings. Under constant noise the probe pressure is steady and its window mean precise (+-8-27 Pa over 20000")
-    w("steps). At u0 = 0.02 c it is a Laplace pressure over R = 3-5 h: P R / 2 = 0.185, 0.195 and 0.190 N/m, within")
-    w("their errors, and P = P0 + 2 sigma / R through the three radii gives sigma = 0.184 +- 0.032 N/m with no offset")
-    w("(P0 = 10 +- 50 Pa); in reduced units C = 0.036-0.038, 2.6 times the first guess (0.01413) and near the")
-    w("Kirkwood-Buff estimate (0.0424). At 0.01 c it is not: P R / 2 rises with R (0.122-0.159 N/m) and the fit leaves")
-    w("P0 = 125 +- 29 Pa, as if the droplet kept some frozen stress at the lower noise (a guess, not tested). So there")
-    w("is a sigma at one noise temperature and one resolution (h/dx = 3, R <= 5 h, CPU); a table needs R = 6-20 h at")
-    w("h/dx = 3-5 and the dependence on the noise temperature, on the GPU (the probe virials now come from the device,")
-    w("`Simulation.pair_virials`); not run for lack of device time. Not met.")
+    plt = _plt()
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12.0, 4.6))
+    for k, g in enumerate(out.groups):
+        pts = g.points
+        ax2.errorbar([p.radius_over_h for p in pts], [p.sigma for p in pts],
+                     yerr=[p.pressure_error * p.radius / 2.0 for p in pts], fmt="o-", color=f"C{k % 10}", ms=4, lw=0.6,
+                     capsize=2, label=g.label)
+        x = np.array([1.0 / p.radius for p in pts]) * 1e-3
+        col = f"C{k % 10}"
+        ax.errorbar(x, [p.pressure for p in pts], yerr=[p.pressure_error for p in pts], fmt="o", color=col, ms=4,
+                    capsize=2, label=g.label)
+        f = g.fit()
+        if f is not None:
+            xx = np.linspace(0.0, x.max() * 1.1, 20)
+            ax.plot(xx, f[2] + 2.0 * f[0] * xx * 1e3, "-", color=col, lw=0.8)
+            ax.plot(xx, 2.0 * f[0] * xx * 1e3, ":", color=col, lw=0.8)
+    ax.set_xlabel("1 / R [1/mm]")
+    ax.set_ylabel("<P_mech> in the probe [Pa]")
+    ax.set_title("Laplace at constant temperature: fit P0 + 2 sigma / R (solid), Laplace law 2 sigma / R (dotted)", fontsize=8)
+    ax.set_xlim(left=0.0)
+    ax.legend(fontsize=6)
+    ax2.set_xlabel("droplet radius R / h")
+    ax2.set_ylabel("sigma = <P_mech> R / 2 [N/m]")
+    ax2.set_title("Laplace at constant temperature: sigma per radius (flat where P = 2 sigma / R)", fontsize=8)
+    ax2.set_ylim(bottom=0.0)
+    save_figure(fig, "laplace_thermal.png")
+    w("![Laplace at constant temperature](laplace_thermal.png)")
+    w("")
+    w(THERMAL_FINDINGS)
     w("")
     return out
+
+
+# written from the tables above when they were measured (the tables and fits themselves regenerate from the data)
+THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
+
+- At u0 = 0.02 c the probe pressure is a Laplace pressure at h/dx = 3 and 4. h/dx = 3: P R / 2 = 0.183-0.221 N/m over
+  R = 3-16 h (CPU 3-5 h, H100 6-16 h, 463,000 particles at 16 h), and P = P0 + 2 sigma / R through the GPU
+  radii gives sigma = 0.187 +- 0.018 N/m with P0 = 7 +- 9 Pa (C = 0.0363). h/dx = 4 (R = 6-10 h): 0.206-0.226
+  N/m, sigma = 0.208 +- 0.025 N/m, P0 = 8 +- 15 Pa (C = 0.0404). h/dx = 5: R = 4 and 6 h only (R = 8 h ran out
+  of device time), 0.214 and 0.237 N/m (C = 0.041 and 0.046); two radii cannot separate P0 from sigma.
+  No trend beyond the noise: the error of a half-window difference is about twice that of the window
+  mean, and every drift at 0.02 c is within 1.4 of those errors.
+- sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
+  0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
+  m u0^2 / (s_ff h) (c^2 scales with s_ff: u0 = 0.321, 0.454, 0.642 m/s), so the three are one state.
+- C rises with h/dx: 0.036 (3), 0.040 (4), 0.041-0.046 (5), against 0.0424 for Kirkwood-Buff and 0.01413 for
+  the first guess (2.6-3.3 times it): with the first-guess s_ff the model's water has sigma = 0.19-0.24 N/m
+  at this temperature, not 0.0728. Between h/dx = 4 and 5 C differs by 15 % at R = 6 h: not converged.
+- The temperature matters. At 0.01 c (CPU, h/dx = 3) P R / 2 rises with R and the fit leaves P0 = 125 +- 29
+  Pa, as if the droplet kept some frozen stress, as the relaxed ones do (not tested). At 0.03 c (GPU, R = 6-10 h) P R / 2 = 0.196-0.247 N/m
+  with P0 = 72 +- 47 Pa and drifts of +19, +43 and +35 Pa (0.6-1.3 errors of the difference, all of one
+  sign): less clean than 0.02 c.
+- What the numbers are: the surface tension of the model liquid under this noise. The runs of the scene
+  builders have no noise, and a noise-free droplet is solid-like (l = 2 test, relaxed Laplace above), so
+  whether its capillary forces follow this sigma is not shown by this test; `calibration.s_ff_for_sigma`
+  on these tables (CalibrationTable files, `validation/data/laplace_thermal_*.json`) gives s_ff for a
+  sigma at u0 = 0.02 c. `warpsph calibrate` measures this way by default (`--laplace-noise 0.02`).
+- Cost on the H100: 14,500 steps of 773,000 particles (R = 14 and 16 h, h/dx = 3) took 86 s; R = 10 h at
+  h/dx = 4 (268,000) 50 s; R = 4 and 6 h at h/dx = 5 (147,000) 44 s, probe sums on the device. A CPU table
+  of three radii (24,000 particles) took 1100-2800 s."""
 
 
 def anneal_section(w) -> None:
