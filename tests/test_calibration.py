@@ -327,3 +327,31 @@ def test_with_anneal_appends_the_anneal_and_its_quench():
         base.with_anneal(p, 1e-9, 0.1, quench_steps=400)  # rounds to 0 anneal steps
     with pytest.raises(ValueError, match="quench_steps = -1"):
         RelaxationSchedule(quench_steps=-1)
+
+
+def test_merged_constant_temperature_tables_give_s_ff_for_sigma():
+    """The measured constant-temperature Laplace tables of s_ff x 0.5, 1 and 2 (h/dx = 3, u0 = 0.02 c,
+    validation/data) merge into one sigma(s_ff) table: sigma is proportional to s_ff within 10 % (C of
+    each scale), the inverse map returns a measured s_ff at its own sigma and interpolates between them,
+    and tables of another temperature or h/dx are refused."""
+    from pathlib import Path
+
+    from warpsph.calibration import s_ff_for_sigma
+
+    data = Path(__file__).resolve().parents[1] / "validation" / "data"
+    parts = [CalibrationTable.load(data / f"laplace_thermal_cpu_hdx3_m0.02{s}.json") for s in ("_s0.5", "", "_s2")]
+    t = CalibrationTable.merge(parts)
+    assert len(t.laplace) == sum(len(p.laplace) for p in parts) and len(t.meta["merged"]) == 3
+    c = [p.sigma_coefficient for p in parts]
+    assert max(c) / min(c) < 1.1
+    s_ff = [p.laplace[0].s_ff for p in parts]
+    sig = [np.mean([q.sigma for q in p.laplace]) for p in parts]
+    assert s_ff_for_sigma(t, sig[1], dx=parts[1].laplace[0].dx) == pytest.approx(s_ff[1], rel=1e-6)
+    mid = s_ff_for_sigma(t, 0.5 * (sig[1] + sig[2]), dx=parts[1].laplace[0].dx)
+    assert s_ff[1] < mid < s_ff[2]
+    with pytest.raises(ValueError, match="outside"):
+        s_ff_for_sigma(t, 0.0728, dx=parts[1].laplace[0].dx)  # water lies below s_ff x 0.5
+    with pytest.raises(ValueError, match="noise speeds"):
+        CalibrationTable.merge([parts[1], CalibrationTable.load(data / "laplace_thermal_cpu_hdx3_m0.01.json")])
+    with pytest.raises(ValueError, match="h/dx"):
+        CalibrationTable.merge([parts[1], CalibrationTable.load(data / "laplace_thermal_cuda_hdx4_m0.02.json")])

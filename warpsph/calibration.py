@@ -248,6 +248,30 @@ class CalibrationTable:
         c = [p.coefficient for p in self.laplace]
         return float(np.std(c, ddof=1)) if len(c) > 1 else math.nan
 
+    @classmethod
+    def merge(cls, tables: Sequence["CalibrationTable"]) -> "CalibrationTable":
+        """One table holding the points of ``tables``, measured at one h/dx and one set of model options
+        (e.g. constant-temperature Laplace tables of several s_ff scales, so that :func:`s_ff_for_sigma`
+        can interpolate between them). ``meta`` lists the tables' metas. ValueError when h/dx, options or
+        the noise speed of constant-temperature tables (``meta["thermal"]["mach"]``) differ."""
+        tables = list(tables)
+        if not tables:
+            raise ValueError("no tables to merge")
+        first = tables[0]
+        for t in tables[1:]:
+            if not math.isclose(t.h_over_dx, first.h_over_dx):
+                raise ValueError(f"tables of h/dx {first.h_over_dx:g} and {t.h_over_dx:g} cannot be merged")
+            diff = {k for k in set(t.options) | set(first.options) if not _same(t.options.get(k), first.options.get(k))}
+            if diff:
+                raise ValueError(f"tables of other model options cannot be merged (they differ in {sorted(diff)})")
+        machs = {t.meta.get("thermal", {}).get("mach") for t in tables}
+        if len(machs) > 1:
+            raise ValueError(f"tables of other noise speeds u0 / c ({sorted(machs, key=str)}) cannot be merged: "
+                             "sigma depends on the temperature")
+        return cls(h_over_dx=first.h_over_dx, options=dict(first.options),
+                   laplace=[p for t in tables for p in t.laplace], angles=[a for t in tables for a in t.angles],
+                   meta={"merged": [dict(t.meta) for t in tables]})
+
     # -- JSON ----------------------------------------------------------------------------------
 
     def to_dict(self) -> dict[str, Any]:

@@ -81,10 +81,10 @@ KIRKWOOD_BUFF_COEFFICIENT = 0.0424
 
 PROVISIONAL_NOTE = (
     "s_ff and s_fs from the first-guess estimates of model.md sec. 8 "
-    "(sigma = 0.0424 s_ff n0^2 h^5 / 3, s_fs/s_ff = (1 + cos theta)/2); provisional: GPU Laplace tests "
-    "(R >= 8 h) measured sigma = 0.020-0.025 s_ff n0^2 h^5, about 1.5 times the target, but the l = 2 "
-    "test showed the relaxed droplet to be solid-like, so no measured map is adopted yet "
-    "(validation/REPORT.md)"
+    "(sigma = 0.0424 s_ff n0^2 h^5 / 3, s_fs/s_ff = (1 + cos theta)/2); provisional: under constant noise "
+    "(u0 = 0.02 c) the Laplace test measured sigma = 0.036-0.046 s_ff n0^2 h^5 at h/dx = 3-5, 2.6-3.3 times "
+    "the target, but a noise-free droplet is solid-like (l = 2 test), so whether it follows that sigma is "
+    "not shown and no measured map is adopted yet (validation/REPORT.md)"
 )
 
 
