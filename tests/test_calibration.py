@@ -279,16 +279,27 @@ def test_calibrate_laplace_noise_takes_the_constant_temperature_test(monkeypatch
 
     monkeypatch.setattr(cal, "measure_laplace_thermal", fake_thermal)
     monkeypatch.setattr(cal, "measure_laplace_batch", lambda **kw: pytest.fail("the relaxed Laplace test ran"))
-    sch = RelaxationSchedule(relax_steps=1500, anneal_steps=1000, anneal_speed=2.0, quench_steps=200)
+    sch = RelaxationSchedule(relax_steps=1500, anneal_steps=1000, anneal_speed=2.0, quench_steps=200, ramp_steps=150,
+                             relax_damping=0.03)
     t = cal.calibrate(h_over_dx=3.0, radii=[3.0, 4.0], s_ff_scales=(0.5, 2.0), schedule=sch, device="cpu",
                       laplace_noise=0.02, laplace_equilibrate_steps=700, laplace_window_steps=4000)
     assert [c["s_ff_scale"] for c in calls] == [0.5, 2.0]
     for c in calls:
         assert (c["mach"], c["relax_steps"], c["equilibrate_steps"], c["window_steps"], c["sample_every"], c["block"]) == (
             0.02, 300, 700, 4000, 20, 10)
+        assert (c["ramp_steps"], c["relax_damping"]) == (150, 0.03)
         assert c["radii_over_h"] == [3.0, 4.0]
-    assert t.meta["laplace_thermal"] == {"mach": 0.02, "equilibrate_steps": 700, "window_steps": 4000, "sample_every": 20,
-                                         "block": 10}
+    assert t.meta["laplace_thermal"] == {"mach": 0.02, "relax_steps": 300, "ramp_steps": 150, "relax_damping": 0.03,
+                                         "equilibrate_steps": 700, "window_steps": 4000, "sample_every": 20, "block": 10}
+    # calibrate's tables merge by their noise speed too (meta["laplace_thermal"]); a noise-free table is u0 = 0
+    import dataclasses
+
+    other = dataclasses.replace(t, meta={"laplace_thermal": {**t.meta["laplace_thermal"], "mach": 0.01}})
+    with pytest.raises(ValueError, match="noise speeds"):
+        CalibrationTable.merge([t, other])
+    with pytest.raises(ValueError, match="noise speeds"):
+        CalibrationTable.merge([t, dataclasses.replace(t, meta={})])
+    assert CalibrationTable.merge([t, dataclasses.replace(t, meta={"thermal": {"mach": 0.02}})]).h_over_dx == 3.0
     with pytest.raises(ValueError, match="exclusive"):
         cal.calibrate(h_over_dx=3.0, radii=[3.0], schedule=sch, device="cpu", anneal_laplace=True, laplace_noise=0.02)
 

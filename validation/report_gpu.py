@@ -781,9 +781,9 @@ class ThermalGroup:
 
     def fit(self):
         """P = P0 + 2 sigma / R by weighted least squares over the radii: (sigma, its error [N/m], P0, its error [Pa],
-        C of the fitted sigma), or None for fewer than 2 radii."""
+        C of the fitted sigma), or None for fewer than 3 radii (two fix the line and test nothing)."""
         pts = self.points
-        if len(pts) < 2:
+        if len(pts) < 3:
             return None
         x = np.array([2.0 / p.radius for p in pts])
         y = np.array([p.pressure for p in pts])
@@ -823,8 +823,8 @@ class ThermalSummary:
         def span(r):
             return f"{min(r):g}-{max(r):g} h" if len(r) > 1 else f"{min(r):g} h"
 
-        return "; ".join(f"h/dx {h:g}: R = {span(sc.get(1.0, set()) or set().union(*sc.values()))}"
-                         + "".join(f", s_ff x {x:g} at {span(r)}" for x, r in sorted(sc.items()) if x != 1.0)
+        return "; ".join(f"h/dx {h:g}: " + ", ".join((f"R = {span(r)}" if x == 1.0 else f"s_ff x {x:g} at {span(r)}")
+                                                      for x, r in sorted(sc.items(), key=lambda kv: kv[0] != 1.0))
                          for h, sc in sorted(by.items()))
 
 
@@ -904,7 +904,8 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   N/m, sigma = 0.208 +- 0.025 N/m, P0 = 8 +- 15 Pa (C = 0.0404). h/dx = 5: R = 4 and 6 h only (R = 8 h ran out
   of device time), 0.214 and 0.237 N/m (C = 0.041 and 0.046); two radii cannot separate P0 from sigma.
   No trend beyond the noise: the error of a half-window difference is about twice that of the window
-  mean, and every drift at 0.02 c is within 1.4 of those errors.
+  mean, and every recorded drift at 0.02 c is within 1.4 of those errors (the first CPU tables at
+  s_ff x 1 were written before the drift was recorded).
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
   m u0^2 / (s_ff h) (c^2 scales with s_ff: u0 = 0.321, 0.454, 0.642 m/s), so the three are one state.
@@ -920,9 +921,10 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   whether its capillary forces follow this sigma is not shown by this test; `calibration.s_ff_for_sigma`
   on these tables (CalibrationTable files, `validation/data/laplace_thermal_*.json`) gives s_ff for a
   sigma at u0 = 0.02 c. `warpsph calibrate` measures this way by default (`--laplace-noise 0.02`).
-- Cost on the H100: 14,500 steps of 773,000 particles (R = 14 and 16 h, h/dx = 3) took 86 s; R = 10 h at
+- Cost on the H100: 14,500 steps of 774,000 particles (R = 14 and 16 h, h/dx = 3) took 86 s; R = 10 h at
   h/dx = 4 (268,000) 50 s; R = 4 and 6 h at h/dx = 5 (147,000) 44 s, probe sums on the device. A CPU table
-  of three radii (24,000 particles) took 1100-2800 s."""
+  of three radii (24,000 particles) took 2650-2820 s in all on this project's 2-core CPU box, two runs at
+  a time."""
 
 
 def anneal_section(w) -> None:

@@ -41,6 +41,7 @@ def main(argv=None) -> int:
     ap.add_argument("--merge", action="store_true",
                     help="add the points to the file of the same device, h/dx and speed if it is there (its settings must match)")
     a = ap.parse_args(argv)
+    a.mach = list(dict.fromkeys(a.mach))  # a speed given twice would merge into its own fresh file
     wp.config.quiet = True
     wp.init()
     dev = wp.get_device(a.device)
@@ -80,7 +81,7 @@ def main(argv=None) -> int:
             "wall_s": round(time.time() - t0, 1),
         })
         path = paths[m]
-        if path.exists():  # --merge, settings checked above
+        if path.exists() and a.merge:  # settings checked above
             old = CalibrationTable.load(path)
             old.laplace.extend(pts)
             old.meta["wall_s"] = [*(old.meta["wall_s"] if isinstance(old.meta["wall_s"], list) else [old.meta["wall_s"]]),

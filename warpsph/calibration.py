@@ -153,7 +153,8 @@ class LaplacePoint:
         probe_radius: [m].
         dx: Lattice spacing [m].
         pressure_drift: Mean of P_mech over the window's second half minus its first half [Pa]
-            (a drift well beyond ``pressure_error`` says the window did not sample a steady state;
+            (the difference of two half-window means has about twice the error of the window mean,
+            so a drift well beyond 2 ``pressure_error`` says the window did not sample a steady state;
             nan in tables written before it was recorded).
     """
 
@@ -253,7 +254,7 @@ class CalibrationTable:
         """One table holding the points of ``tables``, measured at one h/dx and one set of model options
         (e.g. constant-temperature Laplace tables of several s_ff scales, so that :func:`s_ff_for_sigma`
         can interpolate between them). ``meta`` lists the tables' metas. ValueError when h/dx, options or
-        the noise speed of constant-temperature tables (``meta["thermal"]["mach"]``) differ."""
+        the Laplace test's noise speed u0 / c differ (0 for the relaxed, noise-free test)."""
         tables = list(tables)
         if not tables:
             raise ValueError("no tables to merge")
@@ -264,7 +265,8 @@ class CalibrationTable:
             diff = {k for k in set(t.options) | set(first.options) if not _same(t.options.get(k), first.options.get(k))}
             if diff:
                 raise ValueError(f"tables of other model options cannot be merged (they differ in {sorted(diff)})")
-        machs = {t.meta.get("thermal", {}).get("mach") for t in tables}
+        # run_laplace_thermal writes meta["thermal"], calibrate meta["laplace_thermal"]; neither: no noise
+        machs = {float((t.meta.get("thermal") or t.meta.get("laplace_thermal") or {}).get("mach", 0.0)) for t in tables}
         if len(machs) > 1:
             raise ValueError(f"tables of other noise speeds u0 / c ({sorted(machs, key=str)}) cannot be merged: "
                              "sigma depends on the temperature")
@@ -485,13 +487,16 @@ def measure_laplace_thermal(
     block: int = 10,
     device=None,
     probe_radius_over_h: float | None = None,
+    ramp_steps: int | None = None,
+    relax_damping: float = 0.02,
     **overrides,
 ) -> list[LaplacePoint]:
     """Laplace test of a liquid at constant temperature: P_mech time-averaged under the anneal's noise.
 
     A relaxed PF-SPH droplet at rest holds the stress of the arrangement it froze in, and its
     probe pressure is no Laplace pressure (validation/REPORT.md: it even rises with R). Here the
-    droplets of :func:`measure_laplace_batch` relax ``relax_steps`` damped steps, then stay under
+    droplets of :func:`measure_laplace_batch` relax ``relax_steps`` steps damped by ``relax_damping``
+    (s ramped over ``ramp_steps``, default min(200, relax_steps)), then stay under
     the Langevin noise of the anneal at a constant RMS speed u0 = ``mach`` c per component
     (:attr:`warpsph.Parameters.anneal_cool_steps` = 1: no cooling within the window) for
     ``equilibrate_steps``, then P_mech (kinetic term included) is sampled every ``sample_every``
@@ -512,7 +517,8 @@ def measure_laplace_thermal(
     hot = equilibrate_steps + window_steps + 1
     c = water_parameters(dx, h_over_dx=h_over_dx, sigma=_sigma_for_scale(s_ff_scale), gravity=0.0, **overrides).sound_speed
     run = _LaplaceRun(radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, dict(
-        relax_steps=relax_steps + hot, ramp_steps=min(200, relax_steps), relax_damping=0.02, anneal_steps=hot,
+        relax_steps=relax_steps + hot, ramp_steps=min(200, relax_steps) if ramp_steps is None else ramp_steps,
+        relax_damping=relax_damping, anneal_steps=hot,
         anneal_cool_steps=1, anneal_speed=mach * c, **overrides))
     run.sim.run(steps=relax_steps + equilibrate_steps)
     samples = []
@@ -833,7 +839,7 @@ def calibrate(
     instead: the schedule's damped relaxation steps, then ``laplace_equilibrate_steps`` under
     Langevin noise at RMS speed u0 per component and a ``laplace_window_steps`` window under the
     same noise (sampled every window / 200 steps, blocks of 10 samples), so sigma is that of the
-    liquid at this noise temperature. u0 / c fixed keeps m u0^2 / s_ff fixed (c^2 scales with
+    liquid at this noise temperature. u0 / c fixed keeps m u0^2 / (s_ff h) fixed (c^2 scales with
     s_ff), so one u0 / c is one reduced temperature at every s_ff scale.
 
     Args:
@@ -864,14 +870,18 @@ def calibrate(
         raise ValueError("anneal_laplace and laplace_noise are exclusive: the constant-noise Laplace test has no anneal")
     if laplace_noise and radii:
         every = max(1, int(laplace_window_steps) // 200)
-        table.meta["laplace_thermal"] = {"mach": float(laplace_noise), "equilibrate_steps": int(laplace_equilibrate_steps),
+        # the Laplace droplets' own protocol (meta["schedule"]'s anneal and quench are the sessile droplets')
+        table.meta["laplace_thermal"] = {"mach": float(laplace_noise),
+                                         "relax_steps": schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps,
+                                         "ramp_steps": schedule.ramp_steps, "relax_damping": schedule.relax_damping,
+                                         "equilibrate_steps": int(laplace_equilibrate_steps),
                                          "window_steps": int(laplace_window_steps), "sample_every": every, "block": 10}
     for sc in s_ff_scales if radii else ():
         if laplace_noise:
             pts = measure_laplace_thermal(
                 radii_over_h=radii, mach=laplace_noise, h_over_dx=h_over_dx, s_ff_scale=sc,
-                relax_steps=schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps,
-                equilibrate_steps=laplace_equilibrate_steps, window_steps=laplace_window_steps,
+                relax_steps=table.meta["laplace_thermal"]["relax_steps"], ramp_steps=schedule.ramp_steps,
+                relax_damping=schedule.relax_damping, equilibrate_steps=laplace_equilibrate_steps, window_steps=laplace_window_steps,
                 sample_every=table.meta["laplace_thermal"]["sample_every"], block=10, device=dev, **overrides)
             table.laplace.extend(pts)
             for p in pts:

@@ -183,7 +183,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                           "stress and is no Laplace pressure")
     cal.add_argument("--laplace-window-steps", type=int, default=None,
                      help="steps of the constant-noise Laplace window (default 20000, --quick 2000), after 3000 "
-                          "(--quick 500) steps under the noise")
+                          "(--quick 500) steps under the noise; --quick's droplet (R = 2.5 h) and window are below "
+                          "every validated size (R = 3-16 h, 10000-20000 steps): a smoke test, not a sigma")
     cal.add_argument("--start-offsets", type=_floats, default=None,
                      help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
     cal.add_argument("--viscosity", type=float, default=None,
@@ -204,6 +205,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not (math.isfinite(args.laplace_noise) and args.laplace_noise >= 0.0):
             parser.error(f"--laplace-noise {args.laplace_noise!r}: the noise speed / c must be a finite number >= 0 "
                          "(0: no noise)")
+        if args.laplace_window_steps is not None and args.laplace_noise == 0.0:
+            parser.error("--laplace-window-steps: the relaxed Laplace test (--laplace-noise 0) has no noise window; "
+                         "its window is the schedule's")
         if args.laplace_window_steps is not None and args.laplace_window_steps < 200:
             parser.error(f"--laplace-window-steps {args.laplace_window_steps!r}: the window needs >= 200 steps "
                          "(200 samples in blocks of 10)")
