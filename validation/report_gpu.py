@@ -913,9 +913,11 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   the first guess (2.6-3.3 times it): with the first-guess s_ff the model's water has sigma = 0.19-0.24 N/m
   at this temperature, not 0.0728. Between h/dx = 4 and 5 C differs by 15 % at R = 6 h: not converged.
 - The temperature matters. At 0.01 c (CPU, h/dx = 3) P R / 2 rises with R and the fit leaves P0 = 125 +- 29
-  Pa, as if the droplet kept some frozen stress, as the relaxed ones do (not tested). At 0.03 c (GPU, R = 6-10 h) P R / 2 = 0.196-0.247 N/m
-  with P0 = 72 +- 47 Pa and drifts of +19, +43 and +35 Pa (0.6-1.3 errors of the difference, all of one
-  sign): less clean than 0.02 c.
+  Pa, as if the droplet kept some frozen stress, as the relaxed ones do (not tested). At 0.03 c P R / 2 = 0.217-0.238 N/m over R = 3-5 h
+  (CPU, P0 = -45 +- 90 Pa) and 0.196-0.247 N/m over 6-10 h (GPU, P0 = 72 +- 47 Pa), with drifts of one sign
+  in all six (+19 to +82 Pa, 0.6-1.3 errors of the difference): less clean than 0.02 c, and higher. Over
+  0.02-0.03 c sigma rises with the noise temperature (a real liquid's falls), so the noise is part of
+  what is measured, not only a way to unfreeze the droplet.
 - What the numbers are: the surface tension of the model liquid under this noise. The runs of the scene
   builders have no noise, and a noise-free droplet is solid-like (l = 2 test, relaxed Laplace above), so
   whether its capillary forces follow this sigma is not shown by this test; `calibration.s_ff_for_sigma`
