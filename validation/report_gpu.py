@@ -898,13 +898,13 @@ def thermal_laplace_section(w) -> ThermalSummary:
 # written from the tables above when they were measured (the tables and fits themselves regenerate from the data)
 THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 
-- At u0 = 0.02 c the probe pressure is a Laplace pressure at h/dx = 3 and 4. h/dx = 3: P R / 2 = 0.183-0.221 N/m over
-  R = 3-16 h (CPU 3-5 h, H100 6-16 h, 463,000 particles at 16 h), and P = P0 + 2 sigma / R through the GPU
-  radii gives sigma = 0.187 +- 0.018 N/m with P0 = 7 +- 9 Pa (C = 0.0363). h/dx = 4 (R = 6-10 h): 0.206-0.226
-  N/m, sigma = 0.208 +- 0.025 N/m, P0 = 8 +- 15 Pa (C = 0.0404). h/dx = 5: R = 4 and 6 h only (R = 8 h ran out
-  of device time), 0.214 and 0.237 N/m (C = 0.041 and 0.046); two radii cannot separate P0 from sigma.
-  No trend beyond the noise: the error of a half-window difference is about twice that of the window
-  mean, and every recorded drift at 0.02 c is within 1.4 of those errors (the first CPU tables at
+- At u0 = 0.02 c the probe pressure is a Laplace pressure at h/dx = 3 and 4. h/dx = 3: P R / 2 = 0.183-0.221
+  N/m over R = 3-16 h (CPU 3-5 h, H100 6-16 h, 463,000 particles at 16 h), and P = P0 + 2 sigma / R through
+  the GPU radii gives sigma = 0.187 +- 0.018 N/m with P0 = 7 +- 9 Pa (C = 0.0363). h/dx = 4 (R = 6-10 h):
+  0.206-0.226 N/m, sigma = 0.208 +- 0.025 N/m, P0 = 8 +- 15 Pa (C = 0.0404). h/dx = 5: R = 4 and 6 h only (R
+  = 8 h ran out of device time), 0.214 and 0.237 N/m (C = 0.041 and 0.046); two radii cannot separate P0
+  from sigma. No trend beyond the noise: the error of a half-window difference is about twice that of the
+  window mean, and every recorded drift at 0.02 c is within 1.4 of those errors (the first CPU tables at
   s_ff x 1 were written before the drift was recorded).
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
@@ -912,21 +912,23 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 - C rises with h/dx: 0.036 (3), 0.040 (4), 0.041-0.046 (5), against 0.0424 for Kirkwood-Buff and 0.01413 for
   the first guess (2.6-3.3 times it): with the first-guess s_ff the model's water has sigma = 0.19-0.24 N/m
   at this temperature, not 0.0728. Between h/dx = 4 and 5 C differs by 15 % at R = 6 h: not converged.
-- The temperature matters. At 0.01 c (CPU, h/dx = 3) P R / 2 rises with R and the fit leaves P0 = 125 +- 29
-  Pa, as if the droplet kept some frozen stress, as the relaxed ones do (not tested). At 0.03 c P R / 2 = 0.217-0.238 N/m over R = 3-5 h
-  (CPU, P0 = -45 +- 90 Pa) and 0.196-0.247 N/m over 6-10 h (GPU, P0 = 72 +- 47 Pa), with drifts of one sign
-  in all six (+19 to +82 Pa, 0.6-1.3 errors of the difference): less clean than 0.02 c, and higher. Over
-  0.02-0.03 c sigma rises with the noise temperature (a real liquid's falls), so the noise is part of
-  what is measured, not only a way to unfreeze the droplet.
+- The temperature matters (h/dx = 3). At 0.015 c (CPU, R = 3-5 h) P R / 2 = 0.172-0.179 N/m, the radii agree
+  and P0 = 25 +- 37 Pa: a Laplace pressure, a little below 0.02 c's. At 0.01 c (CPU) P R / 2 rises with R
+  and the fit leaves P0 = 125 +- 29 Pa, as if the droplet kept some frozen stress, as the relaxed ones do
+  (not tested). At 0.03 c P R / 2 = 0.217-0.238 N/m over R = 3-5 h (CPU, P0 = -45 +- 90 Pa) and 0.196-0.247
+  N/m over 6-10 h (GPU, P0 = 72 +- 47 Pa), with drifts of one sign in all six (+19 to +82 Pa, 0.6-1.3 errors
+  of the difference): less clean than 0.02 c, and higher. Over 0.015-0.03 c sigma rises with the noise
+  temperature (a real liquid's falls), so the noise is part of what is measured, not only a way to unfreeze
+  the droplet.
 - What the numbers are: the surface tension of the model liquid under this noise. The runs of the scene
   builders have no noise, and a noise-free droplet is solid-like (l = 2 test, relaxed Laplace above), so
-  whether its capillary forces follow this sigma is not shown by this test; `calibration.s_ff_for_sigma`
-  on these tables (CalibrationTable files, `validation/data/laplace_thermal_*.json`) gives s_ff for a
-  sigma at u0 = 0.02 c. `warpsph calibrate` measures this way by default (`--laplace-noise 0.02`).
+  whether its capillary forces follow this sigma is not shown by this test; `calibration.s_ff_for_sigma` on
+  these tables (CalibrationTable files, `validation/data/laplace_thermal_*.json`) gives s_ff for a sigma at
+  u0 = 0.02 c. `warpsph calibrate` measures this way by default (`--laplace-noise 0.02`).
 - Cost on the H100: 14,500 steps of 774,000 particles (R = 14 and 16 h, h/dx = 3) took 86 s; R = 10 h at
   h/dx = 4 (268,000) 50 s; R = 4 and 6 h at h/dx = 5 (147,000) 44 s, probe sums on the device. A CPU table
-  of three radii (24,000 particles) took 2650-2820 s in all on this project's 2-core CPU box, two runs at
-  a time."""
+  of three radii (24,000 particles) took 2650-3180 s in all on this project's 2-core CPU box, two runs at a
+  time."""
 
 
 def anneal_section(w) -> None:
