@@ -868,41 +868,36 @@ def calibrate(
     )
     if laplace_noise and anneal_laplace:
         raise ValueError("anneal_laplace and laplace_noise are exclusive: the constant-noise Laplace test has no anneal")
+    damped = schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps  # the relaxation before any anneal
     if laplace_noise and radii:
-        every = max(1, int(laplace_window_steps) // 200)
         # the Laplace droplets' own protocol (meta["schedule"]'s anneal and quench are the sessile droplets')
-        table.meta["laplace_thermal"] = {"mach": float(laplace_noise),
-                                         "relax_steps": schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps,
-                                         "ramp_steps": schedule.ramp_steps, "relax_damping": schedule.relax_damping,
-                                         "equilibrate_steps": int(laplace_equilibrate_steps),
-                                         "window_steps": int(laplace_window_steps), "sample_every": every, "block": 10}
+        thermal = {"mach": float(laplace_noise), "relax_steps": damped, "ramp_steps": schedule.ramp_steps,
+                   "relax_damping": schedule.relax_damping, "equilibrate_steps": int(laplace_equilibrate_steps),
+                   "window_steps": int(laplace_window_steps), "sample_every": max(1, int(laplace_window_steps) // 200),
+                   "block": 10}
+        table.meta["laplace_thermal"] = thermal
     for sc in s_ff_scales if radii else ():
         if laplace_noise:
             pts = measure_laplace_thermal(
-                radii_over_h=radii, mach=laplace_noise, h_over_dx=h_over_dx, s_ff_scale=sc,
-                relax_steps=table.meta["laplace_thermal"]["relax_steps"], ramp_steps=schedule.ramp_steps,
-                relax_damping=schedule.relax_damping, equilibrate_steps=laplace_equilibrate_steps, window_steps=laplace_window_steps,
-                sample_every=table.meta["laplace_thermal"]["sample_every"], block=10, device=dev, **overrides)
-            table.laplace.extend(pts)
-            for p in pts:
-                if progress:
-                    progress(f"h/dx={h_over_dx:g} laplace R={p.radius_over_h:g}h s_ff x{sc:g} u0={laplace_noise:g}c: "
-                             f"P={p.pressure:.4g}+-{p.pressure_error:.2g} Pa (drift {p.pressure_drift:+.2g}) "
-                             f"sigma={p.sigma:.4g} N/m C={p.coefficient:.4g}")
-            continue
-        # free droplets need no settling phase (no contact line): relax, then sample; and no anneal
-        # unless asked (after a short one the probe pressure was no Laplace pressure: validation/REPORT.md)
-        lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0)
-        if not anneal_laplace:
-            lap = dataclasses.replace(lap, anneal_steps=0, anneal_speed=0.0, quench_steps=0,
-                                      relax_steps=schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps)
-        pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=lap,
-                                    device=dev, **overrides)
+                radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, device=dev,
+                **{k: thermal[k] for k in ("mach", "relax_steps", "ramp_steps", "relax_damping", "equilibrate_steps",
+                                           "window_steps", "sample_every", "block")}, **overrides)
+        else:
+            # free droplets need no settling phase (no contact line): relax, then sample; and no anneal
+            # unless asked (after a short one the probe pressure was no Laplace pressure: validation/REPORT.md)
+            lap = dataclasses.replace(schedule, settle_steps=0, trace_every=0)
+            if not anneal_laplace:
+                lap = dataclasses.replace(lap, anneal_steps=0, anneal_speed=0.0, quench_steps=0, relax_steps=damped)
+            pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=lap,
+                                        device=dev, **overrides)
         table.laplace.extend(pts)
         for p in pts:
             if progress:
-                progress(f"h/dx={h_over_dx:g} laplace R={p.radius_over_h:g}h s_ff x{sc:g}: P={p.pressure:.4g}+-{p.pressure_error:.2g} Pa "
-                         f"sigma={p.sigma:.4g} N/m C={p.coefficient:.4g}")
+                progress(f"h/dx={h_over_dx:g} laplace R={p.radius_over_h:g}h s_ff x{sc:g}"
+                         + (f" u0={laplace_noise:g}c" if laplace_noise else "")
+                         + f": P={p.pressure:.4g}+-{p.pressure_error:.2g} Pa"
+                         + (f" (drift {p.pressure_drift:+.2g})" if laplace_noise else "")
+                         + f" sigma={p.sigma:.4g} N/m C={p.coefficient:.4g}")
     if ratios:
         qs = [q for q in ratios for _ in start_offsets]
         starts = [float(np.clip(first_guess_contact_angle(q) + o, 20.0, 160.0)) for q in ratios for o in start_offsets]
