@@ -304,6 +304,18 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     if not lines:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | no h/dx = 4 and 5 sessile pair on the GPU |")
     for sli in slis:
+        if sli.wet_dry:
+            okw = all(x["end"] > 1.0 and x["asymptote"] > 1.0 for x in sli.wet_dry)
+            some = any(x["end"] > 1.0 and x["asymptote"] > 1.0 for x in sli.wet_dry)
+            pairs = "; ".join(f"{x['volume']:g} uL at {x['inclination']:g} deg, film of {x['layers']} layer(s): "
+                              f"{x['end']:.3f} (end of run), {x['asymptote']:.3f} (asymptotes)" for x in sli.wet_dry)
+            status = "met" if okw else ("met for some pairs, not all" if some else "not met")
+            wet_row = (f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {status} | U_wet / U_dry: {pairs} "
+                       f"({len(sli.wet_dry)} pair(s)) |")
+        if not sli.r2:  # prewetted pairs only
+            if sli.wet_dry:
+                w(wet_row)
+            continue
         kinds = list(sli.r2)
         ok = (sli.runs >= 8 and sli.volumes >= 2 and sli.angles >= 4)
         txt = "; ".join(f"{k}: R^2 = {sli.r2[k]:.3f}, threshold {sli.threshold[k]:.3g}" for k in kinds)
@@ -326,9 +338,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w(f"| Critical droplets ({sli.label}): retention factor k in 1.2-1.8 | {'met' if 1.2 <= sli.k <= 1.8 else 'not met'} | "
           f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'} |")
         if sli.wet_dry:
-            okw = sli.wet_dry["end"] > 1.0 and sli.wet_dry["asymptote"] > 1.0
-            w(f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {'met' if okw else 'not met'} | U_wet / U_dry = {sli.wet_dry['end']:.3f} "
-              f"(end of run), {sli.wet_dry['asymptote']:.3f} (asymptotes); one pair, 10 uL at 50 deg, one-layer film |")
+            w(wet_row)
     if not slis:
         w("| Podgorski | not run | - |")
     w("| REPORT.md states every bar as met / not met with the measured number | met | this table |")
@@ -345,10 +355,13 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                 if "anneal" in lab)
       + "; see below |")
     w("| 2. critical droplets on inclines (k) | GPU ensemble: critical inclination bracketed per volume; k not determined |")
-    w(f"| 3. sliding droplets, Podgorski collapse | GPU ensembles ({'; '.join(x.label for x in slis)}), 2 volumes x 5 "
-      "inclinations, 30 ms each |")
+    ens = [x for x in slis if x.r2]
+    w(f"| 3. sliding droplets, Podgorski collapse | GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "
+      "30 ms each |")
     w(f"| 4. trailing films | {films} |")
-    w("| 5. prewetted vs dry walls | GPU ensemble, one pair |")
+    pairs = [(x.label, len(x.wet_dry), sorted({q["layers"] for q in x.wet_dry})) for x in slis if x.wet_dry]
+    w("| 5. prewetted vs dry walls | GPU: " + ("; ".join(f"{lab}: {n} pair(s), film(s) of {', '.join(map(str, ls))} layer(s)"
+                                                   for lab, n, ls in pairs) or "not run") + " |")
     w(f"| 6. rough vs smooth walls | {rough} |")
     w(f"| sec. 8 (b) l = 2 oscillation of a free droplet | GPU, h/dx = 4: {osc} |")
     w("")

@@ -289,7 +289,7 @@ class SlidingSummary:
     runs: int = 0
     volumes: int = 0
     angles: int = 0
-    wet_dry: dict[str, float] = field(default_factory=dict)
+    wet_dry: list[dict] = field(default_factory=list)  # per prewetted lane with a dry twin: V, alpha, layers, end, asymptote
     critical: list[str] = field(default_factory=list)
     k_note: str = ""
     re_max: float = math.nan
@@ -315,18 +315,22 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     mu, rho, g = d["viscosity"], d["density"], 9.81
     clamp = d.get("clamp_negative_pressure", False)
     s.label = f"mu = {mu:g} Pa s" + (", negative-pressure clamp" if clamp else "")
+    dry_volumes = {lane["volume_ul"] for lane in d["lanes"] if not lane["prewetted"]}
+    if len(dry_volumes) < 2:
+        s.label += ", prewetted pairs"
     w(f"### Sliding, critical and prewetted droplets (GPU ensemble, {s.label})")
     w("")
-    w(f"`validation/run_sliding_gpu.py{' --viscosity %g' % mu if tag else ''}{' --clamp' if clamp else ''}`: {len(d['lanes'])} lanes in one run ({d['particles']} particles, {d['fluid_particles']} fluid; "
+    command = d.get("command", f"validation/run_sliding_gpu.py{' --viscosity %g' % mu if tag else ''}{' --clamp' if clamp else ''}")
+    w(f"`{command}`: {len(d['lanes'])} lanes in one run ({d['particles']} particles, {d['fluid_particles']} fluid; "
       f"{d['device']}; {d['wall_s']:.0f} s, {d['steps_per_s']:.0f} steps/s), dx = {d['dx'] * 1e6:.0f} um, h = {d['h_over_dx']:g} dx, "
       f"liquid rho = {rho:g} kg/m^3, mu = {mu:g} Pa s, wall target 90 degrees (s_fs/s_ff = 0.5), "
       f"{t[-1] * 1e3:.0f} ms after a {d['relax_steps']}-step relaxation. U is the mean x velocity of the particles more than")
-    w(f"1.5 dx above the wall. Ca = mu U / sigma and Bo = rho g V^(2/3) / sigma use sigma = {sigma:.4g} N/m (the GPU Laplace")
+    w(f"1.5 dx above the wall (above the film plus 1.5 dx on a prewetted lane). Ca = mu U / sigma and Bo = rho g V^(2/3) / sigma use sigma = {sigma:.4g} N/m (the GPU Laplace")
     w("C at h/dx = 4 times the first-guess target 0.0728 N/m over the first-guess C); Re = rho U w / mu with w the contact width.")
     w("`analysis.terminal_velocity` gives the plateau test (last 20 % of the run flat within 2 %) and the asymptote")
     w("U_inf of an exponential fit.")
     w("")
-    w("| V [uL] | alpha [deg] | film | Bo sin(alpha) | U(end) [m/s] | U_inf [m/s] | tau [ms] | plateau | Ca(U_inf) | Re | adv / rec [deg] | w [mm] |")
+    w("| V [uL] | alpha [deg] | film [layers] | Bo sin(alpha) | U(end) [m/s] | U_inf [m/s] | tau [ms] | plateau | Ca(U_inf) | Re | adv / rec [deg] | w [mm] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     rows = []
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
@@ -340,10 +344,11 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
         re = rho * max(pl.asymptote, pl.value) * width / mu if math.isfinite(width) else math.nan
         rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re, u=u))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
-        w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {'yes' if lane['prewetted'] else 'no'} | {bo:.3f} | "
+        w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
           f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
           f"{mu * pl.asymptote / sigma:.3g} | {re:.3g} | {ang} | {width * 1e3:.2f} |")
-        ax.plot(t * 1e3, u, label=f"{lane['volume_ul']:g} uL, {lane['inclination_deg']:g} deg{' film' if lane['prewetted'] else ''}")
+        ax.plot(t * 1e3, u, label=f"{lane['volume_ul']:g} uL, {lane['inclination_deg']:g} deg"
+                + (f" film {film_layers(lane)}" if lane["prewetted"] else ""))
     w("")
     ax.set_xlabel("t [ms]")
     ax.set_ylabel("droplet bulk velocity along the slope U [m/s]")
@@ -357,6 +362,8 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     s.angles = len({r["lane"]["inclination_deg"] for r in moving})
     s.reached = sum(1 for r in moving if r["reached"])
     s.re_max = max((r["re"] for r in moving if math.isfinite(r["re"])), default=math.nan)
+    if len(moving) < 3:  # a prewetted study: no Podgorski ensemble
+        return _prewetted_pairs(w, s, rows, dry, tag)
     fig, ax = plt.subplots(figsize=(5.8, 4.2))
     for kind, key, mk in (("U at the end of the run", "u_end", "o"), ("U_inf (exponential fit)", "u_inf", "s")):
         X = np.array([r["bo"] for r in moving])
@@ -404,17 +411,38 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
                     f"cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}; k = rho g V sin(alpha) / (sigma w dcos) = "
                     + (f"{force / (sigma * fa['contact_width'] * dcos):.3g}" if abs(dcos) > 2 * err else "undetermined (dcos within 2 sigma of 0)"))
         w(f"- Retention factor: {s.k_note}.")
-    wet = [r for r in rows if r["lane"]["prewetted"]]
-    for r in wet:
-        twin = [q for q in dry if q["lane"]["volume_ul"] == r["lane"]["volume_ul"]
-                and q["lane"]["inclination_deg"] == r["lane"]["inclination_deg"]]
-        if twin:
-            q = twin[0]
-            s.wet_dry = {"end": r["u_end"] / q["u_end"], "asymptote": r["u_inf"] / q["u_inf"]}
-            w(f"- Prewetted vs dry ({r['lane']['volume_ul']:g} uL, {r['lane']['inclination_deg']:g} deg): U_wet / U_dry = "
-              f"{s.wet_dry['end']:.3f} at the end of the run, {s.wet_dry['asymptote']:.3f} by the asymptotes.")
+    _wet_dry(w, s, rows, dry)
     w("")
     w(f"![Podgorski](podgorski_gpu{tag}.png)")
+    w("")
+    w(f"![sliding traces](sliding_traces_gpu{tag}.png)")
+    w("")
+    return s
+
+
+def film_layers(lane: dict) -> int:
+    """Film thickness of a lane in lattice layers (0: dry; files before the option had one layer)."""
+    return int(lane.get("film_layers", 1 if lane["prewetted"] else 0))
+
+
+def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict]) -> None:
+    """U_wet / U_dry of every prewetted lane against its dry twin (same volume and inclination)."""
+    for r in (r for r in rows if r["lane"]["prewetted"]):
+        twin = [q for q in dry if q["lane"]["volume_ul"] == r["lane"]["volume_ul"]
+                and q["lane"]["inclination_deg"] == r["lane"]["inclination_deg"]]
+        if not twin:
+            continue
+        q = twin[0]
+        pair = {"volume": r["lane"]["volume_ul"], "inclination": r["lane"]["inclination_deg"],
+                "layers": film_layers(r["lane"]), "end": r["u_end"] / q["u_end"], "asymptote": r["u_inf"] / q["u_inf"]}
+        s.wet_dry.append(pair)
+        w(f"- Prewetted vs dry ({pair['volume']:g} uL, {pair['inclination']:g} deg, film of {pair['layers']} layer(s)): "
+          f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {pair['asymptote']:.3f} by the asymptotes.")
+
+
+def _prewetted_pairs(w, s: SlidingSummary, rows: list[dict], dry: list[dict], tag: str) -> SlidingSummary:
+    """The end of sliding_section for a run of prewetted pairs only (fewer than 3 sliding dry lanes)."""
+    _wet_dry(w, s, rows, dry)
     w("")
     w(f"![sliding traces](sliding_traces_gpu{tag}.png)")
     w("")

@@ -7,11 +7,14 @@ with its own fluid type whose gravity is rotated by that lane's inclination
 (``FluidType.gravity``; the wall stays horizontal, the droplet slides along +x through the
 periodic length). Fluid types of different lanes do not interact (s = 0) and stay more than
 h apart, so the lanes are independent experiments that share the device: one run of ~10^5
-particles per lane would leave a GPU idle. One more lane repeats the 10 uL droplet at one
-inclination on a wall covered by a one-layer film of its own liquid (test 5).
+particles per lane would leave a GPU idle. Prewetted lanes (``--prewetted V:ALPHA:LAYERS ...``,
+default one: 10 uL at 50 deg on one layer) repeat a droplet on a wall covered by a film of its
+own liquid, LAYERS lattice layers thick (test 5); the dry lane of the same volume and
+inclination is its twin.
 
 Recorded every ``--sample`` seconds per lane: the mean x velocity of the droplet bulk
-(particles more than 1.5 dx above the wall: the film and the trailing film are left out), its
+(particles more than LAYERS + 1.5 dx above the wall, LAYERS = 0 on a dry lane: the film and the
+trailing film are left out), its
 centre of mass along x (periodic mean) and the particles left in the first layer far behind;
 at the end the advancing/receding angles in the symmetry plane. The liquid is 5x as viscous as
 water (mu = 5 mPa s) so that Re stays ~10 (Podgorski et al. 2001 used silicone oils); sigma and
@@ -38,7 +41,7 @@ from warpsph.scene import SceneBuilder, cap_radius, inclined_gravity, lattice_do
 
 VOLUMES_UL = [5.0, 10.0]
 INCLINATIONS = [10.0, 20.0, 35.0, 50.0, 70.0]
-PREWETTED = (10.0, 50.0)  # (volume [uL], inclination [deg]) of the lane on a film
+PREWETTED = ["10:50:1"]  # volume [uL] : inclination [deg] : film layers, one lane each
 CONTACT_ANGLE = 90.0
 VISCOSITY = 5.0e-3  # [Pa s]
 
@@ -61,10 +64,23 @@ def lane_parameters(base, inclinations, viscosity: float, s_fs=None):
     return base.replace(types=fluids + (base.types[1],), interaction=tuple(map(tuple, s)))
 
 
-def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted, viscosity: float = VISCOSITY, **options):
-    lanes = [(v, a, False) for v in volumes for a in inclinations]
-    if prewetted is not None:
-        lanes.append((prewetted[0], prewetted[1], True))
+def prewetted_lane(spec: str) -> tuple[float, float, int]:
+    """``"V:ALPHA:LAYERS"`` -> (volume [uL], inclination [deg], film layers >= 1)."""
+    try:
+        v, a, n = spec.split(":")
+        lane = (float(v), float(a), int(n))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"prewetted lane {spec!r}: expected VOLUME_UL:INCLINATION_DEG:LAYERS, e.g. 10:50:1")
+    if not (lane[0] > 0 and 0 <= lane[1] <= 90 and lane[2] >= 1):
+        raise argparse.ArgumentTypeError(f"prewetted lane {spec!r}: need volume > 0 uL, inclination in 0-90 deg, layers >= 1")
+    return lane
+
+
+def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), viscosity: float = VISCOSITY, **options):
+    """The lane scene: one dry lane per (volume, inclination) and one per ``prewetted`` entry
+    (volume [uL], inclination [deg], film layers). Returns (scene, lanes as (V, alpha, layers),
+    droplet centres, extra record fields)."""
+    lanes = [(v, a, 0) for v in volumes for a in inclinations] + [tuple(p) for p in prewetted]
     h = h_over_dx * dx
     vmax = max(v for v, _, _ in lanes)
     R = cap_radius(vmax * 1e-9, CONTACT_ANGLE)
@@ -83,9 +99,9 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted, viscosi
     b.add_wall(heightfield.flat(nx, ny, dx, periodic=True), solid=n)
     lane_w = dom.size[1] / n
     centres = []
-    for k, (v, _, wet) in enumerate(lanes):
-        if wet:
-            b.add_film(dx, region=(0.0, dom.size[0], k * lane_w + 2.0 * h, (k + 1) * lane_w - 2.0 * h), fluid=k)
+    for k, (v, _, layers) in enumerate(lanes):
+        if layers:
+            b.add_film(layers * dx, region=(0.0, dom.size[0], k * lane_w + 2.0 * h, (k + 1) * lane_w - 2.0 * h), fluid=k)
         xc, yc = foot + 3.0 * h, (k + 0.5) * lane_w
         b.add_droplet(x=xc, y=yc, volume_ul=v, contact_angle=CONTACT_ANGLE, fluid=k)
         centres.append((xc, yc))
@@ -93,11 +109,12 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted, viscosi
     return scene, lanes, centres, {"s_ff": s_ff, "s_fs": s_fs, "length": dom.size[0], "lane_width": lane_w}
 
 
-def lane_record(snap, params, k, dx, wall_z):
+def lane_record(snap, params, k, dx, wall_z, layers=0):
+    """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - wall_z
-    bulk = z > 1.5 * dx
+    bulk = z > (layers + 1.5) * dx
     v = np.asarray(snap.velocities)[sel]
     in_bulk = sel.copy()
     in_bulk[sel] = bulk
@@ -121,6 +138,8 @@ def main(argv=None) -> int:
     ap.add_argument("--sample", type=float, default=5.0e-4, help="sampling interval [s]")
     ap.add_argument("--volumes", type=float, nargs="+", default=VOLUMES_UL)
     ap.add_argument("--inclinations", type=float, nargs="+", default=INCLINATIONS)
+    ap.add_argument("--prewetted", type=prewetted_lane, nargs="+", default=[prewetted_lane(s) for s in PREWETTED],
+                    metavar="V:ALPHA:LAYERS", help="prewetted lanes: volume [uL], inclination [deg], film layers")
     ap.add_argument("--no-prewetted", action="store_true")
     ap.add_argument("--viscosity", type=float, default=VISCOSITY, help="liquid viscosity [Pa s]")
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
@@ -131,7 +150,7 @@ def main(argv=None) -> int:
     wp.init()
     t0 = time.time()
     scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations,
-                                         None if a.no_prewetted else PREWETTED, a.viscosity,
+                                         () if a.no_prewetted else a.prewetted, a.viscosity,
                                          **({"clamp_negative_pressure": True} if a.clamp else {}))
     params = scene.params
     sim = Simulation(params, scene.particles, device=a.device)
@@ -140,13 +159,18 @@ def main(argv=None) -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"sliding_gpu{a.tag}.json"
+    args = list(sys.argv[1:] if argv is None else argv)
+    for i in (i for i, x in enumerate(args) if x == "--out"):
+        del args[i:i + 2]
+        break
     rec = {
+        "command": " ".join(["validation/run_sliding_gpu.py", *args]),
         "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
         "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0, "clamp_negative_pressure": a.clamp, "options": params.options(),
         "target_surface_tension": 0.0728, "target_contact_angle": CONTACT_ANGLE,
         "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
-        "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": wet,
-                   "count": int((np.asarray(scene.particles.types) == k).sum())} for k, (v, al, wet) in enumerate(lanes)],
+        "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": bool(layers), "film_layers": layers,
+                   "count": int((np.asarray(scene.particles.types) == k).sum())} for k, (v, al, layers) in enumerate(lanes)],
         **extra, "samples": [],
     }
     sim.run(steps=params.relax_steps)
@@ -158,7 +182,7 @@ def main(argv=None) -> int:
         sim.run(t_end=min(a.t_end, sim.time + a.sample))
         snap = sim.snapshot()
         rec["samples"].append({"time": snap.time, "step": snap.step,
-                               "lanes": [lane_record(snap, params, k, a.dx, wall_z) for k in range(len(lanes))]})
+                               "lanes": [lane_record(snap, params, k, a.dx, wall_z, lanes[k][2]) for k in range(len(lanes))]})
         rec["wall_s"] = round(time.time() - t0, 1)
         rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
         path.write_text(json.dumps(rec, indent=1) + "\n")
@@ -181,8 +205,8 @@ def main(argv=None) -> int:
     rec["final_angles"] = final
     path.write_text(json.dumps(rec, indent=1) + "\n")
     last = rec["samples"][-1]["lanes"]
-    for k, (v, al, wet) in enumerate(lanes):
-        print(f"lane {k}: {v:g} uL at {al:g} deg{' (film)' if wet else ''}: u_bulk {last[k]['u_bulk']:.4g} m/s, "
+    for k, (v, al, layers) in enumerate(lanes):
+        print(f"lane {k}: {v:g} uL at {al:g} deg{f' (film of {layers} layers)' if layers else ''}: u_bulk {last[k]['u_bulk']:.4g} m/s, "
               f"angles {final[k]}", flush=True)
     print(f"wrote {path} ({time.time() - t0:.0f} s, {rec['steps_per_s']:.0f} steps/s)")
     return 0
