@@ -778,8 +778,14 @@ class ThermalGroup:
     table: CalibrationTable
 
     @property
+    def devices(self) -> list[str]:
+        """The device of each run merged into the table (one entry where all runs had the same)."""
+        d = self.table.meta["device"]
+        return list(d) if isinstance(d, list) else [d]
+
+    @property
     def device(self) -> str:
-        return self.table.meta["device"].split(" (")[0]
+        return self.devices[0].split(" (")[0]
 
     @property
     def mach(self) -> float:
@@ -887,6 +893,12 @@ def thermal_laplace_section(w) -> ThermalSummary:
               f"{p.count} | {p.pressure:.4g} +- {p.pressure_error:.2g} | {p.pressure_drift:+.2g} | "
               f"{p.pressure - p.pressure_virial - p.pair_virial:.4g} | {p.sigma:.3g} +- {err:.2g} | {p.coefficient:.4g} | {wall} |")
     w("")
+    cards = [(g, sorted(set(g.devices), key=g.devices.index)) for g in out.groups if g.device != "cpu"]
+    if cards:
+        w("Cards: " + "; ".join(f"{g.label}: " + (" and ".join(c.split(" (")[-1].rstrip(")") for c in cs)
+                                                   + (" (runs merged, " + ", ".join(c.split(" (")[-1].rstrip(")") for c in g.devices) + ")" if len(cs) > 1 else ""))
+                                for g, cs in cards) + ".")
+        w("")
     for g in out.groups:
         w("- " + g.summary())
     w("")

@@ -84,6 +84,10 @@ def main(argv=None) -> int:
         if path.exists() and a.merge:  # settings checked above
             old = CalibrationTable.load(path)
             old.laplace.extend(pts)
+            runs = len(old.meta["wall_s"]) if isinstance(old.meta["wall_s"], list) else 1
+            devices = old.meta["device"] if isinstance(old.meta["device"], list) else [old.meta["device"]] * runs
+            devices.append(table.meta["device"])
+            old.meta["device"] = devices[0] if len(set(devices)) == 1 else devices  # one entry per run where they differ
             old.meta["wall_s"] = [*(old.meta["wall_s"] if isinstance(old.meta["wall_s"], list) else [old.meta["wall_s"]]),
                                   table.meta["wall_s"]]
             old.meta["created"] = [*(old.meta["created"] if isinstance(old.meta["created"], list) else [old.meta["created"]]),
