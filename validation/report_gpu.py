@@ -316,7 +316,11 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     clamp = d.get("clamp_negative_pressure", False)
     s.label = f"mu = {mu:g} Pa s" + (", negative-pressure clamp" if clamp else "")
     dry_volumes = {lane["volume_ul"] for lane in d["lanes"] if not lane["prewetted"]}
-    if len(dry_volumes) < 2:
+    wall_repulsion = (d.get("options") or {}).get("wall_repulsion", 0.0)  # files before the option ran without it
+    if wall_repulsion:
+        s.label += f", wall repulsion k = {wall_repulsion:g}"
+    pairs_only = len(dry_volumes) < 2  # a prewetted study, no Podgorski ensemble
+    if pairs_only:
         s.label += ", prewetted pairs"
     w(f"### Sliding, critical and prewetted droplets (GPU ensemble, {s.label})")
     w("")
@@ -342,7 +346,9 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
         fa = d.get("final_angles", [{}] * len(d["lanes"]))[k]
         width = fa.get("contact_width", math.nan)
         re = rho * max(pl.asymptote, pl.value) * width / mu if math.isfinite(width) else math.nan
-        rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re, u=u))
+        bulk = np.array([e["lanes"][k]["bulk_count"] for e in d["samples"]])
+        rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re, u=u,
+                         t=t, bulk=bulk))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
           f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
@@ -362,7 +368,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     s.angles = len({r["lane"]["inclination_deg"] for r in moving})
     s.reached = sum(1 for r in moving if r["reached"])
     s.re_max = max((r["re"] for r in moving if math.isfinite(r["re"])), default=math.nan)
-    if len(moving) < 3:  # a prewetted study: no Podgorski ensemble
+    if pairs_only:
         return _prewetted_pairs(w, s, rows, dry, tag)
     fig, ax = plt.subplots(figsize=(5.8, 4.2))
     for kind, key, mk in (("U at the end of the run", "u_end", "o"), ("U_inf (exponential fit)", "u_inf", "s")):
@@ -436,13 +442,36 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict]) -> None:
         pair = {"volume": r["lane"]["volume_ul"], "inclination": r["lane"]["inclination_deg"],
                 "layers": film_layers(r["lane"]), "end": r["u_end"] / q["u_end"], "asymptote": r["u_inf"] / q["u_inf"]}
         s.wet_dry.append(pair)
+        # the ratio along the run (from 2 ms: both start at rest) and the droplet bulk's particle count
+        late = r["t"] >= 2.0e-3
+        ratio = r["u"][late] / q["u"][late]
+        i = int(np.argmax(ratio))
+        i_peak = int(np.argmax(r["u"]))
+        gain = (r["bulk"][-1] - r["bulk"][0]) / r["bulk"][0]
+        gain_dry = (q["bulk"][-1] - q["bulk"][0]) / q["bulk"][0]
+        peak = (f"; the wet droplet is fastest at {r['t'][i_peak] * 1e3:.1f} ms ({r['u'][i_peak]:.4g} m/s) and slows after"
+                if r["u"][i_peak] > 1.05 * r["u"][-1] else "")
+        pair.update(peak_ratio=float(ratio[i]), peak_ms=float(r["t"][late][i]) * 1e3, gain=float(gain), gain_dry=float(gain_dry))
         w(f"- Prewetted vs dry ({pair['volume']:g} uL, {pair['inclination']:g} deg, film of {pair['layers']} layer(s)): "
-          f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {pair['asymptote']:.3f} by the asymptotes.")
+          f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {pair['asymptote']:.3f} by the asymptotes "
+          f"(exponential fits); largest ratio {ratio[i]:.3f} at {r['t'][late][i] * 1e3:.1f} ms{peak}; droplet bulk "
+          f"{r['bulk'][0]} -> {r['bulk'][-1]} particles ({gain:+.1%}; dry twin {gain_dry:+.1%}).")
 
 
 def _prewetted_pairs(w, s: SlidingSummary, rows: list[dict], dry: list[dict], tag: str) -> SlidingSummary:
-    """The end of sliding_section for a run of prewetted pairs only (fewer than 3 sliding dry lanes)."""
+    """The end of sliding_section for a run of prewetted pairs only (dry lanes of one volume)."""
     _wet_dry(w, s, rows, dry)
+    q = s.wet_dry
+    if q:
+        def span(key, fmt):
+            lo, hi = min(x[key] for x in q), max(x[key] for x in q)
+            return fmt.format(lo) if fmt.format(lo) == fmt.format(hi) else f"{fmt.format(lo)} to {fmt.format(hi)}"
+        faster = sum(x["peak_ratio"] > 1.0 for x in q)
+        slower = sum(x["end"] < 1.0 for x in q)
+        w(f"- Over the {len(q)} pairs: the wet droplet is faster than its dry twin at some time after 2 ms in {faster} "
+          f"(largest ratios {span('peak_ratio', '{:.2f}')}, at {span('peak_ms', '{:.1f}')} ms) and slower at the end in "
+          f"{slower} (ratios {span('end', '{:.2f}')}). Its bulk gains {span('gain', '{:+.1%}')} in particles over the run "
+          f"(dry twins {span('gain_dry', '{:+.1%}')}): it takes up the film it runs into.")
     w("")
     w(f"![sliding traces](sliding_traces_gpu{tag}.png)")
     w("")
@@ -938,36 +967,43 @@ def thermal_laplace_section(w) -> ThermalSummary:
 # written from the tables above when they were measured (the tables and fits themselves regenerate from the data)
 THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 
-- At u0 = 0.02 c the probe pressure is a Laplace pressure at h/dx = 3 and 4. h/dx = 3: P R / 2 = 0.183-0.221
-  N/m over R = 3-16 h (CPU 3-5 h, H100 6-16 h, 463,000 particles at 16 h), and P = P0 + 2 sigma / R through
-  the GPU radii gives sigma = 0.187 +- 0.018 N/m with P0 = 7 +- 9 Pa (C = 0.0363). h/dx = 4 (R = 6-10 h):
-  0.206-0.226 N/m, sigma = 0.208 +- 0.025 N/m, P0 = 8 +- 15 Pa (C = 0.0404). h/dx = 5: R = 4 and 6 h only (R
-  = 8 h ran out of device time), 0.214 and 0.237 N/m (C = 0.041 and 0.046); two radii cannot separate P0
-  from sigma. No trend beyond the noise: the error of a half-window difference is about twice that of the
-  window mean, and every recorded drift at 0.02 c is within 1.4 of those errors (the first CPU tables at
-  s_ff x 1 were written before the drift was recorded).
+- At u0 = 0.02 c the probe pressure is a Laplace pressure at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3),
+  6-16 h (4) and 4-10 h (5). h/dx = 3: P R / 2 = 0.183-0.221 N/m at R = 3-20 h (CPU 3-5 h, GPU 6-20 h, 905,000
+  particles at 20 h); through the eight GPU radii P = P0 + 2 sigma / R gives sigma = 0.180 +- 0.015 N/m with
+  P0 = 12 +- 6 Pa (C = 0.0349), and two of the radii (8 and 10 h) differ by more than two standard errors.
+  h/dx = 4: 0.206-0.234 N/m at R = 6-16 h (1.10 M particles at 16 h), sigma = 0.213 +- 0.010 N/m, P0 = 5 +- 5
+  Pa (C = 0.0414). h/dx = 5: 0.214-0.237 N/m at R = 4-10 h, sigma = 0.237 +- 0.013 N/m, P0 = -4 +- 6 Pa
+  (C = 0.0461). The drifts (second half of the window minus the first) at 0.02 c are within 1.4 errors of the
+  difference (about twice the error of the window mean); those of R >= 12 h within 0.8.
+- Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h) and
+  0.220 / 0.227 N/m (10 h): 15 % apart at 6 h, within 3 % at 8 and 10 h. The fits differ by 11 % (1.5
+  combined errors), carried by the small radii of h/dx = 5. h/dx = 3 is 2-17 % (on average 10 %) lower than 4 at the same R.
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
   m u0^2 / (s_ff h) (c^2 scales with s_ff: u0 = 0.321, 0.454, 0.642 m/s), so the three are one state.
-- C rises with h/dx: 0.036 (3), 0.040 (4), 0.041-0.046 (5), against 0.0424 for Kirkwood-Buff and 0.01413 for
-  the first guess (2.6-3.3 times it): with the first-guess s_ff the model's water has sigma = 0.19-0.24 N/m
-  at this temperature, not 0.0728. Between h/dx = 4 and 5 C differs by 15 % at R = 6 h: not converged.
-- The temperature matters (h/dx = 3). At 0.015 c (CPU, R = 3-5 h) P R / 2 = 0.172-0.179 N/m, the radii agree
-  and P0 = 25 +- 37 Pa: a Laplace pressure, a little below 0.02 c's. At 0.01 c (CPU) P R / 2 rises with R
-  and the fit leaves P0 = 125 +- 29 Pa, as if the droplet kept some frozen stress, as the relaxed ones do
-  (not tested). At 0.03 c P R / 2 = 0.217-0.238 N/m over R = 3-5 h (CPU, P0 = -45 +- 90 Pa) and 0.196-0.247
-  N/m over 6-10 h (GPU, P0 = 72 +- 47 Pa), with drifts of one sign in all six (+19 to +82 Pa, 0.6-1.3 errors
-  of the difference): less clean than 0.02 c, and higher. Over 0.015-0.03 c sigma rises with the noise
-  temperature (a real liquid's falls), so the noise is part of what is measured, not only a way to unfreeze
-  the droplet.
+- C rises with h/dx: 0.035 (3), 0.041 (4), 0.046 (5), against 0.0424 for Kirkwood-Buff and 0.01413 for the
+  first guess (2.5-3.3 times it): with the first-guess s_ff the model's water has sigma = 0.18-0.24 N/m at
+  this temperature, not 0.0728.
+- The temperature matters. h/dx = 4 (GPU, R = 6-10 h): at u0 = 0.015 c P R / 2 = 0.192-0.196 N/m (fit sigma =
+  0.199 +- 0.015 N/m, P0 = -3 +- 9 Pa), at 0.02 c 0.206-0.226, at 0.03 c 0.261-0.276 (fit 0.288 +- 0.023 N/m,
+  P0 = -12 +- 13 Pa): three clean Laplace pressures, sigma up by about 40 % from 0.015 c to 0.03 c. h/dx = 5
+  (R = 4, 6 h): 0.186 / 0.204 at 0.015 c, 0.214 / 0.237 at 0.02 c, 0.286 / 0.282 N/m at 0.03 c. h/dx = 3: at
+  0.015 c (CPU, R = 3-5 h) 0.172-0.179 N/m, P0 = 25 +- 37 Pa; at 0.01 c (CPU) P R / 2 rises with R and the fit
+  leaves P0 = 125 +- 29 Pa, as if the droplet kept some frozen stress, as the relaxed ones do (not tested); at
+  0.03 c 0.217-0.238 N/m over R = 3-5 h (CPU, P0 = -45 +- 90 Pa) and 0.196-0.247 N/m over 6-10 h (GPU, P0 = 72
+  +- 47 Pa), with drifts of one sign in all six. So sigma rises with the noise temperature at every h/dx (a
+  real liquid's falls): the noise is part of what is measured, not only a way to unfreeze the droplet, and a
+  table holds for its own u0 / c.
 - What the numbers are: the surface tension of the model liquid under this noise. The runs of the scene
   builders have no noise, and a noise-free droplet is solid-like (l = 2 test, relaxed Laplace above), so
   whether its capillary forces follow this sigma is not shown by this test; `calibration.s_ff_for_sigma` on
   these tables (CalibrationTable files, `validation/data/laplace_thermal_*.json`) gives s_ff for a sigma at
   u0 = 0.02 c. `warpsph calibrate` measures this way by default (`--laplace-noise 0.02`).
-- Cost on the H100: 14,500 steps of 774,000 particles (R = 14 and 16 h, h/dx = 3) took 86 s; R = 10 h at
-  h/dx = 4 (268,000) 50 s; R = 4 and 6 h at h/dx = 5 (147,000) 44 s, probe sums on the device. A CPU table
-  of three radii (24,000 particles) took 2650-3180 s in all on this project's 2-core CPU box, two runs at a
+- Cost (14,500 steps per run): on the H100, alone, R = 14 and 16 h at h/dx = 3 (774,000 particles) took 86 s,
+  R = 10 h at h/dx = 4 (268,000) 50 s, R = 4 and 6 h at h/dx = 5 (147,000) 44 s. On the H200, three or four
+  runs sharing the card: R = 20 h at h/dx = 3 (905,000) 277 s, R = 16 h at h/dx = 4 (1.10 M) 429 s, R = 10 h
+  at h/dx = 5 (524,000) 370 s; R = 12 h at h/dx = 5 (905,000) did not finish in 520 s beside two others. A CPU
+  table of three radii (24,000 particles) took 2650-3180 s on this project's 2-core CPU box, two runs at a
   time."""
 
 
