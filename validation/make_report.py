@@ -227,8 +227,11 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                      + "; ".join(rows) + "; below ratio 0.3 no GPU ratio both stays on the wall and converges between h/dx (see the rows below)")
     therm = ("; Laplace at constant temperature: " + "; ".join(g.summary() for g in thermal.groups)) if thermal.groups else ""
     cover = thermal.coverage(0.02)
-    sig_status = (f"sigma(s_ff) tables at one noise temperature, u0 = 0.02 c ({cover}; short of 6-20 h)" if cover
-                  else "no sigma(s_ff)")
+    short = [h for h in (3.0, 4.0, 5.0) if not (r := thermal.radii(0.02, h)) or min(r) > 6.0 or max(r) < 20.0]
+    others = sorted({g.mach for g in thermal.groups} - {0.02})
+    sig_status = (f"sigma(s_ff) tables at u0 = 0.02 c ({cover}; "
+                  + (f"h/dx {', '.join(f'{h:g}' for h in short)} short of 6-20 h" if short else "all three over 6-20 h") + ")"
+                  + "".join(f"; at {m:g} c: {thermal.coverage(m)}" for m in others) if cover else "no sigma(s_ff)")
     w(f"| Calibration tables for h/dx = 3, 4, 5 with the default options | not met ({sig_status}; theta(ratio) short of "
       f"0.1-1.2 and 30-150 deg) | {theta_txt}{therm}; "
       f"relaxed (noise-free) Laplace on the GPU at h/dx = "

@@ -316,6 +316,9 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     clamp = d.get("clamp_negative_pressure", False)
     s.label = f"mu = {mu:g} Pa s" + (", negative-pressure clamp" if clamp else "")
     dry_volumes = {lane["volume_ul"] for lane in d["lanes"] if not lane["prewetted"]}
+    theta = d.get("target_contact_angle", 90.0)
+    if theta != 90.0:
+        s.label += f", target {theta:g} deg"
     wall_repulsion = (d.get("options") or {}).get("wall_repulsion", 0.0)  # files before the option ran without it
     if wall_repulsion:
         s.label += f", wall repulsion k = {wall_repulsion:g}"
@@ -327,7 +330,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     command = d.get("command", f"validation/run_sliding_gpu.py{' --viscosity %g' % mu if tag else ''}{' --clamp' if clamp else ''}")
     w(f"`{command}`: {len(d['lanes'])} lanes in one run ({d['particles']} particles, {d['fluid_particles']} fluid; "
       f"{d['device']}; {d['wall_s']:.0f} s, {d['steps_per_s']:.0f} steps/s), dx = {d['dx'] * 1e6:.0f} um, h = {d['h_over_dx']:g} dx, "
-      f"liquid rho = {rho:g} kg/m^3, mu = {mu:g} Pa s, wall target 90 degrees (s_fs/s_ff = 0.5), "
+      f"liquid rho = {rho:g} kg/m^3, mu = {mu:g} Pa s, wall target {theta:g} degrees (s_fs/s_ff = {d['s_fs'] / d['s_ff']:.3g}), "
       f"{t[-1] * 1e3:.0f} ms after a {d['relax_steps']}-step relaxation. U is the mean x velocity of the particles more than")
     w(f"1.5 dx above the wall (above the film plus 1.5 dx on a prewetted lane). Ca = mu U / sigma and Bo = rho g V^(2/3) / sigma use sigma = {sigma:.4g} N/m (the GPU Laplace")
     w("C at h/dx = 4 times the first-guess target 0.0728 N/m over the first-guess C); Re = rho U w / mu with w the contact width.")
@@ -875,6 +878,11 @@ class ThermalGroup:
 @dataclass
 class ThermalSummary:
     groups: list[ThermalGroup] = field(default_factory=list)
+
+    def radii(self, mach: float, h_over_dx: float) -> set[float]:
+        """R / h measured at noise speed ``mach`` and h/dx with the first-guess s_ff (all devices together)."""
+        return {p.radius_over_h for g in self.groups if math.isclose(g.mach, mach) and g.scale == 1.0
+                and g.table.h_over_dx == h_over_dx for p in g.points}
 
     def coverage(self, mach: float) -> str:
         """Per h/dx: the radii measured at noise speed ``mach`` (all devices together), per s_ff scale."""

@@ -76,21 +76,22 @@ def prewetted_lane(spec: str) -> tuple[float, float, int]:
     return lane
 
 
-def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), viscosity: float = VISCOSITY, **options):
+def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), viscosity: float = VISCOSITY,
+          contact_angle: float = CONTACT_ANGLE, **options):
     """The lane scene: one dry lane per (volume, inclination) and one per ``prewetted`` entry
-    (volume [uL], inclination [deg], film layers). Returns (scene, lanes as (V, alpha, layers),
+    (volume [uL], inclination [deg], film layers), on a wall of target ``contact_angle`` [deg]. Returns (scene, lanes as (V, alpha, layers),
     droplet centres, extra record fields)."""
     lanes = [(v, a, 0) for v in volumes for a in inclinations] + [tuple(p) for p in prewetted]
     h = h_over_dx * dx
     vmax = max(v for v, _, _ in lanes)
-    R = cap_radius(vmax * 1e-9, CONTACT_ANGLE)
-    foot = R * math.sin(math.radians(CONTACT_ANGLE)) if CONTACT_ANGLE < 90.0 else R
+    R = cap_radius(vmax * 1e-9, contact_angle)
+    foot = R * math.sin(math.radians(contact_angle)) if contact_angle < 90.0 else R
     width = 2.0 * foot + 6.0 * h
     length = 4.0 * foot + 6.0 * h
-    height = R * (1.0 - math.cos(math.radians(CONTACT_ANGLE)))
+    height = R * (1.0 - math.cos(math.radians(contact_angle)))
     dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (length, width * len(lanes), height + max(R, 10.0 * h)),
                          periodic=(True, True, False))
-    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=CONTACT_ANGLE, gravity=9.81, domain=dom, **options)
+    base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=contact_angle, gravity=9.81, domain=dom, **options)
     s_ff, s_fs = base.interaction[0][0], base.interaction[0][1]
     params = lane_parameters(base, [a for _, a, _ in lanes], viscosity)
     n = len(lanes)
@@ -103,7 +104,7 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), visc
         if layers:
             b.add_film(layers * dx, region=(0.0, dom.size[0], k * lane_w + 2.0 * h, (k + 1) * lane_w - 2.0 * h), fluid=k)
         xc, yc = foot + 3.0 * h, (k + 0.5) * lane_w
-        b.add_droplet(x=xc, y=yc, volume_ul=v, contact_angle=CONTACT_ANGLE, fluid=k)
+        b.add_droplet(x=xc, y=yc, volume_ul=v, contact_angle=contact_angle, fluid=k)
         centres.append((xc, yc))
     scene = b.build("sliding_lanes", t_end=1.0)
     return scene, lanes, centres, {"s_ff": s_ff, "s_fs": s_fs, "length": dom.size[0], "lane_width": lane_w}
@@ -142,6 +143,8 @@ def main(argv=None) -> int:
                     metavar="V:ALPHA:LAYERS", help="prewetted lanes: volume [uL], inclination [deg], film layers")
     ap.add_argument("--no-prewetted", action="store_true")
     ap.add_argument("--viscosity", type=float, default=VISCOSITY, help="liquid viscosity [Pa s]")
+    ap.add_argument("--contact-angle", type=float, default=CONTACT_ANGLE,
+                    help="target (first-guess) contact angle of the wall and the droplets' start [deg]")
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
     ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
@@ -150,7 +153,7 @@ def main(argv=None) -> int:
     wp.init()
     t0 = time.time()
     scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations,
-                                         () if a.no_prewetted else a.prewetted, a.viscosity,
+                                         () if a.no_prewetted else a.prewetted, a.viscosity, a.contact_angle,
                                          **({"clamp_negative_pressure": True} if a.clamp else {}))
     params = scene.params
     sim = Simulation(params, scene.particles, device=a.device)
@@ -167,7 +170,7 @@ def main(argv=None) -> int:
         "command": " ".join(["validation/run_sliding_gpu.py", *args]),
         "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
         "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0, "clamp_negative_pressure": a.clamp, "options": params.options(),
-        "target_surface_tension": 0.0728, "target_contact_angle": CONTACT_ANGLE,
+        "target_surface_tension": 0.0728, "target_contact_angle": a.contact_angle,
         "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
         "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": bool(layers), "film_layers": layers,
                    "count": int((np.asarray(scene.particles.types) == k).sum())} for k, (v, al, layers) in enumerate(lanes)],
