@@ -307,17 +307,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     if not lines:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | no h/dx = 4 and 5 sessile pair on the GPU |")
     for sli in slis:
-        if sli.wet_dry:
-            okw = all(x["end"] > 1.0 and x["asymptote"] > 1.0 for x in sli.wet_dry)
-            some = any(x["end"] > 1.0 and x["asymptote"] > 1.0 for x in sli.wet_dry)
-            pairs = "; ".join(f"{x['volume']:g} uL at {x['inclination']:g} deg, film of {x['layers']} layer(s): "
-                              f"{x['end']:.3f} (end of run), {x['asymptote']:.3f} (asymptotes)" for x in sli.wet_dry)
-            status = "met" if okw else ("met for some pairs, not all" if some else "not met")
-            wet_row = (f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {status} | U_wet / U_dry: {pairs} "
-                       f"({len(sli.wet_dry)} pair(s)) |")
         if not sli.r2:  # prewetted pairs only
             if sli.wet_dry:
-                w(wet_row)
+                w(wet_dry_row(sli))
             continue
         kinds = list(sli.r2)
         ok = (sli.runs >= 8 and sli.volumes >= 2 and sli.angles >= 4)
@@ -341,7 +333,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w(f"| Critical droplets ({sli.label}): retention factor k in 1.2-1.8 | {'met' if 1.2 <= sli.k <= 1.8 else 'not met'} | "
           f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'} |")
         if sli.wet_dry:
-            w(wet_row)
+            w(wet_dry_row(sli))
     if not slis:
         w("| Podgorski | not run | - |")
     w("| REPORT.md states every bar as met / not met with the measured number | met | this table |")
@@ -359,8 +351,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
       + "; see below |")
     w("| 2. critical droplets on inclines (k) | GPU ensemble: critical inclination bracketed per volume; k not determined |")
     ens = [x for x in slis if x.r2]
-    w(f"| 3. sliding droplets, Podgorski collapse | GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "
-      "30 ms each |")
+    w("| 3. sliding droplets, Podgorski collapse | " + (f"GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "
+      "30 ms each |" if ens else "not run |"))
     w(f"| 4. trailing films | {films} |")
     pairs = [(x.label, len(x.wet_dry), sorted({q["layers"] for q in x.wet_dry})) for x in slis if x.wet_dry]
     w("| 5. prewetted vs dry walls | GPU: " + ("; ".join(f"{lab}: {n} pair(s), film(s) of {', '.join(map(str, ls))} layer(s)"
@@ -550,6 +542,18 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("traces come from an exploratory run (same code path, 4000 undamped steps), kept because they were measured.")
     w("")
     return "\n".join(L)
+
+
+def wet_dry_row(sli) -> str:
+    """The prewetted bar's row of one ensemble: met where every pair has U_wet / U_dry > 1 at the end of the run and by
+    the asymptotes (an undetermined asymptote does not count as > 1)."""
+    above = [x["end"] > 1.0 and x["asymptote"] > 1.0 for x in sli.wet_dry]
+    status = "met" if all(above) else ("met for some pairs, not all" if any(above) else "not met")
+    pairs = "; ".join(f"{x['volume']:g} uL at {x['inclination']:g} deg, film of {x['layers']} layer(s): {x['end']:.3f} (end of run), "
+                      + (f"{x['asymptote']:.3f}" if math.isfinite(x["asymptote"]) else "undetermined") + " (asymptotes)"
+                      + (f", largest {x['peak_ratio']:.2f} at {x['peak_ms']:.1f} ms" if math.isfinite(x.get("peak_ratio", math.nan)) else "")
+                      for x in sli.wet_dry)
+    return f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {status} | U_wet / U_dry: {pairs} ({len(sli.wet_dry)} pair(s)) |"
 
 
 def main() -> int:

@@ -20,6 +20,7 @@ from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle
 HERE = Path(__file__).resolve().parent
 DATA = HERE / "data"
 FIRST_GUESS_C = KIRKWOOD_BUFF_COEFFICIENT / 3.0
+G_EARTH = 9.81  # [m/s^2]
 WATER_SIGMA = 0.0728  # [N/m], the target the scene builders' first guess aims at
 BAR_DTHETA = 5.0
 
@@ -305,27 +306,58 @@ def sliding_runs() -> list[str]:
 
 
 def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
+    """One sliding ensemble (sliding_gpu{tag}.json): lane table and traces, then the Podgorski fit and the critical
+    droplets where the dry lanes have two or more volumes, and every prewetted pair."""
     p = DATA / f"sliding_gpu{tag}.json"
     if not p.exists():
         return None
-    plt = _plt()
     d = json.loads(p.read_text())
     s = SlidingSummary()
     t = np.array([e["time"] for e in d["samples"]])
-    mu, rho, g = d["viscosity"], d["density"], 9.81
-    clamp = d.get("clamp_negative_pressure", False)
-    s.label = f"mu = {mu:g} Pa s" + (", negative-pressure clamp" if clamp else "")
     dry_volumes = {lane["volume_ul"] for lane in d["lanes"] if not lane["prewetted"]}
+    pairs_only = any(lane["prewetted"] for lane in d["lanes"]) and len(dry_volumes) < 2  # a prewetted study
+    s.label = _sliding_label(d, pairs_only)
+    _sliding_intro(w, d, tag, sigma, t, s.label)
+    rows = _sliding_table(w, d, t, sigma, tag)
+    dry = [r for r in rows if not r["lane"]["prewetted"]]
+    moving = [r for r in dry if r["u_end"] > 1e-3]
+    s.runs = len(moving)
+    s.volumes = len({r["lane"]["volume_ul"] for r in moving})
+    s.angles = len({r["lane"]["inclination_deg"] for r in moving})
+    s.reached = sum(1 for r in moving if r["reached"])
+    s.re_max = max((r["re"] for r in moving if math.isfinite(r["re"])), default=math.nan)
+    if not pairs_only and len(moving) >= 2:
+        _podgorski_fit(w, s, moving, d["viscosity"], sigma, tag)
+        _critical_droplets(w, s, dry, d["density"], sigma)
+    _wet_dry(w, s, rows, dry, t)
+    if pairs_only:
+        _pairs_summary(w, s.wet_dry)
+    w("")
+    if s.r2:
+        w(f"![Podgorski](podgorski_gpu{tag}.png)")
+        w("")
+    w(f"![sliding traces](sliding_traces_gpu{tag}.png)")
+    w("")
+    return s
+
+
+def _sliding_label(d: dict, pairs_only: bool) -> str:
+    """The ensemble's label: viscosity and what differs from the defaults (clamp, target angle, wall repulsion)."""
+    label = f"mu = {d['viscosity']:g} Pa s" + (", negative-pressure clamp" if d.get("clamp_negative_pressure") else "")
     theta = d.get("target_contact_angle", 90.0)
     if theta != 90.0:
-        s.label += f", target {theta:g} deg"
+        label += f", target {theta:g} deg"
     wall_repulsion = (d.get("options") or {}).get("wall_repulsion", 0.0)  # files before the option ran without it
     if wall_repulsion:
-        s.label += f", wall repulsion k = {wall_repulsion:g}"
-    pairs_only = len(dry_volumes) < 2  # a prewetted study, no Podgorski ensemble
-    if pairs_only:
-        s.label += ", prewetted pairs"
-    w(f"### Sliding, critical and prewetted droplets (GPU ensemble, {s.label})")
+        label += f", wall repulsion k = {wall_repulsion:g}"
+    return label + (", prewetted pairs" if pairs_only else "")
+
+
+def _sliding_intro(w, d: dict, tag: str, sigma: float, t: np.ndarray, label: str) -> None:
+    mu, rho = d["viscosity"], d["density"]
+    clamp = d.get("clamp_negative_pressure", False)
+    theta = d.get("target_contact_angle", 90.0)
+    w(f"### Sliding, critical and prewetted droplets (GPU ensemble, {label})")
     w("")
     command = d.get("command", f"validation/run_sliding_gpu.py{' --viscosity %g' % mu if tag else ''}{' --clamp' if clamp else ''}")
     w(f"`{command}`: {len(d['lanes'])} lanes in one run ({d['particles']} particles, {d['fluid_particles']} fluid; "
@@ -337,25 +369,35 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     w("`analysis.terminal_velocity` gives the plateau test (last 20 % of the run flat within 2 %) and the asymptote")
     w("U_inf of an exponential fit.")
     w("")
+
+
+def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[dict]:
+    """The lane table and the traces figure; returns one row dict per lane (speeds, fits, counts)."""
+    plt = _plt()
+    mu, rho = d["viscosity"], d["density"]
     w("| V [uL] | alpha [deg] | film [layers] | Bo sin(alpha) | U(end) [m/s] | U_inf [m/s] | tau [ms] | plateau | Ca(U_inf) | Re | adv / rec [deg] | w [mm] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     rows = []
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    finals = d.get("final_angles", [{}] * len(d["lanes"]))
     for k, lane in enumerate(d["lanes"]):
-        u = np.array([e["lanes"][k]["u_bulk"] for e in d["samples"]])
+        rec = [e["lanes"][k] for e in d["samples"]]
+        u = np.array([e["u_bulk"] for e in rec])
+        bulk = np.array([e["bulk_count"] for e in rec])
+        rest = lane["count"] - bulk  # film and the droplet's foot
+        u_rest = np.where(rest > 0, (np.array([e["u_all"] for e in rec]) * lane["count"] - u * bulk) / np.maximum(rest, 1), math.nan)
         pl = analysis.terminal_velocity(t, u)
-        V = lane["volume_ul"] * 1e-9
-        bo = rho * g * V ** (2.0 / 3.0) / sigma * math.sin(math.radians(lane["inclination_deg"]))
-        fa = d.get("final_angles", [{}] * len(d["lanes"]))[k]
+        bo = rho * G_EARTH * (lane["volume_ul"] * 1e-9) ** (2.0 / 3.0) / sigma * math.sin(math.radians(lane["inclination_deg"]))
+        fa = finals[k]
         width = fa.get("contact_width", math.nan)
         re = rho * max(pl.asymptote, pl.value) * width / mu if math.isfinite(width) else math.nan
-        bulk = np.array([e["lanes"][k]["bulk_count"] for e in d["samples"]])
-        rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re, u=u,
-                         t=t, bulk=bulk))
+        u_film = np.array([e.get("u_film", math.nan) for e in rec])  # recorded on prewetted lanes since session 7
+        rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
+                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
           f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
-          f"{mu * pl.asymptote / sigma:.3g} | {re:.3g} | {ang} | {width * 1e3:.2f} |")
+          f"{mu * pl.asymptote / sigma:.3g} | {_or_dash(re, '{:.3g}')} | {ang} | {_or_dash(width * 1e3, '{:.2f}')} |")
         ax.plot(t * 1e3, u, label=f"{lane['volume_ul']:g} uL, {lane['inclination_deg']:g} deg"
                 + (f" film {film_layers(lane)}" if lane["prewetted"] else ""))
     w("")
@@ -364,15 +406,16 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     ax.set_title("Sliding droplets (one lane each, one run)")
     ax.legend(fontsize=6, ncol=2)
     save_figure(fig, f"sliding_traces_gpu{tag}.png")
-    dry = [r for r in rows if not r["lane"]["prewetted"]]
-    moving = [r for r in dry if r["u_end"] > 1e-3]
-    s.runs = len(moving)
-    s.volumes = len({r["lane"]["volume_ul"] for r in moving})
-    s.angles = len({r["lane"]["inclination_deg"] for r in moving})
-    s.reached = sum(1 for r in moving if r["reached"])
-    s.re_max = max((r["re"] for r in moving if math.isfinite(r["re"])), default=math.nan)
-    if pairs_only:
-        return _prewetted_pairs(w, s, rows, dry, tag)
+    return rows
+
+
+def _or_dash(x: float, fmt: str) -> str:
+    return fmt.format(x) if math.isfinite(x) else "-"
+
+
+def _podgorski_fit(w, s: SlidingSummary, moving: list[dict], mu: float, sigma: float, tag: str) -> None:
+    """Ca = mu U / sigma against Bo sin(alpha) over the sliding dry lanes, on the end-of-run speeds and the asymptotes."""
+    plt = _plt()
     fig, ax = plt.subplots(figsize=(5.8, 4.2))
     for kind, key, mk in (("U at the end of the run", "u_end", "o"), ("U_inf (exponential fit)", "u_inf", "s")):
         X = np.array([r["bo"] for r in moving])
@@ -393,7 +436,10 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     ax.set_ylim(bottom=0.0)
     ax.legend(fontsize=7)
     save_figure(fig, f"podgorski_gpu{tag}.png")
-    # critical droplets: per volume, the steepest pinned and the gentlest sliding lane
+
+
+def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma: float) -> None:
+    """Per volume, the steepest pinned and the gentlest sliding lane; k from the pinned droplet's angles."""
     for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
         rv = sorted((r for r in dry if r["lane"]["volume_ul"] == vol), key=lambda r: r["lane"]["inclination_deg"])
         pinned = [r for r in rv if r["u_end"] <= 1e-3]
@@ -405,28 +451,21 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
           + " deg, sliding from " + (f"{sliding[0]['lane']['inclination_deg']:g} deg" if sliding else "none") +
           f": critical Bo sin(alpha) in ({lo:.3f}, {hi:.3f}].")
     pin = [r for r in dry if r["u_end"] <= 1e-3 and "advancing" in r["fa"]]
-    if pin:
-        r = pin[-1]
-        fa = r["fa"]
-        dcos = math.cos(math.radians(fa["receding"])) - math.cos(math.radians(fa["advancing"]))
-        err = math.hypot(math.sin(math.radians(fa["receding"])) * math.radians(fa["receding_error"]),
-                         math.sin(math.radians(fa["advancing"])) * math.radians(fa["advancing_error"]))
-        V = r["lane"]["volume_ul"] * 1e-9
-        force = rho * g * V * math.sin(math.radians(r["lane"]["inclination_deg"]))
-        if abs(dcos) > 2 * err:
-            s.k = force / (sigma * fa["contact_width"] * dcos)
-        s.k_note = (f"pinned {r['lane']['volume_ul']:g} uL droplet at {r['lane']['inclination_deg']:g} deg: advancing "
-                    f"{fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- {fa['receding_error']:.1f} deg, "
-                    f"cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}; k = rho g V sin(alpha) / (sigma w dcos) = "
-                    + (f"{force / (sigma * fa['contact_width'] * dcos):.3g}" if abs(dcos) > 2 * err else "undetermined (dcos within 2 sigma of 0)"))
-        w(f"- Retention factor: {s.k_note}.")
-    _wet_dry(w, s, rows, dry)
-    w("")
-    w(f"![Podgorski](podgorski_gpu{tag}.png)")
-    w("")
-    w(f"![sliding traces](sliding_traces_gpu{tag}.png)")
-    w("")
-    return s
+    if not pin:
+        return
+    r = pin[-1]
+    fa = r["fa"]
+    dcos = math.cos(math.radians(fa["receding"])) - math.cos(math.radians(fa["advancing"]))
+    err = math.hypot(math.sin(math.radians(fa["receding"])) * math.radians(fa["receding_error"]),
+                     math.sin(math.radians(fa["advancing"])) * math.radians(fa["advancing_error"]))
+    force = rho * G_EARTH * r["lane"]["volume_ul"] * 1e-9 * math.sin(math.radians(r["lane"]["inclination_deg"]))
+    if abs(dcos) > 2 * err:
+        s.k = force / (sigma * fa["contact_width"] * dcos)
+    s.k_note = (f"pinned {r['lane']['volume_ul']:g} uL droplet at {r['lane']['inclination_deg']:g} deg: advancing "
+                f"{fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- {fa['receding_error']:.1f} deg, "
+                f"cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}; k = rho g V sin(alpha) / (sigma w dcos) = "
+                + (f"{s.k:.3g}" if math.isfinite(s.k) else "undetermined (dcos within 2 sigma of 0)"))
+    w(f"- Retention factor: {s.k_note}.")
 
 
 def film_layers(lane: dict) -> int:
@@ -434,51 +473,66 @@ def film_layers(lane: dict) -> int:
     return int(lane.get("film_layers", 1 if lane["prewetted"] else 0))
 
 
-def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict]) -> None:
-    """U_wet / U_dry of every prewetted lane against its dry twin (same volume and inclination)."""
+def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndarray) -> None:
+    """U_wet / U_dry of every prewetted lane against its dry twin (same volume and inclination), at the end, by the
+    asymptotes (undetermined where a fit gives U_inf <= 0) and along the run (from 2 ms, where the twin moves)."""
     for r in (r for r in rows if r["lane"]["prewetted"]):
         twin = [q for q in dry if q["lane"]["volume_ul"] == r["lane"]["volume_ul"]
                 and q["lane"]["inclination_deg"] == r["lane"]["inclination_deg"]]
         if not twin:
             continue
         q = twin[0]
+        asym = r["u_inf"] / q["u_inf"] if r["u_inf"] > 0 and q["u_inf"] > 0 else math.nan
         pair = {"volume": r["lane"]["volume_ul"], "inclination": r["lane"]["inclination_deg"],
-                "layers": film_layers(r["lane"]), "end": r["u_end"] / q["u_end"], "asymptote": r["u_inf"] / q["u_inf"]}
+                "layers": film_layers(r["lane"]), "end": r["u_end"] / q["u_end"], "asymptote": asym,
+                "peak_ratio": math.nan, "peak_ms": math.nan, "faster_until_ms": math.nan,
+                "rest_end": r["u_rest"][-1] / r["u"][-1], "rest_end_dry": q["u_rest"][-1] / q["u"][-1],
+                "film_end": r["u_film"][-1] / r["u"][-1],
+                "bulk_start": int(r["bulk"][0]), "bulk_end": int(r["bulk"][-1]),
+                "gain": (r["bulk"][-1] - r["bulk"][0]) / r["bulk"][0] if r["bulk"][0] else math.nan,
+                "gain_dry": (q["bulk"][-1] - q["bulk"][0]) / q["bulk"][0] if q["bulk"][0] else math.nan}
+        ok = (t >= 2.0e-3) & (q["u"] > 0.1 * np.nanmax(q["u"]))
+        if ok.any():
+            ratio = np.where(ok, r["u"] / np.where(ok, q["u"], 1.0), -np.inf)
+            i = int(np.argmax(ratio))
+            after = np.nonzero(ok & (np.arange(t.size) > i) & (ratio < 1.0))[0]
+            pair.update(peak_ratio=float(ratio[i]), peak_ms=float(t[i]) * 1e3,
+                        faster_until_ms=float(t[after[0]]) * 1e3 if ratio[i] > 1.0 and after.size else math.nan)
         s.wet_dry.append(pair)
-        # the ratio along the run (from 2 ms: both start at rest) and the droplet bulk's particle count
-        late = r["t"] >= 2.0e-3
-        ratio = r["u"][late] / q["u"][late]
-        i = int(np.argmax(ratio))
-        i_peak = int(np.argmax(r["u"]))
-        gain = (r["bulk"][-1] - r["bulk"][0]) / r["bulk"][0]
-        gain_dry = (q["bulk"][-1] - q["bulk"][0]) / q["bulk"][0]
-        peak = (f"; the wet droplet is fastest at {r['t'][i_peak] * 1e3:.1f} ms ({r['u'][i_peak]:.4g} m/s) and slows after"
-                if r["u"][i_peak] > 1.05 * r["u"][-1] else "")
-        pair.update(peak_ratio=float(ratio[i]), peak_ms=float(r["t"][late][i]) * 1e3, gain=float(gain), gain_dry=float(gain_dry))
+        until = (f", faster until {pair['faster_until_ms']:.1f} ms" if math.isfinite(pair["faster_until_ms"]) else "")
         w(f"- Prewetted vs dry ({pair['volume']:g} uL, {pair['inclination']:g} deg, film of {pair['layers']} layer(s)): "
-          f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {pair['asymptote']:.3f} by the asymptotes "
-          f"(exponential fits); largest ratio {ratio[i]:.3f} at {r['t'][late][i] * 1e3:.1f} ms{peak}; droplet bulk "
-          f"{r['bulk'][0]} -> {r['bulk'][-1]} particles ({gain:+.1%}; dry twin {gain_dry:+.1%}).")
+          f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {_or_dash(asym, '{:.3f}')} by the asymptotes "
+          f"(exponential fits{'' if math.isfinite(asym) else '; a decelerating trace has none'}); largest ratio "
+          f"{_or_dash(pair['peak_ratio'], '{:.3f}')} at {_or_dash(pair['peak_ms'], '{:.1f}')} ms{until}; bulk "
+          f"{pair['bulk_start']} -> {pair['bulk_end']} particles ({pair['gain']:+.1%}; dry twin {pair['gain_dry']:+.1%}); "
+          f"the lane's other particles (film and the droplet's foot) move at {pair['rest_end']:.2f} U at the end "
+          f"(the dry twin's foot at {pair['rest_end_dry']:.2f} U)"
+          + (f"; the film more than 2 h outside the droplet's footprint at {pair['film_end']:.2f} U" if math.isfinite(pair["film_end"])
+             else "") + ".")
 
 
-def _prewetted_pairs(w, s: SlidingSummary, rows: list[dict], dry: list[dict], tag: str) -> SlidingSummary:
-    """The end of sliding_section for a run of prewetted pairs only (dry lanes of one volume)."""
-    _wet_dry(w, s, rows, dry)
-    q = s.wet_dry
-    if q:
-        def span(key, fmt):
-            lo, hi = min(x[key] for x in q), max(x[key] for x in q)
-            return fmt.format(lo) if fmt.format(lo) == fmt.format(hi) else f"{fmt.format(lo)} to {fmt.format(hi)}"
-        faster = sum(x["peak_ratio"] > 1.0 for x in q)
-        slower = sum(x["end"] < 1.0 for x in q)
-        w(f"- Over the {len(q)} pairs: the wet droplet is faster than its dry twin at some time after 2 ms in {faster} "
-          f"(largest ratios {span('peak_ratio', '{:.2f}')}, at {span('peak_ms', '{:.1f}')} ms) and slower at the end in "
-          f"{slower} (ratios {span('end', '{:.2f}')}). Its bulk gains {span('gain', '{:+.1%}')} in particles over the run "
-          f"(dry twins {span('gain_dry', '{:+.1%}')}): it takes up the film it runs into.")
-    w("")
-    w(f"![sliding traces](sliding_traces_gpu{tag}.png)")
-    w("")
-    return s
+def _pairs_summary(w, pairs: list[dict]) -> None:
+    """One line over the prewetted pairs of a prewetted study."""
+    if not pairs:
+        return
+
+    def span(key, fmt):
+        v = [x[key] for x in pairs if math.isfinite(x[key])]
+        if not v:
+            return "-"
+        lo, hi = fmt.format(min(v)), fmt.format(max(v))
+        return lo if lo == hi else f"{lo} to {hi}"
+
+    faster = sum(x["peak_ratio"] > 1.0 for x in pairs)
+    slower = sum(x["end"] < 1.0 for x in pairs)
+    w(f"- Over the {len(pairs)} pairs: the wet droplet is faster than its dry twin after 2 ms in {faster} (largest "
+      f"ratios {span('peak_ratio', '{:.2f}')} at {span('peak_ms', '{:.1f}')} ms, faster until {span('faster_until_ms', '{:.1f}')} "
+      f"ms) and slower at the end in {slower} (ratios {span('end', '{:.2f}')}). The bulk count changes by "
+      f"{span('gain', '{:+.1%}')} (dry twins {span('gain_dry', '{:+.1%}')}; the bulk starts above the film, so a thicker "
+      f"film starts it smaller); the lane's particles outside the bulk move at {span('rest_end', '{:.2f}')} U at the end, "
+      f"the dry twins' feet at {span('rest_end_dry', '{:.2f}')} U: most of the film moves with the droplet rather than "
+      f"lying at rest" + (f" (the film away from the droplet: {span('film_end', '{:.2f}')} U)" if any(
+          math.isfinite(x["film_end"]) for x in pairs) else " (these samples hold lane means only, not the film apart)") + ".")
 
 
 def oscillation_section(w, laplace_c4: float) -> str:
@@ -819,6 +873,21 @@ class ThermalGroup:
     def device(self) -> str:
         return self.devices[0].split(" (")[0]
 
+    def cards(self) -> str:
+        """Which card measured which radii, e.g. "..., u0 = 0.02 c: R = 6-16 h on NVIDIA H100 80GB HBM3, 18-20 h on
+        NVIDIA H200" (the runs' radii from meta "run_radii"; all radii on one card where a table has one device)."""
+        runs = self.table.meta.get("run_radii") or [[p.radius_over_h for p in self.points]]
+        devices = self.devices if len(self.devices) == len(runs) else self.devices[:1] * len(runs)
+        by: dict[str, list[float]] = {}
+        for dev, radii in zip(devices, runs):
+            by.setdefault(dev.split(" (")[-1].rstrip(")"), []).extend(radii)
+
+        def span(r):
+            return f"{min(r):g}-{max(r):g} h" if len(r) > 1 else f"{min(r):g} h"
+
+        return f"{self.label}: " + ", ".join(f"R = {span(r)} on {card}" if k == 0 else f"{span(r)} on {card}"
+                                               for k, (card, r) in enumerate(by.items()))
+
     @property
     def mach(self) -> float:
         return self.table.meta["thermal"]["mach"]
@@ -885,17 +954,24 @@ class ThermalSummary:
                 and g.table.h_over_dx == h_over_dx for p in g.points}
 
     def coverage(self, mach: float) -> str:
-        """Per h/dx: the radii measured at noise speed ``mach`` (all devices together), per s_ff scale."""
+        """Per h/dx: the radii measured at noise speed ``mach`` (all devices together), per s_ff scale, flagged where
+        a table's radii disagree by more than 2 combined standard errors."""
         by: dict[float, dict[float, set]] = {}
+        disagree: set[tuple[float, float]] = set()
         for g in self.groups:
             if math.isclose(g.mach, mach):
                 by.setdefault(g.table.h_over_dx, {}).setdefault(g.scale, set()).update(p.radius_over_h for p in g.points)
+                if not g.consistent():
+                    disagree.add((g.table.h_over_dx, g.scale))
 
         def span(r):
             return f"{min(r):g}-{max(r):g} h" if len(r) > 1 else f"{min(r):g} h"
 
-        return "; ".join(f"h/dx {h:g}: " + ", ".join((f"R = {span(r)}" if x == 1.0 else f"s_ff x {x:g} at {span(r)}")
-                                                      for x, r in sorted(sc.items(), key=lambda kv: kv[0] != 1.0))
+        def one(h, x, r):
+            flag = " (radii disagree)" if (h, x) in disagree else ""
+            return (f"R = {span(r)}" if x == 1.0 else f"s_ff x {x:g} at {span(r)}") + flag
+
+        return "; ".join(f"h/dx {h:g}: " + ", ".join(one(h, x, r) for x, r in sorted(sc.items(), key=lambda kv: kv[0] != 1.0))
                          for h, sc in sorted(by.items()))
 
 
@@ -930,11 +1006,9 @@ def thermal_laplace_section(w) -> ThermalSummary:
               f"{p.count} | {p.pressure:.4g} +- {p.pressure_error:.2g} | {p.pressure_drift:+.2g} | "
               f"{p.pressure - p.pressure_virial - p.pair_virial:.4g} | {p.sigma:.3g} +- {err:.2g} | {p.coefficient:.4g} | {wall} |")
     w("")
-    cards = [(g, sorted(set(g.devices), key=g.devices.index)) for g in out.groups if g.device != "cpu"]
+    cards = [g.cards() for g in out.groups if g.device != "cpu"]
     if cards:
-        w("Cards: " + "; ".join(f"{g.label}: " + (" and ".join(c.split(" (")[-1].rstrip(")") for c in cs)
-                                                   + (" (runs merged, " + ", ".join(c.split(" (")[-1].rstrip(")") for c in g.devices) + ")" if len(cs) > 1 else ""))
-                                for g, cs in cards) + ".")
+        w("Cards: " + "; ".join(cards) + ".")
         w("")
     for g in out.groups:
         w("- " + g.summary())
@@ -975,26 +1049,31 @@ def thermal_laplace_section(w) -> ThermalSummary:
 # written from the tables above when they were measured (the tables and fits themselves regenerate from the data)
 THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 
-- At u0 = 0.02 c the probe pressure is a Laplace pressure at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3),
-  6-16 h (4) and 4-10 h (5). h/dx = 3: P R / 2 = 0.183-0.221 N/m at R = 3-20 h (CPU 3-5 h, GPU 6-20 h, 905,000
-  particles at 20 h); through the eight GPU radii P = P0 + 2 sigma / R gives sigma = 0.180 +- 0.015 N/m with
-  P0 = 12 +- 6 Pa (C = 0.0349), and two of the radii (8 and 10 h) differ by more than two standard errors.
-  h/dx = 4: 0.206-0.234 N/m at R = 6-16 h (1.10 M particles at 16 h), sigma = 0.213 +- 0.010 N/m, P0 = 5 +- 5
-  Pa (C = 0.0414). h/dx = 5: 0.214-0.237 N/m at R = 4-10 h, sigma = 0.237 +- 0.013 N/m, P0 = -4 +- 6 Pa
-  (C = 0.0461). The drifts (second half of the window minus the first) at 0.02 c are within 1.4 errors of the
-  difference (about twice the error of the window mean); those of R >= 12 h within 0.8.
+- At u0 = 0.02 c the probe pressure falls as 1 / R at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3), 6-16 h (4)
+  and 4-10 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-16 h (1.10 M particles at 16 h), fit P = P0 + 2
+  sigma / R: sigma = 0.213 +- 0.010 N/m, P0 = 5 +- 5 Pa (C = 0.0414), the radii agree. h/dx = 5: 0.214-0.237
+  N/m at R = 4-10 h, sigma = 0.237 +- 0.013 N/m, P0 = -4 +- 6 Pa (C = 0.0461). h/dx = 3 is less clean: P R / 2
+  is 0.183-0.221 N/m at R = 6-10 h and 0.203-0.217 at 12-20 h (GPU, 905,000 particles at 20 h; CPU 0.185-0.195
+  at 3-5 h), so it rises a little with R; the fit through the eight GPU radii leaves sigma = 0.180 +- 0.015 N/m
+  with P0 = 12 +- 6 Pa (1.8 errors from 0; C = 0.0349, below all radii's P R / 2 but one), and 10 h and 20 h
+  differ by 2.2 combined errors. The drifts (second half of the window minus the first) at 0.02 c are within 1.4
+  errors of the difference (about twice the error of the window mean), those of R >= 12 h within 0.8; the
+  first CPU tables at s_ff x 1 were written before the drift was recorded.
 - Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h) and
-  0.220 / 0.227 N/m (10 h): 15 % apart at 6 h, within 3 % at 8 and 10 h. The fits differ by 11 % (1.5
-  combined errors), carried by the small radii of h/dx = 5. h/dx = 3 is 2-17 % (on average 10 %) lower than 4 at the same R.
+  0.220 / 0.227 N/m (10 h): 15 % apart at 6 h, within 3.5 % at 8 and 10 h. The fits differ by 11 % (1.5
+  combined errors), carried by the small radii of h/dx = 5. h/dx = 3 is 2-17 % (on average 10 %) lower than 4
+  at the same R.
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
   m u0^2 / (s_ff h) (c^2 scales with s_ff: u0 = 0.321, 0.454, 0.642 m/s), so the three are one state.
-- C rises with h/dx: 0.035 (3), 0.041 (4), 0.046 (5), against 0.0424 for Kirkwood-Buff and 0.01413 for the
-  first guess (2.5-3.3 times it): with the first-guess s_ff the model's water has sigma = 0.18-0.24 N/m at
-  this temperature, not 0.0728.
+- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.041 (4), 0.046 (5), against 0.0424 for
+  Kirkwood-Buff and 0.01413 for the first guess (2.5-3.3 times it): with the first-guess s_ff the model's water
+  has sigma = 0.18-0.24 N/m at this temperature, not 0.0728.
 - The temperature matters. h/dx = 4 (GPU, R = 6-10 h): at u0 = 0.015 c P R / 2 = 0.192-0.196 N/m (fit sigma =
   0.199 +- 0.015 N/m, P0 = -3 +- 9 Pa), at 0.02 c 0.206-0.226, at 0.03 c 0.261-0.276 (fit 0.288 +- 0.023 N/m,
-  P0 = -12 +- 13 Pa): three clean Laplace pressures, sigma up by about 40 % from 0.015 c to 0.03 c. h/dx = 5
+  above all three radii, with P0 = -12 +- 13 Pa): at each speed the radii agree and P0 is within one error of
+  0, though the R = 10 h drifts reach 1.7 (0.015 c) and 2.4 (0.03 c) errors of the difference. sigma rises by
+  about 40 % from 0.015 c to 0.03 c. h/dx = 5
   (R = 4, 6 h): 0.186 / 0.204 at 0.015 c, 0.214 / 0.237 at 0.02 c, 0.286 / 0.282 N/m at 0.03 c. h/dx = 3: at
   0.015 c (CPU, R = 3-5 h) 0.172-0.179 N/m, P0 = 25 +- 37 Pa; at 0.01 c (CPU) P R / 2 rises with R and the fit
   leaves P0 = 125 +- 29 Pa, as if the droplet kept some frozen stress, as the relaxed ones do (not tested); at

@@ -79,6 +79,7 @@ def main(argv=None) -> int:
             "dx_m": REFERENCE_DX,
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "wall_s": round(time.time() - t0, 1),
+            "run_radii": [[p.radius_over_h for p in pts]],  # R / h of each run merged into the table
         })
         path = paths[m]
         if path.exists() and a.merge:  # settings checked above
@@ -88,6 +89,8 @@ def main(argv=None) -> int:
             devices = old.meta["device"] if isinstance(old.meta["device"], list) else [old.meta["device"]] * runs
             devices.append(table.meta["device"])
             old.meta["device"] = devices[0] if len(set(devices)) == 1 else devices  # one entry per run where they differ
+            old.meta["run_radii"] = [*old.meta.get("run_radii", [[p.radius_over_h for p in old.laplace[:len(old.laplace) - len(pts)]]]),
+                                     *table.meta["run_radii"]]
             old.meta["wall_s"] = [*(old.meta["wall_s"] if isinstance(old.meta["wall_s"], list) else [old.meta["wall_s"]]),
                                   table.meta["wall_s"]]
             old.meta["created"] = [*(old.meta["created"] if isinstance(old.meta["created"], list) else [old.meta["created"]]),

@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -111,7 +112,8 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), visc
 
 
 def lane_record(snap, params, k, dx, wall_z, layers=0):
-    """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane."""
+    """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane. On a prewetted lane
+    also the film far from the droplet (``film_count``, its mean x velocity ``u_film``)."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - wall_z
@@ -120,18 +122,41 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     in_bulk = sel.copy()
     in_bulk[sel] = bulk
     # periodic (circular) mean along x
-    com = analysis.centre_of_mass(snap, params, mask=in_bulk)[0] if bulk.any() else math.nan
-    return {
+    com = analysis.centre_of_mass(snap, params, mask=in_bulk) if bulk.any() else np.full(3, math.nan)
+    out = {
         "u_bulk": float(v[bulk, 0].mean()) if bulk.any() else math.nan,
         "u_all": float(v[:, 0].mean()),
-        "com_x": float(com),
+        "com_x": float(com[0]),
         "bulk_count": int(bulk.sum()),
         "layer_count": int((~bulk).sum()),
     }
+    if layers and bulk.any():
+        # the film away from the droplet: lane particles below the bulk cut more than 2 h outside the bulk's footprint
+        length = params.domain.size[0]
+        dxp = (x[sel, 0] - com[0] + 0.5 * length) % length - 0.5 * length
+        r = np.hypot(dxp, x[sel, 1] - com[1])
+        far = ~bulk & (r > r[bulk].max() + 2.0 * params.h)
+        out.update(film_count=int(far.sum()), u_film=float(v[far, 0].mean()) if far.any() else math.nan)
+    return out
+
+
+def command_line(argv) -> str:
+    """The run's command line as recorded, without ``--out`` (a path of the machine that ran it)."""
+    args, skip = [], False
+    for x in argv:
+        if skip or x.startswith("--out="):
+            skip = False
+            continue
+        if x == "--out":
+            skip = True
+            continue
+        args.append(x)
+    return shlex.join(["validation/run_sliding_gpu.py", *args])
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 allow_abbrev=False)
     ap.add_argument("--device", default="cuda")
     ap.add_argument("--dx", type=float, default=8.0e-5)
     ap.add_argument("--h-over-dx", type=float, default=4.0)
@@ -162,12 +187,8 @@ def main(argv=None) -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"sliding_gpu{a.tag}.json"
-    args = list(sys.argv[1:] if argv is None else argv)
-    for i in (i for i, x in enumerate(args) if x == "--out"):
-        del args[i:i + 2]
-        break
     rec = {
-        "command": " ".join(["validation/run_sliding_gpu.py", *args]),
+        "command": command_line(sys.argv[1:] if argv is None else argv),
         "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
         "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0, "clamp_negative_pressure": a.clamp, "options": params.options(),
         "target_surface_tension": 0.0728, "target_contact_angle": a.contact_angle,

@@ -82,7 +82,7 @@ KIRKWOOD_BUFF_COEFFICIENT = 0.0424
 PROVISIONAL_NOTE = (
     "s_ff and s_fs from the first-guess estimates of model.md sec. 8 "
     "(sigma = 0.0424 s_ff n0^2 h^5 / 3, s_fs/s_ff = (1 + cos theta)/2); provisional: under constant noise "
-    "(u0 = 0.02 c) the Laplace test measured sigma = 0.035-0.046 s_ff n0^2 h^5 at h/dx = 3-5, 2.5-3.3 times "
+    "(u0 = 0.02 c) the Laplace test measured sigma = 0.035-0.046 s_ff n0^2 h^5 at h/dx = 3-5 (fits), 2.5-3.3 times "
     "the target, but a noise-free droplet is solid-like (l = 2 test), so whether it follows that sigma is "
     "not shown and no measured map is adopted yet (validation/REPORT.md)"
 )
