@@ -195,6 +195,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     osc = G.oscillation_section(body.append, c4)
     rough = G.rough_section(body.append)
     films = G.films_section(body.append)
+    nusselt = G.film_nusselt_section(body.append)
 
     w("## Bars of issue 5")
     w("")
@@ -354,6 +355,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("| 3. sliding droplets, Podgorski collapse | " + (f"GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "
       "30 ms each |" if ens else "not run |"))
     w(f"| 4. trailing films | {films} |")
+    w(f"| 4. (film flow) uniform films against Nusselt | {nusselt} |")
     pairs = [(x.label, len(x.wet_dry), sorted({q["layers"] for q in x.wet_dry})) for x in slis if x.wet_dry]
     w("| 5. prewetted vs dry walls | GPU: " + ("; ".join(f"{lab}: {n} pair(s), film(s) of {', '.join(map(str, ls))} layer(s)"
                                                    for lab, n, ls in pairs) or "not run") + " |")
@@ -535,6 +537,14 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("    python validation/run_sliding_gpu.py --device cuda")
     w("    python validation/run_oscillation_gpu.py --device cuda --h-over-dx 4 --radii 6")
     w("    PYTHONPATH=. python validation/run_arrest.py                                               # CPU, ~2 min")
+    w("    python validation/run_laplace_thermal.py --device cuda --h-over-dx 4 --radii 6 8 10 --mach 0.02 \\")
+    w("        --window-steps 10000 --sample-every 100 --block 10   # constant-noise Laplace; --merge adds radii to a table")
+    w("    python validation/run_sliding_gpu.py --device cuda --viscosity 0.02 --volumes 10 --inclinations 20 35 50 \\")
+    w("        --prewetted 10:20:1 10:35:1 10:50:1 10:50:2 10:20:3 10:35:3 10:50:3 --tag _mu20_wet   # prewetted pairs")
+    w("    PYTHONPATH=. python validation/run_film_nusselt.py --h-over-dx 3        # CPU, films against Nusselt (~11 min)")
+    w("    PYTHONPATH=. python validation/run_film_nusselt.py --h-over-dx 3 --layers 8 --gravity 156.96 --tag _g16  # 16 g")
+    w("")
+    w("Newer sliding data files keep their command line (`command`), shown with each ensemble above.")
     w("")
     w("`warpsph calibrate --device cuda --out validation/data` runs both measurements per h/dx (defaults: h/dx = 3, 4, 5,")
     w("R = 6-20 h, ratios 0.1-1.1, sessile equivalent radius 32 dx, 20000 undamped settling steps); check that")

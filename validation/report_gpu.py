@@ -773,6 +773,87 @@ def rough_section(w) -> str:
             + " (rough-lane droplets moved up the slope, see below)")
 
 
+def film_nusselt_section(w) -> str:
+    """Uniform films on an inclined wall against Nusselt (validation/run_film_nusselt.py); returns a status line."""
+    runs = [json.loads(p.read_text()) for p in sorted(DATA.glob("film_nusselt_*.json"))]
+    runs = [d for d in runs if d["films"]]
+    if not runs:
+        return "not run"
+    plt = _plt()
+    d0 = runs[0]
+    w(f"### Film flow on an inclined wall against Nusselt (`validation/run_film_nusselt.py`, {d0['device']})")
+    w("")
+    w(f"A uniform film of N lattice layers on a flat wall, periodic over 3 h x 3 h, dx = {d0['dx'] * 1e6:.0f} um, "
+      f"alpha = {d0['inclination_deg']:g} deg, mu = {d0['viscosity']:g} Pa s, wall target {d0['contact_angle_deg']:g} deg "
+      f"(s_fs/s_ff = {d0['s_fs_over_s_ff']:.3g}); after the relaxation the film flows for "
+      f"{d0['time_constants']:g} x 4 delta^2 / (pi^2 nu), at least {d0['min_time'] * 1e3:g} ms. U: mean x velocity of the "
+      "film's particles over the last tenth of the run; Nusselt: the mean of u(z_k) = g sin(alpha) (2 delta z_k - z_k^2) / "
+      "(2 nu) over the particles' layers z_k = k dx above the top wall layer (the no-slip plane), delta = (N + 1/2) dx; "
+      "tau_w = rho g sin(alpha) delta, the wall shear stress of that film; last change: U's change over the last tenth "
+      "of the run, relative. Runs with |g| above 9.81 m/s^2 probe whether a larger driving stress makes the film flow.")
+    w("")
+    w("| h/dx | N | g [m/s^2] | tau_w [Pa] | particles (fluid) | steps | U [m/s] | U_Nusselt [m/s] | U / U_Nusselt | last change | z range / dx | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.2))
+    status = []
+    for d in sorted(runs, key=lambda d: (d["h_over_dx"], d.get("gravity", G_EARTH))):
+        g = d.get("gravity", G_EARTH)
+        f = d["films"]
+        tau = [d["density"] * g * math.sin(math.radians(d["inclination_deg"])) * r["delta"] for r in f]
+        for r, t in zip(f, tau):
+            w(f"| {d['h_over_dx']:g} | {r['layers']} | {g:.4g} | {t:.3g} | {r['particles']} ({r['fluid_particles']}) | {r['steps']} | "
+              f"{r['u_final']:.4g} | {r['u_nusselt']:.4g} | {r['ratio']:.3f} | {r['last_change']:+.3f} | "
+              f"{r['z_over_dx_min']:.2f}-{r['z_over_dx_max']:.2f} | {r['wall_s']:.0f} |")
+        ax2.plot(tau, [r["ratio"] for r in f], "o", color=f"C{int(d['h_over_dx'])}",
+                 label=f"h = {d['h_over_dx']:g} dx" if math.isclose(g, G_EARTH) else None)
+        n = [r["layers"] for r in f]
+        within = [r["layers"] for r in f if abs(r["ratio"] - 1.0) <= 0.05 and abs(r["last_change"]) <= 0.02]
+        if math.isclose(g, G_EARTH):
+            ax.plot(n, [r["ratio"] for r in f], "o-", color=f"C{int(d['h_over_dx'])}", label=f"h = {d['h_over_dx']:g} dx")
+        status.append(f"h/dx {d['h_over_dx']:g}, g = {g:.4g} m/s^2: U / U_Nusselt = " + ", ".join(f"{r['ratio']:.2f}" for r in f)
+                      + f" at N = {', '.join(map(str, n))} (tau_w = {min(tau):.3g}"
+                      + (f"-{max(tau):.3g}" if len(tau) > 1 else "") + " Pa); within 5 % and steady at N = "
+                      + (", ".join(map(str, within)) or "none"))
+    w("")
+    for a in (ax, ax2):
+        a.axhline(1.0, color="k", lw=0.8, ls=":", label="Nusselt" if a is ax else None)
+        a.set_ylabel("U / U_Nusselt [-]")
+        a.legend(fontsize=7)
+    ax.set_xlabel("film thickness N [lattice layers]")
+    ax.set_title(f"Film flow against Nusselt (|g| = {G_EARTH:g} m/s^2)")
+    ax2.set_xscale("log")
+    ax2.set_xlabel("wall shear stress of the Nusselt film tau_w [Pa]")
+    ax2.set_title("All runs, |g| scaled up to raise tau_w")
+    save_figure(fig, "film_nusselt.png")
+    for x in status:
+        w(f"- {x}.")
+    w("")
+    w("![film flow against Nusselt](film_nusselt.png)")
+    w("")
+    w(FILM_FINDINGS)
+    w("")
+    return "; ".join(status)
+
+
+# written from the table above when it was measured (the table itself regenerates from the data)
+FILM_FINDINGS = """Findings (written from the table above, as measured; CPU, reduced cell, one run per point).
+
+- Under Earth's gravity the films do not flow. On a 30-degree wetting wall, films of 1 to 12 layers (tau_w = 0.7-6
+  Pa; 12 layers is 1.25 mm, 4.2 h at h/dx = 3) move at up to 20 mm/s during the first milliseconds, then stop
+  or swing about zero. Their mean speed ends at -13 % to +26 % of Nusselt's at h/dx = 3 (within 1.4 % of zero from
+  N = 6 up) and at -4 % to +42 % at
+  h/dx = 4 (N = 2-8; one layer, still changing, 2.1 times). The Poiseuille test (tests/test_physics.py: no
+  pairwise forces) does flow. So the pairwise cohesion and adhesion give the noise-free model liquid a yield
+  stress, as the solid-like droplets of the l = 2 test suggested.
+- Raising |g| (h/dx = 3, N = 8) makes the film flow. At 4 g (tau_w = 17 Pa) U / U_Nusselt = 0.25 and still
+  rising; at 16 g (67 Pa) 0.55, steady within 4 %; at 64 g (267 Pa) 0.98, steady within 1 %. Nusselt's
+  profile is reached only where the driving stress is far above the yield stress, which lies between the 6 Pa
+  of the thickest film at 1 g (it did not flow) and the 17 Pa of the 4 g run (it did).
+- For users: at Earth's gravity, thin films and slow flows in this model (first-guess s_ff and s_fs, no
+  noise) are held by this yield stress. Trailing films and prewetted walls come out of the same physics: the
+  GPU prewetted films moved with the droplets rather than as Nusselt films (above)."""
+
+
 def films_section(w) -> str:
     """Test 4 (trailing films) from films_cuda.json / films_cpu.json; returns a status line."""
     d = lane_data("films")

@@ -1,0 +1,138 @@
+"""Steady film flow on an inclined wall against Nusselt's solution, from one to many particle layers.
+
+    PYTHONPATH=. python validation/run_film_nusselt.py [--device cpu] [--layers 1 2 3 4 6 8 12]
+
+A uniform film of N lattice layers covers a flat wall that is periodic in x and y (3 h x 3 h), and
+flows under gravity inclined by alpha (water_parameters: the first-guess s_ff, s_fs for the
+target contact angle; viscosity ``--viscosity``, raised above water's so the films reach their
+steady state in a few thousand steps). Each N is its own run: 1500 damped relaxation steps, then
+t_end = ``--time-constants`` x 4 delta^2 / (pi^2 nu) of flow (the slowest mode of the start-up
+decays with that time constant), at least ``--min-time``, sampled 40 times.
+
+Nusselt (no slip at the wall, no stress at the free surface): u(z) = g sin(alpha) (2 delta z - z^2)
+/ (2 nu). As in the Poiseuille test (tests/test_physics.py) the no-slip plane is the top layer of
+wall particles, half a spacing below the film's first cell, so delta = (N + 1/2) dx and the film's
+particles sit at z_k = k dx, k = 1..N; the expected mean particle velocity is the mean of u(z_k).
+A Navier slip length b (u(0) = b du/dz(0)) adds g sin(alpha) b delta / nu to every particle, so
+b = (U - U_Nusselt) nu / (g sin(alpha) delta); the wall shear stress of the Nusselt film is
+rho g sin(alpha) delta. ``--gravity`` scales |g| to probe a yield stress. Written to validation/data/film_nusselt_{device}_hdx{h/dx}.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import warp as wp
+
+from warpsph import Simulation, heightfield
+from warpsph.params import FluidType
+from warpsph.scene import SceneBuilder, lattice_domain, water_parameters
+
+G = 9.81  # [m/s^2]
+
+
+def nusselt_mean(layers: int, dx: float, g_slope: float, nu: float) -> float:
+    """Mean of Nusselt's u(z_k) = g_slope (2 delta z_k - z_k^2) / (2 nu) over z_k = k dx, k = 1..layers, with
+    delta = (layers + 1/2) dx [m/s]."""
+    delta = (layers + 0.5) * dx
+    z = dx * np.arange(1, layers + 1)
+    return float(np.mean(g_slope * (2.0 * delta * z - z * z) / (2.0 * nu)))
+
+
+def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_angle: float, viscosity: float,
+          gravity: float = G):
+    """A periodic 3 h x 3 h wall covered by a film of ``layers`` lattice layers; returns the scene."""
+    h = h_over_dx * dx
+    side = 3.0 * h
+    dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (side, side, (layers + 1) * dx + 4.0 * h),
+                         periodic=(True, True, False))
+    params = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=contact_angle, inclination=inclination, domain=dom,
+                              fluid=FluidType(viscosity=viscosity), gravity=gravity)
+    b = SceneBuilder(params)
+    nx, ny, _ = b.shape
+    b.add_wall(heightfield.flat(nx, ny, dx, periodic=True))
+    b.add_film(layers * dx)
+    return b.build(f"film_{layers}", t_end=1.0)
+
+
+def run_one(layers: int, a, dev) -> dict:
+    t0 = time.time()
+    scene = build(layers, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity)
+    params = scene.params
+    sim = Simulation(params, scene.particles, device=dev)
+    fluid = np.asarray(scene.particles.types) == 0
+    rho = params.types[0].density
+    nu = a.viscosity / rho
+    delta = (layers + 0.5) * a.dx
+    t_end = max(a.min_time, a.time_constants * 4.0 * delta * delta / (math.pi ** 2 * nu))
+    sim.run(steps=params.relax_steps)
+    snap = sim.snapshot()
+    wall_z = float(np.asarray(snap.positions)[~fluid, 2].max())
+    times, speeds = [], []
+    while sim.time < t_end - 1e-12:
+        sim.run(t_end=min(t_end, sim.time + t_end / 40.0))
+        snap = sim.snapshot()
+        times.append(float(snap.time))
+        speeds.append(float(np.asarray(snap.velocities)[fluid, 0].mean()))
+    z = np.asarray(snap.positions)[fluid, 2] - wall_z
+    g_slope = a.gravity * math.sin(math.radians(a.inclination))
+    expected = nusselt_mean(layers, a.dx, g_slope, nu)
+    u = float(np.mean(speeds[-4:]))  # the last tenth of the run
+    return {"layers": layers, "particles": sim.particle_count, "fluid_particles": int(fluid.sum()),
+            "delta": delta, "t_end": t_end, "steps": int(snap.step), "times": times, "u_mean": speeds,
+            "u_final": u, "u_nusselt": expected, "ratio": u / expected,
+            "wall_shear_stress": rho * g_slope * delta,
+            "slip_length": (u - expected) * nu / (g_slope * delta),
+            "last_change": (speeds[-1] - speeds[-5]) / speeds[-1],
+            "z_over_dx_min": float(z.min() / a.dx), "z_over_dx_max": float(z.max() / a.dx),
+            "wall_s": round(time.time() - t0, 1)}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 allow_abbrev=False)
+    ap.add_argument("--device", default="cpu")
+    ap.add_argument("--dx", type=float, default=1.0e-4)
+    ap.add_argument("--h-over-dx", type=float, default=4.0)
+    ap.add_argument("--layers", type=int, nargs="+", default=[1, 2, 3, 4, 6, 8, 12])
+    ap.add_argument("--inclination", type=float, default=30.0, help="[degrees]")
+    ap.add_argument("--contact-angle", type=float, default=30.0, help="target (first-guess) contact angle [degrees]")
+    ap.add_argument("--viscosity", type=float, default=0.05, help="[Pa s]")
+    ap.add_argument("--gravity", type=float, default=G, help="|g| [m/s^2] (larger: a larger driving stress)")
+    ap.add_argument("--time-constants", type=float, default=5.0, help="run length in 4 delta^2 / (pi^2 nu)")
+    ap.add_argument("--min-time", type=float, default=5.0e-3, help="shortest run [s] (thin films rearrange slowly)")
+    ap.add_argument("--tag", default="")
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
+    a = ap.parse_args(argv)
+    if any(n < 1 for n in a.layers):
+        raise SystemExit(f"--layers {a.layers}: every film needs at least one layer")
+    wp.config.quiet = True
+    wp.init()
+    dev = wp.get_device(a.device)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / f"film_nusselt_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}{a.tag}.json"
+    probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity).params
+    rec = {"device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
+           "inclination_deg": a.inclination, "contact_angle_deg": a.contact_angle, "viscosity": a.viscosity, "gravity": a.gravity,
+           "density": probe.types[0].density, "s_fs_over_s_ff": probe.interaction[0][1] / probe.interaction[0][0],
+           "options": probe.options(), "relax_steps": probe.relax_steps, "time_constants": a.time_constants, "min_time": a.min_time, "films": []}
+    for n in a.layers:
+        r = run_one(n, a, dev)
+        rec["films"].append(r)
+        path.write_text(json.dumps(rec, indent=1) + "\n")
+        print(f"N = {n}: U = {r['u_final']:.4g} m/s, Nusselt {r['u_nusselt']:.4g} m/s, ratio {r['ratio']:.3f}, "
+              f"slip length {r['slip_length'] / a.dx:.2f} dx, last change {r['last_change']:+.3f}, "
+              f"{r['steps']} steps, {r['wall_s']:.0f} s", flush=True)
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
