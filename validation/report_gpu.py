@@ -842,13 +842,15 @@ FILM_FINDINGS = """Findings (written from the table above, as measured; CPU, red
   Pa; 12 layers is 1.25 mm, 4.2 h at h/dx = 3) move at up to 20 mm/s during the first milliseconds, then stop
   or swing about zero. Their mean speed ends at -13 % to +26 % of Nusselt's at h/dx = 3 (within 1.4 % of zero from
   N = 6 up) and at -4 % to +42 % at
-  h/dx = 4 (N = 2-8; one layer, still changing, 2.1 times). The Poiseuille test (tests/test_physics.py: no
+  h/dx = 4 (N = 2-12; one layer, still changing, 2.1 times). The Poiseuille test (tests/test_physics.py: no
   pairwise forces) does flow. So the pairwise cohesion and adhesion give the noise-free model liquid a yield
   stress, as the solid-like droplets of the l = 2 test suggested.
-- Raising |g| (h/dx = 3, N = 8) makes the film flow. At 4 g (tau_w = 17 Pa) U / U_Nusselt = 0.25 and still
-  rising; at 16 g (67 Pa) 0.55, steady within 4 %; at 64 g (267 Pa) 0.98, steady within 1 %. Nusselt's
-  profile is reached only where the driving stress is far above the yield stress, which lies between the 6 Pa
-  of the thickest film at 1 g (it did not flow) and the 17 Pa of the 4 g run (it did).
+- Raising |g| (N = 8) makes the film flow. h/dx = 3: at 4 g (tau_w = 17 Pa) U / U_Nusselt = 0.25 and still
+  rising; at 16 g (67 Pa) 0.55, steady within 4 %; at 64 g (267 Pa) 0.98, steady within 1 %. h/dx = 4: at 16 g
+  0.95, steady within 1.5 %; at 64 g 1.01, steady within 1 %. Nusselt's profile is reached only where the driving stress is far above
+  the yield stress, which at h/dx = 3 lies between the 6 Pa of the thickest film at 1 g (it did not flow) and
+  the 17 Pa of the 4 g run (it did); at h/dx = 4 the same stress gets the film closer to Nusselt (0.95 against
+  0.55 at 16 g).
 - For users: at Earth's gravity, thin films and slow flows in this model (first-guess s_ff and s_fs, no
   noise) are held by this yield stress. Trailing films and prewetted walls come out of the same physics: the
   GPU prewetted films moved with the droplets rather than as Nusselt films (above)."""
