@@ -4,10 +4,10 @@ A film patch placed at t = 0 over the upstream part of a periodic wall is fed by
 source across the width, just above the film at the upstream end (``source_rate_ul_s``, 0 for
 none); the film spreads and runs down the slope along +x. With ``patch=1`` the whole wall is covered: a uniform film whose
 velocity profile can be checked against Nusselt's u(z) = g sin(alpha) (2 delta z - z^2) / (2 nu).
-Measured (validation/run_film_nusselt.py, REPORT.md): under Earth's gravity uniform films of 1-12
-layers on a wetting wall do not flow (a yield stress of the noise-free model liquid, between
-about 6 and 17 Pa at h = 3 dx); only at a wall shear stress far above it (about 270 Pa) does the
-film follow Nusselt within 5 %.
+Measured (validation/run_film_nusselt.py, REPORT.md): under Earth's gravity uniform films of 6-12
+layers on a wetting wall do not flow (every layer at rest; without the pairwise forces the same
+film follows Nusselt); only at wall shear stresses of tens to hundreds of Pa (16-64 g) does it
+come near Nusselt.
 
     python scenes/film_flow.py [--device D] [--out DIR] [--resolution R] [--steps N]
 """

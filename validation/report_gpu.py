@@ -773,6 +773,14 @@ def rough_section(w) -> str:
             + " (rough-lane droplets moved up the slope, see below)")
 
 
+def _film_stats(r: dict) -> tuple[float, float]:
+    """(U: mean over the last quarter of the samples [m/s]; drift: that minus the mean of the third quarter, over
+    U_Nusselt)."""
+    u = np.asarray(r["u_mean"])
+    q = len(u) // 4
+    return float(u[3 * q:].mean()), float((u[3 * q:].mean() - u[2 * q:3 * q].mean()) / r["u_nusselt"])
+
+
 def film_nusselt_section(w) -> str:
     """Uniform films on an inclined wall against Nusselt (validation/run_film_nusselt.py); returns a status line."""
     runs = [json.loads(p.read_text()) for p in sorted(DATA.glob("film_nusselt_*.json"))]
@@ -785,35 +793,43 @@ def film_nusselt_section(w) -> str:
     w("")
     w(f"A uniform film of N lattice layers on a flat wall, periodic over 3 h x 3 h, dx = {d0['dx'] * 1e6:.0f} um, "
       f"alpha = {d0['inclination_deg']:g} deg, mu = {d0['viscosity']:g} Pa s, wall target {d0['contact_angle_deg']:g} deg "
-      f"(s_fs/s_ff = {d0['s_fs_over_s_ff']:.3g}); after the relaxation the film flows for "
-      f"{d0['time_constants']:g} x 4 delta^2 / (pi^2 nu), at least {d0['min_time'] * 1e3:g} ms. U: mean x velocity of the "
-      "film's particles over the last tenth of the run; Nusselt: the mean of u(z_k) = g sin(alpha) (2 delta z_k - z_k^2) / "
-      "(2 nu) over the particles' layers z_k = k dx above the top wall layer (the no-slip plane), delta = (N + 1/2) dx; "
-      "tau_w = rho g sin(alpha) delta, the wall shear stress of that film; last change: U's change over the last tenth "
-      "of the run, relative. Runs with |g| above 9.81 m/s^2 probe whether a larger driving stress makes the film flow.")
+      f"(s_fs/s_ff = {d0['s_fs_over_s_ff']:.3g}); the relaxation runs without gravity, then the film flows for "
+      f"{d0['time_constants']:g} x 4 delta^2 / (pi^2 nu), at least {d0['min_time'] * 1e3:g} ms (40 samples). U: mean x velocity "
+      "of the film's particles over the last quarter of the samples (at least one period of the films' swing); drift: "
+      "that minus the mean of the third quarter, over U_Nusselt. U_Nusselt: the mean of u(z_k) = g sin(alpha) (2 delta z_k - z_k^2) / (2 nu) over the lattice "
+      "layers z_k = k dx above the top wall layer (the no-slip plane), delta = (N + 1/2) dx; where recorded, the same over "
+      "the particles' own heights with delta half a spacing above the highest (a relaxed film is thinner than its "
+      "lattice). tau_w = rho g sin(alpha) delta. Runs with |g| above 9.81 m/s^2 raise the driving stress; \"no pair\" "
+      "runs set s_ff = s_fs = 0 (a control).")
     w("")
-    w("| h/dx | N | g [m/s^2] | tau_w [Pa] | particles (fluid) | steps | U [m/s] | U_Nusselt [m/s] | U / U_Nusselt | last change | z range / dx | wall [s] |")
+    w("| h/dx | N | pairwise | g [m/s^2] | tau_w [Pa] | steps | U [m/s] | U_Nusselt [m/s] (own heights) | U / U_Nusselt | drift | z range / dx | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.2))
-    status = []
-    for d in sorted(runs, key=lambda d: (d["h_over_dx"], d.get("gravity", G_EARTH))):
+    status, profiles = [], []
+    for d in sorted(runs, key=lambda d: (d["h_over_dx"], not d.get("pairwise", True), d.get("gravity", G_EARTH), len(d["films"]))):
         g = d.get("gravity", G_EARTH)
+        pair = d.get("pairwise", True)
         f = d["films"]
         tau = [d["density"] * g * math.sin(math.radians(d["inclination_deg"])) * r["delta"] for r in f]
-        for r, t in zip(f, tau):
-            w(f"| {d['h_over_dx']:g} | {r['layers']} | {g:.4g} | {t:.3g} | {r['particles']} ({r['fluid_particles']}) | {r['steps']} | "
-              f"{r['u_final']:.4g} | {r['u_nusselt']:.4g} | {r['ratio']:.3f} | {r['last_change']:+.3f} | "
-              f"{r['z_over_dx_min']:.2f}-{r['z_over_dx_max']:.2f} | {r['wall_s']:.0f} |")
-        ax2.plot(tau, [r["ratio"] for r in f], "o", color=f"C{int(d['h_over_dx'])}",
-                 label=f"h = {d['h_over_dx']:g} dx" if math.isclose(g, G_EARTH) else None)
+        stats = [_film_stats(r) for r in f]
+        for r, t, (u, drift) in zip(f, tau, stats):
+            own = r.get("u_nusselt_measured_heights")
+            w(f"| {d['h_over_dx']:g} | {r['layers']} | {'yes' if pair else 'no pair'} | {g:.4g} | {t:.3g} | {r['steps']} | "
+              f"{u:.4g} | {r['u_nusselt']:.4g}" + (f" ({own:.4g})" if own else "") + f" | {u / r['u_nusselt']:.3f} | "
+              f"{drift:+.3f} | {r['z_over_dx_min']:.2f}-{r['z_over_dx_max']:.2f} | {r['wall_s']:.0f} |")
+            if "layer_profile" in r:
+                profiles.append((d, r))
+        colour = f"C{int(d['h_over_dx'])}"
+        ax2.plot(tau, [u / r["u_nusselt"] for r, (u, _) in zip(f, stats)], "o" if pair else "x", color=colour,
+                 label=f"h = {d['h_over_dx']:g} dx" if math.isclose(g, G_EARTH) and len(f) > 1 else None)
         n = [r["layers"] for r in f]
-        within = [r["layers"] for r in f if abs(r["ratio"] - 1.0) <= 0.05 and abs(r["last_change"]) <= 0.02]
-        if math.isclose(g, G_EARTH):
-            ax.plot(n, [r["ratio"] for r in f], "o-", color=f"C{int(d['h_over_dx'])}", label=f"h = {d['h_over_dx']:g} dx")
-        status.append(f"h/dx {d['h_over_dx']:g}, g = {g:.4g} m/s^2: U / U_Nusselt = " + ", ".join(f"{r['ratio']:.2f}" for r in f)
-                      + f" at N = {', '.join(map(str, n))} (tau_w = {min(tau):.3g}"
-                      + (f"-{max(tau):.3g}" if len(tau) > 1 else "") + " Pa); within 5 % and steady at N = "
-                      + (", ".join(map(str, within)) or "none"))
+        if math.isclose(g, G_EARTH) and len(f) > 1:
+            ax.plot(n, [u / r["u_nusselt"] for r, (u, _) in zip(f, stats)], "o-", color=colour, label=f"h = {d['h_over_dx']:g} dx")
+        within = [r["layers"] for r, (u, dr) in zip(f, stats) if abs(u / r["u_nusselt"] - 1.0) <= 0.05 and abs(dr) <= 0.02]
+        status.append(f"h/dx {d['h_over_dx']:g}{'' if pair else ' (no pairwise forces)'}, g = {g:.4g} m/s^2: U / U_Nusselt = "
+                      + ", ".join(f"{u / r['u_nusselt']:.2f}" for r, (u, _) in zip(f, stats))
+                      + f" at N = {', '.join(map(str, n))} (tau_w = {min(tau):.3g}" + (f"-{max(tau):.3g}" if len(tau) > 1 else "")
+                      + " Pa); within 5 % and drift within 2 % at N = " + (", ".join(map(str, within)) or "none"))
     w("")
     for a in (ax, ax2):
         a.axhline(1.0, color="k", lw=0.8, ls=":", label="Nusselt" if a is ax else None)
@@ -823,11 +839,23 @@ def film_nusselt_section(w) -> str:
     ax.set_title(f"Film flow against Nusselt (|g| = {G_EARTH:g} m/s^2)")
     ax2.set_xscale("log")
     ax2.set_xlabel("wall shear stress of the Nusselt film tau_w [Pa]")
-    ax2.set_title("All runs, |g| scaled up to raise tau_w")
+    ax2.set_title("All runs (o: pairwise forces on, x: off)")
     save_figure(fig, "film_nusselt.png")
     for x in status:
         w(f"- {x}.")
     w("")
+    if profiles:
+        w("Layer profiles (mean x velocity per lattice layer over the second half of the samples, against Nusselt's u(z_k)):")
+        w("")
+        for d, r in profiles:
+            g = d.get("gravity", G_EARTH)
+            nu = d["viscosity"] / d["density"]
+            zk = d["dx"] * np.arange(1, r["layers"] + 1)
+            un = g * math.sin(math.radians(d["inclination_deg"])) * (2.0 * r["delta"] * zk - zk * zk) / (2.0 * nu)
+            w(f"- h/dx {d['h_over_dx']:g}, N = {r['layers']}, g = {g:.4g} m/s^2{'' if d.get('pairwise', True) else ', no pairwise forces'}: "
+              "u_k [mm/s] = " + ", ".join(f"{u * 1e3:.2f}" for u in r["layer_profile"]) + "; Nusselt "
+              + ", ".join(f"{u * 1e3:.2f}" for u in un) + " (k = 1 at the wall).")
+        w("")
     w("![film flow against Nusselt](film_nusselt.png)")
     w("")
     w(FILM_FINDINGS)
@@ -836,24 +864,28 @@ def film_nusselt_section(w) -> str:
 
 
 # written from the table above when it was measured (the table itself regenerates from the data)
-FILM_FINDINGS = """Findings (written from the table above, as measured; CPU, reduced cell, one run per point).
+FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, reduced cell, one run per point).
 
-- Under Earth's gravity the films do not flow. On a 30-degree wetting wall, films of 1 to 12 layers (tau_w = 0.7-6
-  Pa; 12 layers is 1.25 mm, 4.2 h at h/dx = 3) move at up to 20 mm/s during the first milliseconds, then stop
-  or swing about zero. Their mean speed ends at -13 % to +26 % of Nusselt's at h/dx = 3 (within 1.4 % of zero from
-  N = 6 up) and at -4 % to +42 % at
-  h/dx = 4 (N = 2-12; one layer, still changing, 2.1 times). The Poiseuille test (tests/test_physics.py: no
-  pairwise forces) does flow. So the pairwise cohesion and adhesion give the noise-free model liquid a yield
-  stress, as the solid-like droplets of the l = 2 test suggested.
-- Raising |g| (N = 8) makes the film flow. h/dx = 3: at 4 g (tau_w = 17 Pa) U / U_Nusselt = 0.25 and still
-  rising; at 16 g (67 Pa) 0.55, steady within 4 %; at 64 g (267 Pa) 0.98, steady within 1 %. h/dx = 4: at 16 g
-  0.95, steady within 1.5 %; at 64 g 1.01, steady within 1 %. Nusselt's profile is reached only where the driving stress is far above
-  the yield stress, which at h/dx = 3 lies between the 6 Pa of the thickest film at 1 g (it did not flow) and
-  the 17 Pa of the 4 g run (it did); at h/dx = 4 the same stress gets the film closer to Nusselt (0.95 against
-  0.55 at 16 g).
-- For users: at Earth's gravity, thin films and slow flows in this model (first-guess s_ff and s_fs, no
-  noise) are held by this yield stress. Trailing films and prewetted walls come out of the same physics: the
-  GPU prewetted films moved with the droplets rather than as Nusselt films (above)."""
+- The control flows. With s_ff = s_fs = 0 and everything else the same (free surface, own-summation wall
+  pressure, wall repulsion), 8 layers at h/dx = 3 and 1 g reach 1.03 of Nusselt on the lattice layers and 1.00
+  on the particles' own heights, steady within 1 %, and each layer within 1 mm/s (10 % at the wall, 2-4 %
+  above it) of u(z_k). So the no-slip plane and Nusselt's profile hold in the code, and what follows comes from
+  the pairwise forces.
+- With the pairwise forces, films at 1 g do not flow where the test can tell. For N = 6-12 layers (Nusselt 15-53
+  mm/s, tau_w = 3-6 Pa) U ends within 4 % of Nusselt's speed from zero at h/dx = 3 and 4 except 8 layers at
+  h/dx = 4 (0.13, drifting). The layer profile of 8 layers at h/dx = 3 is -0.1 to -0.5 mm/s in every layer
+  against Nusselt's 8-35 mm/s: the film neither shears nor slides. Thinner films swing by several mm/s after
+  gravity is switched on (the relaxation runs without it), as much as their Nusselt speeds of 1-7 mm/s, so
+  their means (-3.5 to +2.7 times Nusselt) do not resolve flow.
+- A larger driving stress (8 layers): at 4 g (tau_w = 17 Pa, h/dx = 3) the film moved at 0.24 of Nusselt after
+  five time constants of the start-up and had stopped after twenty (U = 2e-5 m/s). At 16 g (67 Pa) it moved at
+  0.56 (h/dx = 3) and 0.93 (h/dx = 4) of Nusselt, at 64 g (267 Pa) at 0.97 and 1.01, all four still drifting up
+  by 3-6 % of Nusselt between the last two quarters of their five time constants; longer runs were not made.
+- So the noise-free model liquid with the first-guess s_ff and s_fs holds a film at rest up to a wall shear
+  stress of at least 17 Pa (h/dx = 3, 8 layers), like a solid, and flows near Nusselt at 67-267 Pa; these runs
+  do not pin down a yield stress or tell the liquid's share from the wall's (the rigid profile says both hold).
+  For users: slow film flows at 1 g are outside what this model reproduces. The GPU prewetted films moved with
+  the droplets rather than as Nusselt films (above)."""
 
 
 def films_section(w) -> str:

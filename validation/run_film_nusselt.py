@@ -46,14 +46,17 @@ def nusselt_mean(layers: int, dx: float, g_slope: float, nu: float) -> float:
 
 
 def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_angle: float, viscosity: float,
-          gravity: float = G):
-    """A periodic 3 h x 3 h wall covered by a film of ``layers`` lattice layers; returns the scene."""
+          gravity: float = G, pairwise: bool = True):
+    """A periodic 3 h x 3 h wall covered by a film of ``layers`` lattice layers (``pairwise=False``: s_ff = s_fs = 0,
+    a control); returns the scene."""
     h = h_over_dx * dx
     side = 3.0 * h
     dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (side, side, (layers + 1) * dx + 4.0 * h),
                          periodic=(True, True, False))
     params = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=contact_angle, inclination=inclination, domain=dom,
                               fluid=FluidType(viscosity=viscosity), gravity=gravity)
+    if not pairwise:
+        params = params.replace(interaction=tuple(tuple(0.0 for _ in row) for row in params.interaction))
     b = SceneBuilder(params)
     nx, ny, _ = b.shape
     b.add_wall(heightfield.flat(nx, ny, dx, periodic=True))
@@ -63,7 +66,7 @@ def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_
 
 def run_one(layers: int, a, dev) -> dict:
     t0 = time.time()
-    scene = build(layers, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity)
+    scene = build(layers, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise)
     params = scene.params
     sim = Simulation(params, scene.particles, device=dev)
     fluid = np.asarray(scene.particles.types) == 0
@@ -74,19 +77,28 @@ def run_one(layers: int, a, dev) -> dict:
     sim.run(steps=params.relax_steps)
     snap = sim.snapshot()
     wall_z = float(np.asarray(snap.positions)[~fluid, 2].max())
-    times, speeds = [], []
+    times, speeds, profiles, nusselt_measured = [], [], [], []
+    g_slope = a.gravity * math.sin(math.radians(a.inclination))
     while sim.time < t_end - 1e-12:
         sim.run(t_end=min(t_end, sim.time + t_end / 40.0))
         snap = sim.snapshot()
         times.append(float(snap.time))
-        speeds.append(float(np.asarray(snap.velocities)[fluid, 0].mean()))
-    z = np.asarray(snap.positions)[fluid, 2] - wall_z
-    g_slope = a.gravity * math.sin(math.radians(a.inclination))
+        v = np.asarray(snap.velocities)[fluid, 0]
+        z = np.asarray(snap.positions)[fluid, 2] - wall_z
+        speeds.append(float(v.mean()))
+        layer = np.clip(np.rint(z / a.dx).astype(int), 1, layers) - 1  # nearest lattice layer above the wall
+        profiles.append([float(v[layer == k].mean()) if (layer == k).any() else math.nan for k in range(layers)])
+        # Nusselt over the particles' own heights, the free surface half a spacing above the highest
+        d = z.max() + 0.5 * a.dx
+        nusselt_measured.append(float(np.mean(g_slope * (2.0 * d * z - z * z) / (2.0 * nu))))
     expected = nusselt_mean(layers, a.dx, g_slope, nu)
-    u = float(np.mean(speeds[-4:]))  # the last tenth of the run
+    half = len(speeds) // 2
+    u = float(np.mean(speeds[-4:]))  # the last tenth of the run (files before the second-half mean)
     return {"layers": layers, "particles": sim.particle_count, "fluid_particles": int(fluid.sum()),
             "delta": delta, "t_end": t_end, "steps": int(snap.step), "times": times, "u_mean": speeds,
             "u_final": u, "u_nusselt": expected, "ratio": u / expected,
+            "u_second_half": float(np.mean(speeds[half:])), "u_nusselt_measured_heights": float(np.mean(nusselt_measured[half:])),
+            "layer_profile": [float(np.nanmean(c)) for c in zip(*profiles[half:])],  # mean u per layer, second half
             "wall_shear_stress": rho * g_slope * delta,
             "slip_length": (u - expected) * nu / (g_slope * delta),
             "last_change": (speeds[-1] - speeds[-5]) / speeds[-1],
@@ -107,6 +119,7 @@ def main(argv=None) -> int:
     ap.add_argument("--gravity", type=float, default=G, help="|g| [m/s^2] (larger: a larger driving stress)")
     ap.add_argument("--time-constants", type=float, default=5.0, help="run length in 4 delta^2 / (pi^2 nu)")
     ap.add_argument("--min-time", type=float, default=5.0e-3, help="shortest run [s] (thin films rearrange slowly)")
+    ap.add_argument("--no-pairwise", action="store_true", help="control: s_ff = s_fs = 0 (no cohesion, no adhesion)")
     ap.add_argument("--tag", default="")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
@@ -118,10 +131,10 @@ def main(argv=None) -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"film_nusselt_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}{a.tag}.json"
-    probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity).params
+    probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise).params
     rec = {"device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
-           "inclination_deg": a.inclination, "contact_angle_deg": a.contact_angle, "viscosity": a.viscosity, "gravity": a.gravity,
-           "density": probe.types[0].density, "s_fs_over_s_ff": probe.interaction[0][1] / probe.interaction[0][0],
+           "inclination_deg": a.inclination, "contact_angle_deg": a.contact_angle, "viscosity": a.viscosity, "gravity": a.gravity, "pairwise": not a.no_pairwise,
+           "density": probe.types[0].density, "s_fs_over_s_ff": probe.interaction[0][1] / probe.interaction[0][0] if probe.interaction[0][0] else math.nan,
            "options": probe.options(), "relax_steps": probe.relax_steps, "time_constants": a.time_constants, "min_time": a.min_time, "films": []}
     for n in a.layers:
         r = run_one(n, a, dev)
