@@ -802,19 +802,21 @@ def film_nusselt_section(w) -> str:
       "lattice). tau_w = rho g sin(alpha) delta. Runs with |g| above 9.81 m/s^2 raise the driving stress; \"no pair\" "
       "runs set s_ff = s_fs = 0 (a control).")
     w("")
-    w("| h/dx | N | pairwise | g [m/s^2] | tau_w [Pa] | steps | U [m/s] | U_Nusselt [m/s] (own heights) | U / U_Nusselt | drift | z range / dx | wall [s] |")
+    w("| h/dx | N | pairwise (wall repulsion if not 0.01) | g [m/s^2] | tau_w [Pa] | steps | U [m/s] | U_Nusselt [m/s] (own heights) | U / U_Nusselt | drift | z range / dx | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.2))
     status, profiles = [], []
     for d in sorted(runs, key=lambda d: (d["h_over_dx"], not d.get("pairwise", True), d.get("gravity", G_EARTH), len(d["films"]))):
         g = d.get("gravity", G_EARTH)
         pair = d.get("pairwise", True)
+        wr = d["options"].get("wall_repulsion", 0.0)
+        kind = ("yes" if pair else "no pair") + ("" if wr == 0.01 else f", wall k = {wr:g}")
         f = d["films"]
         tau = [d["density"] * g * math.sin(math.radians(d["inclination_deg"])) * r["delta"] for r in f]
         stats = [_film_stats(r) for r in f]
         for r, t, (u, drift) in zip(f, tau, stats):
             own = r.get("u_nusselt_measured_heights")
-            w(f"| {d['h_over_dx']:g} | {r['layers']} | {'yes' if pair else 'no pair'} | {g:.4g} | {t:.3g} | {r['steps']} | "
+            w(f"| {d['h_over_dx']:g} | {r['layers']} | {kind} | {g:.4g} | {t:.3g} | {r['steps']} | "
               f"{u:.4g} | {r['u_nusselt']:.4g}" + (f" ({own:.4g})" if own else "") + f" | {u / r['u_nusselt']:.3f} | "
               f"{drift:+.3f} | {r['z_over_dx_min']:.2f}-{r['z_over_dx_max']:.2f} | {r['wall_s']:.0f} |")
             if "layer_profile" in r:
@@ -826,7 +828,7 @@ def film_nusselt_section(w) -> str:
         if math.isclose(g, G_EARTH) and len(f) > 1:
             ax.plot(n, [u / r["u_nusselt"] for r, (u, _) in zip(f, stats)], "o-", color=colour, label=f"h = {d['h_over_dx']:g} dx")
         within = [r["layers"] for r, (u, dr) in zip(f, stats) if abs(u / r["u_nusselt"] - 1.0) <= 0.05 and abs(dr) <= 0.02]
-        status.append(f"h/dx {d['h_over_dx']:g}{'' if pair else ' (no pairwise forces)'}, g = {g:.4g} m/s^2: U / U_Nusselt = "
+        status.append(f"h/dx {d['h_over_dx']:g}{'' if pair else ' (no pairwise forces)'}{'' if wr == 0.01 else f' (wall repulsion k = {wr:g})'}, g = {g:.4g} m/s^2: U / U_Nusselt = "
                       + ", ".join(f"{u / r['u_nusselt']:.2f}" for r, (u, _) in zip(f, stats))
                       + f" at N = {', '.join(map(str, n))} (tau_w = {min(tau):.3g}" + (f"-{max(tau):.3g}" if len(tau) > 1 else "")
                       + " Pa); within 5 % and drift within 2 % at N = " + (", ".join(map(str, within)) or "none"))
@@ -852,7 +854,9 @@ def film_nusselt_section(w) -> str:
             nu = d["viscosity"] / d["density"]
             zk = d["dx"] * np.arange(1, r["layers"] + 1)
             un = g * math.sin(math.radians(d["inclination_deg"])) * (2.0 * r["delta"] * zk - zk * zk) / (2.0 * nu)
-            w(f"- h/dx {d['h_over_dx']:g}, N = {r['layers']}, g = {g:.4g} m/s^2{'' if d.get('pairwise', True) else ', no pairwise forces'}: "
+            wr = d["options"].get("wall_repulsion", 0.0)
+            w(f"- h/dx {d['h_over_dx']:g}, N = {r['layers']}, g = {g:.4g} m/s^2{'' if d.get('pairwise', True) else ', no pairwise forces'}"
+              f"{'' if wr == 0.01 else f', wall repulsion k = {wr:g}'}: "
               "u_k [mm/s] = " + ", ".join(f"{u * 1e3:.2f}" for u in r["layer_profile"]) + "; Nusselt "
               + ", ".join(f"{u * 1e3:.2f}" for u in un) + " (k = 1 at the wall).")
         w("")
@@ -874,18 +878,24 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
 - With the pairwise forces, films at 1 g do not flow where the test can tell. For N = 6-12 layers (Nusselt 15-53
   mm/s, tau_w = 3-6 Pa) U ends within 4 % of Nusselt's speed from zero at h/dx = 3 and 4 except 8 layers at
   h/dx = 4 (0.13, drifting). The layer profile of 8 layers at h/dx = 3 is -0.1 to -0.5 mm/s in every layer
-  against Nusselt's 8-35 mm/s: the film neither shears nor slides. Thinner films swing by several mm/s after
+  against Nusselt's 8-35 mm/s: the film neither shears nor slides. Without the wall repulsion (k = 0) it is at
+  rest as well (every layer within 0.2 mm/s of zero). Thinner films swing by several mm/s after
   gravity is switched on (the relaxation runs without it), as much as their Nusselt speeds of 1-7 mm/s, so
   their means (-3.5 to +2.7 times Nusselt) do not resolve flow.
 - A larger driving stress (8 layers): at 4 g (tau_w = 17 Pa, h/dx = 3) the film moved at 0.24 of Nusselt after
   five time constants of the start-up and had stopped after twenty (U = 2e-5 m/s). At 16 g (67 Pa) it moved at
-  0.56 (h/dx = 3) and 0.93 (h/dx = 4) of Nusselt, at 64 g (267 Pa) at 0.97 and 1.01, all four still drifting up
-  by 3-6 % of Nusselt between the last two quarters of their five time constants; longer runs were not made.
-- So the noise-free model liquid with the first-guess s_ff and s_fs holds a film at rest up to a wall shear
-  stress of at least 17 Pa (h/dx = 3, 8 layers), like a solid, and flows near Nusselt at 67-267 Pa; these runs
-  do not pin down a yield stress or tell the liquid's share from the wall's (the rigid profile says both hold).
-  For users: slow film flows at 1 g are outside what this model reproduces. The GPU prewetted films moved with
-  the droplets rather than as Nusselt films (above)."""
+  0.56 (h/dx = 3) and 0.93 (h/dx = 4) of Nusselt after five, at 64 g (267 Pa) at 0.97 and 1.01, all four still
+  drifting up by 3-6 % of Nusselt between the last two quarters. Run for twenty time constants, the h/dx = 3
+  film at 16 g reached 0.63 (0.68 on its own heights), still drifting up by 2 %. Its layer profile is sheared
+  near the wall (the first layer at 94 % of Nusselt's u(z_1)) and nearly flat above the fourth layer (283-299
+  mm/s against Nusselt's 408-565): a plug, as in a Bingham liquid, where the local shear stress rho g sin(alpha)
+  (delta - z) is below about 30 Pa.
+- So the noise-free model liquid with the first-guess s_ff and s_fs behaves like a liquid with a yield
+  stress: at h/dx = 3 a film stays at rest up to a wall shear stress of at least 17 Pa, and at 67 Pa it flows
+  with a plug where the stress is below about 30 Pa. These runs do not give one yield stress (the flowing
+  runs were still creeping), and at h/dx = 4 the same stress gets closer to Nusselt. For users: slow film
+  flows at 1 g are outside what this model reproduces. The GPU prewetted films moved with the droplets rather
+  than as Nusselt films (above)."""
 
 
 def films_section(w) -> str:

@@ -46,7 +46,7 @@ def nusselt_mean(layers: int, dx: float, g_slope: float, nu: float) -> float:
 
 
 def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_angle: float, viscosity: float,
-          gravity: float = G, pairwise: bool = True):
+          gravity: float = G, pairwise: bool = True, wall_repulsion: float | None = None):
     """A periodic 3 h x 3 h wall covered by a film of ``layers`` lattice layers (``pairwise=False``: s_ff = s_fs = 0,
     a control); returns the scene."""
     h = h_over_dx * dx
@@ -55,6 +55,8 @@ def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_
                          periodic=(True, True, False))
     params = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=contact_angle, inclination=inclination, domain=dom,
                               fluid=FluidType(viscosity=viscosity), gravity=gravity)
+    if wall_repulsion is not None:
+        params = params.replace(wall_repulsion=wall_repulsion)
     if not pairwise:
         params = params.replace(interaction=tuple(tuple(0.0 for _ in row) for row in params.interaction))
     b = SceneBuilder(params)
@@ -66,7 +68,8 @@ def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_
 
 def run_one(layers: int, a, dev) -> dict:
     t0 = time.time()
-    scene = build(layers, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise)
+    scene = build(layers, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise,
+                  a.wall_repulsion)
     params = scene.params
     sim = Simulation(params, scene.particles, device=dev)
     fluid = np.asarray(scene.particles.types) == 0
@@ -119,6 +122,8 @@ def main(argv=None) -> int:
     ap.add_argument("--gravity", type=float, default=G, help="|g| [m/s^2] (larger: a larger driving stress)")
     ap.add_argument("--time-constants", type=float, default=5.0, help="run length in 4 delta^2 / (pi^2 nu)")
     ap.add_argument("--min-time", type=float, default=5.0e-3, help="shortest run [s] (thin films rearrange slowly)")
+    ap.add_argument("--wall-repulsion", type=float, default=None,
+                    help="Parameters.wall_repulsion k (default: the scene builders' 0.01; 0: off)")
     ap.add_argument("--no-pairwise", action="store_true", help="control: s_ff = s_fs = 0 (no cohesion, no adhesion)")
     ap.add_argument("--tag", default="")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
@@ -131,7 +136,8 @@ def main(argv=None) -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"film_nusselt_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}{a.tag}.json"
-    probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise).params
+    probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise,
+                  a.wall_repulsion).params
     rec = {"device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
            "inclination_deg": a.inclination, "contact_angle_deg": a.contact_angle, "viscosity": a.viscosity, "gravity": a.gravity, "pairwise": not a.no_pairwise,
            "density": probe.types[0].density, "s_fs_over_s_ff": probe.interaction[0][1] / probe.interaction[0][0] if probe.interaction[0][0] else math.nan,
