@@ -6,8 +6,8 @@ none); the film spreads and runs down the slope along +x. With ``patch=1`` the w
 velocity profile can be checked against Nusselt's u(z) = g sin(alpha) (2 delta z - z^2) / (2 nu).
 Measured (validation/run_film_nusselt.py, REPORT.md): under Earth's gravity uniform films of 6-12
 layers on a wetting wall do not flow (every layer at rest; without the pairwise forces the same
-film follows Nusselt); only at wall shear stresses of tens to hundreds of Pa (16-64 g) does it
-come near Nusselt.
+film follows Nusselt); at wall shear stresses of 67-267 Pa (16-64 g) it moves at 0.56-1.01 of
+Nusselt's speed, with a plug where the stress is low (a yield-stress-like liquid).
 
     python scenes/film_flow.py [--device D] [--out DIR] [--resolution R] [--steps N]
 """

@@ -891,7 +891,7 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
   mm/s against Nusselt's 408-565): a plug, as in a Bingham liquid, where the local shear stress rho g sin(alpha)
   (delta - z) is below about 30 Pa.
 - So the noise-free model liquid with the first-guess s_ff and s_fs behaves like a liquid with a yield
-  stress: at h/dx = 3 a film stays at rest up to a wall shear stress of at least 17 Pa, and at 67 Pa it flows
+  stress: at h/dx = 3 a film ends at rest at wall shear stresses up to at least 17 Pa, and at 67 Pa it flows
   with a plug where the stress is below about 30 Pa. These runs do not give one yield stress (the flowing
   runs were still creeping), and at h/dx = 4 the same stress gets closer to Nusselt. For users: slow film
   flows at 1 g are outside what this model reproduces. The GPU prewetted films moved with the droplets rather
