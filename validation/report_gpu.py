@@ -889,7 +889,8 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
   film at 16 g reached 0.63 (0.68 on its own heights), still drifting up by 2 %. Its layer profile is sheared
   near the wall (the first layer at 94 % of Nusselt's u(z_1)) and nearly flat above the fourth layer (283-299
   mm/s against Nusselt's 408-565): a plug, as in a Bingham liquid, where the local shear stress rho g sin(alpha)
-  (delta - z) is below about 30 Pa.
+  (delta - z) is below about 30 Pa. At 64 g for twenty time constants it reached 0.99 (1.07 on its own
+  heights), steady, every layer within 5 % of u(z_k).
 - So the noise-free model liquid with the first-guess s_ff and s_fs behaves like a liquid with a yield
   stress: at h/dx = 3 a film ends at rest at wall shear stresses up to at least 17 Pa, and at 67 Pa it flows
   with a plug where the stress is below about 30 Pa. These runs do not give one yield stress (the flowing
