@@ -561,7 +561,7 @@ def wet_dry_row(sli) -> str:
     status = "met" if all(above) else ("met for some pairs, not all" if any(above) else "not met")
     pairs = "; ".join(f"{x['volume']:g} uL at {x['inclination']:g} deg, film of {x['layers']} layer(s): {x['end']:.3f} (end of run), "
                       + (f"{x['asymptote']:.3f}" if math.isfinite(x["asymptote"]) else "undetermined") + " (asymptotes)"
-                      + (f", largest {x['peak_ratio']:.2f} at {x['peak_ms']:.1f} ms" if math.isfinite(x.get("peak_ratio", math.nan)) else "")
+                      + (f", largest {x['peak_ratio']:.2f} at {x['peak_ms']:.1f} ms" if math.isfinite(x["peak_ratio"]) else "")
                       for x in sli.wet_dry)
     return f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {status} | U_wet / U_dry: {pairs} ({len(sli.wet_dry)} pair(s)) |"
 

@@ -17,6 +17,8 @@ from warpsph import analysis
 from warpsph.calibration import CalibrationTable, reduced_surface_tension
 from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle
 
+from run_film_nusselt import film_speed  # noqa: E402 (a sibling script)
+
 HERE = Path(__file__).resolve().parent
 DATA = HERE / "data"
 FIRST_GUESS_C = KIRKWOOD_BUFF_COEFFICIENT / 3.0
@@ -773,14 +775,6 @@ def rough_section(w) -> str:
             + " (rough-lane droplets moved up the slope, see below)")
 
 
-def _film_stats(r: dict) -> tuple[float, float]:
-    """(U: mean over the last quarter of the samples [m/s]; drift: that minus the mean of the third quarter, over
-    U_Nusselt)."""
-    u = np.asarray(r["u_mean"])
-    q = len(u) // 4
-    return float(u[3 * q:].mean()), float((u[3 * q:].mean() - u[2 * q:3 * q].mean()) / r["u_nusselt"])
-
-
 def film_nusselt_section(w) -> str:
     """Uniform films on an inclined wall against Nusselt (validation/run_film_nusselt.py); returns a status line."""
     runs = [json.loads(p.read_text()) for p in sorted(DATA.glob("film_nusselt_*.json"))]
@@ -813,7 +807,7 @@ def film_nusselt_section(w) -> str:
         kind = ("yes" if pair else "no pair") + ("" if wr == 0.01 else f", wall k = {wr:g}")
         f = d["films"]
         tau = [d["density"] * g * math.sin(math.radians(d["inclination_deg"])) * r["delta"] for r in f]
-        stats = [_film_stats(r) for r in f]
+        stats = [film_speed(r["u_mean"], r["u_nusselt"]) for r in f]  # old files hold other statistics
         for r, t, (u, drift) in zip(f, tau, stats):
             own = r.get("u_nusselt_measured_heights")
             w(f"| {d['h_over_dx']:g} | {r['layers']} | {kind} | {g:.4g} | {t:.3g} | {r['steps']} | "

@@ -13,9 +13,8 @@ Nusselt (no slip at the wall, no stress at the free surface): u(z) = g sin(alpha
 / (2 nu). As in the Poiseuille test (tests/test_physics.py) the no-slip plane is the top layer of
 wall particles, half a spacing below the film's first cell, so delta = (N + 1/2) dx and the film's
 particles sit at z_k = k dx, k = 1..N; the expected mean particle velocity is the mean of u(z_k).
-A Navier slip length b (u(0) = b du/dz(0)) adds g sin(alpha) b delta / nu to every particle, so
-b = (U - U_Nusselt) nu / (g sin(alpha) delta); the wall shear stress of the Nusselt film is
-rho g sin(alpha) delta. ``--gravity`` scales |g| to probe a yield stress. Written to validation/data/film_nusselt_{device}_hdx{h/dx}.json.
+U is the mean over the last quarter of the samples (:func:`film_speed`); the wall shear stress of
+the Nusselt film is rho g sin(alpha) delta. ``--gravity`` scales |g| to probe a yield stress. Written to validation/data/film_nusselt_{device}_hdx{h/dx}.json.
 """
 
 from __future__ import annotations
@@ -43,6 +42,14 @@ def nusselt_mean(layers: int, dx: float, g_slope: float, nu: float) -> float:
     delta = (layers + 0.5) * dx
     z = dx * np.arange(1, layers + 1)
     return float(np.mean(g_slope * (2.0 * delta * z - z * z) / (2.0 * nu)))
+
+
+def film_speed(u_mean, u_nusselt: float) -> tuple[float, float]:
+    """(U [m/s]: the mean of the last quarter of the sampled mean speeds ``u_mean``, at least one period of the
+    films' swing; drift: U minus the mean of the third quarter, over ``u_nusselt``)."""
+    u = np.asarray(u_mean)
+    q = len(u) // 4
+    return float(u[3 * q:].mean()), float((u[3 * q:].mean() - u[2 * q:3 * q].mean()) / u_nusselt)
 
 
 def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_angle: float, viscosity: float,
@@ -96,15 +103,12 @@ def run_one(layers: int, a, dev) -> dict:
         nusselt_measured.append(float(np.mean(g_slope * (2.0 * d * z - z * z) / (2.0 * nu))))
     expected = nusselt_mean(layers, a.dx, g_slope, nu)
     half = len(speeds) // 2
-    u = float(np.mean(speeds[-4:]))  # the last tenth of the run (files before the second-half mean)
+    u, drift = film_speed(speeds, expected)
     return {"layers": layers, "particles": sim.particle_count, "fluid_particles": int(fluid.sum()),
             "delta": delta, "t_end": t_end, "steps": int(snap.step), "times": times, "u_mean": speeds,
-            "u_final": u, "u_nusselt": expected, "ratio": u / expected,
-            "u_second_half": float(np.mean(speeds[half:])), "u_nusselt_measured_heights": float(np.mean(nusselt_measured[half:])),
+            "u_final": u, "u_nusselt": expected, "ratio": u / expected, "drift": drift,
+            "u_nusselt_measured_heights": float(np.mean(nusselt_measured[half:])),
             "layer_profile": [float(np.nanmean(c)) for c in zip(*profiles[half:])],  # mean u per layer, second half
-            "wall_shear_stress": rho * g_slope * delta,
-            "slip_length": (u - expected) * nu / (g_slope * delta),
-            "last_change": (speeds[-1] - speeds[-5]) / speeds[-1],
             "z_over_dx_min": float(z.min() / a.dx), "z_over_dx_max": float(z.max() / a.dx),
             "wall_s": round(time.time() - t0, 1)}
 
@@ -147,7 +151,7 @@ def main(argv=None) -> int:
         rec["films"].append(r)
         path.write_text(json.dumps(rec, indent=1) + "\n")
         print(f"N = {n}: U = {r['u_final']:.4g} m/s, Nusselt {r['u_nusselt']:.4g} m/s, ratio {r['ratio']:.3f}, "
-              f"slip length {r['slip_length'] / a.dx:.2f} dx, last change {r['last_change']:+.3f}, "
+              f"drift {r['drift']:+.3f}, "
               f"{r['steps']} steps, {r['wall_s']:.0f} s", flush=True)
     print(f"wrote {path}")
     return 0
