@@ -324,6 +324,48 @@ def test_thermal_laplace_window_holds_the_noise_temperature():
         measure_laplace_thermal(radii_over_h=[2.5], mach=0.0)
 
 
+@pytest.mark.skipif(not CPU_KERNELS, reason="needs Warp's CPU kernels")
+def test_thermal_laplace_resumes_from_its_checkpoint_bit_for_bit(tmp_path):
+    """A thermal Laplace run keeps its state and samples in a checkpoint; a second call with the
+    file continues from the last save (sample 18 of 20, or step 240 of the relaxation when it was
+    killed there) and returns exactly the points of the uninterrupted run. A call with other
+    sampling refuses the file."""
+    from warpsph.calibration import measure_laplace_thermal
+
+    kw = dict(radii_over_h=[2.5], mach=0.03, h_over_dx=3.0, relax_steps=200, equilibrate_steps=100,
+              window_steps=400, sample_every=20, block=5, device="cpu")
+    path = tmp_path / "thermal.h5"
+    (whole,) = measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **kw)
+    from warpsph.checkpoint import read_checkpoint
+
+    _, snap = read_checkpoint(path)
+    assert snap.step == 200 + 100 + 18 * 20 and len(snap.extra["metadata"]["laplace_thermal"]["taken"]) == 18
+    (resumed,) = measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **kw)
+    assert resumed == whole
+
+    # killed in the relaxation after two saves (6 x 20 steps a chunk)
+    from warpsph.simulation import Simulation
+
+    real_run, calls = Simulation.run, []
+
+    def run_then_die(self, *a, **k):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real_run(self, *a, **k)
+
+    early = tmp_path / "early.h5"
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(Simulation, "run", run_then_die)
+        with pytest.raises(KeyboardInterrupt):
+            measure_laplace_thermal(checkpoint=early, checkpoint_every=6, **kw)
+    assert read_checkpoint(early)[1].step == 240
+    (late,) = measure_laplace_thermal(checkpoint=early, checkpoint_every=6, **kw)
+    assert late == whole
+    with pytest.raises(ValueError, match="holds another run"):
+        measure_laplace_thermal(checkpoint=path, **{**kw, "sample_every": 10})
+
+
 def test_with_anneal_appends_the_anneal_and_its_quench():
     p = water_parameters(1e-4, h_over_dx=4.0, gravity=0.0)
     base = RelaxationSchedule(relax_steps=300)

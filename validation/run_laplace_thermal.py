@@ -14,10 +14,12 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import json
 import sys
 import time
 from pathlib import Path
 
+import h5py
 import warp as wp
 
 from warpsph.calibration import REFERENCE_DX, CalibrationTable, measure_laplace_thermal
@@ -40,6 +42,9 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     ap.add_argument("--merge", action="store_true",
                     help="add the points to the file of the same device, h/dx and speed if it is there (its settings must match)")
+    ap.add_argument("--checkpoint-dir", default=None,
+                    help="keep each run's state and samples here (every 20 samples); a run killed by a time limit "
+                         "continues from its file when called again with the same arguments")
     a = ap.parse_args(argv)
     a.mach = list(dict.fromkeys(a.mach))  # a speed given twice would merge into its own fresh file
     wp.config.quiet = True
@@ -69,7 +74,16 @@ def main(argv=None) -> int:
             raise SystemExit(f"{path} holds other settings ({old.meta.get('thermal')}, not {settings(m)}); nothing run")
     for m in a.mach:
         t0 = time.time()
-        pts = measure_laplace_thermal(radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx, s_ff_scale=a.s_ff_scale,
+        ckpt = None
+        if a.checkpoint_dir is not None:
+            Path(a.checkpoint_dir).mkdir(parents=True, exist_ok=True)
+            ckpt = Path(a.checkpoint_dir) / f"{paths[m].stem}_R{'_'.join(f'{r:g}' for r in a.radii)}.h5"
+            if ckpt.exists():
+                with h5py.File(ckpt, "r") as f:  # the run time up to its last save
+                    done = json.loads(f.attrs["metadata"])["laplace_thermal"]
+                t0 -= done["elapsed_s"]
+                print(f"continuing from {ckpt}: {len(done['taken'])} samples taken in {done['elapsed_s']:.0f} s", flush=True)
+        pts = measure_laplace_thermal(checkpoint=ckpt,radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx, s_ff_scale=a.s_ff_scale,
                                       relax_steps=a.relax_steps,
                                       equilibrate_steps=a.equilibrate_steps, window_steps=a.window_steps,
                                       sample_every=a.sample_every, block=a.block, device=dev)
@@ -97,6 +111,8 @@ def main(argv=None) -> int:
                                    table.meta["created"]]
             table = old
         table.save(path)
+        if ckpt is not None:
+            ckpt.unlink()  # its points are kept now
         for p in pts:
             print(f"u0 = {m:g} c, R = {p.radius_over_h:g} h: P = {p.pressure:.4g} +- {p.pressure_error:.2g} Pa, "
                   f"drift {p.pressure_drift:+.2g} Pa, sigma = {p.sigma:.4g} N/m, C = {p.coefficient:.4g}", flush=True)

@@ -27,6 +27,7 @@ import dataclasses
 import datetime
 import json
 import math
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -489,6 +490,8 @@ def measure_laplace_thermal(
     probe_radius_over_h: float | None = None,
     ramp_steps: int | None = None,
     relax_damping: float = 0.02,
+    checkpoint: str | Path | None = None,
+    checkpoint_every: int = 20,
     **overrides,
 ) -> list[LaplacePoint]:
     """Laplace test of a liquid at constant temperature: P_mech time-averaged under the anneal's noise.
@@ -504,11 +507,19 @@ def measure_laplace_thermal(
     (vacuum outside), sigma at that temperature. ``pressure_error`` is the standard error of the
     means of blocks of ``block`` samples (successive samples are correlated). The run never leaves
     the relaxation (t stays 0).
+
+    ``checkpoint``: an HDF5 file (:func:`warpsph.checkpoint.write_checkpoint`) that holds the state
+    and the samples taken so far, written every ``checkpoint_every`` samples (and every
+    ``checkpoint_every * sample_every`` steps before the window). If it exists when the call starts, the run continues from it (its parameters, radii and
+    sampling must be this call's, else ValueError) and returns the same points, bit for bit, as a run
+    that was never stopped: a run killed by a time limit loses at most ``checkpoint_every`` samples.
+    The file is left in place; the caller removes it once the points are kept.
     """
     if not (math.isfinite(mach) and mach > 0.0):
         raise ValueError(f"mach = {mach!r}; the noise speed / c must be a finite number > 0")
     for name, v, least in (("relax_steps", relax_steps, 0), ("equilibrate_steps", equilibrate_steps, 0),
-                           ("window_steps", window_steps, 1), ("sample_every", sample_every, 1), ("block", block, 1)):
+                           ("window_steps", window_steps, 1), ("sample_every", sample_every, 1), ("block", block, 1),
+                           ("checkpoint_every", checkpoint_every, 1)):
         if int(v) != v or v < least:
             raise ValueError(f"{name} = {v!r}; it must be a whole number >= {least}")
     n_samples = window_steps // sample_every
@@ -520,11 +531,26 @@ def measure_laplace_thermal(
         relax_steps=relax_steps + hot, ramp_steps=min(200, relax_steps) if ramp_steps is None else ramp_steps,
         relax_damping=relax_damping, anneal_steps=hot,
         anneal_cool_steps=1, anneal_speed=mach * c, **overrides))
-    run.sim.run(steps=relax_steps + equilibrate_steps)
+    first = relax_steps + equilibrate_steps
+    sampling = {"radii_over_h": [float(r) for r in radii_over_h], "first_sample_step": first + sample_every,
+                "sample_every": sample_every, "samples": n_samples}
+    t_call, before = time.perf_counter(), 0.0  # run time [s] up to the checkpoint's save, kept in it
     samples = []
-    for _ in range(n_samples):
+    if checkpoint is not None and Path(checkpoint).exists():
+        samples, before = _resume_thermal(run, checkpoint, sampling)
+
+    def save():
+        _save_thermal(run, checkpoint, {**sampling, "elapsed_s": before + time.perf_counter() - t_call}, samples)
+
+    chunk = checkpoint_every * sample_every  # steps between saves before the window, too
+    while run.sim.step_count < first:
+        run.sim.run(steps=min(chunk, first - run.sim.step_count))
+        save()
+    while len(samples) < n_samples:
         run.sim.run(steps=sample_every)
         samples.append(run.measure(run.sim.snapshot()))
+        if len(samples) % checkpoint_every == 0 and len(samples) < n_samples:
+            save()
 
     def block_error(P):
         nb = len(P) // block
@@ -532,6 +558,44 @@ def measure_laplace_thermal(
         return float(means.std(ddof=1) / math.sqrt(nb))
 
     return run.points(samples, block_error)
+
+
+def _save_thermal(run, path, sampling: dict, samples: list):
+    """Write the state of a thermal Laplace run and its samples to ``path`` (nothing if None)."""
+    if path is None:
+        return
+    from .checkpoint import write_checkpoint
+
+    def row(pr, pv, n):  # plain floats and ints: JSON gives them back exactly
+        d = {f.name: float(getattr(pr, f.name)) for f in dataclasses.fields(pr) if f.name not in ("centre", "count")}
+        return {**d, "centre": [float(v) for v in pr.centre], "count": int(pr.count),
+                "pressure_virial": float(pv), "fluid_count": int(n)}
+
+    rows = [[row(*d) for d in smp] for smp in samples]
+    write_checkpoint(path, run.sim, metadata={"laplace_thermal": {**sampling, "taken": rows}})
+
+
+def _resume_thermal(run, path, sampling: dict) -> list:
+    """Restore a thermal Laplace run from ``path``; returns the samples it had taken and the run
+    time [s] up to its save."""
+    from .checkpoint import read_checkpoint, restore
+
+    _, snap = read_checkpoint(path, params=run.sim.params)
+    saved = snap.extra["metadata"].get("laplace_thermal")
+    if saved is None:
+        raise ValueError(f"checkpoint {str(path)!r} is no thermal Laplace run (no laplace_thermal metadata)")
+    mine = {k: saved.get(k) for k in sampling}
+    if mine != sampling:
+        raise ValueError(f"checkpoint {str(path)!r} holds another run: {mine}, not {sampling}")
+    rows = saved["taken"]
+    first = sampling["first_sample_step"] - sampling["sample_every"]
+    want = first + len(rows) * sampling["sample_every"]
+    if snap.step != want and not (not rows and snap.step < first):
+        raise ValueError(f"checkpoint {str(path)!r} is at step {snap.step}; its {len(rows)} samples put it at {want}")
+    restore(run.sim, snap)
+    fields = [f.name for f in dataclasses.fields(analysis.ProbePressure)]
+    return [[(analysis.ProbePressure(**{k: (np.asarray(d[k]) if k == "centre" else d[k]) for k in fields}),
+              d["pressure_virial"], d["fluid_count"]) for d in smp] for smp in rows], float(saved.get("elapsed_s", 0.0))
 
 
 class _LaplaceRun:
