@@ -53,9 +53,12 @@ def film_speed(u_mean, u_nusselt: float) -> tuple[float, float]:
 
 
 def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_angle: float, viscosity: float,
-          gravity: float = G, pairwise: bool = True, wall_repulsion: float | None = None):
+          gravity: float = G, pairwise: bool = True, wall_repulsion: float | None = None,
+          anneal: tuple[float, int] | None = None):
     """A periodic 3 h x 3 h wall covered by a film of ``layers`` lattice layers (``pairwise=False``: s_ff = s_fs = 0,
-    a control); returns the scene."""
+    a control); returns the scene. ``anneal = (u0 / c, steps)``: the relaxation ends with that many steps of
+    Langevin noise cooling from u0 to 0 (:attr:`warpsph.Parameters.anneal_steps`) and 500 damped steps, so the film
+    starts from a disordered arrangement instead of the lattice."""
     h = h_over_dx * dx
     side = 3.0 * h
     dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (side, side, (layers + 1) * dx + 4.0 * h),
@@ -64,6 +67,10 @@ def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_
                               fluid=FluidType(viscosity=viscosity), gravity=gravity)
     if wall_repulsion is not None:
         params = params.replace(wall_repulsion=wall_repulsion)
+    if anneal is not None:
+        mach, steps = anneal
+        params = params.replace(relax_steps=params.relax_steps + steps + 500, anneal_steps=steps, quench_steps=500,
+                                anneal_speed=mach * params.sound_speed)
     if not pairwise:
         params = params.replace(interaction=tuple(tuple(0.0 for _ in row) for row in params.interaction))
     b = SceneBuilder(params)
@@ -76,7 +83,7 @@ def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_
 def run_one(layers: int, a, dev) -> dict:
     t0 = time.time()
     scene = build(layers, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise,
-                  a.wall_repulsion)
+                  a.wall_repulsion, a.anneal)
     params = scene.params
     sim = Simulation(params, scene.particles, device=dev)
     fluid = np.asarray(scene.particles.types) == 0
@@ -113,6 +120,18 @@ def run_one(layers: int, a, dev) -> dict:
             "wall_s": round(time.time() - t0, 1)}
 
 
+def anneal_option(text: str) -> tuple[float, int]:
+    """``MACH:STEPS`` of ``--anneal``."""
+    try:
+        mach, steps = text.split(":")
+        mach, steps = float(mach), int(steps)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: give MACH:STEPS, e.g. 0.05:4000") from None
+    if not (math.isfinite(mach) and mach > 0.0 and steps > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: MACH must be > 0 and STEPS a whole number > 0")
+    return mach, steps
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
                                  allow_abbrev=False)
@@ -128,6 +147,8 @@ def main(argv=None) -> int:
     ap.add_argument("--min-time", type=float, default=5.0e-3, help="shortest run [s] (thin films rearrange slowly)")
     ap.add_argument("--wall-repulsion", type=float, default=None,
                     help="Parameters.wall_repulsion k (default: the scene builders' 0.01; 0: off)")
+    ap.add_argument("--anneal", type=anneal_option, default=None, metavar="MACH:STEPS",
+                    help="end the relaxation with STEPS steps of noise cooling from MACH c, then 500 damped steps")
     ap.add_argument("--no-pairwise", action="store_true", help="control: s_ff = s_fs = 0 (no cohesion, no adhesion)")
     ap.add_argument("--tag", default="")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
@@ -141,11 +162,12 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"film_nusselt_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}{a.tag}.json"
     probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise,
-                  a.wall_repulsion).params
+                  a.wall_repulsion, a.anneal).params
     rec = {"device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
            "inclination_deg": a.inclination, "contact_angle_deg": a.contact_angle, "viscosity": a.viscosity, "gravity": a.gravity, "pairwise": not a.no_pairwise,
            "density": probe.types[0].density, "s_fs_over_s_ff": probe.interaction[0][1] / probe.interaction[0][0] if probe.interaction[0][0] else math.nan,
-           "options": probe.options(), "relax_steps": probe.relax_steps, "time_constants": a.time_constants, "min_time": a.min_time, "films": []}
+           "options": probe.options(), "relax_steps": probe.relax_steps,
+           "anneal": {"mach": a.anneal[0], "steps": a.anneal[1], "quench_steps": 500} if a.anneal else None, "time_constants": a.time_constants, "min_time": a.min_time, "films": []}
     for n in a.layers:
         r = run_one(n, a, dev)
         rec["films"].append(r)
