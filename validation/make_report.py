@@ -308,7 +308,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     if not lines:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | no h/dx = 4 and 5 sessile pair on the GPU |")
     for sli in slis:
-        if not sli.r2:  # prewetted pairs only
+        if not sli.r2:  # prewetted pairs, or a critical-droplet study where (almost) nothing slides
+            if sli.critical:
+                w(critical_row(sli))
             if sli.wet_dry:
                 w(wet_dry_row(sli))
             continue
@@ -331,8 +333,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w(f"| Podgorski ({sli.label}): R^2 >= 0.95 of Ca vs Bo sin(alpha) over >= 8 runs (>= 2 volumes, >= 4 angles), positive threshold | "
           f"{status} | {sli.runs} runs, {sli.volumes} volumes, {sli.angles} inclinations; {txt}; plateau reached in "
           f"{sli.reached} of {sli.runs} runs; Re up to {sli.re_max:.0f}{' (not small)' if sli.re_max > 10 else ''} |")
-        w(f"| Critical droplets ({sli.label}): retention factor k in 1.2-1.8 | {'met' if 1.2 <= sli.k <= 1.8 else 'not met'} | "
-          f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'} |")
+        w(critical_row(sli))
         if sli.wet_dry:
             w(wet_dry_row(sli))
     if not slis:
@@ -552,6 +553,15 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("traces come from an exploratory run (same code path, 4000 undamped steps), kept because they were measured.")
     w("")
     return "\n".join(L)
+
+
+def critical_row(sli) -> str:
+    """The bar row of one ensemble's critical droplets: k in 1.2-1.8 at the verge of sliding, so every volume needs a
+    pinned and a sliding lane."""
+    status = ("met" if sli.bracketed and 1.2 <= sli.k <= 1.8 else
+              "not met" + ("" if sli.bracketed else " (the verge of sliding is not bracketed for every volume)"))
+    return (f"| Critical droplets ({sli.label}): retention factor k in 1.2-1.8 | {status} | "
+            f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'} |")
 
 
 def wet_dry_row(sli) -> str:

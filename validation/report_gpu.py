@@ -299,6 +299,7 @@ class SlidingSummary:
     reached: int = 0
     label: str = ""
     k: float = math.nan
+    bracketed: bool = False  # every volume has a pinned and a sliding lane
 
 
 def sliding_runs() -> list[str]:
@@ -330,6 +331,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     s.re_max = max((r["re"] for r in moving if math.isfinite(r["re"])), default=math.nan)
     if not pairs_only and len(moving) >= 2:
         _podgorski_fit(w, s, moving, d["viscosity"], sigma, tag)
+    if not pairs_only:
         _critical_droplets(w, s, dry, d["density"], sigma)
     _wet_dry(w, s, rows, dry, t)
     if pairs_only:
@@ -440,26 +442,56 @@ def _podgorski_fit(w, s: SlidingSummary, moving: list[dict], mu: float, sigma: f
     save_figure(fig, f"podgorski_gpu{tag}.png")
 
 
+def _dcos(fa: dict) -> tuple[float, float]:
+    """cos(receding) - cos(advancing) of a lane's final angles and its error (from the angles' errors)."""
+    rec, adv = math.radians(fa["receding"]), math.radians(fa["advancing"])
+    err = math.hypot(math.sin(rec) * math.radians(fa["receding_error"]), math.sin(adv) * math.radians(fa["advancing_error"]))
+    return math.cos(rec) - math.cos(adv), err
+
+
+def pinned_force_balance(pinned: list[dict], rho: float, sigma: float) -> tuple[float, float, float, int] | None:
+    """Weighted fit through 0 of dcos = (1 / k) F / (sigma w) over pinned droplets (F = rho g V sin(alpha), w the contact
+    width): a pinned droplet's contact line holds its weight, F = k sigma w dcos. Returns (1 / k, its standard error,
+    chi^2, lanes), or None with fewer than two lanes."""
+    x, y, e = [], [], []
+    for r in pinned:
+        fa = r["fa"]
+        d, err = _dcos(fa)
+        x.append(rho * G_EARTH * r["lane"]["volume_ul"] * 1e-9 * math.sin(math.radians(r["lane"]["inclination_deg"]))
+                 / (sigma * fa["contact_width"]))
+        y.append(d)
+        e.append(max(err, 1e-12))
+    if len(x) < 2:
+        return None
+    x, y, wgt = np.array(x), np.array(y), 1.0 / np.array(e) ** 2
+    slope = float((wgt * x * y).sum() / (wgt * x * x).sum())
+    return slope, float(1.0 / math.sqrt((wgt * x * x).sum())), float((wgt * (y - slope * x) ** 2).sum()), len(x)
+
+
 def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma: float) -> None:
-    """Per volume, the steepest pinned and the gentlest sliding lane; k from the pinned droplet's angles."""
+    """Per volume, the steepest pinned and the gentlest sliding lane; k from the steepest pinned droplet's angles and
+    from the force balance of all pinned droplets."""
+    s.bracketed = True
     for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
         rv = sorted((r for r in dry if r["lane"]["volume_ul"] == vol), key=lambda r: r["lane"]["inclination_deg"])
         pinned = [r for r in rv if r["u_end"] <= 1e-3]
         sliding = [r for r in rv if r["u_end"] > 1e-3]
         lo = pinned[-1]["bo"] if pinned else 0.0
-        hi = sliding[0]["bo"] if sliding else math.inf
-        s.critical.append(f"{vol:g} uL: critical Bo sin(alpha) in ({lo:.3f}, {hi:.3f}]")
-        w(f"- Critical droplet, {vol:g} uL: pinned at " + (", ".join(f"{r['lane']['inclination_deg']:g}" for r in pinned) or "none")
-          + " deg, sliding from " + (f"{sliding[0]['lane']['inclination_deg']:g} deg" if sliding else "none") +
-          f": critical Bo sin(alpha) in ({lo:.3f}, {hi:.3f}].")
+        s.bracketed &= bool(pinned and sliding)
+        if sliding:
+            s.critical.append(f"{vol:g} uL: critical Bo sin(alpha) in ({lo:.3f}, {sliding[0]['bo']:.3f}]")
+        else:
+            s.critical.append(f"{vol:g} uL: pinned up to {rv[-1]['lane']['inclination_deg']:g} deg, critical Bo sin(alpha) > {lo:.3f}")
+        w(f"- Critical droplet, {vol:g} uL: pinned at " + (", ".join(f"{r['lane']['inclination_deg']:g}" for r in pinned) + " deg"
+                                                         if pinned else "no inclination")
+          + ", sliding from " + (f"{sliding[0]['lane']['inclination_deg']:g} deg" if sliding else "none") + ": "
+          + s.critical[-1].split(": ", 1)[1] + ".")
     pin = [r for r in dry if r["u_end"] <= 1e-3 and "advancing" in r["fa"]]
     if not pin:
         return
     r = pin[-1]
     fa = r["fa"]
-    dcos = math.cos(math.radians(fa["receding"])) - math.cos(math.radians(fa["advancing"]))
-    err = math.hypot(math.sin(math.radians(fa["receding"])) * math.radians(fa["receding_error"]),
-                     math.sin(math.radians(fa["advancing"])) * math.radians(fa["advancing_error"]))
+    dcos, err = _dcos(fa)
     force = rho * G_EARTH * r["lane"]["volume_ul"] * 1e-9 * math.sin(math.radians(r["lane"]["inclination_deg"]))
     if abs(dcos) > 2 * err:
         s.k = force / (sigma * fa["contact_width"] * dcos)
@@ -467,6 +499,14 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
                 f"{fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- {fa['receding_error']:.1f} deg, "
                 f"cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}; k = rho g V sin(alpha) / (sigma w dcos) = "
                 + (f"{s.k:.3g}" if math.isfinite(s.k) else "undetermined (dcos within 2 sigma of 0)"))
+    fit = pinned_force_balance(pin, rho, sigma)
+    if fit is not None:
+        slope, e, chi2, n = fit
+        k_txt = (f"k = {1.0 / slope:.2f} (1-sigma range {1.0 / (slope + e):.2f}-"
+                 + (f"{1.0 / (slope - e):.2f})" if slope > e else "inf)") if slope > 0 else "no k (slope <= 0)")
+        s.k_note += (f"; force balance of the {n} pinned droplets with angles (not at the verge of sliding), weighted fit "
+                     f"through 0 of dcos = (1/k) rho g V sin(alpha) / (sigma w): 1/k = {slope:.3f} +- {e:.3f}, {k_txt}, "
+                     f"chi^2 = {chi2:.1f} for {n - 1} degrees of freedom; k scales as 1 / sigma (sigma = {sigma:.4g} N/m here)")
     w(f"- Retention factor: {s.k_note}.")
 
 
@@ -804,7 +844,8 @@ def film_nusselt_section(w) -> str:
         g = d.get("gravity", G_EARTH)
         pair = d.get("pairwise", True)
         wr = d["options"].get("wall_repulsion", 0.0)
-        kind = ("yes" if pair else "no pair") + ("" if wr == 0.01 else f", wall k = {wr:g}")
+        an = _film_anneal(d)
+        kind = ("yes" if pair else "no pair") + ("" if wr == 0.01 else f", wall k = {wr:g}") + (f", {an}" if an else "")
         f = d["films"]
         tau = [d["density"] * g * math.sin(math.radians(d["inclination_deg"])) * r["delta"] for r in f]
         stats = [film_speed(r["u_mean"], r["u_nusselt"]) for r in f]  # old files hold other statistics
@@ -822,7 +863,8 @@ def film_nusselt_section(w) -> str:
         if math.isclose(g, G_EARTH) and len(f) > 1:
             ax.plot(n, [u / r["u_nusselt"] for r, (u, _) in zip(f, stats)], "o-", color=colour, label=f"h = {d['h_over_dx']:g} dx")
         within = [r["layers"] for r, (u, dr) in zip(f, stats) if abs(u / r["u_nusselt"] - 1.0) <= 0.05 and abs(dr) <= 0.02]
-        status.append(f"h/dx {d['h_over_dx']:g}{'' if pair else ' (no pairwise forces)'}{'' if wr == 0.01 else f' (wall repulsion k = {wr:g})'}, g = {g:.4g} m/s^2: U / U_Nusselt = "
+        status.append(f"h/dx {d['h_over_dx']:g}{'' if pair else ' (no pairwise forces)'}{'' if wr == 0.01 else f' (wall repulsion k = {wr:g})'}"
+                      f"{f' ({an})' if an else ''}, g = {g:.4g} m/s^2: U / U_Nusselt = "
                       + ", ".join(f"{u / r['u_nusselt']:.2f}" for r, (u, _) in zip(f, stats))
                       + f" at N = {', '.join(map(str, n))} (tau_w = {min(tau):.3g}" + (f"-{max(tau):.3g}" if len(tau) > 1 else "")
                       + " Pa); within 5 % and drift within 2 % at N = " + (", ".join(map(str, within)) or "none"))
@@ -850,7 +892,7 @@ def film_nusselt_section(w) -> str:
             un = g * math.sin(math.radians(d["inclination_deg"])) * (2.0 * r["delta"] * zk - zk * zk) / (2.0 * nu)
             wr = d["options"].get("wall_repulsion", 0.0)
             w(f"- h/dx {d['h_over_dx']:g}, N = {r['layers']}, g = {g:.4g} m/s^2{'' if d.get('pairwise', True) else ', no pairwise forces'}"
-              f"{'' if wr == 0.01 else f', wall repulsion k = {wr:g}'}: "
+              f"{'' if wr == 0.01 else f', wall repulsion k = {wr:g}'}{f', {_film_anneal(d)}' if _film_anneal(d) else ''}: "
               "u_k [mm/s] = " + ", ".join(f"{u * 1e3:.2f}" for u in r["layer_profile"]) + "; Nusselt "
               + ", ".join(f"{u * 1e3:.2f}" for u in un) + " (k = 1 at the wall).")
         w("")
@@ -859,6 +901,12 @@ def film_nusselt_section(w) -> str:
     w(FILM_FINDINGS)
     w("")
     return "; ".join(status)
+
+
+def _film_anneal(d: dict) -> str:
+    """The anneal a film run started from ("" for the lattice start)."""
+    an = d.get("anneal")
+    return f"annealed {an['steps']} steps from {an['mach']:g} c" if an else ""
 
 
 # written from the table above when it was measured (the table itself regenerates from the data)
@@ -1169,26 +1217,27 @@ def thermal_laplace_section(w) -> ThermalSummary:
 # written from the tables above when they were measured (the tables and fits themselves regenerate from the data)
 THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 
-- At u0 = 0.02 c the probe pressure falls as 1 / R at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3), 6-16 h (4)
-  and 4-10 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-16 h (1.10 M particles at 16 h), fit P = P0 + 2
-  sigma / R: sigma = 0.213 +- 0.010 N/m, P0 = 5 +- 5 Pa (C = 0.0414), the radii agree. h/dx = 5: 0.214-0.237
-  N/m at R = 4-10 h, sigma = 0.237 +- 0.013 N/m, P0 = -4 +- 6 Pa (C = 0.0461). h/dx = 3 is less clean: P R / 2
+- At u0 = 0.02 c the probe pressure falls as 1 / R at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3), 6-18 h (4)
+  and 4-12 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-18 h (1.56 M particles at 18 h), fit P = P0 + 2
+  sigma / R: sigma = 0.212 +- 0.009 N/m, P0 = 5 +- 4 Pa (C = 0.0412); the radii agree within two errors, though
+  P R / 2 is 0.220-0.226 at 8-14 h and 0.232-0.234 at 16-18 h. h/dx = 5: 0.214-0.237 N/m at R = 4-12 h
+  (905,000 particles at 12 h), sigma = 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa (C = 0.0442). h/dx = 3 is less clean: P R / 2
   is 0.183-0.221 N/m at R = 6-10 h and 0.203-0.217 at 12-20 h (GPU, 905,000 particles at 20 h; CPU 0.185-0.195
   at 3-5 h), so it rises a little with R; the fit through the eight GPU radii leaves sigma = 0.180 +- 0.015 N/m
   with P0 = 12 +- 6 Pa (1.8 errors from 0; C = 0.0349, below all radii's P R / 2 but one), and 10 h and 20 h
   differ by 2.2 combined errors. The drifts (second half of the window minus the first) at 0.02 c are within 1.4
   errors of the difference (about twice the error of the window mean), those of R >= 12 h within 0.8; the
   first CPU tables at s_ff x 1 were written before the drift was recorded.
-- Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h) and
-  0.220 / 0.227 N/m (10 h): 15 % apart at 6 h, within 3.5 % at 8 and 10 h. The fits differ by 11 % (1.5
-  combined errors), carried by the small radii of h/dx = 5. h/dx = 3 is 2-17 % (on average 10 %) lower than 4
-  at the same R.
+- Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h),
+  0.220 / 0.227 (10 h) and 0.222 / 0.234 N/m (12 h): 15 % apart at 6 h, within 3.5 % at 8 and 10 h, 5.5 % (1.5
+  combined errors) at 12 h. The fits differ by 7.5 % (1.3 combined errors). h/dx = 3 is 2-17 % (on average 10 %)
+  lower than 4 at the same R.
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
   m u0^2 / (s_ff h) (c^2 scales with s_ff: u0 = 0.321, 0.454, 0.642 m/s), so the three are one state.
-- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.041 (4), 0.046 (5), against 0.0424 for
-  Kirkwood-Buff and 0.01413 for the first guess (2.5-3.3 times it): with the first-guess s_ff the model's water
-  has sigma = 0.18-0.24 N/m at this temperature, not 0.0728.
+- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.041 (4), 0.044 (5), against 0.0424 for
+  Kirkwood-Buff and 0.01413 for the first guess (2.5-3.1 times it): with the first-guess s_ff the model's water
+  has sigma = 0.18-0.23 N/m at this temperature, not 0.0728.
 - The temperature matters. h/dx = 4 (GPU, R = 6-10 h): at u0 = 0.015 c P R / 2 = 0.192-0.196 N/m (fit sigma =
   0.199 +- 0.015 N/m, P0 = -3 +- 9 Pa), at 0.02 c 0.206-0.226, at 0.03 c 0.261-0.276 (fit 0.288 +- 0.023 N/m,
   above all three radii, with P0 = -12 +- 13 Pa): at each speed the radii agree and P0 is within one error of
@@ -1209,7 +1258,11 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 - Cost (14,500 steps per run): on the H100, alone, R = 14 and 16 h at h/dx = 3 (774,000 particles) took 86 s,
   R = 10 h at h/dx = 4 (268,000) 50 s, R = 4 and 6 h at h/dx = 5 (147,000) 44 s. On the H200, three or four
   runs sharing the card: R = 20 h at h/dx = 3 (905,000) 277 s, R = 16 h at h/dx = 4 (1.10 M) 429 s, R = 10 h
-  at h/dx = 5 (524,000) 370 s; R = 12 h at h/dx = 5 (905,000) did not finish in 520 s beside two others. A CPU
+  at h/dx = 5 (524,000) 370 s; R = 12 h at h/dx = 5 (905,000) did not finish in 520 s beside two others. On the
+  H200 (session 8), two runs sharing the card: R = 18 h at h/dx = 4 (1.56 M) 413 s; R = 12 h at h/dx = 5 357 s
+  in two calls, the second continuing from the checkpoint of the first (`--checkpoint-dir`; the 31 s after
+  its last save were run again). R = 20 h at h/dx = 4 (2.15 M) and 14 h at h/dx = 5 (1.44 M) did not finish in
+  the 455 s of the last call, and their checkpoints went with the machine. A CPU
   table of three radii (24,000 particles) took 2650-3180 s on this project's 2-core CPU box, two runs at a
   time."""
 

@@ -113,7 +113,8 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), visc
 
 def lane_record(snap, params, k, dx, wall_z, layers=0):
     """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane. On a prewetted lane
-    also the film far from the droplet (``film_count``, its mean x velocity ``u_film``)."""
+    also the film far from the droplet (``film_count``, its mean x velocity ``u_film``; ``footprint_half_length``: the
+    bulk's extent along x in the band that selects it)."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - wall_z
@@ -131,12 +132,17 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         "layer_count": int((~bulk).sum()),
     }
     if layers and bulk.any():
-        # the film away from the droplet: lane particles below the bulk cut more than 2 h outside the bulk's footprint
-        length = params.domain.size[0]
+        # the film away from the droplet: lane particles below the bulk cut, inside a band along the lane's middle
+        # that keeps 4 h from the lane's sides (the film ends 2 h from them, and its edges may bead up into rims that
+        # reach above the cut all along the lane), and more than 2 h ahead of or behind the bulk in that band
+        length, lane_w = params.domain.size[0], params.domain.size[1] / len(params.fluid_type_ids)
         dxp = (x[sel, 0] - com[0] + 0.5 * length) % length - 0.5 * length
-        r = np.hypot(dxp, x[sel, 1] - com[1])
-        far = ~bulk & (r > r[bulk].max() + 2.0 * params.h)
-        out.update(film_count=int(far.sum()), u_film=float(v[far, 0].mean()) if far.any() else math.nan)
+        band = np.abs(x[sel, 1] - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
+        if (bulk & band).any():
+            foot = float(np.abs(dxp[bulk & band]).max())
+            far = ~bulk & band & (np.abs(dxp) > foot + 2.0 * params.h)
+            out.update(film_count=int(far.sum()), u_film=float(v[far, 0].mean()) if far.any() else math.nan,
+                       footprint_half_length=foot)
     return out
 
 
