@@ -351,7 +351,10 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                 f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q in conv_numbers
                 if "anneal" in lab)
       + "; see below |")
-    w("| 2. critical droplets on inclines (k) | GPU ensemble: critical inclination bracketed per volume; k not determined |")
+    crit = [x for x in slis if x.critical]
+    w("| 2. critical droplets on inclines (k) | " + ("; ".join(
+        f"{x.label}: {', '.join(x.critical)}, k at the verge " + (f"{x.k:.2f}" if x.bracketed and math.isfinite(x.k) else "not determined")
+        for x in crit) or "not run") + " |")
     ens = [x for x in slis if x.r2]
     w("| 3. sliding droplets, Podgorski collapse | " + (f"GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "
       "30 ms each |" if ens else "not run |"))

@@ -336,6 +336,9 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     _wet_dry(w, s, rows, dry, t)
     if pairs_only:
         _pairs_summary(w, s.wet_dry)
+    if tag in SLIDING_FINDINGS:
+        w("")
+        w(SLIDING_FINDINGS[tag])
     w("")
     if s.r2:
         w(f"![Podgorski](podgorski_gpu{tag}.png)")
@@ -396,8 +399,9 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         width = fa.get("contact_width", math.nan)
         re = rho * max(pl.asymptote, pl.value) * width / mu if math.isfinite(width) else math.nan
         u_film = np.array([e.get("u_film", math.nan) for e in rec])  # recorded on prewetted lanes since session 7
+        film_seen = max((e.get("film_count", 0) for e in rec), default=0) if "film_count" in rec[0] else None
         rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
-                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film))
+                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
           f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
@@ -442,6 +446,23 @@ def _podgorski_fit(w, s: SlidingSummary, moving: list[dict], mu: float, sigma: f
     save_figure(fig, f"podgorski_gpu{tag}.png")
 
 
+# written from an ensemble's table when it was measured (the table itself regenerates from the data)
+SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, as measured; H200, session 8).
+
+- On the 60-degree wall (s_fs/s_ff = 0.75) at 20 mPa s no droplet of 5 or 10 uL slid at 4-14 degrees within
+  30 ms: every lane's bulk speed at the end is below 0.4 mm/s. The critical inclination is above 14 degrees
+  (Bo sin(alpha) > 0.063 at 5 uL, > 0.099 at 10 uL), so the verge of sliding, where the bar's k is defined,
+  was not reached. On the 90-degree wall (the ensembles above) 5 uL slid from 20 and 10 uL from 10 degrees.
+- The advancing and receding angles of all twelve lie at 57.5-63.8 degrees; dcos = cos(rec) - cos(adv) is
+  -0.07 to +0.07 with errors of 0.014-0.037 per lane, as large as the 0.01-0.05 that the force balance asks at
+  k = 1. A pinned droplet's contact line carries its weight, F = k sigma w dcos: the weighted fit over the
+  twelve gives 1/k = 0.70 +- 0.20 (k = 1.42, one-sigma range 1.10-1.99; chi^2 = 15 for 11 degrees of
+  freedom) with the sigma = 0.111 N/m of these sections, and k = 0.74 with the constant-temperature sigma of
+  h/dx = 4 (0.212 N/m). This is a check of the force balance below the verge, not the bar's retention factor.
+- What holds the droplets is not resolved: the angles show no hysteresis beyond their errors, and the
+  noise-free liquid also resists slow shear (film flow section). Next: the same lanes at 16-30 degrees."""}
+
+
 def _dcos(fa: dict) -> tuple[float, float]:
     """cos(receding) - cos(advancing) of a lane's final angles and its error (from the angles' errors)."""
     rec, adv = math.radians(fa["receding"]), math.radians(fa["advancing"])
@@ -481,7 +502,7 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
         if sliding:
             s.critical.append(f"{vol:g} uL: critical Bo sin(alpha) in ({lo:.3f}, {sliding[0]['bo']:.3f}]")
         else:
-            s.critical.append(f"{vol:g} uL: pinned up to {rv[-1]['lane']['inclination_deg']:g} deg, critical Bo sin(alpha) > {lo:.3f}")
+            s.critical.append(f"{vol:g} uL: critical Bo sin(alpha) > {lo:.3f} (no lane slid)")
         w(f"- Critical droplet, {vol:g} uL: pinned at " + (", ".join(f"{r['lane']['inclination_deg']:g}" for r in pinned) + " deg"
                                                          if pinned else "no inclination")
           + ", sliding from " + (f"{sliding[0]['lane']['inclination_deg']:g} deg" if sliding else "none") + ": "
@@ -529,7 +550,7 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
                 "layers": film_layers(r["lane"]), "end": r["u_end"] / q["u_end"], "asymptote": asym,
                 "peak_ratio": math.nan, "peak_ms": math.nan, "faster_until_ms": math.nan,
                 "rest_end": r["u_rest"][-1] / r["u"][-1], "rest_end_dry": q["u_rest"][-1] / q["u"][-1],
-                "film_end": r["u_film"][-1] / r["u"][-1],
+                "film_end": r["u_film"][-1] / r["u"][-1], "film_seen": r["film_seen"],
                 "bulk_start": int(r["bulk"][0]), "bulk_end": int(r["bulk"][-1]),
                 "gain": (r["bulk"][-1] - r["bulk"][0]) / r["bulk"][0] if r["bulk"][0] else math.nan,
                 "gain_dry": (q["bulk"][-1] - q["bulk"][0]) / q["bulk"][0] if q["bulk"][0] else math.nan}
@@ -574,7 +595,11 @@ def _pairs_summary(w, pairs: list[dict]) -> None:
       f"film starts it smaller); the lane's particles outside the bulk move at {span('rest_end', '{:.2f}')} U at the end, "
       f"the dry twins' feet at {span('rest_end_dry', '{:.2f}')} U: most of the film moves with the droplet rather than "
       f"lying at rest" + (f" (the film away from the droplet: {span('film_end', '{:.2f}')} U)" if any(
-          math.isfinite(x["film_end"]) for x in pairs) else " (these samples hold lane means only, not the film apart)") + ".")
+          math.isfinite(x["film_end"]) for x in pairs) else
+          " (the far film was looked for in these samples, but the test of that run, outside the largest distance of any"
+          " bulk particle from the droplet's centre, found none in any sample; the test now looks in a band clear of the"
+          " film's side edges)" if any(x["film_seen"] == 0 for x in pairs) else
+          " (these samples hold lane means only, not the film apart)") + ".")
 
 
 def oscillation_section(w, laplace_c4: float) -> str:
