@@ -958,6 +958,12 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
   mm/s against Nusselt's 408-565): a plug, as in a Bingham liquid, where the local shear stress rho g sin(alpha)
   (delta - z) is below about 30 Pa. At 64 g for twenty time constants it reached 0.99 (1.07 on its own
   heights), steady, every layer within 5 % of u(z_k).
+- An annealed start does not change this (8 layers, 1 g, session 8): relaxations that ended with Langevin noise
+  cooling from 0.05 c or 0.13 c over 4000 steps (4.4 ms) at h/dx = 3, from 0.13 c over 50,000 steps (55 ms, as
+  long as the sessile calibrations' anneal) at h/dx = 3, and from 0.05 c over 4000 steps (6.8 ms) at h/dx = 4,
+  each followed by 500 damped steps. The four films moved at 0.15-0.33 of Nusselt at their fastest in the first
+  quarter (3.8-8.2 mm/s) and then stopped: U = -0.01 to +0.02 of Nusselt over the last quarter, every layer
+  within 1.6 mm/s of zero. The rigid film is not an artefact of the lattice it starts from.
 - So the noise-free model liquid with the first-guess s_ff and s_fs behaves like a liquid with a yield
   stress: at h/dx = 3 a film ends at rest at wall shear stresses up to at least 17 Pa, and at 67 Pa it flows
   with a plug where the stress is below about 30 Pa. These runs do not give one yield stress (the flowing
