@@ -329,7 +329,7 @@ def test_thermal_laplace_resumes_from_its_checkpoint_bit_for_bit(tmp_path):
     """A thermal Laplace run keeps its state and samples in a checkpoint; a second call with the
     file continues from the last save (sample 18 of 20, or step 240 of the relaxation when it was
     killed there) and returns exactly the points of the uninterrupted run. A call with other
-    sampling refuses the file."""
+    sampling, saves or probe refuses the file."""
     from warpsph.calibration import measure_laplace_thermal
 
     kw = dict(radii_over_h=[2.5], mach=0.03, h_over_dx=3.0, relax_steps=200, equilibrate_steps=100,
@@ -362,8 +362,9 @@ def test_thermal_laplace_resumes_from_its_checkpoint_bit_for_bit(tmp_path):
     assert read_checkpoint(early)[1].step == 240
     (late,) = measure_laplace_thermal(checkpoint=early, checkpoint_every=6, **kw)
     assert late == whole
-    with pytest.raises(ValueError, match="holds another run"):
-        measure_laplace_thermal(checkpoint=path, **{**kw, "sample_every": 10})
+    for other in ({"sample_every": 10}, {"checkpoint_every": 7}, {"probe_radius_over_h": 0.7}):
+        with pytest.raises(ValueError, match="holds another run"):
+            measure_laplace_thermal(checkpoint=path, **{"checkpoint_every": 6, **kw, **other})
 
 
 def test_with_anneal_appends_the_anneal_and_its_quench():

@@ -309,8 +309,8 @@ def sliding_runs() -> list[str]:
 
 
 def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
-    """One sliding ensemble (sliding_gpu{tag}.json): lane table and traces, then the Podgorski fit and the critical
-    droplets where the dry lanes have two or more volumes, and every prewetted pair."""
+    """One sliding ensemble (sliding_gpu{tag}.json): lane table and traces, then the Podgorski fit where two or more
+    dry lanes slide, the critical droplets unless the run is a study of prewetted pairs, and every prewetted pair."""
     p = DATA / f"sliding_gpu{tag}.json"
     if not p.exists():
         return None
@@ -399,9 +399,11 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         width = fa.get("contact_width", math.nan)
         re = rho * max(pl.asymptote, pl.value) * width / mu if math.isfinite(width) else math.nan
         u_film = np.array([e.get("u_film", math.nan) for e in rec])  # recorded on prewetted lanes since session 7
-        film_seen = max((e.get("film_count", 0) for e in rec), default=0) if "film_count" in rec[0] else None
+        # the far-film test ran (film_count recorded) and which one: since session 8 a band clear of the lane's sides
+        film_seen = max((e["film_count"] for e in rec if "film_count" in e), default=None)
+        film_band = any("footprint_half_length" in e for e in rec)
         rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
-                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen))
+                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
           f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
@@ -452,14 +454,16 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - On the 60-degree wall (s_fs/s_ff = 0.75) at 20 mPa s no droplet of 5 or 10 uL slid at 4-14 degrees within
   30 ms: every lane's bulk speed at the end is below 0.4 mm/s. The critical inclination is above 14 degrees
   (Bo sin(alpha) > 0.063 at 5 uL, > 0.099 at 10 uL), so the verge of sliding, where the bar's k is defined,
-  was not reached. On the 90-degree wall (the ensembles above) 5 uL slid from 20 and 10 uL from 10 degrees.
+  was not reached. On the 90-degree wall at 20 mPa s (the ensemble above) 5 uL slid from 20 and 10 uL from 10
+  degrees.
 - The advancing and receding angles of all twelve lie at 57.5-63.8 degrees; dcos = cos(rec) - cos(adv) is
   -0.07 to +0.07 with errors of 0.014-0.037 per lane, as large as the 0.01-0.05 that the force balance asks at
   k = 1. A pinned droplet's contact line carries its weight, F = k sigma w dcos: the weighted fit over the
   twelve gives 1/k = 0.70 +- 0.20 (k = 1.42, one-sigma range 1.10-1.99; chi^2 = 15 for 11 degrees of
   freedom) with the sigma = 0.111 N/m of these sections, and k = 0.74 with the constant-temperature sigma of
   h/dx = 4 (0.212 N/m). This is a check of the force balance below the verge, not the bar's retention factor.
-- What holds the droplets is not resolved: the angles show no hysteresis beyond their errors, and the
+- What holds the droplets is not resolved. Per lane, dcos exceeds two errors only at 10 uL and 14 degrees
+  (0.074 +- 0.024); the twelve together resolve it (1/k 3.5 errors from 0), small as it is, and the
   noise-free liquid also resists slow shear (film flow section). Next: the same lanes at 16-30 degrees."""}
 
 
@@ -550,7 +554,7 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
                 "layers": film_layers(r["lane"]), "end": r["u_end"] / q["u_end"], "asymptote": asym,
                 "peak_ratio": math.nan, "peak_ms": math.nan, "faster_until_ms": math.nan,
                 "rest_end": r["u_rest"][-1] / r["u"][-1], "rest_end_dry": q["u_rest"][-1] / q["u"][-1],
-                "film_end": r["u_film"][-1] / r["u"][-1], "film_seen": r["film_seen"],
+                "film_end": r["u_film"][-1] / r["u"][-1], "film_seen": r["film_seen"], "film_band": r["film_band"],
                 "bulk_start": int(r["bulk"][0]), "bulk_end": int(r["bulk"][-1]),
                 "gain": (r["bulk"][-1] - r["bulk"][0]) / r["bulk"][0] if r["bulk"][0] else math.nan,
                 "gain_dry": (q["bulk"][-1] - q["bulk"][0]) / q["bulk"][0] if q["bulk"][0] else math.nan}
@@ -596,9 +600,11 @@ def _pairs_summary(w, pairs: list[dict]) -> None:
       f"the dry twins' feet at {span('rest_end_dry', '{:.2f}')} U: most of the film moves with the droplet rather than "
       f"lying at rest" + (f" (the film away from the droplet: {span('film_end', '{:.2f}')} U)" if any(
           math.isfinite(x["film_end"]) for x in pairs) else
-          " (the far film was looked for in these samples, but the test of that run, outside the largest distance of any"
+          " (the far film was looked for in these samples, but that run's test, outside the largest distance of any"
           " bulk particle from the droplet's centre, found none in any sample; the test now looks in a band clear of the"
-          " film's side edges)" if any(x["film_seen"] == 0 for x in pairs) else
+          " film's side edges)" if any(x["film_seen"] == 0 and not x["film_band"] for x in pairs) else
+          " (no film particle was found ahead of or behind the droplet in the band clear of the lane's sides)"
+          if any(x["film_seen"] == 0 for x in pairs) else
           " (these samples hold lane means only, not the film apart)") + ".")
 
 
@@ -963,7 +969,8 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
   long as the sessile calibrations' anneal) at h/dx = 3, and from 0.05 c over 4000 steps (6.8 ms) at h/dx = 4,
   each followed by 500 damped steps. The four films moved at 0.15-0.33 of Nusselt at their fastest in the first
   quarter (3.8-8.2 mm/s) and then stopped: U = -0.01 to +0.02 of Nusselt over the last quarter, every layer
-  within 1.6 mm/s of zero. The rigid film is not an artefact of the lattice it starts from.
+  within 1.6 mm/s of zero (layers binned at the lattice heights; the annealed film at h/dx = 4 settled below
+  the eighth, whose bin is empty). The rigid film is not an artefact of the lattice it starts from.
 - So the noise-free model liquid with the first-guess s_ff and s_fs behaves like a liquid with a yield
   stress: at h/dx = 3 a film ends at rest at wall shear stresses up to at least 17 Pa, and at 67 Pa it flows
   with a plug where the stress is below about 30 Pa. These runs do not give one yield stress (the flowing
@@ -1290,10 +1297,11 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   R = 10 h at h/dx = 4 (268,000) 50 s, R = 4 and 6 h at h/dx = 5 (147,000) 44 s. On the H200, three or four
   runs sharing the card: R = 20 h at h/dx = 3 (905,000) 277 s, R = 16 h at h/dx = 4 (1.10 M) 429 s, R = 10 h
   at h/dx = 5 (524,000) 370 s; R = 12 h at h/dx = 5 (905,000) did not finish in 520 s beside two others. On the
-  H200 (session 8), two runs sharing the card: R = 18 h at h/dx = 4 (1.56 M) 413 s; R = 12 h at h/dx = 5 357 s
-  in two calls, the second continuing from the checkpoint of the first (`--checkpoint-dir`; the 31 s after
-  its last save were run again). R = 20 h at h/dx = 4 (2.15 M) and 14 h at h/dx = 5 (1.44 M) did not finish in
-  the 455 s of the last call, and their checkpoints went with the machine. A CPU
+  H200 (session 8), each beside one or two other runs: R = 18 h at h/dx = 4 (1.56 M) 413 s; R = 12 h at h/dx
+  = 5 356 s in two calls, the second continuing from the checkpoint of the first (`--checkpoint-dir`; the 31 s
+  after its last save were run again). R = 20 h at h/dx = 4 (2.15 M) did not finish in the 455 s of the last
+  call nor R = 14 h at h/dx = 5 (1.44 M) in the 195 s it had left, and their checkpoints went with the
+  machine. A CPU
   table of three radii (24,000 particles) took 2650-3180 s on this project's 2-core CPU box, two runs at a
   time."""
 

@@ -44,7 +44,8 @@ def main(argv=None) -> int:
                     help="add the points to the file of the same device, h/dx and speed if it is there (its settings must match)")
     ap.add_argument("--checkpoint-dir", default=None,
                     help="keep each run's state and samples here (every 20 samples); a run killed by a time limit "
-                         "continues from its file when called again with the same arguments")
+                         "continues from its file when called again with the same arguments (its wall_s is then the "
+                         "run time up to the last save plus the last call's)")
     a = ap.parse_args(argv)
     a.mach = list(dict.fromkeys(a.mach))  # a speed given twice would merge into its own fresh file
     wp.config.quiet = True
@@ -79,14 +80,22 @@ def main(argv=None) -> int:
             Path(a.checkpoint_dir).mkdir(parents=True, exist_ok=True)
             ckpt = Path(a.checkpoint_dir) / f"{paths[m].stem}_R{'_'.join(f'{r:g}' for r in a.radii)}.h5"
             if ckpt.exists():
-                with h5py.File(ckpt, "r") as f:  # the run time up to its last save
-                    done = json.loads(f.attrs["metadata"])["laplace_thermal"]
-                t0 -= done["elapsed_s"]
+                try:
+                    with h5py.File(ckpt, "r") as f:  # the run time up to its last save
+                        done = json.loads(f.attrs["metadata"])["laplace_thermal"]
+                    t0 -= done["elapsed_s"]  # wall_s: the run time up to the last save plus this call's
+                except (OSError, KeyError, TypeError, ValueError) as e:
+                    raise SystemExit(f"{ckpt} is no thermal Laplace checkpoint ({e!r}); move it away to start afresh") from None
                 print(f"continuing from {ckpt}: {len(done['taken'])} samples taken in {done['elapsed_s']:.0f} s", flush=True)
-        pts = measure_laplace_thermal(checkpoint=ckpt,radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx, s_ff_scale=a.s_ff_scale,
-                                      relax_steps=a.relax_steps,
-                                      equilibrate_steps=a.equilibrate_steps, window_steps=a.window_steps,
-                                      sample_every=a.sample_every, block=a.block, device=dev)
+        try:
+            pts = measure_laplace_thermal(checkpoint=ckpt, radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx,
+                                          s_ff_scale=a.s_ff_scale, relax_steps=a.relax_steps,
+                                          equilibrate_steps=a.equilibrate_steps, window_steps=a.window_steps,
+                                          sample_every=a.sample_every, block=a.block, device=dev)
+        except ValueError as e:
+            if ckpt is None or "checkpoint" not in str(e):
+                raise
+            raise SystemExit(f"{e}\nmove {ckpt} away to start this run afresh (nothing else was run)") from None
         table = CalibrationTable(h_over_dx=a.h_over_dx, options=probe.options(), laplace=pts, meta={
             "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
             "thermal": settings(m),

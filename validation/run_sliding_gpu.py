@@ -135,14 +135,16 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         # the film away from the droplet: lane particles below the bulk cut, inside a band along the lane's middle
         # that keeps 4 h from the lane's sides (the film ends 2 h from them, and its edges may bead up into rims that
         # reach above the cut all along the lane), and more than 2 h ahead of or behind the bulk in that band
+        # (the footprint's half length: the 99.5th percentile of the bulk's |x - x_c| there, so that a few
+        # particles splashed above the cut do not stretch it over the lane)
         length, lane_w = params.domain.size[0], params.domain.size[1] / len(params.fluid_type_ids)
         dxp = (x[sel, 0] - com[0] + 0.5 * length) % length - 0.5 * length
-        band = np.abs(x[sel, 1] - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
-        if (bulk & band).any():
-            foot = float(np.abs(dxp[bulk & band]).max())
-            far = ~bulk & band & (np.abs(dxp) > foot + 2.0 * params.h)
-            out.update(film_count=int(far.sum()), u_film=float(v[far, 0].mean()) if far.any() else math.nan,
-                       footprint_half_length=foot)
+        y = x[sel, 1] - params.domain.lower[1]
+        band = np.abs(y - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
+        foot = float(np.quantile(np.abs(dxp[bulk & band]), 0.995)) if (bulk & band).any() else math.nan
+        far = ~bulk & band & (np.abs(dxp) > foot + 2.0 * params.h) if math.isfinite(foot) else np.zeros_like(bulk)
+        out.update(film_count=int(far.sum()), u_film=float(v[far, 0].mean()) if far.any() else math.nan,
+                   footprint_half_length=foot)
     return out
 
 

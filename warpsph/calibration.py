@@ -510,9 +510,13 @@ def measure_laplace_thermal(
 
     ``checkpoint``: an HDF5 file (:func:`warpsph.checkpoint.write_checkpoint`) that holds the state
     and the samples taken so far, written every ``checkpoint_every`` samples (and every
-    ``checkpoint_every * sample_every`` steps before the window). If it exists when the call starts, the run continues from it (its parameters, radii and
-    sampling must be this call's, else ValueError) and returns the same points, bit for bit, as a run
-    that was never stopped: a run killed by a time limit loses at most ``checkpoint_every`` samples.
+    ``checkpoint_every * sample_every`` steps before the window). If it exists when the call starts,
+    the run continues from it (its parameters, radii, probe radii, sampling and ``checkpoint_every``
+    must be this call's, else ValueError) and returns the same points, bit for bit, as a run with the
+    same checkpoint settings that was never stopped: a run killed by a time limit loses at most
+    ``checkpoint_every`` samples. (Each save before the window starts another ``Simulation.run`` call,
+    whose neighbour-list rebuild changes the sums at round-off level, so a run with a checkpoint and one
+    without agree to that level, not bitwise.)
     The file is left in place; the caller removes it once the points are kept.
     """
     if not (math.isfinite(mach) and mach > 0.0):
@@ -532,8 +536,11 @@ def measure_laplace_thermal(
         relax_damping=relax_damping, anneal_steps=hot,
         anneal_cool_steps=1, anneal_speed=mach * c, **overrides))
     first = relax_steps + equilibrate_steps
-    sampling = {"radii_over_h": [float(r) for r in radii_over_h], "first_sample_step": first + sample_every,
-                "sample_every": sample_every, "samples": n_samples}
+    # what a checkpoint must share with this call (plain ints and floats: they go through JSON); the steps between
+    # saves before the window are among them, as each Simulation.run call rebuilds the neighbour list
+    sampling = {"radii_over_h": [float(r) for r in radii_over_h], "probe_radii": [float(r) for r in run.probe_radii],
+                "first_sample_step": int(first + sample_every), "sample_every": int(sample_every),
+                "samples": int(n_samples), "checkpoint_every": int(checkpoint_every)}
     t_call, before = time.perf_counter(), 0.0  # run time [s] up to the checkpoint's save, kept in it
     samples = []
     if checkpoint is not None and Path(checkpoint).exists():
@@ -542,7 +549,8 @@ def measure_laplace_thermal(
     def save():
         _save_thermal(run, checkpoint, {**sampling, "elapsed_s": before + time.perf_counter() - t_call}, samples)
 
-    chunk = checkpoint_every * sample_every  # steps between saves before the window, too
+    # without a checkpoint the steps before the window are one call, as before checkpoints existed
+    chunk = checkpoint_every * sample_every if checkpoint is not None else max(first, 1)
     while run.sim.step_count < first:
         run.sim.run(steps=min(chunk, first - run.sim.step_count))
         save()
