@@ -875,7 +875,7 @@ def film_nusselt_section(w) -> str:
         g = d.get("gravity", G_EARTH)
         pair = d.get("pairwise", True)
         wr = d["options"].get("wall_repulsion", 0.0)
-        an = _film_anneal(d)
+        an = _film_variant(d, d0)
         kind = ("yes" if pair else "no pair") + ("" if wr == 0.01 else f", wall k = {wr:g}") + (f", {an}" if an else "")
         f = d["films"]
         tau = [d["density"] * g * math.sin(math.radians(d["inclination_deg"])) * r["delta"] for r in f]
@@ -923,7 +923,7 @@ def film_nusselt_section(w) -> str:
             un = g * math.sin(math.radians(d["inclination_deg"])) * (2.0 * r["delta"] * zk - zk * zk) / (2.0 * nu)
             wr = d["options"].get("wall_repulsion", 0.0)
             w(f"- h/dx {d['h_over_dx']:g}, N = {r['layers']}, g = {g:.4g} m/s^2{'' if d.get('pairwise', True) else ', no pairwise forces'}"
-              f"{'' if wr == 0.01 else f', wall repulsion k = {wr:g}'}{f', {_film_anneal(d)}' if _film_anneal(d) else ''}: "
+              f"{'' if wr == 0.01 else f', wall repulsion k = {wr:g}'}{f', {_film_variant(d, d0)}' if _film_variant(d, d0) else ''}: "
               "u_k [mm/s] = " + ", ".join(f"{u * 1e3:.2f}" for u in r["layer_profile"]) + "; Nusselt "
               + ", ".join(f"{u * 1e3:.2f}" for u in un) + " (k = 1 at the wall).")
         w("")
@@ -934,10 +934,13 @@ def film_nusselt_section(w) -> str:
     return "; ".join(status)
 
 
-def _film_anneal(d: dict) -> str:
-    """The anneal a film run started from ("" for the lattice start)."""
+def _film_variant(d: dict, d0: dict) -> str:
+    """How a film run differs from the section's first (its viscosity) and from the lattice start (an anneal); "" if
+    in neither."""
     an = d.get("anneal")
-    return f"annealed {an['steps']} steps from {an['mach']:g} c" if an else ""
+    parts = ([] if d["viscosity"] == d0["viscosity"] else [f"mu = {d['viscosity']:g} Pa s"]) + (
+        [f"annealed {an['steps']} steps from {an['mach']:g} c"] if an else [])
+    return ", ".join(parts)
 
 
 # written from the table above when it was measured (the table itself regenerates from the data)
