@@ -974,6 +974,12 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
   quarter (3.8-8.2 mm/s) and then stopped: U = -0.01 to +0.02 of Nusselt over the last quarter, every layer
   within 1.6 mm/s of zero (layers binned at the lattice heights; the annealed film at h/dx = 4 settled below
   the eighth, whose bin is empty). The rigid film is not an artefact of the lattice it starts from.
+- Nor does the viscosity (8 layers, 1 g, h/dx = 3, session 8). At mu = 0.01 Pa s (Nusselt 125 mm/s, 134,000
+  steps) the film swung to 7.7 mm/s in the first sample, rang with decaying swings of either sign and came to
+  rest (last quarter 1e-7 m/s, every layer 0.00 mm/s); at 0.2 Pa s (Nusselt 6.3 mm/s, 50 ms) it rose to 3.8
+  mm/s (0.61 of Nusselt) and stopped (-0.02 of Nusselt, every layer within 0.3 mm/s of zero). A Newtonian
+  film would reach Nusselt's speed, which scales as 1 / mu; these first swings do not, as an elastic body's
+  would not.
 - So the noise-free model liquid with the first-guess s_ff and s_fs behaves like a liquid with a yield
   stress: at h/dx = 3 a film ends at rest at wall shear stresses up to at least 17 Pa, and at 67 Pa it flows
   with a plug where the stress is below about 30 Pa. These runs do not give one yield stress (the flowing
