@@ -935,10 +935,12 @@ def film_nusselt_section(w) -> str:
 
 
 def _film_variant(d: dict, d0: dict) -> str:
-    """How a film run differs from the section's first (its viscosity) and from the lattice start (an anneal); "" if
-    in neither."""
+    """How a film run differs from the section's first (its viscosity), from the 3 h x 3 h cell and from the lattice
+    start (an anneal); "" if in none."""
     an = d.get("anneal")
+    cell = d.get("cell_h", 3.0)
     parts = ([] if d["viscosity"] == d0["viscosity"] else [f"mu = {d['viscosity']:g} Pa s"]) + (
+        [] if cell == 3.0 else [f"{cell:g} h x {cell:g} h cell"]) + (
         [f"annealed {an['steps']} steps from {an['mach']:g} c"] if an else [])
     return ", ".join(parts)
 
@@ -976,7 +978,8 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
   the eighth, whose bin is empty). The rigid film is not an artefact of the lattice it starts from.
 - Nor does the viscosity (8 layers, 1 g, h/dx = 3, session 8). At mu = 0.01 Pa s (Nusselt 125 mm/s, 134,000
   steps) the film swung to 7.7 mm/s in the first sample, rang with decaying swings of either sign and came to
-  rest (last quarter 1e-7 m/s, every layer 0.00 mm/s); at 0.2 Pa s (Nusselt 6.3 mm/s, 50 ms) it rose to 3.8
+  rest (last quarter 1e-7 m/s, every layer bin 0.00 mm/s, one empty); at 0.2 Pa s (Nusselt 6.3 mm/s, 50 ms)
+  it rose to 3.8
   mm/s (0.61 of Nusselt) and stopped (-0.02 of Nusselt, every layer within 0.3 mm/s of zero). A Newtonian
   film would reach Nusselt's speed, which scales as 1 / mu; these first swings do not, as an elastic body's
   would not.

@@ -2,7 +2,7 @@
 
     PYTHONPATH=. python validation/run_film_nusselt.py [--device cpu] [--layers 1 2 3 4 6 8 12]
 
-A uniform film of N lattice layers covers a flat wall that is periodic in x and y (3 h x 3 h), and
+A uniform film of N lattice layers covers a flat wall that is periodic in x and y (3 h x 3 h, ``--cell``), and
 flows under gravity inclined by alpha (water_parameters: the first-guess s_ff, s_fs for the
 target contact angle; viscosity ``--viscosity``, raised above water's so the films reach their
 steady state in a few thousand steps). Each N is its own run: 1500 damped relaxation steps, then
@@ -54,13 +54,13 @@ def film_speed(u_mean, u_nusselt: float) -> tuple[float, float]:
 
 def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_angle: float, viscosity: float,
           gravity: float = G, pairwise: bool = True, wall_repulsion: float | None = None,
-          anneal: tuple[float, int] | None = None):
-    """A periodic 3 h x 3 h wall covered by a film of ``layers`` lattice layers (``pairwise=False``: s_ff = s_fs = 0,
+          anneal: tuple[float, int] | None = None, cell: float = 3.0):
+    """A periodic ``cell`` h x ``cell`` h wall covered by a film of ``layers`` lattice layers (``pairwise=False``: s_ff = s_fs = 0,
     a control); returns the scene. ``anneal = (u0 / c, steps)``: the relaxation ends with that many steps of
     Langevin noise cooling from u0 to 0 (:attr:`warpsph.Parameters.anneal_steps`) and 500 damped steps, so the film
     starts from a disordered arrangement instead of the lattice."""
     h = h_over_dx * dx
-    side = 3.0 * h
+    side = cell * h
     dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (side, side, (layers + 1) * dx + 4.0 * h),
                          periodic=(True, True, False))
     params = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=contact_angle, inclination=inclination, domain=dom,
@@ -83,7 +83,7 @@ def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_
 def run_one(layers: int, a, dev) -> dict:
     t0 = time.time()
     scene = build(layers, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise,
-                  a.wall_repulsion, a.anneal)
+                  a.wall_repulsion, a.anneal, a.cell)
     params = scene.params
     sim = Simulation(params, scene.particles, device=dev)
     fluid = np.asarray(scene.particles.types) == 0
@@ -149,10 +149,13 @@ def main(argv=None) -> int:
                     help="Parameters.wall_repulsion k (default: the scene builders' 0.01; 0: off)")
     ap.add_argument("--anneal", type=anneal_option, default=None, metavar="MACH:STEPS",
                     help="end the relaxation with STEPS steps of noise cooling from MACH c, then 500 damped steps")
+    ap.add_argument("--cell", type=float, default=3.0, help="side of the periodic wall [h] (default 3)")
     ap.add_argument("--no-pairwise", action="store_true", help="control: s_ff = s_fs = 0 (no cohesion, no adhesion)")
     ap.add_argument("--tag", default="")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
+    if not a.cell >= 2.0:
+        raise SystemExit(f"--cell {a.cell}: the periodic wall must be at least 2 h wide (a particle would meet its own image)")
     if any(n < 1 for n in a.layers):
         raise SystemExit(f"--layers {a.layers}: every film needs at least one layer")
     wp.config.quiet = True
@@ -162,12 +165,13 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"film_nusselt_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}{a.tag}.json"
     probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise,
-                  a.wall_repulsion, a.anneal).params
+                  a.wall_repulsion, a.anneal, a.cell).params
     rec = {"device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
            "inclination_deg": a.inclination, "contact_angle_deg": a.contact_angle, "viscosity": a.viscosity, "gravity": a.gravity, "pairwise": not a.no_pairwise,
            "density": probe.types[0].density, "s_fs_over_s_ff": probe.interaction[0][1] / probe.interaction[0][0] if probe.interaction[0][0] else math.nan,
            "options": probe.options(), "relax_steps": probe.relax_steps,
-           "anneal": {"mach": a.anneal[0], "steps": a.anneal[1], "quench_steps": 500} if a.anneal else None, "time_constants": a.time_constants, "min_time": a.min_time, "films": []}
+           "anneal": {"mach": a.anneal[0], "steps": a.anneal[1], "quench_steps": 500} if a.anneal else None,
+           "cell_h": a.cell, "time_constants": a.time_constants, "min_time": a.min_time, "films": []}
     for n in a.layers:
         r = run_one(n, a, dev)
         rec["films"].append(r)
