@@ -319,7 +319,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     t = np.array([e["time"] for e in d["samples"]])
     dry_volumes = {lane["volume_ul"] for lane in d["lanes"] if not lane["prewetted"]}
     pairs_only = any(lane["prewetted"] for lane in d["lanes"]) and len(dry_volumes) < 2  # a prewetted study
-    s.label = _sliding_label(d, pairs_only)
+    s.label = _sliding_label(d, pairs_only, tag)
     _sliding_intro(w, d, tag, sigma, t, s.label)
     rows = _sliding_table(w, d, t, sigma, tag)
     dry = [r for r in rows if not r["lane"]["prewetted"]]
@@ -348,8 +348,9 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     return s
 
 
-def _sliding_label(d: dict, pairs_only: bool) -> str:
-    """The ensemble's label: viscosity and what differs from the defaults (clamp, target angle, wall repulsion)."""
+def _sliding_label(d: dict, pairs_only: bool, tag: str = "") -> str:
+    """The ensemble's label: viscosity and what differs from the defaults (clamp, target angle, wall repulsion); a study
+    of prewetted pairs also names its data file (there may be several)."""
     label = f"mu = {d['viscosity']:g} Pa s" + (", negative-pressure clamp" if d.get("clamp_negative_pressure") else "")
     theta = d.get("target_contact_angle", 90.0)
     if theta != 90.0:
@@ -357,7 +358,7 @@ def _sliding_label(d: dict, pairs_only: bool) -> str:
     wall_repulsion = (d.get("options") or {}).get("wall_repulsion", 0.0)  # files before the option ran without it
     if wall_repulsion:
         label += f", wall repulsion k = {wall_repulsion:g}"
-    return label + (", prewetted pairs" if pairs_only else "")
+    return label + (f", prewetted pairs of sliding_gpu{tag}.json" if pairs_only else "")
 
 
 def _sliding_intro(w, d: dict, tag: str, sigma: float, t: np.ndarray, label: str) -> None:
