@@ -984,6 +984,11 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
   mm/s (0.61 of Nusselt) and stopped (-0.02 of Nusselt, every layer within 0.3 mm/s of zero). A Newtonian
   film would reach Nusselt's speed, which scales as 1 / mu; these first swings do not, as an elastic body's
   would not.
+- Nor by the periodic cell (h/dx = 3, session 8): on a 6 h x 6 h wall (2592 fluid particles, four times the
+  3 h cell's) the film at 1 g swung to 11.4 mm/s (0.46 of Nusselt) in the first quarter and stopped (last
+  quarter 1e-5 m/s, every layer within 0.1 mm/s of zero); at 16 g it reached 0.63 of Nusselt after five time
+  constants (the 3 h cell: 0.56), still rising by 5 %, with the same plug above the fourth layer (276-281
+  mm/s).
 - So the noise-free model liquid with the first-guess s_ff and s_fs behaves like a liquid with a yield
   stress: at h/dx = 3 a film ends at rest at wall shear stresses up to at least 17 Pa, and at 67 Pa it flows
   with a plug where the stress is below about 30 Pa. These runs do not give one yield stress (the flowing
