@@ -401,7 +401,7 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         re = rho * max(pl.asymptote, pl.value) * width / mu if math.isfinite(width) else math.nan
         u_film = np.array([e.get("u_film", math.nan) for e in rec])  # recorded on prewetted lanes since session 7
         # the far-film test ran (film_count recorded) and which one: since session 8 a band clear of the lane's sides
-        film_seen = max((e["film_count"] for e in rec if "film_count" in e), default=None)
+        film_seen = max((e["film_count"] for e in rec if e.get("film_count") is not None), default=None)
         film_band = any("footprint_half_length" in e for e in rec)
         rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
                          u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band))
@@ -606,6 +606,7 @@ def _pairs_summary(w, pairs: list[dict]) -> None:
           " film's side edges)" if any(x["film_seen"] == 0 and not x["film_band"] for x in pairs) else
           " (no film particle was found ahead of or behind the droplet in the band clear of the lane's sides)"
           if any(x["film_seen"] == 0 for x in pairs) else
+          " (the far film was found in some samples but not in the last)" if any(x["film_seen"] for x in pairs) else
           " (these samples hold lane means only, not the film apart)") + ".")
 
 
@@ -860,7 +861,8 @@ def film_nusselt_section(w) -> str:
     w(f"A uniform film of N lattice layers on a flat wall, periodic over 3 h x 3 h, dx = {d0['dx'] * 1e6:.0f} um, "
       f"alpha = {d0['inclination_deg']:g} deg, mu = {d0['viscosity']:g} Pa s, wall target {d0['contact_angle_deg']:g} deg "
       f"(s_fs/s_ff = {d0['s_fs_over_s_ff']:.3g}); the relaxation runs without gravity, then the film flows for "
-      f"{d0['time_constants']:g} x 4 delta^2 / (pi^2 nu), at least {d0['min_time'] * 1e3:g} ms (40 samples). U: mean x velocity "
+      f"{d0['time_constants']:g} x 4 delta^2 / (pi^2 nu), at least {d0['min_time'] * 1e3:g} ms unless a run asked for longer "
+      "(its steps column; 40 samples). U: mean x velocity "
       "of the film's particles over the last quarter of the samples (at least one period of the films' swing); drift: "
       "that minus the mean of the third quarter, over U_Nusselt. U_Nusselt: the mean of u(z_k) = g sin(alpha) (2 delta z_k - z_k^2) / (2 nu) over the lattice "
       "layers z_k = k dx above the top wall layer (the no-slip plane), delta = (N + 1/2) dx; where recorded, the same over "
@@ -868,7 +870,7 @@ def film_nusselt_section(w) -> str:
       "lattice). tau_w = rho g sin(alpha) delta. Runs with |g| above 9.81 m/s^2 raise the driving stress; \"no pair\" "
       "runs set s_ff = s_fs = 0 (a control).")
     w("")
-    w("| h/dx | N | pairwise (wall repulsion if not 0.01) | g [m/s^2] | tau_w [Pa] | steps | U [m/s] | U_Nusselt [m/s] (own heights) | U / U_Nusselt | drift | z range / dx | wall [s] |")
+    w("| h/dx | N | pairwise (wall repulsion if not 0.01; viscosity, cell, anneal where they differ) | g [m/s^2] | tau_w [Pa] | steps | U [m/s] | U_Nusselt [m/s] (own heights) | U / U_Nusselt | drift | z range / dx | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.2))
     status, profiles = [], []
@@ -941,7 +943,7 @@ def _film_variant(d: dict, d0: dict) -> str:
     an = d.get("anneal")
     cell = d.get("cell_h", 3.0)
     parts = ([] if d["viscosity"] == d0["viscosity"] else [f"mu = {d['viscosity']:g} Pa s"]) + (
-        [] if cell == 3.0 else [f"{cell:g} h x {cell:g} h cell"]) + (
+        [] if math.isclose(cell, 3.0, rel_tol=1e-6) else [f"{cell:g} h x {cell:g} h cell"]) + (
         [f"annealed {an['steps']} steps from {an['mach']:g} c"] if an else [])
     return ", ".join(parts)
 
@@ -978,17 +980,17 @@ FILM_FINDINGS = """Findings (written from the tables above, as measured; CPU, re
   within 1.6 mm/s of zero (layers binned at the lattice heights; the annealed film at h/dx = 4 settled below
   the eighth, whose bin is empty). The rigid film is not an artefact of the lattice it starts from.
 - Nor does the viscosity (8 layers, 1 g, h/dx = 3, session 8). At mu = 0.01 Pa s (Nusselt 125 mm/s, 134,000
-  steps) the film swung to 7.7 mm/s in the first sample, rang with decaying swings of either sign and came to
-  rest (last quarter 1e-7 m/s, every layer bin 0.00 mm/s, one empty); at 0.2 Pa s (Nusselt 6.3 mm/s, 50 ms)
-  it rose to 3.8
-  mm/s (0.61 of Nusselt) and stopped (-0.02 of Nusselt, every layer within 0.3 mm/s of zero). A Newtonian
-  film would reach Nusselt's speed, which scales as 1 / mu; these first swings do not, as an elastic body's
-  would not.
-- Nor by the periodic cell (h/dx = 3, session 8): on a 6 h x 6 h wall (2592 fluid particles, four times the
-  3 h cell's) the film at 1 g swung to 11.4 mm/s (0.46 of Nusselt) in the first quarter and stopped (last
-  quarter 1e-5 m/s, every layer within 0.1 mm/s of zero); at 16 g it reached 0.63 of Nusselt after five time
-  constants (the 3 h cell: 0.56), still rising by 5 %, with the same plug above the fourth layer (276-281
-  mm/s).
+  steps, five of its 29 ms start-up time constants) the film swung to 7.7 mm/s in the first sample, rang with
+  decaying swings of either sign and came to rest (last quarter -1e-7 m/s, every layer bin 0.00 mm/s, one
+  empty); at 0.2 Pa s (Nusselt 6.3 mm/s, 50 ms) it rose to 3.8 mm/s (0.61 of Nusselt) and stopped (-0.02 of
+  Nusselt, every layer within 0.3 mm/s of zero). A Newtonian film would go on to Nusselt's speed at either
+  viscosity.
+- The arrest at 1 g does not depend on the periodic cell; the flow at 16 g does (h/dx = 3, session 8). On a
+  6 h x 6 h wall (2592 fluid particles, four times the 3 h cell's) the film at 1 g swung to 11.4 mm/s (0.45 of
+  Nusselt; 6.7 mm/s in the 3 h cell) in the first quarter and stopped (last quarter 1e-5 m/s, every layer
+  within 0.11 mm/s of zero). At 16 g it reached 0.63 of Nusselt after five time constants, against 0.56 in
+  the 3 h cell (which reached 0.63 only after twenty), rising by 0.048 of Nusselt between the last two
+  quarters against 0.030, with the same plug above the fourth layer (276-281 mm/s).
 - So the noise-free model liquid with the first-guess s_ff and s_fs behaves like a liquid with a yield
   stress: at h/dx = 3 a film ends at rest at wall shear stresses up to at least 17 Pa, and at 67 Pa it flows
   with a plug where the stress is below about 30 Pa. These runs do not give one yield stress (the flowing

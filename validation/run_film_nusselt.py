@@ -154,8 +154,8 @@ def main(argv=None) -> int:
     ap.add_argument("--tag", default="")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
-    if not a.cell >= 2.0:
-        raise SystemExit(f"--cell {a.cell}: the periodic wall must be at least 2 h wide (a particle would meet its own image)")
+    if not a.cell >= 3.0:
+        raise SystemExit(f"--cell {a.cell}: the periodic wall must be at least 3 h wide (warpsph.Parameters' least periodic length)")
     if any(n < 1 for n in a.layers):
         raise SystemExit(f"--layers {a.layers}: every film needs at least one layer")
     wp.config.quiet = True
@@ -166,12 +166,13 @@ def main(argv=None) -> int:
     path = out / f"film_nusselt_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}{a.tag}.json"
     probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise,
                   a.wall_repulsion, a.anneal, a.cell).params
+    # cell_h: the side as built (lattice_domain rounds it to whole dx)
     rec = {"device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
            "inclination_deg": a.inclination, "contact_angle_deg": a.contact_angle, "viscosity": a.viscosity, "gravity": a.gravity, "pairwise": not a.no_pairwise,
            "density": probe.types[0].density, "s_fs_over_s_ff": probe.interaction[0][1] / probe.interaction[0][0] if probe.interaction[0][0] else math.nan,
            "options": probe.options(), "relax_steps": probe.relax_steps,
            "anneal": {"mach": a.anneal[0], "steps": a.anneal[1], "quench_steps": 500} if a.anneal else None,
-           "cell_h": a.cell, "time_constants": a.time_constants, "min_time": a.min_time, "films": []}
+           "cell_h": probe.domain.size[0] / probe.h, "time_constants": a.time_constants, "min_time": a.min_time, "films": []}
     for n in a.layers:
         r = run_one(n, a, dev)
         rec["films"].append(r)

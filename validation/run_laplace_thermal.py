@@ -83,10 +83,11 @@ def main(argv=None) -> int:
                 try:
                     with h5py.File(ckpt, "r") as f:  # the run time up to its last save
                         done = json.loads(f.attrs["metadata"])["laplace_thermal"]
-                    t0 -= done["elapsed_s"]  # wall_s: the run time up to the last save plus this call's
+                    taken, elapsed = len(done["taken"]), float(done.get("elapsed_s", 0.0))
                 except (OSError, KeyError, TypeError, ValueError) as e:
                     raise SystemExit(f"{ckpt} is no thermal Laplace checkpoint ({e!r}); move it away to start afresh") from None
-                print(f"continuing from {ckpt}: {len(done['taken'])} samples taken in {done['elapsed_s']:.0f} s", flush=True)
+                t0 -= elapsed  # wall_s: the run time up to the last save plus this call's
+                print(f"found {ckpt}: {taken} samples taken in {elapsed:.0f} s; continuing if it holds this run", flush=True)
         try:
             pts = measure_laplace_thermal(checkpoint=ckpt, radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx,
                                           s_ff_scale=a.s_ff_scale, relax_steps=a.relax_steps,
@@ -95,7 +96,7 @@ def main(argv=None) -> int:
         except ValueError as e:
             if ckpt is None or "checkpoint" not in str(e):
                 raise
-            raise SystemExit(f"{e}\nmove {ckpt} away to start this run afresh (nothing else was run)") from None
+            raise SystemExit(f"{e}\nmove {ckpt} away to start this run afresh (u0 = {m:g} c was not run)") from None
         table = CalibrationTable(h_over_dx=a.h_over_dx, options=probe.options(), laplace=pts, meta={
             "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
             "thermal": settings(m),

@@ -114,7 +114,8 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), visc
 def lane_record(snap, params, k, dx, wall_z, layers=0):
     """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane. On a prewetted lane
     also the film far from the droplet (``film_count``, its mean x velocity ``u_film``; ``footprint_half_length``: the
-    bulk's extent along x in the band that selects it)."""
+    99.5th percentile of the bulk's |x - x_c| in the band that selects it; film_count None where the band holds
+    no bulk)."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - wall_z
@@ -142,9 +143,12 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         y = x[sel, 1] - params.domain.lower[1]
         band = np.abs(y - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
         foot = float(np.quantile(np.abs(dxp[bulk & band]), 0.995)) if (bulk & band).any() else math.nan
-        far = ~bulk & band & (np.abs(dxp) > foot + 2.0 * params.h) if math.isfinite(foot) else np.zeros_like(bulk)
-        out.update(film_count=int(far.sum()), u_film=float(v[far, 0].mean()) if far.any() else math.nan,
-                   footprint_half_length=foot)
+        if math.isfinite(foot):
+            far = ~bulk & band & (np.abs(dxp) > foot + 2.0 * params.h)
+            out.update(film_count=int(far.sum()), u_film=float(v[far, 0].mean()) if far.any() else math.nan,
+                       footprint_half_length=foot)
+        else:  # no bulk in the band: the test cannot run
+            out.update(film_count=None, u_film=math.nan, footprint_half_length=math.nan)
     return out
 
 
