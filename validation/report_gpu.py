@@ -475,16 +475,21 @@ def _dcos(fa: dict) -> tuple[float, float]:
     return math.cos(rec) - math.cos(adv), err
 
 
+def _contact_line_load(r: dict, rho: float, sigma: float) -> float:
+    """rho g V sin(alpha) / (sigma w) of a lane: the weight along the slope per unit sigma and contact width w."""
+    lane = r["lane"]
+    return (rho * G_EARTH * lane["volume_ul"] * 1e-9 * math.sin(math.radians(lane["inclination_deg"]))
+            / (sigma * r["fa"]["contact_width"]))
+
+
 def pinned_force_balance(pinned: list[dict], rho: float, sigma: float) -> tuple[float, float, float, int] | None:
     """Weighted fit through 0 of dcos = (1 / k) F / (sigma w) over pinned droplets (F = rho g V sin(alpha), w the contact
     width): a pinned droplet's contact line holds its weight, F = k sigma w dcos. Returns (1 / k, its standard error,
     chi^2, lanes), or None with fewer than two lanes."""
     x, y, e = [], [], []
     for r in pinned:
-        fa = r["fa"]
-        d, err = _dcos(fa)
-        x.append(rho * G_EARTH * r["lane"]["volume_ul"] * 1e-9 * math.sin(math.radians(r["lane"]["inclination_deg"]))
-                 / (sigma * fa["contact_width"]))
+        d, err = _dcos(r["fa"])
+        x.append(_contact_line_load(r, rho, sigma))
         y.append(d)
         e.append(max(err, 1e-12))
     if len(x) < 2:
@@ -504,23 +509,20 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
         sliding = [r for r in rv if r["u_end"] > 1e-3]
         lo = pinned[-1]["bo"] if pinned else 0.0
         s.bracketed &= bool(pinned and sliding)
-        if sliding:
-            s.critical.append(f"{vol:g} uL: critical Bo sin(alpha) in ({lo:.3f}, {sliding[0]['bo']:.3f}]")
-        else:
-            s.critical.append(f"{vol:g} uL: critical Bo sin(alpha) > {lo:.3f} (no lane slid)")
+        bracket = (f"critical Bo sin(alpha) in ({lo:.3f}, {sliding[0]['bo']:.3f}]" if sliding else
+                   f"critical Bo sin(alpha) > {lo:.3f} (no lane slid)")
+        s.critical.append(f"{vol:g} uL: {bracket}")
         w(f"- Critical droplet, {vol:g} uL: pinned at " + (", ".join(f"{r['lane']['inclination_deg']:g}" for r in pinned) + " deg"
                                                          if pinned else "no inclination")
-          + ", sliding from " + (f"{sliding[0]['lane']['inclination_deg']:g} deg" if sliding else "none") + ": "
-          + s.critical[-1].split(": ", 1)[1] + ".")
+          + ", sliding from " + (f"{sliding[0]['lane']['inclination_deg']:g} deg" if sliding else "none") + f": {bracket}.")
     pin = [r for r in dry if r["u_end"] <= 1e-3 and "advancing" in r["fa"]]
     if not pin:
         return
     r = pin[-1]
     fa = r["fa"]
     dcos, err = _dcos(fa)
-    force = rho * G_EARTH * r["lane"]["volume_ul"] * 1e-9 * math.sin(math.radians(r["lane"]["inclination_deg"]))
     if abs(dcos) > 2 * err:
-        s.k = force / (sigma * fa["contact_width"] * dcos)
+        s.k = _contact_line_load(r, rho, sigma) / dcos
     s.k_note = (f"pinned {r['lane']['volume_ul']:g} uL droplet at {r['lane']['inclination_deg']:g} deg: advancing "
                 f"{fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- {fa['receding_error']:.1f} deg, "
                 f"cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}; k = rho g V sin(alpha) / (sigma w dcos) = "

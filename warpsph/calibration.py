@@ -539,7 +539,7 @@ def measure_laplace_thermal(
     # what a checkpoint must share with this call (plain ints and floats: they go through JSON); the steps between
     # saves before the window are among them, as each Simulation.run call rebuilds the neighbour list
     sampling = {"radii_over_h": [float(r) for r in radii_over_h], "probe_radii": [float(r) for r in run.probe_radii],
-                "first_sample_step": int(first + sample_every), "sample_every": int(sample_every),
+                "window_start_step": int(first), "sample_every": int(sample_every),
                 "samples": int(n_samples), "checkpoint_every": int(checkpoint_every)}
     t_call, before = time.perf_counter(), 0.0  # run time [s] up to the checkpoint's save, kept in it
     samples = []
@@ -583,7 +583,7 @@ def _save_thermal(run, path, sampling: dict, samples: list):
     write_checkpoint(path, run.sim, metadata={"laplace_thermal": {**sampling, "taken": rows}})
 
 
-def _resume_thermal(run, path, sampling: dict) -> list:
+def _resume_thermal(run, path, sampling: dict) -> tuple[list, float]:
     """Restore a thermal Laplace run from ``path``; returns the samples it had taken and the run
     time [s] up to its save."""
     from .checkpoint import read_checkpoint, restore
@@ -596,7 +596,7 @@ def _resume_thermal(run, path, sampling: dict) -> list:
     if mine != sampling:
         raise ValueError(f"checkpoint {str(path)!r} holds another run: {mine}, not {sampling}")
     rows = saved["taken"]
-    first = sampling["first_sample_step"] - sampling["sample_every"]
+    first = sampling["window_start_step"]
     want = first + len(rows) * sampling["sample_every"]
     if snap.step != want and not (not rows and snap.step < first):
         raise ValueError(f"checkpoint {str(path)!r} is at step {snap.step}; its {len(rows)} samples put it at {want}")
