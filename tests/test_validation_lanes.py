@@ -1,0 +1,111 @@
+"""The per-lane record of the sliding ensemble (validation/run_sliding_gpu.py), on a built scene
+with velocities set by hand: the far-film test must find the film ahead of and behind the droplet
+and only there, even where the film's side edges bead up into rims above the bulk cut."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from warpsph.particles import Snapshot
+
+DX = 2.0e-4  # m: a coarse lane (about 10^4 particles) so that the scene builds in a second
+
+
+@pytest.fixture(scope="module")
+def lanes_module():
+    path = Path(__file__).resolve().parents[1] / "validation" / "run_sliding_gpu.py"
+    spec = importlib.util.spec_from_file_location("run_sliding_gpu", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="module")
+def prewetted_scene(lanes_module):
+    """One dry lane and one prewetted lane (one layer), 10 uL at 30 deg, h/dx = 3."""
+    scene, lanes, _, _ = lanes_module.build(DX, 3.0, [10.0], [30.0], prewetted=[(10.0, 30.0, 1)])
+    p = scene.particles
+    x = np.asarray(p.positions, dtype=np.float64)
+    types = np.asarray(p.types)
+    wall_z = float(x[types == len(lanes), 2].max()) + 0.5 * DX
+    return scene.params, x, types, wall_z
+
+
+def snapshot(x, types, v) -> Snapshot:
+    n = len(x)
+    z = np.zeros(n)
+    return Snapshot(time=0.0, step=0, dt=0.0, positions=x, velocities=v, types=types.astype(np.int32),
+                    ids=np.arange(n), density=z, pressure=z, number_density=z)
+
+
+def test_far_film_ignores_side_rims_and_the_footprint(lanes_module, prewetted_scene):
+    """Film particles get u = 1 m/s far from the droplet and 5 m/s within 2 h of its footprint, the
+    bulk 2 m/s, side rims (film within 2 h of the film's side edges, lifted 2 dx above the cut)
+    3 m/s, and two bulk particles splashed far ahead: the far film's mean must be exactly 1 m/s,
+    and the footprint the droplet's."""
+    params, x, types, wall_z = prewetted_scene
+    k = 1  # the prewetted lane
+    x = x.copy()
+    sel = types == k
+    z = x[:, 2] - wall_z
+    bulk = sel & (z > 2.5 * DX)
+    film = sel & ~bulk
+    assert film.sum() > 100 and bulk.sum() > 100
+    length = params.domain.size[0]
+    xc = x[bulk, 0].mean()
+    dxp = np.abs((x[:, 0] - xc + 0.5 * length) % length - 0.5 * length)
+    radius = dxp[bulk].max()  # before the splash below
+    # rims: the film's outermost 2 h on either side, lifted above the bulk cut all along the lane
+    y = x[:, 1]
+    y_lo, y_hi = y[film].min(), y[film].max()
+    rim = film & ((y < y_lo + 2.0 * params.h) | (y > y_hi - 2.0 * params.h))
+    x[rim, 2] += 2.0 * DX
+    # a splash: two bulk particles thrown half a lane length ahead, in the lane's middle
+    splash = np.flatnonzero(bulk)[:2]
+    x[splash, 0] = (xc + 0.45 * length) % length
+    x[splash, 1] = 0.5 * (y_lo + y_hi)
+    near = film & ~rim & (dxp <= radius + 2.0 * params.h)
+    v = np.zeros_like(x)
+    v[film, 0] = 1.0
+    v[near, 0] = 5.0
+    v[bulk, 0] = 2.0
+    v[rim, 0] = 3.0
+    rec = lanes_module.lane_record(snapshot(x, types, v), params, k, DX, wall_z, layers=1)
+    assert rec["film_count"] > 0
+    assert rec["u_film"] == pytest.approx(1.0, abs=1e-12)
+    # the footprint is the droplet's, not stretched by the rims over the whole lane
+    assert radius - 2.0 * DX <= rec["footprint_half_length"] <= radius + 1e-12
+    assert rec["u_bulk"] != pytest.approx(1.0)  # the rims entered the bulk (mean of 2 and 3 m/s)
+    assert 2.0 < rec["u_bulk"] < 3.0
+
+
+def test_far_film_undetermined_without_bulk_in_the_band(lanes_module, prewetted_scene):
+    """A lane whose droplet has gone (every particle in the film layer) records film_count None, not 0."""
+    params, x, types, wall_z = prewetted_scene
+    k = 1
+    x = x.copy()
+    sel = types == k
+    x[sel, 2] = np.minimum(x[sel, 2], wall_z + 1.0 * DX)
+    rec = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, k, DX, wall_z, layers=1)
+    assert rec["bulk_count"] == 0 and "film_count" not in rec
+    # bulk only at the lane's side edges (rims), none in the band: the test cannot run
+    y = x[:, 1]
+    y_lo, y_hi = y[sel].min(), y[sel].max()
+    x[sel & (y < y_lo + params.h), 2] = wall_z + 3.0 * DX
+    rec = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, k, DX, wall_z, layers=1)
+    assert rec["bulk_count"] > 0
+    assert rec["film_count"] is None and math.isnan(rec["u_film"])
+
+
+def test_dry_lane_has_no_film_fields(lanes_module, prewetted_scene):
+    params, x, types, wall_z = prewetted_scene
+    v = np.zeros_like(x)
+    v[types == 0, 0] = 0.25
+    rec = lanes_module.lane_record(snapshot(x, types, v), params, 0, DX, wall_z, layers=0)
+    assert "film_count" not in rec
+    assert rec["u_bulk"] == pytest.approx(0.25) and rec["bulk_count"] == int((types == 0).sum()) - rec["layer_count"]
