@@ -151,7 +151,8 @@ def main(argv=None) -> int:
                     help="end the relaxation with STEPS steps of noise cooling from MACH c, then 500 damped steps")
     ap.add_argument("--cell", type=float, default=3.0, help="side of the periodic wall [h] (default 3)")
     ap.add_argument("--no-pairwise", action="store_true", help="control: s_ff = s_fs = 0 (no cohesion, no adhesion)")
-    ap.add_argument("--tag", default="")
+    ap.add_argument("--tag", default="", help="suffix of the output file name")
+    ap.add_argument("--overwrite", action="store_true", help="replace an existing output file")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
     if not a.cell >= 3.0:
@@ -164,6 +165,8 @@ def main(argv=None) -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"film_nusselt_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}{a.tag}.json"
+    if path.exists() and not a.overwrite:
+        raise SystemExit(f"{path} exists: give the run its own --tag, or --overwrite to replace it")
     probe = build(1, a.dx, a.h_over_dx, a.inclination, a.contact_angle, a.viscosity, a.gravity, not a.no_pairwise,
                   a.wall_repulsion, a.anneal, a.cell).params
     # cell_h: the side as built (lattice_domain rounds it to whole dx)
