@@ -436,6 +436,35 @@ def test_pair_virial_of_uniform_lattice(ratio, lattice_constant):
     assert pr.count == inside.sum() and pr.volume == pytest.approx(inside.sum() / n, rel=1e-12)
 
 
+def test_cylindrical_probe_across_a_periodic_axis():
+    """A cylinder probe spanning a periodic y reads the uniform lattice's pressure exactly as a
+    ball does (every probe particle has the same full lattice sum), its geometric volume is
+    pi r^2 L, and it is refused along an axis that is not periodic."""
+    ratio, s_ff = 3.0, 2.0e-7
+    k, ny = 12, 12  # L = 12 dx = 4 h
+    dom = Domain((-(k + 0.5) * DX, 0.0, -(k + 0.5) * DX), ((k + 0.5) * DX, ny * DX, (k + 0.5) * DX), (False, True, False))
+    p = make_params(ratio, s_ff=s_ff, domain=dom)
+    ax = np.arange(-k, k + 1) * DX
+    X, Y, Z = np.meshgrid(ax, (np.arange(ny) + 0.5) * DX, ax, indexing="ij")
+    x = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
+    n = 1.0 / DX**3
+    N = len(x)
+    snap = make_snapshot(x, np.zeros(N, dtype=np.int32), number_density=np.full(N, n), pressure=np.full(N, 40.0))
+    r = 1.5 * p.h
+    cyl = A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.3 * DX, 0.0), axis=1)
+    ball = A.probe_pressure(snap, p, radius=r, centre=(0.0, 6.5 * DX, 0.0))
+    inside = np.hypot(x[:, 0], x[:, 2]) < r
+    assert cyl.count == inside.sum() > ball.count and cyl.axis == 1 and ball.axis is None
+    assert cyl.pair_virial == pytest.approx(ball.pair_virial, rel=1e-9)
+    assert cyl.pair_virial / (s_ff * n * n * p.h**4) == pytest.approx(-0.28542, abs=5e-5)  # the h/dx = 3 lattice sum
+    assert cyl.eos == pytest.approx(40.0, rel=1e-12)
+    geo = A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=1, volume="sphere")
+    assert geo.volume == pytest.approx(math.pi * r * r * ny * DX, rel=1e-12)
+    assert A.in_probe(x, (0.0, 0.0, 0.0), r, axis=1, domain=dom).sum() == inside.sum()
+    with pytest.raises(ValueError, match="periodic along"):
+        A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=0)
+
+
 def test_pair_virial_sign_follows_interaction():
     # a purely attractive neighbour shell (h/3 < r < h) gives negative pressure, repulsive positive
     p = make_params(4.0, s_ff=1.0e-6)

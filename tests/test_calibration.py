@@ -367,6 +367,34 @@ def test_thermal_laplace_resumes_from_its_checkpoint_bit_for_bit(tmp_path):
             measure_laplace_thermal(checkpoint=path, **{"checkpoint_every": 6, **kw, **other})
 
 
+@pytest.mark.skipif(not CPU_KERNELS, reason="needs Warp's CPU kernels")
+def test_thermal_laplace_of_a_liquid_column(tmp_path):
+    """geometry="cylinder": a column of R = 2.5 h across a periodic y of 4 h, probed by a cylinder.
+    Its measured radius is sqrt(N / (pi n L)) (within 3 % of the request), sigma = P R (not P R / 2),
+    the probe's kinetic pressure is rho u0^2 as for a droplet, and a resume from its checkpoint
+    (the probe's axis goes through the file) returns the same point."""
+    from warpsph.calibration import measure_laplace_thermal
+
+    mach = 0.03
+    kw = dict(radii_over_h=[2.5], mach=mach, h_over_dx=3.0, relax_steps=200, equilibrate_steps=100, window_steps=400,
+              sample_every=20, block=5, device="cpu", geometry="cylinder", column_length_over_h=4.0)
+    path = tmp_path / "column.h5"
+    (pt,) = measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **kw)
+    assert pt.geometry == "cylinder"
+    h = 3.0e-4
+    assert pt.radius == pytest.approx(2.5 * h, rel=0.03)
+    assert pt.count == round(math.pi * 7.5**2) * 12
+    assert pt.sigma == pytest.approx(pt.pressure * pt.radius, rel=1e-12)
+    u0 = mach * water_parameters(1e-4, h_over_dx=3.0, gravity=0.0).sound_speed
+    assert pt.pressure - pt.pressure_virial - pt.pair_virial == pytest.approx(1000.0 * u0 * u0, rel=0.15)
+    (resumed,) = measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **kw)
+    assert resumed == pt
+    with pytest.raises(ValueError, match="periodic length must be >= 3 h"):
+        measure_laplace_thermal(**{**kw, "column_length_over_h": 2.0})
+    with pytest.raises(ValueError, match="geometry = 'cube'"):
+        measure_laplace_thermal(**{**kw, "geometry": "cube"})
+
+
 def test_with_anneal_appends_the_anneal_and_its_quench():
     p = water_parameters(1e-4, h_over_dx=4.0, gravity=0.0)
     base = RelaxationSchedule(relax_steps=300)

@@ -159,6 +159,33 @@ def test_droplet_by_radius_and_free_sphere():
     assert np.linalg.norm(fluid - centre, axis=1).max() <= 8 * DX * 1.02
 
 
+def test_column_across_a_periodic_axis():
+    """A liquid column: the same M = round(pi R^2 / dx^2) nearest points in every lattice plane
+    across y, all within R + dx / 2 of its axis; only along a periodic axis, and clear of walls."""
+    b = make_builder(n=40)
+    b.add_wall(hf.flat(4, 4, DX, height=-0.9e-3))
+    R = 9.3 * DX
+    N = b.add_column(axis=1, centre=(20 * DX, 0.0, 0.6e-3), radius=R)
+    M = round(math.pi * (R / DX) ** 2)
+    assert N == 40 * M
+    scene = b.build("column", t_end=1e-3)
+    _, fluid = split(scene)
+    assert len(fluid) == N
+    for j in range(40):  # every plane the same cross-section
+        plane = fluid[np.isclose(fluid[:, 1], (j + 0.5) * DX)]
+        assert len(plane) == M
+    r = np.hypot(fluid[:, 0] - 20 * DX, fluid[:, 2] - 0.6e-3)
+    assert r.max() <= R + 0.5 * DX
+    body = scene.info["bodies"][-1]
+    assert body["kind"] == "column" and body["radius_m"] == pytest.approx(R, rel=0.01) and body["count"] == N
+    with pytest.raises(ValueError, match="periodic along"):
+        make_builder(periodic=False).add_column(axis=0, centre=(16 * DX, 16 * DX, 0.5e-3), radius=5 * DX)
+    with pytest.raises(ValueError, match="meets a wall"):
+        b.add_column(axis=0, centre=(0.0, 20 * DX, -0.8e-3), radius=5 * DX)
+    with pytest.raises(ValueError, match="radius"):
+        b.add_column(axis=1, centre=(20 * DX, 0.0, 0.6e-3), radius=DX)
+
+
 def test_droplet_rests_on_the_surface_whatever_its_height():
     for z0 in (-0.73e-3, 0.0, 0.41e-3, 1.26e-3):
         b = make_builder(z_lower=-2e-3, z_upper=3.5e-3)

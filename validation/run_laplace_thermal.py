@@ -6,8 +6,10 @@ A relaxed droplet at rest is solid-like and its probe pressure is no Laplace pre
 (validation/REPORT.md); here the free droplets of one batch stay under the anneal's Langevin
 noise at RMS speed ``--mach`` c per component while P_mech (kinetic part included) is sampled,
 so the liquid can flow and <P_mech> = 2 sigma(T) / R. One run per noise speed; each is written to
-validation/data/laplace_thermal_{device}_hdx{H}_m{mach}[_s{scale}].json (a CalibrationTable: Laplace points
-plus the settings in its meta) as soon as it finishes.
+validation/data/laplace_thermal_{device}_hdx{H}_m{mach}[_s{scale}][_cyl{L}].json (a CalibrationTable: Laplace
+points plus the settings in its meta) as soon as it finishes. ``--geometry cylinder``: liquid columns of
+radius R across a box periodic along y of length L = ``--column-length`` h, P = sigma / R (a column of
+R = 20 h, L = 4 h has 15 % of the particles of a droplet of that radius).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from pathlib import Path
 import h5py
 import warp as wp
 
-from warpsph.calibration import REFERENCE_DX, CalibrationTable, measure_laplace_thermal
+from warpsph.calibration import LAPLACE_GEOMETRIES, REFERENCE_DX, CalibrationTable, measure_laplace_thermal
 from warpsph.scene import WATER_SURFACE_TENSION, water_parameters
 
 
@@ -34,6 +36,10 @@ def main(argv=None) -> int:
     ap.add_argument("--mach", type=float, nargs="+", default=[0.02], help="RMS noise speed per component / c")
     ap.add_argument("--s-ff-scale", type=float, default=1.0,
                     help="s_ff / its first guess for water (the file name gets _s{scale} when it is not 1)")
+    ap.add_argument("--geometry", choices=LAPLACE_GEOMETRIES, default="sphere",
+                    help="free droplets (P = 2 sigma / R) or liquid columns across a periodic y (P = sigma / R); "
+                         "columns go to files named ..._cyl{L}.json")
+    ap.add_argument("--column-length", type=float, default=4.0, help="periodic length of the columns [h] (>= 3)")
     ap.add_argument("--relax-steps", type=int, default=1500)
     ap.add_argument("--equilibrate-steps", type=int, default=3000)
     ap.add_argument("--window-steps", type=int, default=20000)
@@ -56,12 +62,17 @@ def main(argv=None) -> int:
     # options and c only (c_min depends on s_ff, so on the scale)
     probe = water_parameters(REFERENCE_DX, h_over_dx=a.h_over_dx, sigma=WATER_SURFACE_TENSION * a.s_ff_scale, gravity=0.0)
     scale = f"_s{a.s_ff_scale:g}" if a.s_ff_scale != 1.0 else ""
+    if a.geometry == "cylinder":
+        if not a.column_length >= 3.0:
+            raise SystemExit(f"--column-length {a.column_length}: the periodic length must be at least 3 h")
+        scale += f"_cyl{a.column_length:g}"
+    body = {"geometry": "cylinder", "column_length_over_h": a.column_length} if a.geometry == "cylinder" else {}
 
     def settings(m):
         return {"mach": m, **({"s_ff_scale": a.s_ff_scale} if a.s_ff_scale != 1.0 else {}),
                 "anneal_speed": m * probe.sound_speed, "relax_steps": a.relax_steps,
                 "equilibrate_steps": a.equilibrate_steps, "window_steps": a.window_steps,
-                "sample_every": a.sample_every, "block": a.block}
+                "sample_every": a.sample_every, "block": a.block, **body}
 
     # refuse before any run what could not be written (nothing computed is lost, nothing kept is overwritten)
     paths = {m: out / f"laplace_thermal_{dev.alias.split(':')[0]}_hdx{a.h_over_dx:g}_m{m:g}{scale}.json" for m in a.mach}
@@ -92,7 +103,7 @@ def main(argv=None) -> int:
             pts = measure_laplace_thermal(checkpoint=ckpt, radii_over_h=a.radii, mach=m, h_over_dx=a.h_over_dx,
                                           s_ff_scale=a.s_ff_scale, relax_steps=a.relax_steps,
                                           equilibrate_steps=a.equilibrate_steps, window_steps=a.window_steps,
-                                          sample_every=a.sample_every, block=a.block, device=dev)
+                                          sample_every=a.sample_every, block=a.block, device=dev, **body)
         except ValueError as e:
             if ckpt is None or "checkpoint" not in str(e):
                 raise

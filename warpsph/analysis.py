@@ -84,6 +84,7 @@ __all__ = [
     "pair_force_profile",
     "pair_virial_constant",
     "ProbePressure",
+    "in_probe",
     "probe_pressure",
     # films
     "Film",
@@ -1585,7 +1586,7 @@ def pair_virial_constant(params: Parameters) -> float:
 
 @dataclass(frozen=True)
 class ProbePressure:
-    """Mechanical pressure in a spherical probe, and its parts [Pa].
+    """Mechanical pressure in a probe (a ball, or a cylinder across a periodic axis), and its parts [Pa].
 
     Attributes:
         total: eos + pair_virial + kinetic [Pa].
@@ -1595,6 +1596,8 @@ class ProbePressure:
         volume: V [m^3].
         count: Fluid particles in the probe.
         centre: [3] probe centre [m]; radius: probe radius [m].
+        axis: None for a ball; 0, 1 or 2 for a cylinder of ``radius`` about the line through
+            ``centre`` along that (periodic) axis, spanning the whole box along it.
     """
 
     total: float
@@ -1605,6 +1608,26 @@ class ProbePressure:
     count: int
     centre: np.ndarray
     radius: float
+    axis: int | None = None
+
+
+def in_probe(positions, centre, radius: float, *, axis: int | None = None, domain: Domain | None = None) -> np.ndarray:
+    """Boolean [N]: positions within ``radius`` [m] of ``centre`` (minimum image along periodic
+    axes of ``domain``). ``axis`` given: the distance leaves that axis out, so the probe is a
+    cylinder spanning the box along it; the axis must then be periodic in ``domain``."""
+    d = np.asarray(positions, dtype=np.float64) - np.asarray(centre, dtype=np.float64).reshape(3)
+    if axis is not None:
+        if axis not in (0, 1, 2):
+            raise ValueError(f"axis = {axis!r}; a cylindrical probe runs along axis 0, 1 or 2")
+        if domain is None or not domain.periodic[axis]:
+            raise ValueError(f"a cylindrical probe along axis {axis} needs a domain periodic along it")
+    if domain is not None:
+        for a in range(3):
+            if domain.periodic[a]:
+                d[:, a] -= domain.size[a] * np.rint(d[:, a] / domain.size[a])
+    if axis is not None:
+        d[:, axis] = 0.0
+    return np.einsum("ij,ij->i", d, d) < radius * radius
 
 
 def probe_pressure(
@@ -1618,8 +1641,10 @@ def probe_pressure(
     interaction_scale: float = 1.0,
     domain: Domain | None = None,
     pair_virials: np.ndarray | None = None,
+    axis: int | None = None,
 ) -> ProbePressure:
-    """Mechanical pressure in a spherical probe: EOS part plus the pair-force virial.
+    """Mechanical pressure in a probe (a ball, or a cylinder across a periodic axis): EOS part plus
+    the pair-force virial.
 
     The momentum equation (model.md sec. 4) has two conservative pair forces. The pressure
     term is the SPH discretisation of -grad P / rho: its virial in a uniform region equals P
@@ -1636,13 +1661,16 @@ def probe_pressure(
     (written with the force on j instead, F_ji = -F_ij, the same term reads -(1/(6V)) sum r_ij . F_ji);
     in a uniform fluid P_pf = C s n^2 h^4, C = -0.29888 for the cosine
     (:func:`pair_virial_constant`). For a droplet (Laplace test, model.md sec. 8) the outside
-    pressure is 0, so P_mech in a central probe is 2 sigma / R.
+    pressure is 0, so P_mech in a central probe is 2 sigma / R (sigma / R in a liquid column of
+    radius R across a periodic axis, probed by a cylinder, ``axis``).
 
     Args:
-        radius: Probe radius [m]; particles with |x_i - centre| < radius are in the probe.
+        radius: Probe radius [m]; particles with |x_i - centre| < radius are in the probe (the
+            distance across ``axis`` only, if given: :func:`in_probe`).
         centre: Probe centre [m]; default the fluid centre of mass.
         volume: ``"particles"``: V = sum_{i in V} 1/n_i (needs the snapshot's n); ``"sphere"``:
-            V = 4/3 pi radius^3.
+            the probe's geometric volume, 4/3 pi radius^3 (a cylinder: pi radius^2 L, L the
+            box's length along ``axis``).
         include_kinetic: Add the kinetic (thermal) part.
         interaction_scale: Factor on s_ab (the ramp value if measured during the ramp).
         domain: Periodic box (default ``params.domain``).
@@ -1650,6 +1678,7 @@ def probe_pressure(
             snapshot (:meth:`warpsph.Simulation.pair_virials`, computed on the device with the
             applied ramp): used instead of the host neighbour search (``interaction_scale`` must
             then stay 1).
+        axis: None (a ball) or the periodic axis a cylindrical probe runs along.
     """
     radius = _positive("radius", radius, "m")
     if volume not in ("particles", "sphere"):
@@ -1659,13 +1688,7 @@ def probe_pressure(
     types = np.asarray(snapshot.types)
     fl = fluid_mask(snapshot, params)
     c = centre_of_mass(snapshot, params, domain=dom) if centre is None else np.asarray(centre, dtype=np.float64).reshape(3)
-    d = x - c
-    if dom is not None:
-        for a in range(3):
-            if dom.periodic[a]:
-                d[:, a] -= dom.size[a] * np.rint(d[:, a] / dom.size[a])
-    inside = fl & (np.einsum("ij,ij->i", d, d) < radius * radius)
-    idx = np.flatnonzero(inside)
+    idx = np.flatnonzero(fl & in_probe(x, c, radius, axis=axis, domain=dom))
     if len(idx) == 0:
         raise ValueError(f"no fluid particle within radius = {radius!r} m of centre {c.tolist()}")
     n = np.asarray(snapshot.number_density, dtype=np.float64)[idx]
@@ -1673,7 +1696,10 @@ def probe_pressure(
     if not np.all(n > 0.0):
         bad = int(idx[np.flatnonzero(~(n > 0.0))[0]])
         raise ValueError(f"number_density[{bad}] = {snapshot.number_density[bad]!r} m^-3 in the probe; it must be > 0")
-    V = float(np.sum(1.0 / n)) if volume == "particles" else 4.0 / 3.0 * math.pi * radius**3
+    if volume == "particles":
+        V = float(np.sum(1.0 / n))
+    else:
+        V = 4.0 / 3.0 * math.pi * radius**3 if axis is None else math.pi * radius**2 * dom.size[axis]
     eos = float(np.sum(P / n)) / V
     if pair_virials is not None:
         if interaction_scale != 1.0:
@@ -1700,7 +1726,7 @@ def probe_pressure(
         v = np.asarray(snapshot.velocities, dtype=np.float64)[idx]
         vm = (m[:, None] * v).sum(axis=0) / m.sum()
         kin = float(np.sum(m * np.einsum("ij,ij->i", v - vm, v - vm))) / (3.0 * V)
-    return ProbePressure(eos + pf + kin, eos, pf, kin, V, len(idx), c, radius)
+    return ProbePressure(eos + pf + kin, eos, pf, kin, V, len(idx), c, radius, axis)
 
 
 # =============================================================================================

@@ -59,6 +59,7 @@ __all__ = [
     "reduced_surface_tension",
     "pressure_term_virial",
     "measure_laplace_thermal",
+    "LAPLACE_GEOMETRIES",
     "s_ff_for_sigma",
     "ratio_for_angle",
     "s_fs_for_angle",
@@ -69,6 +70,8 @@ __all__ = [
 TABLE_VERSION = 1
 REFERENCE_DX = 1.0e-4
 """Lattice spacing [m] calibration runs use; only a unit (see the module docstring)."""
+LAPLACE_GEOMETRIES = ("sphere", "cylinder")
+"""Laplace-test bodies: free droplets (P = 2 sigma / R) or liquid columns across a periodic axis (P = sigma / R)."""
 
 
 @dataclass(frozen=True)
@@ -137,7 +140,7 @@ class LaplacePoint:
     Attributes:
         s_ff: Fluid-fluid strength [N].
         radius_over_h: Requested radius / h.
-        radius: Measured radius (3 N / (4 pi n_probe))^(1/3) [m].
+        radius: Measured radius (3 N / (4 pi n_probe))^(1/3) [m] (a column: (N / (pi n_probe L))^(1/2)).
         pressure: Window mean of P_mech in the central probe [Pa].
         pressure_error: Standard error of that mean [Pa] (samples treated as independent;
             :func:`measure_laplace_thermal`: from block means).
@@ -147,7 +150,7 @@ class LaplacePoint:
         pressure_virial: Window mean of the exact Irving-Kirkwood virial of the SPH pressure
             term [Pa] (:func:`pressure_term_virial`); ``pressure`` uses this one.
         pressure_eos_form: Window mean of analysis.probe_pressure's total (EOS form) [Pa].
-        sigma: P_mech R / 2 [N/m].
+        sigma: P_mech R / 2 [N/m] (a column: P_mech R).
         sigma_hat: sigma / (n0^2 h^5) [N].
         coefficient: C = sigma_hat / s_ff.
         count: Fluid particles; probe_count: particles in the probe (last sample).
@@ -157,6 +160,8 @@ class LaplacePoint:
             (the difference of two half-window means has about twice the error of the window mean,
             so a drift well beyond 2 ``pressure_error`` says the window did not sample a steady state;
             nan in tables written before it was recorded).
+        geometry: ``"sphere"`` (a free droplet, P = 2 sigma / R) or ``"cylinder"`` (a liquid column
+            across a periodic axis, P = sigma / R).
     """
 
     s_ff: float
@@ -176,6 +181,7 @@ class LaplacePoint:
     probe_radius: float
     dx: float
     pressure_drift: float = math.nan
+    geometry: str = "sphere"
 
 
 @dataclass(frozen=True)
@@ -417,14 +423,9 @@ def pressure_term_virial(snapshot, params: Parameters, probe: "analysis.ProbePre
     x = np.asarray(snapshot.positions, dtype=np.float64)
     n = np.asarray(snapshot.number_density, dtype=np.float64)
     P = np.asarray(snapshot.pressure, dtype=np.float64)
-    d = x - probe.centre
     dom = params.domain
-    if dom is not None:
-        for k in range(3):
-            if dom.periodic[k]:
-                d[:, k] -= dom.size[k] * np.rint(d[:, k] / dom.size[k])
     fl = analysis.fluid_mask(snapshot, params)
-    idx = np.flatnonzero(fl & (np.einsum("ij,ij->i", d, d) < probe.radius**2))
+    idx = np.flatnonzero(fl & analysis.in_probe(x, probe.centre, probe.radius, axis=probe.axis, domain=dom))
     if per_particle is not None:
         return float(np.sum(np.asarray(per_particle, dtype=np.float64)[idx])) / (6.0 * probe.volume)
     a = kernel_constant(params.h, params.kernel_normalisation)
@@ -453,6 +454,8 @@ def measure_laplace_batch(
     schedule: RelaxationSchedule = RelaxationSchedule(),
     device=None,
     probe_radius_over_h: float | None = None,
+    geometry: str = "sphere",
+    column_length_over_h: float = 4.0,
     **overrides,
 ) -> list[LaplacePoint]:
     """Laplace test (model.md sec. 8 (a)): sigma from P_mech = 2 sigma / R of free droplets.
@@ -465,11 +468,17 @@ def measure_laplace_batch(
     min(R / 2, R - 1.5 h) (at least h / 2) unless given: every particle in it has its whole
     support inside the droplet's bulk. The window's samples follow the relaxation (and the
     schedule's anneal and quench); ``pressure_error`` treats them as independent.
+
+    ``geometry="cylinder"``: liquid columns of radius R instead
+    (:meth:`warpsph.scene.SceneBuilder.add_column`), across a box periodic along y of length
+    ``column_length_over_h`` h, each probed by a cylinder of the same radius rule spanning that
+    length; P_mech = sigma / R. A column of R = 20 h and L = 4 h holds 3 L / (4 R) = 15 % of the
+    particles of a droplet of that radius.
     """
     run = _LaplaceRun(radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, dict(
         relax_steps=schedule.relax_steps, ramp_steps=schedule.ramp_steps, relax_damping=schedule.relax_damping,
         anneal_steps=schedule.anneal_steps, anneal_speed=schedule.anneal_speed, quench_steps=schedule.quench_steps,
-        **overrides))
+        **overrides), geometry, column_length_over_h)
     samples = _window(run.sim, schedule, run.measure)
     return run.points(samples, lambda P: float(P.std(ddof=1) / math.sqrt(len(P))) if len(P) > 1 else math.nan)
 
@@ -492,6 +501,8 @@ def measure_laplace_thermal(
     relax_damping: float = 0.02,
     checkpoint: str | Path | None = None,
     checkpoint_every: int = 20,
+    geometry: str = "sphere",
+    column_length_over_h: float = 4.0,
     **overrides,
 ) -> list[LaplacePoint]:
     """Laplace test of a liquid at constant temperature: P_mech time-averaged under the anneal's noise.
@@ -506,7 +517,8 @@ def measure_laplace_thermal(
     steps over ``window_steps``; mechanical equilibrium of a liquid then gives <P_mech> = 2 sigma(T) / R
     (vacuum outside), sigma at that temperature. ``pressure_error`` is the standard error of the
     means of blocks of ``block`` samples (successive samples are correlated). The run never leaves
-    the relaxation (t stays 0).
+    the relaxation (t stays 0). ``geometry`` and ``column_length_over_h``: as in
+    :func:`measure_laplace_batch` (columns: <P_mech> = sigma / R).
 
     ``checkpoint``: an HDF5 file (:func:`warpsph.checkpoint.write_checkpoint`) that holds the state
     and the samples taken so far, written every ``checkpoint_every`` samples (and every
@@ -534,11 +546,12 @@ def measure_laplace_thermal(
     run = _LaplaceRun(radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, dict(
         relax_steps=relax_steps + hot, ramp_steps=min(200, relax_steps) if ramp_steps is None else ramp_steps,
         relax_damping=relax_damping, anneal_steps=hot,
-        anneal_cool_steps=1, anneal_speed=mach * c, **overrides))
+        anneal_cool_steps=1, anneal_speed=mach * c, **overrides), geometry, column_length_over_h)
     first = relax_steps + equilibrate_steps
     # what a checkpoint must share with this call (plain ints and floats: they go through JSON); the steps between
     # saves before the window are among them, as each Simulation.run call rebuilds the neighbour list
     sampling = {"radii_over_h": [float(r) for r in radii_over_h], "probe_radii": [float(r) for r in run.probe_radii],
+                "geometry": geometry, "periodic_length": float(run.params.domain.size[1]) if run.axis is not None else None,
                 "window_start_step": int(first), "sample_every": int(sample_every),
                 "samples": int(n_samples), "checkpoint_every": int(checkpoint_every)}
     t_call, before = time.perf_counter(), 0.0  # run time [s] up to the checkpoint's save, kept in it
@@ -575,8 +588,8 @@ def _save_thermal(run, path, sampling: dict, samples: list):
     from .checkpoint import write_checkpoint
 
     def row(pr, pv, n):  # plain floats and ints: JSON gives them back exactly
-        d = {f.name: float(getattr(pr, f.name)) for f in dataclasses.fields(pr) if f.name not in ("centre", "count")}
-        return {**d, "centre": [float(v) for v in pr.centre], "count": int(pr.count),
+        d = {f.name: float(getattr(pr, f.name)) for f in dataclasses.fields(pr) if f.name not in ("centre", "count", "axis")}
+        return {**d, "centre": [float(v) for v in pr.centre], "count": int(pr.count), "axis": pr.axis,
                 "pressure_virial": float(pv), "fluid_count": int(n)}
 
     rows = [[row(*d) for d in smp] for smp in samples]
@@ -602,14 +615,15 @@ def _resume_thermal(run, path, sampling: dict) -> tuple[list, float]:
         raise ValueError(f"checkpoint {str(path)!r} is at step {snap.step}; its {len(rows)} samples put it at {want}")
     restore(run.sim, snap)
     fields = [f.name for f in dataclasses.fields(analysis.ProbePressure)]
-    return [[(analysis.ProbePressure(**{k: (np.asarray(d[k]) if k == "centre" else d[k]) for k in fields}),
+    return [[(analysis.ProbePressure(**{k: (np.asarray(d[k]) if k == "centre" else d.get(k) if k == "axis" else d[k]) for k in fields}),
               d["pressure_virial"], d["fluid_count"]) for d in smp] for smp in rows], float(saved.get("elapsed_s", 0.0))
 
 
 class _LaplaceRun:
     """The free droplets of a Laplace batch, their simulation and their probe measurement."""
 
-    def __init__(self, radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, params_kw):
+    def __init__(self, radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, params_kw,
+                 geometry: str = "sphere", column_length_over_h: float = 4.0):
         from .simulation import Simulation
 
         radii = [float(r) for r in radii_over_h]
@@ -618,6 +632,8 @@ class _LaplaceRun:
         for r in radii:
             if not (math.isfinite(r) and r >= 1.5):
                 raise ValueError(f"radius_over_h = {r!r}; the droplet needs R >= 1.5 h")
+        if geometry not in LAPLACE_GEOMETRIES:
+            raise ValueError(f"geometry = {geometry!r}; choose one of {LAPLACE_GEOMETRIES}")
         h = h_over_dx * dx
         Rs = [r * h for r in radii]
         side = 2.0 * max(Rs) + 8.0 * h
@@ -625,20 +641,35 @@ class _LaplaceRun:
         for R in Rs:
             centres.append(x0 + R)
             x0 += 2.0 * R + 4.0 * h
-        dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
+        self.axis = 1 if geometry == "cylinder" else None
+        if self.axis is None:
+            dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
+        else:
+            # columns along a periodic y: the least periodic length is 3 h (Parameters)
+            if not (math.isfinite(column_length_over_h) and column_length_over_h >= 3.0):
+                raise ValueError(f"column_length_over_h = {column_length_over_h!r}; the periodic length must be >= 3 h")
+            dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, column_length_over_h * h, side),
+                                 periodic=(False, True, False))
         self.params = water_parameters(dx, h_over_dx=h_over_dx, sigma=_sigma_for_scale(s_ff_scale), gravity=0.0,
                                        domain=dom, **params_kw)
         b = SceneBuilder(self.params)
+        mid = (0.5 * dom.size[1], 0.5 * side)
         for xc, R in zip(centres, Rs):
-            b.add_droplet(x=xc, y=0.5 * side, z=0.5 * side, radius=R)
+            if self.axis is None:
+                b.add_droplet(x=xc, y=mid[0], z=mid[1], radius=R)
+            else:
+                b.add_column(axis=1, centre=(xc, mid[0], mid[1]), radius=R)
         scene = b.build("laplace", t_end=1.0)
         self.sim = Simulation(scene.params, scene.particles, device=device)
-        self.label = _nearest_centre_labels(scene.particles.positions, [(xc, 0.5 * side, 0.5 * side) for xc in centres])
+        x = np.array(scene.particles.positions, dtype=np.float64)
+        if self.axis is not None:
+            x[:, 1] = mid[0]  # a column's particles belong to the nearest axis, wherever they are along it
+        self.label = _nearest_centre_labels(x, [(xc, mid[0], mid[1]) for xc in centres])
         self.probe_radii = [
             probe_radius_over_h * h if probe_radius_over_h is not None else max(min(0.5 * R, R - 1.5 * h), 0.5 * h)
             for R in Rs
         ]
-        self.radii, self.dx, self.h_over_dx = radii, dx, h_over_dx
+        self.radii, self.dx, self.h_over_dx, self.geometry = radii, dx, h_over_dx, geometry
 
     def measure(self, snap):
         """Probe pressure parts of every droplet in ``snap`` (the simulation's current snapshot);
@@ -648,7 +679,7 @@ class _LaplaceRun:
         for k, rp in enumerate(self.probe_radii):
             mine = self.label[snap.ids] == k
             sub = subset_snapshot(snap, mine)
-            pr = analysis.probe_pressure(sub, self.params, radius=rp, pair_virials=pair[mine])
+            pr = analysis.probe_pressure(sub, self.params, radius=rp, pair_virials=pair[mine], axis=self.axis)
             out.append((pr, pressure_term_virial(sub, self.params, pr, per_particle=press[mine]),
                         int(analysis.fluid_mask(sub, self.params).sum())))
         return out
@@ -663,8 +694,12 @@ class _LaplaceRun:
             P = np.array([v + p.pair_virial + p.kinetic for p, v in zip(probes, pv)])
             N = samples[-1][k][2]
             n_bulk = np.mean([p.count / p.volume for p in probes])
-            R_meas = (3.0 * N / (4.0 * math.pi * n_bulk)) ** (1.0 / 3.0)
-            sigma = float(P.mean()) * R_meas / 2.0
+            if self.axis is None:  # a ball: N = 4/3 pi R^3 n, P = 2 sigma / R
+                R_meas = (3.0 * N / (4.0 * math.pi * n_bulk)) ** (1.0 / 3.0)
+                sigma = float(P.mean()) * R_meas / 2.0
+            else:  # a column: N = pi R^2 L n, P = sigma / R
+                R_meas = math.sqrt(N / (math.pi * n_bulk * params.domain.size[self.axis]))
+                sigma = float(P.mean()) * R_meas
             sh = reduced_surface_tension(sigma, dx=dx, h_over_dx=self.h_over_dx, normalisation=params.kernel_normalisation)
             points.append(LaplacePoint(
                 s_ff=s_ff,
@@ -684,6 +719,7 @@ class _LaplaceRun:
                 probe_radius=self.probe_radii[k],
                 dx=dx,
                 pressure_drift=float(P[len(P) // 2:].mean() - P[: len(P) // 2].mean()) if len(P) >= 2 else math.nan,
+                geometry=self.geometry,
             ))
         return points
 

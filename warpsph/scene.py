@@ -807,6 +807,85 @@ class SceneBuilder:
         self._add_body(wrapped, ft, velocity, info)
         return N
 
+    def add_column(
+        self,
+        *,
+        axis: int,
+        centre: Sequence[float],
+        radius: float,
+        velocity: Sequence[float] | None = None,
+        fluid: int | str | None = None,
+    ) -> int:
+        """A liquid column (a cylinder of ``radius`` [m]) across the whole domain along a periodic ``axis``.
+
+        Each lattice plane across the axis holds the same M nearest points to the line through
+        ``centre`` [m] along ``axis``, M = round(pi R^2 / dx^2), so its volume is pi R^2 L within
+        half a particle per plane (L the periodic length). Across the axis it is a free cylinder: its Laplace pressure is sigma / R
+        (half the 2 sigma / R of a sphere), and per unit length it needs only 3 L / (4 R) of a
+        sphere's particles, which makes large-R Laplace tests affordable
+        (:func:`warpsph.calibration.measure_laplace_thermal`, ``geometry="cylinder"``).
+
+        Returns:
+            N, the column's particle count.
+
+        Raises:
+            ValueError: the axis is not periodic, the column is too thin for the lattice, does not
+                fit across the axis with a gap of h to its own image, or meets a wall.
+        """
+        p = self.params
+        dx = p.dx
+        ft = self._fluid(fluid)
+        if axis not in (0, 1, 2):
+            raise ValueError(f"axis = {axis!r}; a column runs along axis 0, 1 or 2")
+        if not p.domain.periodic[axis]:
+            raise ValueError(f"a column along {'xyz'[axis]} needs a domain periodic along it (periodic = {p.domain.periodic})")
+        if not (math.isfinite(radius) and radius >= 1.5 * dx):
+            raise ValueError(f"radius = {radius!r} m; a column needs a finite radius >= 1.5 dx = {1.5 * dx:.3g} m")
+        c = np.asarray([float(v) for v in centre])
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise ValueError(f"centre = {centre!r}; give three finite numbers [m]")
+        ci = (c - self.origin) / dx
+        across = [a for a in range(3) if a != axis]
+        n_axis = self.shape[axis]
+        M = int(round(math.pi * radius**2 / dx**2))
+        w = int(math.ceil(1.3 * radius / dx)) + 3
+        base = np.floor(ci).astype(np.int64)
+        rng = np.arange(-w, w + 1)
+        A, B = np.meshgrid(rng + base[across[0]], rng + base[across[1]], indexing="ij")
+        plane = np.stack([A.ravel(), B.ravel()], axis=1)
+        d2 = np.sum((plane - ci[across]) ** 2, axis=1)
+        plane = plane[np.argsort(d2, kind="stable")[:M]]
+        sel = np.zeros((M * n_axis, 3), dtype=np.int64)
+        sel[:, axis] = np.repeat(np.arange(n_axis), M)
+        sel[:, across] = np.tile(plane, (n_axis, 1))
+        N = len(sel)
+        gap = int(math.ceil(p.h / dx))
+        for a in across:
+            width = int(sel[:, a].max() - sel[:, a].min()) + 1
+            if p.domain.periodic[a] and width + gap > self.shape[a]:
+                raise ValueError(f"the column of radius {radius!r} m is {width * dx:.4g} m wide along {'xyz'[a]}; it does "
+                                 f"not fit in the periodic length {p.domain.size[a]:.4g} m with a gap of h to its own image")
+        wrapped, inside = self._wrap(sel)
+        if not inside.all():
+            bad = self.positions(sel[~inside][0])
+            raise ValueError(f"the column of radius {radius!r} m about {c.tolist()} m does not fit in the domain "
+                             f"{p.domain.lower}..{p.domain.upper} m (it reaches {bad.tolist()} m)")
+        free = self._free(wrapped, inside)
+        if not free.all():
+            bad = self.positions(wrapped[~free][0])
+            raise ValueError(f"the column of radius {radius!r} m about {c.tolist()} m meets a wall at {bad.tolist()} m")
+        info = {
+            "kind": "column",
+            "axis": "xyz"[axis],
+            "centre_m": c.tolist(),
+            "radius_requested_m": float(radius),
+            "radius_m": math.sqrt(M / math.pi) * dx,
+            "length_m": n_axis * dx,
+            "volume_ul": N * dx**3 * 1e9,
+        }
+        self._add_body(wrapped, ft, velocity, info)
+        return N
+
     def add_film(
         self,
         thickness: float,
