@@ -1125,30 +1125,55 @@ class ThermalGroup:
         return self.table.meta["thermal"].get("s_ff_scale", 1.0)
 
     @property
+    def geometry(self) -> str:
+        """"sphere" (free droplets, P = 2 sigma / R) or "cylinder" (liquid columns, P = sigma / R)."""
+        return self.table.meta["thermal"].get("geometry", "sphere")
+
+    @property
+    def factor(self) -> float:
+        """k of P = k sigma / R: 2 for droplets, 1 for columns."""
+        return 1.0 if self.geometry == "cylinder" else 2.0
+
+    @property
+    def body(self) -> str:
+        return (f"columns (L = {self.table.meta['thermal']['column_length_over_h']:g} h)" if self.geometry == "cylinder"
+                else "droplets")
+
+    @property
     def label(self) -> str:
         return (f"{self.device}, h/dx = {self.table.h_over_dx:g}, u0 = {self.mach:g} c"
-                + (f", s_ff x {self.scale:g}" if self.scale != 1.0 else ""))
+                + (f", s_ff x {self.scale:g}" if self.scale != 1.0 else "")
+                + (f", {self.body}" if self.geometry != "sphere" else ""))
+
+    def protocol(self) -> dict:
+        """The run's steps, sampling and noise, without the body's shape (what a column and a droplet must share to be
+        compared)."""
+        return {k: v for k, v in self.table.meta["thermal"].items() if k not in ("geometry", "column_length_over_h")}
+
+    @property
+    def law(self) -> str:
+        return "P R" if self.geometry == "cylinder" else "P R / 2"
 
     @property
     def points(self):
         return sorted(self.table.laplace, key=lambda p: p.radius_over_h)
 
     def sigma_points(self) -> list[tuple[float, float, float]]:
-        """(R/h, sigma = P R / 2, its standard error) per radius."""
-        return [(p.radius_over_h, p.sigma, p.pressure_error * p.radius / 2.0) for p in self.points]
+        """(R/h, sigma = P R / k, its standard error) per radius (k = 2 for droplets, 1 for columns)."""
+        return [(p.radius_over_h, p.sigma, p.pressure_error * p.radius / self.factor) for p in self.points]
 
     def consistent(self) -> bool:
-        """Whether every pair of radii agrees in P R / 2 within 2 combined standard errors."""
+        """Whether every pair of radii agrees in sigma = P R / k within 2 combined standard errors."""
         pts = self.sigma_points()
         return len(pts) > 1 and all(abs(a[1] - b[1]) <= 2.0 * math.hypot(a[2], b[2]) for i, a in enumerate(pts) for b in pts[i + 1:])
 
     def fit(self):
-        """P = P0 + 2 sigma / R by weighted least squares over the radii: (sigma, its error [N/m], P0, its error [Pa],
+        """P = P0 + k sigma / R by weighted least squares over the radii: (sigma, its error [N/m], P0, its error [Pa],
         C of the fitted sigma), or None for fewer than 3 radii (two fix the line and test nothing)."""
         pts = self.points
         if len(pts) < 3:
             return None
-        x = np.array([2.0 / p.radius for p in pts])
+        x = np.array([self.factor / p.radius for p in pts])
         y = np.array([p.pressure for p in pts])
         sw = 1.0 / np.array([p.pressure_error for p in pts])
         A = np.stack([np.ones_like(x), x], axis=1) * sw[:, None]
@@ -1161,13 +1186,13 @@ class ThermalGroup:
 
     def summary(self) -> str:
         pts = self.sigma_points()
-        line = (f"{self.label}: sigma = P R / 2 = " + ", ".join(f"{s:.3g} +- {e:.2g}" for _, s, e in pts)
+        line = (f"{self.label}: sigma = {self.law} = " + ", ".join(f"{s:.3g} +- {e:.2g}" for _, s, e in pts)
                 + f" N/m at R = {', '.join(f'{r:g}' for r, _, _ in pts)} h ("
                 + ("one radius" if len(pts) < 2 else "radii agree within 2 standard errors" if self.consistent()
                    else "radii disagree by more than 2 standard errors") + ")")
         f = self.fit()
         if f is not None:
-            line += (f"; P = P0 + 2 sigma / R: sigma = {f[0]:.3g} +- {f[1]:.2g} N/m, P0 = {f[2]:.3g} +- {f[3]:.2g} Pa, "
+            line += (f"; P = P0 + {self.factor:g} sigma / R: sigma = {f[0]:.3g} +- {f[1]:.2g} N/m, P0 = {f[2]:.3g} +- {f[3]:.2g} Pa, "
                      f"C = {f[4]:.4g}")
         return line
 
@@ -1176,30 +1201,61 @@ class ThermalGroup:
 class ThermalSummary:
     groups: list[ThermalGroup] = field(default_factory=list)
 
+    def _first_guess(self, mach: float, h_over_dx: float, geometry: str) -> list[ThermalGroup]:
+        return [g for g in self.groups if math.isclose(g.mach, mach) and g.scale == 1.0
+                and g.table.h_over_dx == h_over_dx and g.geometry == geometry]
+
+    def column_check(self, mach: float, h_over_dx: float) -> list[tuple[float, float, float, float, float]]:
+        """(R/h, sigma of the droplet, its error, sigma of the column, its error) at every radius both were measured
+        at (noise speed ``mach``, h/dx, first-guess s_ff, the same steps and sampling)."""
+        out = []
+        for c in self._first_guess(mach, h_over_dx, "cylinder"):
+            for d in self._first_guess(mach, h_over_dx, "sphere"):
+                if d.protocol() != c.protocol():
+                    continue
+                drops = {r: (s, e) for r, s, e in d.sigma_points()}
+                out += [(r, *drops[r], s, e) for r, s, e in c.sigma_points() if r in drops]
+        return sorted(out)
+
+    def columns_agree(self, mach: float, h_over_dx: float) -> bool:
+        """Columns and droplets measured at a shared radius, agreeing within 2 combined errors at every one."""
+        both = self.column_check(mach, h_over_dx)
+        return bool(both) and all(abs(sd - sc) <= 2.0 * math.hypot(ed, ec) for _, sd, ed, sc, ec in both)
+
     def radii(self, mach: float, h_over_dx: float) -> set[float]:
-        """R / h measured at noise speed ``mach`` and h/dx with the first-guess s_ff (all devices together)."""
-        return {p.radius_over_h for g in self.groups if math.isclose(g.mach, mach) and g.scale == 1.0
-                and g.table.h_over_dx == h_over_dx for p in g.points}
+        """R / h measured at noise speed ``mach`` and h/dx with the first-guess s_ff (all devices together): the
+        droplets' radii, and the columns' where columns and droplets agree at the radii both have."""
+        out = {r for g in self._first_guess(mach, h_over_dx, "sphere") for r, _, _ in g.sigma_points()}
+        if self.columns_agree(mach, h_over_dx):
+            out |= {r for g in self._first_guess(mach, h_over_dx, "cylinder") for r, _, _ in g.sigma_points()}
+        return out
 
     def coverage(self, mach: float) -> str:
         """Per h/dx: the radii measured at noise speed ``mach`` (all devices together), per s_ff scale, flagged where
         a table's radii disagree by more than 2 combined standard errors."""
-        by: dict[float, dict[float, set]] = {}
-        disagree: set[tuple[float, float]] = set()
+        by: dict[float, dict[tuple[float, str], set]] = {}
+        disagree: set[tuple[float, float, str]] = set()
         for g in self.groups:
             if math.isclose(g.mach, mach):
-                by.setdefault(g.table.h_over_dx, {}).setdefault(g.scale, set()).update(p.radius_over_h for p in g.points)
-                if not g.consistent():
-                    disagree.add((g.table.h_over_dx, g.scale))
+                by.setdefault(g.table.h_over_dx, {}).setdefault((g.scale, g.body), set()).update(p.radius_over_h for p in g.points)
+                if len(g.points) > 1 and not g.consistent():
+                    disagree.add((g.table.h_over_dx, g.scale, g.body))
 
         def span(r):
             return f"{min(r):g}-{max(r):g} h" if len(r) > 1 else f"{min(r):g} h"
 
-        def one(h, x, r):
-            flag = " (radii disagree)" if (h, x) in disagree else ""
-            return (f"R = {span(r)}" if x == 1.0 else f"s_ff x {x:g} at {span(r)}") + flag
+        def one(h, key, r):
+            x, body = key
+            flag = " (radii disagree)" if (h, x, body) in disagree else ""
+            what = (f"R = {span(r)}" if x == 1.0 else f"s_ff x {x:g} at {span(r)}") + flag
+            if body == "droplets":
+                return what
+            both = self.column_check(mach, h)
+            match = ("" if x != 1.0 else ", no radius shared with droplets of its protocol" if not both
+                     else ", agreeing with the droplets" if self.columns_agree(mach, h) else ", not agreeing with the droplets")
+            return f"{body} {what}{match}"
 
-        return "; ".join(f"h/dx {h:g}: " + ", ".join(one(h, x, r) for x, r in sorted(sc.items(), key=lambda kv: kv[0] != 1.0))
+        return "; ".join(f"h/dx {h:g}: " + ", ".join(one(h, k, r) for k, r in sorted(sc.items(), key=lambda kv: (kv[0][0] != 1.0, kv[0][1] != "droplets")))
                          for h, sc in sorted(by.items()))
 
 
@@ -1210,7 +1266,7 @@ def thermal_laplace_section(w) -> ThermalSummary:
     if not paths:
         return out
     out.groups = sorted((ThermalGroup(CalibrationTable.load(p)) for p in paths),
-                        key=lambda g: (g.table.h_over_dx, g.device, g.mach, g.scale))
+                        key=lambda g: (g.table.h_over_dx, g.device, g.mach, g.scale, g.geometry))
     w("### Surface tension at constant temperature (`validation/run_laplace_thermal.py`)")
     w("")
     w("A relaxed droplet at rest is solid-like: its probe pressure holds the stress of the arrangement it froze in")
@@ -1221,15 +1277,19 @@ def thermal_laplace_section(w) -> ThermalSummary:
     w("second half minus its first). A liquid in mechanical equilibrium with vacuum then has <P_mech> = 2 sigma(T) / R")
     w("at that temperature, whatever its particle arrangement.")
     w("")
-    w("| device | h/dx | s_ff [N] | u0 / c | u0 [m/s] | steps (relax + noise + window) | R/h | R [m] | particles | P_mech [Pa] | drift [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] (per run) |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("Liquid columns (`--geometry cylinder`, `SceneBuilder.add_column`) are cylinders of radius R across a box periodic")
+    w("along y of length L, probed by a cylinder of the droplets' probe radius spanning L: <P_mech> = sigma / R, with")
+    w("3 L / (4 R) of a droplet's particles (15 % at R = 20 h, L = 4 h). Their sigma is P R, the droplets' P R / 2.")
+    w("")
+    w("| device | h/dx | body | s_ff [N] | u0 / c | u0 [m/s] | steps (relax + noise + window) | R/h | R [m] | particles | P_mech [Pa] | drift [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] (per run) |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for g in out.groups:
         t, th = g.table, g.table.meta["thermal"]
         wall = t.meta.get("wall_s", math.nan)
         wall = " + ".join(f"{v:.0f}" for v in wall) if isinstance(wall, list) else f"{wall:.0f}"
         for p in g.points:
-            err = p.pressure_error * p.radius / 2.0
-            w(f"| {g.device} | {t.h_over_dx:g} | {p.s_ff:.3g} | {g.mach:g} | {th['anneal_speed']:.3g} | "
+            err = p.pressure_error * p.radius / g.factor
+            w(f"| {g.device} | {t.h_over_dx:g} | {g.body} | {p.s_ff:.3g} | {g.mach:g} | {th['anneal_speed']:.3g} | "
               f"{th['relax_steps']} + {th['equilibrate_steps']} + {th['window_steps']} | {p.radius_over_h:g} | {p.radius:.4g} | "
               f"{p.count} | {p.pressure:.4g} +- {p.pressure_error:.2g} | {p.pressure_drift:+.2g} | "
               f"{p.pressure - p.pressure_virial - p.pair_virial:.4g} | {p.sigma:.3g} +- {err:.2g} | {p.coefficient:.4g} | {wall} |")
@@ -1240,30 +1300,37 @@ def thermal_laplace_section(w) -> ThermalSummary:
         w("")
     for g in out.groups:
         w("- " + g.summary())
+    for h in sorted({g.table.h_over_dx for g in out.groups}):
+        both = out.column_check(0.02, h)
+        if both:
+            w(f"- Columns against droplets, h/dx = {h:g}, u0 = 0.02 c: " + "; ".join(
+                f"R = {r:g} h: {sd:.3g} +- {ed:.2g} / {sc:.3g} +- {ec:.2g} N/m ({abs(sc - sd) / math.hypot(ed, ec):.1f} combined errors apart)"
+                for r, sd, ed, sc, ec in both) + (" - they agree" if out.columns_agree(0.02, h) else " - they do not agree") + ".")
     w("")
     plt = _plt()
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12.0, 4.6))
     for k, g in enumerate(out.groups):
         pts = g.points
+        mk = "s" if g.geometry == "cylinder" else "o"
         ax2.errorbar([p.radius_over_h for p in pts], [p.sigma for p in pts],
-                     yerr=[p.pressure_error * p.radius / 2.0 for p in pts], fmt="o-", color=f"C{k % 10}", ms=4, lw=0.6,
+                     yerr=[p.pressure_error * p.radius / g.factor for p in pts], fmt=mk + "-", color=f"C{k % 10}", ms=4, lw=0.6,
                      capsize=2, label=g.label)
-        x = np.array([1.0 / p.radius for p in pts]) * 1e-3
+        x = np.array([g.factor / p.radius for p in pts]) * 1e-3
         col = f"C{k % 10}"
-        ax.errorbar(x, [p.pressure for p in pts], yerr=[p.pressure_error for p in pts], fmt="o", color=col, ms=4,
+        ax.errorbar(x, [p.pressure for p in pts], yerr=[p.pressure_error for p in pts], fmt=mk, color=col, ms=4,
                     capsize=2, label=g.label)
         f = g.fit()
         if f is not None:
             xx = np.linspace(0.0, x.max() * 1.1, 20)
-            ax.plot(xx, f[2] + 2.0 * f[0] * xx * 1e3, "-", color=col, lw=0.8)
-            ax.plot(xx, 2.0 * f[0] * xx * 1e3, ":", color=col, lw=0.8)
-    ax.set_xlabel("1 / R [1/mm]")
+            ax.plot(xx, f[2] + f[0] * xx * 1e3, "-", color=col, lw=0.8)
+            ax.plot(xx, f[0] * xx * 1e3, ":", color=col, lw=0.8)
+    ax.set_xlabel("k / R [1/mm] (k = 2 for droplets, 1 for columns (squares))")
     ax.set_ylabel("<P_mech> in the probe [Pa]")
-    ax.set_title("Laplace at constant temperature: fit P0 + 2 sigma / R (solid), Laplace law 2 sigma / R (dotted)", fontsize=8)
+    ax.set_title("Laplace at constant temperature: fit P0 + k sigma / R (solid), Laplace law k sigma / R (dotted)", fontsize=8)
     ax.set_xlim(left=0.0)
     ax.legend(fontsize=6)
-    ax2.set_xlabel("droplet radius R / h")
-    ax2.set_ylabel("sigma = <P_mech> R / 2 [N/m]")
+    ax2.set_xlabel("droplet or column radius R / h")
+    ax2.set_ylabel("sigma = <P_mech> R / k [N/m]")
     ax2.set_title("Laplace at constant temperature: sigma per radius (flat where P = 2 sigma / R)", fontsize=8)
     ax2.set_ylim(bottom=0.0)
     save_figure(fig, "laplace_thermal.png")
