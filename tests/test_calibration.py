@@ -302,6 +302,14 @@ def test_calibrate_laplace_noise_takes_the_constant_temperature_test(monkeypatch
     assert CalibrationTable.merge([t, dataclasses.replace(t, meta={"thermal": {"mach": 0.02}})]).h_over_dx == 3.0
     with pytest.raises(ValueError, match="exclusive"):
         cal.calibrate(h_over_dx=3.0, radii=[3.0], schedule=sch, device="cpu", anneal_laplace=True, laplace_noise=0.02)
+    # liquid columns instead of droplets: the geometry goes to the measurement and into the meta
+    calls.clear()
+    t = cal.calibrate(h_over_dx=3.0, radii=[12.0, 20.0], schedule=sch, device="cpu", laplace_noise=0.02,
+                      laplace_geometry="cylinder")
+    assert [c["geometry"] for c in calls] == ["cylinder"]
+    assert t.meta["laplace_geometry"] == {"geometry": "cylinder", "column_length_over_h": 4.0}
+    with pytest.raises(ValueError, match="laplace_geometry = 'cube'"):
+        cal.calibrate(h_over_dx=3.0, radii=[3.0], schedule=sch, device="cpu", laplace_noise=0.02, laplace_geometry="cube")
 
 
 @pytest.mark.skipif(not CPU_KERNELS, reason="needs Warp's CPU kernels")

@@ -931,6 +931,7 @@ def calibrate(
     laplace_noise: float = 0.0,
     laplace_equilibrate_steps: int = 3000,
     laplace_window_steps: int = 20000,
+    laplace_geometry: str = "sphere",
     **overrides,
 ) -> CalibrationTable:
     """Laplace points for every (radius / h, s_ff scale) and angle points for every ratio.
@@ -948,7 +949,9 @@ def calibrate(
     Langevin noise at RMS speed u0 per component and a ``laplace_window_steps`` window under the
     same noise (sampled every window / 200 steps, blocks of 10 samples), so sigma is that of the
     liquid at this noise temperature. u0 / c fixed keeps m u0^2 / (s_ff h) fixed (c^2 scales with
-    s_ff), so one u0 / c is one reduced temperature at every s_ff scale.
+    s_ff), so one u0 / c is one reduced temperature at every s_ff scale. ``laplace_geometry="cylinder"``
+    measures liquid columns across a periodic length of 4 h instead of droplets (P = sigma / R; at
+    R = 20 h 15 % of a droplet's particles; see :func:`measure_laplace_batch`).
 
     Args:
         radii: Free-droplet radii in units of h (model.md: 6-20).
@@ -974,6 +977,11 @@ def calibrate(
             "fluid": dataclasses.asdict(probe.types[0]),
         },
     )
+    if laplace_geometry not in LAPLACE_GEOMETRIES:
+        raise ValueError(f"laplace_geometry = {laplace_geometry!r}; choose one of {LAPLACE_GEOMETRIES}")
+    body = {"geometry": laplace_geometry} if laplace_geometry != "sphere" else {}
+    if body and radii:
+        table.meta["laplace_geometry"] = {"geometry": laplace_geometry, "column_length_over_h": 4.0}
     if laplace_noise and anneal_laplace:
         raise ValueError("anneal_laplace and laplace_noise are exclusive: the constant-noise Laplace test has no anneal")
     damped = schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps  # the relaxation before any anneal
@@ -989,7 +997,7 @@ def calibrate(
             pts = measure_laplace_thermal(
                 radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, device=dev,
                 **{k: thermal[k] for k in ("mach", "relax_steps", "ramp_steps", "relax_damping", "equilibrate_steps",
-                                           "window_steps", "sample_every", "block")}, **overrides)
+                                           "window_steps", "sample_every", "block")}, **body, **overrides)
         else:
             # free droplets need no settling phase (no contact line): relax, then sample; and no anneal
             # unless asked (after a short one the probe pressure was no Laplace pressure: validation/REPORT.md)
@@ -997,7 +1005,7 @@ def calibrate(
             if not anneal_laplace:
                 lap = dataclasses.replace(lap, anneal_steps=0, anneal_speed=0.0, quench_steps=0, relax_steps=damped)
             pts = measure_laplace_batch(radii_over_h=radii, h_over_dx=h_over_dx, s_ff_scale=sc, schedule=lap,
-                                        device=dev, **overrides)
+                                        device=dev, **body, **overrides)
         table.laplace.extend(pts)
         for p in pts:
             if progress:

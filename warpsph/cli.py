@@ -111,7 +111,7 @@ def _calibrate(args: argparse.Namespace) -> int:
         drop = args.droplet_radius if args.droplet_radius is not None else 32.0
     offsets = args.start_offsets if args.start_offsets is not None else ([0.0] if args.quick else [-30.0, 30.0])
     lap_window = args.laplace_window_steps if args.laplace_window_steps is not None else (2000 if args.quick else 20000)
-    lap_noise = dict(laplace_noise=args.laplace_noise, laplace_window_steps=lap_window,
+    lap_noise = dict(laplace_noise=args.laplace_noise, laplace_window_steps=lap_window, laplace_geometry=args.laplace_geometry,
                      laplace_equilibrate_steps=500 if args.quick else 3000)
     extra = {}
     tables = []
@@ -185,6 +185,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                      help="steps of the constant-noise Laplace window (default 20000, --quick 2000), after 3000 "
                           "(--quick 500) steps under the noise; --quick's droplet (R = 2.5 h) and window are below "
                           "every validated size (R = 3-16 h, 10000-20000 steps): a smoke test, not a sigma")
+    cal.add_argument("--laplace-geometry", choices=("sphere", "cylinder"), default="sphere",
+                     help="Laplace bodies: free droplets (default; P = 2 sigma / R) or liquid columns across a periodic "
+                          "length of 4 h (P = sigma / R), which need 15 %% of a droplet's particles at R = 20 h")
     cal.add_argument("--start-offsets", type=_floats, default=None,
                      help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
     cal.add_argument("--viscosity", type=float, default=None,
