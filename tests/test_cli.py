@@ -355,9 +355,12 @@ def test_calibrate_anneal_is_given_in_ms_per_h_over_dx(tmp_path, monkeypatch, ca
         assert sch.anneal_speed == pytest.approx(0.1 * p.sound_speed)
     assert seen[0][1].anneal_steps != seen[1][1].anneal_steps
     # the Laplace test runs at constant noise by default (u0 = 0.02 c; --quick: a 2000-step window after 500)
-    assert noise[0] == {"laplace_noise": 0.02, "laplace_window_steps": 2000, "laplace_equilibrate_steps": 500}
+    assert noise[0] == {"laplace_noise": 0.02, "laplace_window_steps": 2000, "laplace_equilibrate_steps": 500,
+                        "laplace_geometry": "sphere"}
     assert cli.main(["calibrate", "--quick", "--laplace-noise", "0.03", "--laplace-window-steps", "400", "--out", str(tmp_path)]) == 2
     assert noise[-1]["laplace_noise"] == 0.03 and noise[-1]["laplace_window_steps"] == 400
+    assert cli.main(["calibrate", "--quick", "--laplace-geometry", "cylinder", "--out", str(tmp_path)]) == 2
+    assert noise[-1]["laplace_geometry"] == "cylinder"
     assert cli.main(["calibrate", "--quick", "--laplace-noise", "0", "--out", str(tmp_path)]) == 2
     assert noise[-1]["laplace_noise"] == 0.0
     for bad in (["--anneal-ms", "-1"], ["--anneal-mach", "0"], ["--quench-steps", "10"], ["--anneal-ms", "1", "--quench-steps", "-1"],
