@@ -1,6 +1,7 @@
 """Calibration tables: JSON round trip, inverse maps, and one tiny real Laplace measurement."""
 
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -350,6 +351,16 @@ def test_thermal_laplace_resumes_from_its_checkpoint_bit_for_bit(tmp_path):
     assert snap.step == 200 + 100 + 18 * 20 and len(snap.extra["metadata"]["laplace_thermal"]["taken"]) == 18
     (resumed,) = measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **kw)
     assert resumed == whole
+    # a droplet checkpoint written before the geometry was recorded resumes as a droplet's
+    import h5py
+
+    with h5py.File(path, "r+") as f:
+        meta = json.loads(f.attrs["metadata"])
+        for key in ("geometry", "periodic_length"):
+            del meta["laplace_thermal"][key]
+        f.attrs["metadata"] = json.dumps(meta)
+    (old,) = measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **kw)
+    assert old == whole
 
     # killed in the relaxation after two saves (6 x 20 steps a chunk)
     from warpsph.simulation import Simulation
@@ -395,8 +406,18 @@ def test_thermal_laplace_of_a_liquid_column(tmp_path):
     assert pt.sigma == pytest.approx(pt.pressure * pt.radius, rel=1e-12)
     u0 = mach * water_parameters(1e-4, h_over_dx=3.0, gravity=0.0).sound_speed
     assert pt.pressure - pt.pressure_virial - pt.pair_virial == pytest.approx(1000.0 * u0 * u0, rel=0.15)
+    import h5py
+
+    with h5py.File(path, "r") as f:
+        saved = json.loads(f.attrs["metadata"])["laplace_thermal"]
+    assert saved["geometry"] == "cylinder" and saved["periodic_length"] == pytest.approx(4.0 * h)
+    assert {row[0]["axis"] for row in saved["taken"]} == {1}  # the probes were cylinders along y
     (resumed,) = measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **kw)
     assert resumed == pt
+    with pytest.raises(ValueError, match="other parameters"):  # a column's file is no droplet's (its box differs)
+        measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **{**kw, "geometry": "sphere"})
+    with pytest.raises(ValueError, match="breaks up"):
+        measure_laplace_thermal(**{**kw, "column_length_over_h": 13.0})
     with pytest.raises(ValueError, match="periodic length must be >= 3 h"):
         measure_laplace_thermal(**{**kw, "column_length_over_h": 2.0})
     with pytest.raises(ValueError, match="geometry = 'cube'"):

@@ -180,7 +180,7 @@ def test_column_across_a_periodic_axis():
     assert body["kind"] == "column" and body["radius_m"] == pytest.approx(R, rel=0.01) and body["count"] == N
     with pytest.raises(ValueError, match="periodic along"):
         make_builder(periodic=False).add_column(axis=0, centre=(16 * DX, 16 * DX, 0.5e-3), radius=5 * DX)
-    with pytest.raises(ValueError, match="meets a wall"):
+    with pytest.raises(ValueError, match="intersects a wall"):
         b.add_column(axis=0, centre=(0.0, 20 * DX, -0.8e-3), radius=5 * DX)
     with pytest.raises(ValueError, match="radius"):
         b.add_column(axis=1, centre=(20 * DX, 0.0, 0.6e-3), radius=DX)

@@ -85,7 +85,8 @@ def test_far_film_ignores_side_rims_and_the_footprint(lanes_module, prewetted_sc
 
 
 def test_far_film_undetermined_without_bulk_in_the_band(lanes_module, prewetted_scene):
-    """A lane whose droplet has gone (every particle in the film layer) records film_count None, not 0."""
+    """A lane whose droplet has gone (every particle in the film layer) records no film fields; one whose
+    only bulk lies at the lane's side edges, outside the band, records film_count None (not 0)."""
     params, x, types, wall_z = prewetted_scene
     k = 1
     x = x.copy()

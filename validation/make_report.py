@@ -49,19 +49,20 @@ def _plots(tables: dict[float, CalibrationTable]) -> list[str]:
     for hdx, t in tables.items():
         if not t.laplace:
             continue
-        for scale in sorted({round(p.s_ff, 15) for p in t.laplace}):
-            pts = [p for p in t.laplace if round(p.s_ff, 15) == scale]
+        for scale, geo in sorted({(round(p.s_ff, 15), p.geometry) for p in t.laplace}):
+            pts = [p for p in t.laplace if round(p.s_ff, 15) == scale and p.geometry == geo]
+            k = 1.0 if geo == "cylinder" else 2.0  # P = k sigma / R
             inv = np.array([1.0 / p.radius for p in pts])
             P = np.array([p.pressure for p in pts])
             err = np.array([p.pressure_error for p in pts])
-            eb = ax.errorbar(inv * 1e-3, P, yerr=err, marker="o", ls="none", capsize=3,
-                             label=f"h/dx = {hdx:g}, s_ff = {scale:.3g} N")
+            eb = ax.errorbar(inv * 1e-3, P, yerr=err, marker="o" if k == 2.0 else "s", ls="none", capsize=3,
+                             label=f"h/dx = {hdx:g}, s_ff = {scale:.3g} N" + (", columns" if k == 1.0 else ""))
             col = eb[0].get_color()
             sig = np.mean([p.sigma for p in pts])
             x = np.linspace(0.0, inv.max() * 1.15, 20)
-            ax.plot(x * 1e-3, 2.0 * sig * x, "--", lw=1, color=col, label=f"Laplace 2 sigma / R, mean sigma = {sig:.4g} N/m")
+            ax.plot(x * 1e-3, k * sig * x, "--", lw=1, color=col, label=f"Laplace {k:g} sigma / R, mean sigma = {sig:.4g} N/m")
             tgt = first_guess_surface_tension(pts[0].s_ff, dx=pts[0].dx, h=hdx * pts[0].dx)
-            ax.plot(x * 1e-3, 2.0 * tgt * x, ":", lw=1, color=col, label=f"Laplace with the first-guess sigma = {tgt:.4g} N/m")
+            ax.plot(x * 1e-3, k * tgt * x, ":", lw=1, color=col, label=f"Laplace with the first-guess sigma = {tgt:.4g} N/m")
     ax.set_xlabel("1 / R [1/mm]")
     ax.set_ylabel("probe pressure P_mech [Pa]")
     ax.set_title("Laplace test (free droplets, g = 0)")

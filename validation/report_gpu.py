@@ -1217,17 +1217,25 @@ class ThermalSummary:
                 out += [(r, *drops[r], s, e) for r, s, e in c.sigma_points() if r in drops]
         return sorted(out)
 
+    #: a column's sigma counts towards a table's radii only this precise (its error / sigma): a loose point
+    #: agrees with anything
+    COLUMN_PRECISION = 0.1
+
     def columns_agree(self, mach: float, h_over_dx: float) -> bool:
-        """Columns and droplets measured at a shared radius, agreeing within 2 combined errors at every one."""
+        """Columns and droplets measured at a shared radius, agreeing within 2 combined errors at every one.
+        (Curvature corrections to sigma differ between the shapes, delta / R against 2 delta / R for a Tolman
+        length delta, so agreement is expected to that order only.)"""
         both = self.column_check(mach, h_over_dx)
         return bool(both) and all(abs(sd - sc) <= 2.0 * math.hypot(ed, ec) for _, sd, ed, sc, ec in both)
 
     def radii(self, mach: float, h_over_dx: float) -> set[float]:
         """R / h measured at noise speed ``mach`` and h/dx with the first-guess s_ff (all devices together): the
-        droplets' radii, and the columns' where columns and droplets agree at the radii both have."""
+        droplets' radii, and the columns' where columns and droplets agree at the radii both have (those of them
+        with sigma to ``COLUMN_PRECISION``)."""
         out = {r for g in self._first_guess(mach, h_over_dx, "sphere") for r, _, _ in g.sigma_points()}
         if self.columns_agree(mach, h_over_dx):
-            out |= {r for g in self._first_guess(mach, h_over_dx, "cylinder") for r, _, _ in g.sigma_points()}
+            out |= {r for g in self._first_guess(mach, h_over_dx, "cylinder") for r, s, e in g.sigma_points()
+                    if e <= self.COLUMN_PRECISION * s}
         return out
 
     def coverage(self, mach: float) -> str:
@@ -1279,7 +1287,11 @@ def thermal_laplace_section(w) -> ThermalSummary:
     w("")
     w("Liquid columns (`--geometry cylinder`, `SceneBuilder.add_column`) are cylinders of radius R across a box periodic")
     w("along y of length L, probed by a cylinder of the droplets' probe radius spanning L: <P_mech> = sigma / R, with")
-    w("3 L / (4 R) of a droplet's particles (15 % at R = 20 h, L = 4 h). Their sigma is P R, the droplets' P R / 2.")
+    w("3 L / (4 R) of a droplet's particles (15 % at R = 20 h, L = 4 h). Their sigma is P R, the droplets' P R / 2, so")
+    w("with half the signal, read in a probe of pi r_p^2 L instead of 4/3 pi r_p^3: in the same window its error is")
+    w("2 sqrt(4 r_p / (3 L)) times a droplet's (3.7 at R = 20 h with r_p = R / 2), and at equal precision a column costs")
+    w("about 4 r_p / R = 2 times the droplet's particle-steps. A column counts towards a table's radii only where columns")
+    w("and droplets agree at the radii both have and its own error is within 10 % of its sigma.")
     w("")
     w("| device | h/dx | body | s_ff [N] | u0 / c | u0 [m/s] | steps (relax + noise + window) | R/h | R [m] | particles | P_mech [Pa] | drift [Pa] | kinetic part [Pa] | sigma [N/m] | C | wall [s] (per run) |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -1331,7 +1343,7 @@ def thermal_laplace_section(w) -> ThermalSummary:
     ax.legend(fontsize=6)
     ax2.set_xlabel("droplet or column radius R / h")
     ax2.set_ylabel("sigma = <P_mech> R / k [N/m]")
-    ax2.set_title("Laplace at constant temperature: sigma per radius (flat where P = 2 sigma / R)", fontsize=8)
+    ax2.set_title("Laplace at constant temperature: sigma per radius (flat where P = k sigma / R)", fontsize=8)
     ax2.set_ylim(bottom=0.0)
     save_figure(fig, "laplace_thermal.png")
     w("![Laplace at constant temperature](laplace_thermal.png)")

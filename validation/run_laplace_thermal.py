@@ -9,7 +9,8 @@ so the liquid can flow and <P_mech> = 2 sigma(T) / R. One run per noise speed; e
 validation/data/laplace_thermal_{device}_hdx{H}_m{mach}[_s{scale}][_cyl{L}].json (a CalibrationTable: Laplace
 points plus the settings in its meta) as soon as it finishes. ``--geometry cylinder``: liquid columns of
 radius R across a box periodic along y of length L = ``--column-length`` h, P = sigma / R (a column of
-R = 20 h, L = 4 h has 15 % of the particles of a droplet of that radius).
+R = 20 h, L = 4 h has 15 % of the particles of a droplet of that radius, and about 3.7 times its sigma error
+in the same window: ``calibration.measure_laplace_batch``).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -39,7 +41,8 @@ def main(argv=None) -> int:
     ap.add_argument("--geometry", choices=LAPLACE_GEOMETRIES, default="sphere",
                     help="free droplets (P = 2 sigma / R) or liquid columns across a periodic y (P = sigma / R); "
                          "columns go to files named ..._cyl{L}.json")
-    ap.add_argument("--column-length", type=float, default=4.0, help="periodic length of the columns [h] (>= 3)")
+    ap.add_argument("--column-length", type=float, default=None,
+                    help="periodic length of the columns [h] (default 4; at least 3, below 0.8 x 2 pi R)")
     ap.add_argument("--relax-steps", type=int, default=1500)
     ap.add_argument("--equilibrate-steps", type=int, default=3000)
     ap.add_argument("--window-steps", type=int, default=20000)
@@ -63,9 +66,15 @@ def main(argv=None) -> int:
     probe = water_parameters(REFERENCE_DX, h_over_dx=a.h_over_dx, sigma=WATER_SURFACE_TENSION * a.s_ff_scale, gravity=0.0)
     scale = f"_s{a.s_ff_scale:g}" if a.s_ff_scale != 1.0 else ""
     if a.geometry == "cylinder":
+        a.column_length = 4.0 if a.column_length is None else a.column_length
         if not a.column_length >= 3.0:
             raise SystemExit(f"--column-length {a.column_length}: the periodic length must be at least 3 h")
+        if a.column_length >= 1.6 * math.pi * min(a.radii):
+            raise SystemExit(f"--column-length {a.column_length} with R = {min(a.radii):g} h: a column longer than 0.8 of "
+                             f"its circumference 2 pi R breaks up (Rayleigh-Plateau); shorten it below {1.6 * math.pi * min(a.radii):.3g} h")
         scale += f"_cyl{a.column_length:g}"
+    elif a.column_length is not None:
+        raise SystemExit("--column-length needs --geometry cylinder")
     body = {"geometry": "cylinder", "column_length_over_h": a.column_length} if a.geometry == "cylinder" else {}
 
     def settings(m):

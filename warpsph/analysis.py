@@ -1617,8 +1617,9 @@ def in_probe(positions, centre, radius: float, *, axis: int | None = None, domai
     cylinder spanning the box along it; the axis must then be periodic in ``domain``."""
     d = np.asarray(positions, dtype=np.float64) - np.asarray(centre, dtype=np.float64).reshape(3)
     if axis is not None:
-        if axis not in (0, 1, 2):
+        if isinstance(axis, bool) or not isinstance(axis, (int, np.integer)) or axis not in (0, 1, 2):
             raise ValueError(f"axis = {axis!r}; a cylindrical probe runs along axis 0, 1 or 2")
+        axis = int(axis)
         if domain is None or not domain.periodic[axis]:
             raise ValueError(f"a cylindrical probe along axis {axis} needs a domain periodic along it")
     if domain is not None:
@@ -1690,7 +1691,8 @@ def probe_pressure(
     c = centre_of_mass(snapshot, params, domain=dom) if centre is None else np.asarray(centre, dtype=np.float64).reshape(3)
     idx = np.flatnonzero(fl & in_probe(x, c, radius, axis=axis, domain=dom))
     if len(idx) == 0:
-        raise ValueError(f"no fluid particle within radius = {radius!r} m of centre {c.tolist()}")
+        where = f"centre {c.tolist()}" if axis is None else f"the line through {c.tolist()} along {'xyz'[int(axis)]}"
+        raise ValueError(f"no fluid particle within radius = {radius!r} m of {where}")
     n = np.asarray(snapshot.number_density, dtype=np.float64)[idx]
     P = np.asarray(snapshot.pressure, dtype=np.float64)[idx]
     if not np.all(n > 0.0):

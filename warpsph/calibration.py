@@ -471,9 +471,15 @@ def measure_laplace_batch(
 
     ``geometry="cylinder"``: liquid columns of radius R instead
     (:meth:`warpsph.scene.SceneBuilder.add_column`), across a box periodic along y of length
-    ``column_length_over_h`` h, each probed by a cylinder of the same radius rule spanning that
-    length; P_mech = sigma / R. A column of R = 20 h and L = 4 h holds 3 L / (4 R) = 15 % of the
-    particles of a droplet of that radius.
+    ``column_length_over_h`` h (3 h up to 0.8 x 2 pi R: a longer column breaks up), each probed by a
+    cylinder of the same radius rule spanning that length; P_mech = sigma / R. A column of R = 20 h
+    and L = 4 h holds 3 L / (4 R) = 15 % of the particles of a droplet of that radius (memory and time
+    per step), but its sigma is less precise: half the pressure signal, read in a probe of
+    pi r_p^2 L instead of 4/3 pi r_p^3, so the error of sigma in the same window is 2 sqrt(4 r_p / (3 L))
+    times the droplet's (3.7 at R = 20 h, r_p = R / 2, L = 4 h), and at equal precision a column costs
+    about 4 r_p / R (2) times the droplet's particle-steps. Only under noise
+    (:func:`measure_laplace_thermal`) is a column a liquid: a relaxed, solid-like one can hold an axial
+    stress along its fixed periodic length that the probe's mean of the three normal stresses reads.
     """
     run = _LaplaceRun(radii_over_h, h_over_dx, s_ff_scale, dx, device, probe_radius_over_h, dict(
         relax_steps=schedule.relax_steps, ramp_steps=schedule.ramp_steps, relax_damping=schedule.relax_damping,
@@ -551,7 +557,8 @@ def measure_laplace_thermal(
     # what a checkpoint must share with this call (plain ints and floats: they go through JSON); the steps between
     # saves before the window are among them, as each Simulation.run call rebuilds the neighbour list
     sampling = {"radii_over_h": [float(r) for r in radii_over_h], "probe_radii": [float(r) for r in run.probe_radii],
-                "geometry": geometry, "periodic_length": float(run.params.domain.size[1]) if run.axis is not None else None,
+                "geometry": geometry,
+                "periodic_length": float(run.params.domain.size[run.axis]) if run.axis is not None else None,
                 "window_start_step": int(first), "sample_every": int(sample_every),
                 "samples": int(n_samples), "checkpoint_every": int(checkpoint_every)}
     t_call, before = time.perf_counter(), 0.0  # run time [s] up to the checkpoint's save, kept in it
@@ -589,11 +596,15 @@ def _save_thermal(run, path, sampling: dict, samples: list):
 
     def row(pr, pv, n):  # plain floats and ints: JSON gives them back exactly
         d = {f.name: float(getattr(pr, f.name)) for f in dataclasses.fields(pr) if f.name not in ("centre", "count", "axis")}
-        return {**d, "centre": [float(v) for v in pr.centre], "count": int(pr.count), "axis": pr.axis,
+        return {**d, "centre": [float(v) for v in pr.centre], "count": int(pr.count),
+                "axis": None if pr.axis is None else int(pr.axis),
                 "pressure_virial": float(pv), "fluid_count": int(n)}
 
     rows = [[row(*d) for d in smp] for smp in samples]
     write_checkpoint(path, run.sim, metadata={"laplace_thermal": {**sampling, "taken": rows}})
+
+
+_SAMPLING_DEFAULTS = {"geometry": "sphere", "periodic_length": None}
 
 
 def _resume_thermal(run, path, sampling: dict) -> tuple[list, float]:
@@ -605,7 +616,8 @@ def _resume_thermal(run, path, sampling: dict) -> tuple[list, float]:
     saved = snap.extra["metadata"].get("laplace_thermal")
     if saved is None:
         raise ValueError(f"checkpoint {str(path)!r} is no thermal Laplace run (no laplace_thermal metadata)")
-    mine = {k: saved.get(k) for k in sampling}
+    # keys added after the first checkpoints were written take their values of then (droplets)
+    mine = {k: saved.get(k, _SAMPLING_DEFAULTS.get(k)) for k in sampling}
     if mine != sampling:
         raise ValueError(f"checkpoint {str(path)!r} holds another run: {mine}, not {sampling}")
     rows = saved["taken"]
@@ -627,13 +639,14 @@ class _LaplaceRun:
         from .simulation import Simulation
 
         radii = [float(r) for r in radii_over_h]
-        if not radii:
-            raise ValueError("radii_over_h is empty; give at least one droplet radius / h")
-        for r in radii:
-            if not (math.isfinite(r) and r >= 1.5):
-                raise ValueError(f"radius_over_h = {r!r}; the droplet needs R >= 1.5 h")
         if geometry not in LAPLACE_GEOMETRIES:
             raise ValueError(f"geometry = {geometry!r}; choose one of {LAPLACE_GEOMETRIES}")
+        body = "column" if geometry == "cylinder" else "droplet"
+        if not radii:
+            raise ValueError(f"radii_over_h is empty; give at least one {body} radius / h")
+        for r in radii:
+            if not (math.isfinite(r) and r >= 1.5):
+                raise ValueError(f"radius_over_h = {r!r}; the {body} needs R >= 1.5 h")
         h = h_over_dx * dx
         Rs = [r * h for r in radii]
         side = 2.0 * max(Rs) + 8.0 * h
@@ -645,9 +658,14 @@ class _LaplaceRun:
         if self.axis is None:
             dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
         else:
-            # columns along a periodic y: the least periodic length is 3 h (Parameters)
+            # columns along a periodic y: the least periodic length is 3 h (Parameters); a column longer than its
+            # circumference 2 pi R breaks up into droplets (Rayleigh-Plateau), so L stays below 0.8 of it
             if not (math.isfinite(column_length_over_h) and column_length_over_h >= 3.0):
                 raise ValueError(f"column_length_over_h = {column_length_over_h!r}; the periodic length must be >= 3 h")
+            if column_length_over_h >= 0.8 * 2.0 * math.pi * min(radii):
+                raise ValueError(f"column_length_over_h = {column_length_over_h!r} with R = {min(radii):g} h: a column longer "
+                                 f"than its circumference 2 pi R breaks up (Rayleigh-Plateau); keep L < 0.8 x 2 pi R = "
+                                 f"{1.6 * math.pi * min(radii):.3g} h")
             dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, column_length_over_h * h, side),
                                  periodic=(False, True, False))
         self.params = water_parameters(dx, h_over_dx=h_over_dx, sigma=_sigma_for_scale(s_ff_scale), gravity=0.0,
@@ -951,7 +969,8 @@ def calibrate(
     liquid at this noise temperature. u0 / c fixed keeps m u0^2 / (s_ff h) fixed (c^2 scales with
     s_ff), so one u0 / c is one reduced temperature at every s_ff scale. ``laplace_geometry="cylinder"``
     measures liquid columns across a periodic length of 4 h instead of droplets (P = sigma / R; at
-    R = 20 h 15 % of a droplet's particles; see :func:`measure_laplace_batch`).
+    R = 20 h 15 % of a droplet's particles per step, but a less precise sigma per step: see
+    :func:`measure_laplace_batch`).
 
     Args:
         radii: Free-droplet radii in units of h (model.md: 6-20).
@@ -979,9 +998,9 @@ def calibrate(
     )
     if laplace_geometry not in LAPLACE_GEOMETRIES:
         raise ValueError(f"laplace_geometry = {laplace_geometry!r}; choose one of {LAPLACE_GEOMETRIES}")
-    body = {"geometry": laplace_geometry} if laplace_geometry != "sphere" else {}
+    body = {"geometry": laplace_geometry, "column_length_over_h": 4.0} if laplace_geometry != "sphere" else {}
     if body and radii:
-        table.meta["laplace_geometry"] = {"geometry": laplace_geometry, "column_length_over_h": 4.0}
+        table.meta["laplace_geometry"] = dict(body)
     if laplace_noise and anneal_laplace:
         raise ValueError("anneal_laplace and laplace_noise are exclusive: the constant-noise Laplace test has no anneal")
     damped = schedule.relax_steps - schedule.anneal_steps - schedule.quench_steps  # the relaxation before any anneal

@@ -142,6 +142,8 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``warpsph`` console script."""
+    from .calibration import LAPLACE_GEOMETRIES
+
     parser = argparse.ArgumentParser(prog="warpsph", description="Pairwise-force SPH on NVIDIA Warp.")
     sub = parser.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a scene script", description="Run a scene script (scenes/NAME.py).")
@@ -185,9 +187,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                      help="steps of the constant-noise Laplace window (default 20000, --quick 2000), after 3000 "
                           "(--quick 500) steps under the noise; --quick's droplet (R = 2.5 h) and window are below "
                           "every validated size (R = 3-16 h, 10000-20000 steps): a smoke test, not a sigma")
-    cal.add_argument("--laplace-geometry", choices=("sphere", "cylinder"), default="sphere",
+    cal.add_argument("--laplace-geometry", choices=LAPLACE_GEOMETRIES, default="sphere",
                      help="Laplace bodies: free droplets (default; P = 2 sigma / R) or liquid columns across a periodic "
-                          "length of 4 h (P = sigma / R), which need 15 %% of a droplet's particles at R = 20 h")
+                          "length of 4 h (P = sigma / R): 15 %% of a droplet's particles at R = 20 h, but about 3.7 "
+                          "times its sigma error in the same window (validation/REPORT.md)")
     cal.add_argument("--start-offsets", type=_floats, default=None,
                      help="sessile starts relative to the first-guess angle [degrees] (default -30,30: from both sides; --quick 0)")
     cal.add_argument("--viscosity", type=float, default=None,

@@ -642,6 +642,32 @@ class SceneBuilder:
         ok[ok] = (k > self._floor[j, i]) & (k < self._ceil[j, i])
         return ok
 
+    def _place(self, sel: np.ndarray, name: str, where: str, axes=(0, 1, 2)) -> np.ndarray:
+        """Lattice indices ``sel`` of a new body wrapped into the domain, checked to fit: along periodic ``axes``
+        with a gap of h to its own image, inside the domain elsewhere, and clear of walls (ValueError naming
+        ``name`` and ``where`` otherwise)."""
+        p = self.params
+        dx = p.dx
+        gap = int(math.ceil(p.h / dx))
+        for a in axes:
+            width = int(sel[:, a].max() - sel[:, a].min()) + 1
+            if p.domain.periodic[a] and width + gap > self.shape[a]:
+                raise ValueError(
+                    f"{name} is {width * dx:.4g} m wide along {'xyz'[a]}; it does not fit in the periodic domain "
+                    f"of length {p.domain.size[a]:.4g} m with a gap of h = {p.h:.4g} m to its own image"
+                )
+        wrapped, inside = self._wrap(sel)
+        if not inside.all():
+            bad = self.positions(sel[~inside][0])
+            raise ValueError(f"{name} {where} does not fit in the domain {p.domain.lower}..{p.domain.upper} m "
+                             f"(it reaches {bad.tolist()} m)")
+        free = self._free(wrapped, inside)
+        if not free.all():
+            bad = self.positions(wrapped[~free][0])
+            raise ValueError(f"{name} {where} intersects a wall at {bad.tolist()} m; move it, make it smaller, or "
+                             "widen the aperture")
+        return wrapped
+
     def _add_body(self, idx: np.ndarray, fluid: int, velocity, info: dict):
         v = np.zeros(3) if velocity is None else np.asarray(velocity, dtype=np.float64)
         if v.shape != (3,) or not np.all(np.isfinite(v)):
@@ -764,29 +790,7 @@ class SceneBuilder:
         order = np.argsort(d2, kind="stable")[:N]
         sel = idx[order]
         r_eff = math.sqrt(float(d2[order[-1]])) * dx
-        gap = int(math.ceil(p.h / dx))
-        for a in range(3):
-            width = int(sel[:, a].max() - sel[:, a].min()) + 1
-            if p.domain.periodic[a] and width + gap > self.shape[a]:
-                raise ValueError(
-                    f"the droplet {what} is {width * dx:.4g} m wide along {'xyz'[a]}; it does not "
-                    f"fit in the periodic domain of length {p.domain.size[a]:.4g} m with a gap of h = {p.h:.4g} m "
-                    "to its own image"
-                )
-        wrapped, inside = self._wrap(sel)
-        if not inside.all():
-            bad = self.positions(sel[~inside][0])
-            raise ValueError(
-                f"the droplet {what} (radius {R:.4g} m) centred at ({x!r}, {y!r}, {zc:.6g}) m "
-                f"does not fit in the domain {p.domain.lower}..{p.domain.upper} m (it reaches {bad.tolist()} m)"
-            )
-        free = self._free(wrapped, inside)
-        if not free.all():
-            bad = self.positions(wrapped[~free][0])
-            raise ValueError(
-                f"the droplet {what} (radius {R:.4g} m) centred at ({x!r}, {y!r}, {zc:.6g}) m "
-                f"intersects a wall at {bad.tolist()} m; move it, make it smaller, or widen the aperture"
-            )
+        wrapped = self._place(sel, f"the droplet {what}", f"(radius {R:.4g} m) centred at ({x!r}, {y!r}, {zc:.6g}) m")
         V_count = N * dx**3
         g = math.sqrt(sum(c * c for c in p.gravity))
         rho = p.types[ft].density
@@ -820,10 +824,12 @@ class SceneBuilder:
 
         Each lattice plane across the axis holds the same M nearest points to the line through
         ``centre`` [m] along ``axis``, M = round(pi R^2 / dx^2), so its volume is pi R^2 L within
-        half a particle per plane (L the periodic length). Across the axis it is a free cylinder: its Laplace pressure is sigma / R
-        (half the 2 sigma / R of a sphere), and per unit length it needs only 3 L / (4 R) of a
-        sphere's particles, which makes large-R Laplace tests affordable
-        (:func:`warpsph.calibration.measure_laplace_thermal`, ``geometry="cylinder"``).
+        half a particle per plane (L the periodic length). Across the axis it is a free cylinder: its
+        Laplace pressure is sigma / R (half the 2 sigma / R of a sphere), and it holds 3 L / (4 R) of the
+        particles of a sphere of its radius (:func:`warpsph.calibration.measure_laplace_batch`,
+        ``geometry="cylinder"``, for what that buys). A column longer than its circumference 2 pi R
+        breaks up into droplets (Rayleigh-Plateau); this is not checked here. ``info["radius_m"]`` is
+        the equivalent radius sqrt(M / pi) dx (a droplet's: its farthest point's distance).
 
         Returns:
             N, the column's particle count.
@@ -859,21 +865,8 @@ class SceneBuilder:
         sel[:, axis] = np.repeat(np.arange(n_axis), M)
         sel[:, across] = np.tile(plane, (n_axis, 1))
         N = len(sel)
-        gap = int(math.ceil(p.h / dx))
-        for a in across:
-            width = int(sel[:, a].max() - sel[:, a].min()) + 1
-            if p.domain.periodic[a] and width + gap > self.shape[a]:
-                raise ValueError(f"the column of radius {radius!r} m is {width * dx:.4g} m wide along {'xyz'[a]}; it does "
-                                 f"not fit in the periodic length {p.domain.size[a]:.4g} m with a gap of h to its own image")
-        wrapped, inside = self._wrap(sel)
-        if not inside.all():
-            bad = self.positions(sel[~inside][0])
-            raise ValueError(f"the column of radius {radius!r} m about {c.tolist()} m does not fit in the domain "
-                             f"{p.domain.lower}..{p.domain.upper} m (it reaches {bad.tolist()} m)")
-        free = self._free(wrapped, inside)
-        if not free.all():
-            bad = self.positions(wrapped[~free][0])
-            raise ValueError(f"the column of radius {radius!r} m about {c.tolist()} m meets a wall at {bad.tolist()} m")
+        wrapped = self._place(sel, f"the column of radius {radius!r} m", f"about {c.tolist()} m along {'xyz'[axis]}",
+                              axes=across)
         info = {
             "kind": "column",
             "axis": "xyz"[axis],
