@@ -96,8 +96,7 @@ def test_far_film_undetermined_without_bulk_in_the_band(lanes_module, prewetted_
     assert rec["bulk_count"] == 0 and "film_count" not in rec
     # bulk only at the lane's side edges (rims), none in the band: the test cannot run
     y = x[:, 1]
-    y_lo, y_hi = y[sel].min(), y[sel].max()
-    x[sel & (y < y_lo + params.h), 2] = wall_z + 3.0 * DX
+    x[sel & (y < y[sel].min() + params.h), 2] = wall_z + 3.0 * DX
     rec = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, k, DX, wall_z, layers=1)
     assert rec["bulk_count"] > 0
     assert rec["film_count"] is None and math.isnan(rec["u_film"])
