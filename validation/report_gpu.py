@@ -1192,7 +1192,7 @@ class ThermalGroup:
                    else "radii disagree by more than 2 standard errors") + ")")
         f = self.fit()
         if f is not None:
-            line += (f"; P = P0 + {self.factor:g} sigma / R: sigma = {f[0]:.3g} +- {f[1]:.2g} N/m, P0 = {f[2]:.3g} +- {f[3]:.2g} Pa, "
+            line += (f"; P = P0 + {'2 ' if self.factor == 2.0 else ''}sigma / R: sigma = {f[0]:.3g} +- {f[1]:.2g} N/m, P0 = {f[2]:.3g} +- {f[3]:.2g} Pa, "
                      f"C = {f[4]:.4g}")
         return line
 
