@@ -1389,6 +1389,13 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   +- 47 Pa), with drifts of one sign in all six. So sigma rises with the noise temperature at every h/dx (a
   real liquid's falls): the noise is part of what is measured, not only a way to unfreeze the droplet, and a
   table holds for its own u0 / c.
+- Liquid columns (CPU, h/dx = 3, L = 4 h, the droplets' protocol of 1500 + 3000 + 20000 steps): sigma = P R =
+  0.190 +- 0.020, 0.217 +- 0.018 and 0.189 +- 0.017 N/m at R = 3, 4 and 5 h, against the droplets' P R / 2 = 0.185
+  +- 0.012, 0.195 +- 0.010 and 0.190 +- 0.009 N/m: 0.2, 1.1 and 0.0 combined errors apart, so a column of the
+  model liquid has the droplet's sigma at these radii (P = sigma / R, half the droplet's pressure, as Laplace
+  says). Their errors are 1.7-1.8 times the droplets' in the same window, although their probes held 1.2-2 times
+  as many particles (the probe-volume estimate above gives 1.4-1.8); the R = 4 h column drifted by +80 Pa (2.6
+  errors of the difference). 17,000 particles, 2233 s on the 2-core CPU box beside the test suite and another run.
 - What the numbers are: the surface tension of the model liquid under this noise. The runs of the scene
   builders have no noise, and a noise-free droplet is solid-like (l = 2 test, relaxed Laplace above), so
   whether its capillary forces follow this sigma is not shown by this test; `calibration.s_ff_for_sigma` on
