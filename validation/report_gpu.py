@@ -1261,6 +1261,10 @@ class ThermalSummary:
             both = self.column_check(mach, h)
             match = ("" if x != 1.0 else ", no radius shared with droplets of its protocol" if not both
                      else ", agreeing with the droplets" if self.columns_agree(mach, h) else ", not agreeing with the droplets")
+            precise = {rr for g in self._first_guess(mach, h, "cylinder") for rr, sg, e in g.sigma_points()
+                       if e <= self.COLUMN_PRECISION * sg}
+            if x == 1.0 and precise != r:
+                match += f" (sigma to 10 % at {span(precise) if precise else 'none'})"
             return f"{body} {what}{match}"
 
         return "; ".join(f"h/dx {h:g}: " + ", ".join(one(h, k, r) for k, r in sorted(sc.items(), key=lambda kv: (kv[0][0] != 1.0, kv[0][1] != "droplets")))
@@ -1396,6 +1400,10 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   says). Their errors are 1.7-1.8 times the droplets' in the same window, although their probes held 1.2-2 times
   as many particles (the probe-volume estimate above gives 1.4-1.8); the R = 4 h column drifted by +80 Pa (2.6
   errors of the difference). 17,000 particles, 2233 s on the 2-core CPU box beside the test suite and another run.
+  With the GPU droplets' protocol (10000-step window), columns of R = 6, 8 and 10 h gave 0.198 +- 0.024, 0.197 +-
+  0.030 and 0.230 +- 0.039 N/m against the GPU droplets' 0.185 +- 0.015, 0.221 +- 0.016 and 0.183 +- 0.012 (0.5,
+  0.7 and 1.1 combined errors apart): agreeing, but with 12-17 % errors (34,000 particles in each run; 2717 and
+  2718 s, two runs at a time).
 - What the numbers are: the surface tension of the model liquid under this noise. The runs of the scene
   builders have no noise, and a noise-free droplet is solid-like (l = 2 test, relaxed Laplace above), so
   whether its capillary forces follow this sigma is not shown by this test; `calibration.s_ff_for_sigma` on
