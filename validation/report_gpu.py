@@ -469,11 +469,14 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   session 9: the next section).""",
     "_mu20_crit60b": """Findings (written from the table above, as measured; H200, session 9).
 
-- At 16-30 degrees on the same 60-degree wall no droplet slid either. The largest end speed is 0.53 mm/s (5 uL at
-  30 degrees, creeping at 0.6-0.8 mm/s from 5 ms on); every centre of mass moved 11-40 um in 30 ms, under half
-  a lattice spacing, and the 10 uL lanes at 16 and 20 degrees end moving backwards (-0.16, -0.09 mm/s). So the
-  critical Bo sin(alpha) is above 0.129 (5 uL) and 0.205 (10 uL), where on the 90-degree wall 10 uL slid at
-  0.071, the lowest value tried there. The verge of sliding, and with it the bar's k, is still not reached.
+- At 16-30 degrees on the same 60-degree wall no lane passed the sliding test (U(end) > 1 mm/s) either. The
+  largest U(end) is 0.55 mm/s (5 uL at 30 degrees); every centre of mass moved 11-40 um in 30 ms (about half a
+  lattice spacing at most), and the 10 uL lanes at 16 and 20 degrees end moving backwards (U(end) -0.08 and
+  -0.15 mm/s). Two lanes did not stop, though: 5 uL at 30 degrees moved at 0.47-0.83 mm/s over the last 14 ms
+  (its centre of mass at 0.61 mm/s) and 10 uL at 30 degrees at 0.36-0.39 mm/s, with no decay; a slow creep
+  that 30 ms cannot tell from the start of sliding. So by the test the critical Bo sin(alpha) is above 0.129
+  (5 uL) and 0.205 (10 uL), where on the 90-degree wall 10 uL slid at 0.071, the lowest value tried there. The
+  verge of sliding, and with it the bar's k, is still not bracketed.
 - Angles 55.7-66.2 degrees; dcos = -0.069 to +0.072 with errors of 0.024-0.048 per lane. The 10 uL lanes all have
   dcos > 0 (0.030-0.072), two of them beyond two errors; the 5 uL lanes are within two errors of 0. The
   force-balance fit over these eight gives 1/k = 0.47 +- 0.13 (k = 2.12, one-sigma range 1.65-2.96; chi^2 = 9.5
@@ -485,13 +488,15 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The same four lanes as `sliding_gpu_mu20_wet_film.json`, rerun with the band-based far-film test: every lane's
   bulk speed in all 60 samples is bit for bit the earlier run's (same code path, same card type), so the speed
   ratios above are the earlier ones.
-- The far film was found only at the start: at 0.5 ms 1383 / 1476 film particles (20 / 50 degrees) lay more
-  than 2 h ahead of or behind the droplet, moving at -1.2 / -2.1 mm/s (against a bulk at 2.3 / 4.3 mm/s); by
-  2.5-3.0 ms none was left. The bulk's footprint (99.5th percentile of |x - x_c| in the band) grew from 2.4 to
-  4.0-4.2 mm of the lane's half length of 4.3 mm, while the particles above the bulk cut grew from 15,977 /
-  15,994 to 16,933 / 17,043 by 4 ms: the one-layer film does not stay a film on this 90-degree wall. It rises above 1 + 1.5 dx
-  along the whole lane within 3 ms (it beads up or thickens), so there is no resting film ahead of the
-  droplet to measure, and the prewetted lane is a droplet on a lane of its own liquid that is no longer flat.""" }
+- The far film was measured only at the start: at 0.5 ms 1383 / 1476 film particles (20 / 50 degrees) lay more
+  than 2 h ahead of or behind the droplet, moving at -1.2 / -2.1 mm/s (against a bulk at 2.3 / 4.3 mm/s). The
+  bulk's footprint (99.5th percentile of |x - x_c| in the band) then grew from 2.3-2.4 mm to 3.7 mm by 2.5 ms and
+  4.0-4.2 mm by 4 ms, and the test's region (beyond the footprint plus 2 h) is empty once the footprint passes
+  the lane's half length of 4.32 mm less 2 h, 3.68 mm: from 2.5-3 ms the test has nowhere to look. That says
+  little about the film itself: 0.5 % of the band's bulk particles (tens of them) far from the droplet set
+  that percentile, and the bulk gained only about 830 of the 4006 film particles by 3 ms (about 1950 by 30 ms),
+  so most of the film still lay below the cut. A far-film speed needs a longer lane (or a footprint that
+  ignores scattered particles above the cut).""" }
 
 
 def _dcos(fa: dict) -> tuple[float, float]:
@@ -1435,10 +1440,10 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   16, 18 and 20 h, against the droplets' 0.222, 0.223, 0.234 and 0.232 (+- 0.007-0.009) at 12-18 h: 0.4, 2.3, 0.6
   and 0.5 combined errors apart, so by the report's test (every shared radius within two) they do not agree,
   on the one radius of 14 h. h/dx = 5: 0.225 +- 0.013 (R = 12 h; the droplet 0.234 +- 0.004, 0.7 apart) and
-  0.239 +- 0.025 N/m (20 h). The columns' errors are 3-4 times the droplets' at 12 h (2.8-3.0 predicted), 10-19 %
-  of sigma, so no GPU column measures sigma to the 10 % that would let it extend a table: at R = 20 h they say
-  sigma is 0.19 +- 0.04 (h/dx 4) and 0.24 +- 0.02 N/m (h/dx 5), consistent with the droplets' 0.21-0.23, no
-  more. A droplet table to 20 h at the droplets' precision stays the way to meet the bar. Cost: 437,504
+  0.239 +- 0.025 N/m (20 h). The columns' errors are 3.9 and 3.0 times the droplets' at 12 h (2.8 predicted),
+  6-19 % of sigma; only the h/dx 5 column at 12 h (5.8 %), a radius the droplets have, is within the 10 % that
+  would let a column extend a table. At R = 20 h they say sigma is 0.19 +- 0.04 (h/dx 4, 19 %) and 0.24 +- 0.02
+  N/m (h/dx 5, 10.4 %), consistent with the droplets' 0.21-0.23, no more. A droplet table to 20 h at the droplets' precision stays the way to meet the bar. Cost: 437,504
   particles (h/dx 4, R = 12 and 20 h) 211 s beside two other runs; 624,096 (h/dx 4, 14-18 h) 187 s over two
   calls; 854,520 (h/dx 5, 12 and 20 h) 579 s over two calls, continuing from the checkpoint; a run of h/dx 5
   columns at 14-18 h (1.22 M) did not finish and its checkpoint went with the machine.
