@@ -109,3 +109,13 @@ def test_dry_lane_has_no_film_fields(lanes_module, prewetted_scene):
     rec = lanes_module.lane_record(snapshot(x, types, v), params, 0, DX, wall_z, layers=0)
     assert "film_count" not in rec
     assert rec["u_bulk"] == pytest.approx(0.25) and rec["bulk_count"] == int((types == 0).sum()) - rec["layer_count"]
+
+
+def test_lane_length_option(lanes_module):
+    """--lane-length: the periodic lane is that many footprint radii of the largest droplet plus 6 h long."""
+    short = lanes_module.build(DX, 3.0, [10.0], [30.0])[3]["length"]
+    long_ = lanes_module.build(DX, 3.0, [10.0], [30.0], lane_length=8.0)[3]["length"]
+    foot = (short - 6.0 * 3.0 * DX) / 4.0
+    assert long_ == pytest.approx(8.0 * foot + 6.0 * 3.0 * DX, abs=DX)
+    with pytest.raises(ValueError, match="at least 4 footprint radii"):
+        lanes_module.build(DX, 3.0, [10.0], [30.0], lane_length=3.0)

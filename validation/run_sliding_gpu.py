@@ -78,17 +78,20 @@ def prewetted_lane(spec: str) -> tuple[float, float, int]:
 
 
 def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), viscosity: float = VISCOSITY,
-          contact_angle: float = CONTACT_ANGLE, **options):
+          contact_angle: float = CONTACT_ANGLE, lane_length: float = 4.0, **options):
     """The lane scene: one dry lane per (volume, inclination) and one per ``prewetted`` entry
-    (volume [uL], inclination [deg], film layers), on a wall of target ``contact_angle`` [deg]. Returns (scene, lanes as (V, alpha, layers),
-    droplet centres, extra record fields)."""
+    (volume [uL], inclination [deg], film layers), on a wall of target ``contact_angle`` [deg]; each lane is
+    ``lane_length`` footprint radii of the largest droplet plus 6 h long (periodic). Returns (scene, lanes as
+    (V, alpha, layers), droplet centres, extra record fields)."""
+    if not (math.isfinite(lane_length) and lane_length >= 4.0):
+        raise ValueError(f"lane_length = {lane_length!r}; a lane must be at least 4 footprint radii long")
     lanes = [(v, a, 0) for v in volumes for a in inclinations] + [tuple(p) for p in prewetted]
     h = h_over_dx * dx
     vmax = max(v for v, _, _ in lanes)
     R = cap_radius(vmax * 1e-9, contact_angle)
     foot = R * math.sin(math.radians(contact_angle)) if contact_angle < 90.0 else R
     width = 2.0 * foot + 6.0 * h
-    length = 4.0 * foot + 6.0 * h
+    length = lane_length * foot + 6.0 * h
     height = R * (1.0 - math.cos(math.radians(contact_angle)))
     dom = lattice_domain(dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (length, width * len(lanes), height + max(R, 10.0 * h)),
                          periodic=(True, True, False))
@@ -183,15 +186,21 @@ def main(argv=None) -> int:
     ap.add_argument("--contact-angle", type=float, default=CONTACT_ANGLE,
                     help="target (first-guess) contact angle of the wall and the droplets' start [deg]")
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
+    ap.add_argument("--lane-length", type=float, default=4.0,
+                    help="lane length in footprint radii of the largest droplet, plus 6 h (default 4; longer lanes leave "
+                         "room for the far-film test of prewetted lanes)")
     ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
     wp.config.quiet = True
     wp.init()
     t0 = time.time()
-    scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations,
-                                         () if a.no_prewetted else a.prewetted, a.viscosity, a.contact_angle,
-                                         **({"clamp_negative_pressure": True} if a.clamp else {}))
+    try:
+        scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations,
+                                             () if a.no_prewetted else a.prewetted, a.viscosity, a.contact_angle,
+                                             a.lane_length, **({"clamp_negative_pressure": True} if a.clamp else {}))
+    except ValueError as e:
+        raise SystemExit(f"run_sliding_gpu: {e}") from None
     params = scene.params
     sim = Simulation(params, scene.particles, device=a.device)
     dev = wp.get_device(a.device)
