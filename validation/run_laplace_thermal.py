@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -26,7 +25,8 @@ from pathlib import Path
 import h5py
 import warp as wp
 
-from warpsph.calibration import LAPLACE_GEOMETRIES, REFERENCE_DX, CalibrationTable, measure_laplace_thermal
+from warpsph.calibration import (LAPLACE_GEOMETRIES, REFERENCE_DX, CalibrationTable, check_column_length,
+                                 measure_laplace_thermal)
 from warpsph.scene import WATER_SURFACE_TENSION, water_parameters
 
 
@@ -67,11 +67,10 @@ def main(argv=None) -> int:
     scale = f"_s{a.s_ff_scale:g}" if a.s_ff_scale != 1.0 else ""
     if a.geometry == "cylinder":
         a.column_length = 4.0 if a.column_length is None else a.column_length
-        if not a.column_length >= 3.0:
-            raise SystemExit(f"--column-length {a.column_length}: the periodic length must be at least 3 h")
-        if a.column_length >= 1.6 * math.pi * min(a.radii):
-            raise SystemExit(f"--column-length {a.column_length} with R = {min(a.radii):g} h: a column longer than 0.8 of "
-                             f"its circumference 2 pi R breaks up (Rayleigh-Plateau); shorten it below {1.6 * math.pi * min(a.radii):.3g} h")
+        try:
+            check_column_length(a.column_length, a.radii)
+        except ValueError as e:
+            raise SystemExit(f"--column-length: {e}") from None
         scale += f"_cyl{a.column_length:g}"
     elif a.column_length is not None:
         raise SystemExit("--column-length needs --geometry cylinder")

@@ -60,6 +60,7 @@ __all__ = [
     "pressure_term_virial",
     "measure_laplace_thermal",
     "LAPLACE_GEOMETRIES",
+    "check_column_length",
     "s_ff_for_sigma",
     "ratio_for_angle",
     "s_fs_for_angle",
@@ -631,6 +632,18 @@ def _resume_thermal(run, path, sampling: dict) -> tuple[list, float]:
               d["pressure_virial"], d["fluid_count"]) for d in smp] for smp in rows], float(saved.get("elapsed_s", 0.0))
 
 
+def check_column_length(column_length_over_h: float, radii_over_h: Sequence[float]) -> None:
+    """ValueError unless a Laplace column's periodic length L [h] is at least 3 h (Parameters' least periodic
+    length) and below 0.8 x 2 pi R of the thinnest column: a column longer than its circumference breaks up
+    into droplets (Rayleigh-Plateau)."""
+    if not (math.isfinite(column_length_over_h) and column_length_over_h >= 3.0):
+        raise ValueError(f"column_length_over_h = {column_length_over_h!r}; the periodic length must be >= 3 h")
+    r = min(radii_over_h)
+    if column_length_over_h >= 1.6 * math.pi * r:
+        raise ValueError(f"column_length_over_h = {column_length_over_h!r} with R = {r:g} h: a column longer than its "
+                         f"circumference 2 pi R breaks up (Rayleigh-Plateau); keep L < 0.8 x 2 pi R = {1.6 * math.pi * r:.3g} h")
+
+
 class _LaplaceRun:
     """The free droplets of a Laplace batch, their simulation and their probe measurement."""
 
@@ -658,14 +671,7 @@ class _LaplaceRun:
         if self.axis is None:
             dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, side, side))
         else:
-            # columns along a periodic y: the least periodic length is 3 h (Parameters); a column longer than its
-            # circumference 2 pi R breaks up into droplets (Rayleigh-Plateau), so L stays below 0.8 of it
-            if not (math.isfinite(column_length_over_h) and column_length_over_h >= 3.0):
-                raise ValueError(f"column_length_over_h = {column_length_over_h!r}; the periodic length must be >= 3 h")
-            if column_length_over_h >= 0.8 * 2.0 * math.pi * min(radii):
-                raise ValueError(f"column_length_over_h = {column_length_over_h!r} with R = {min(radii):g} h: a column longer "
-                                 f"than its circumference 2 pi R breaks up (Rayleigh-Plateau); keep L < 0.8 x 2 pi R = "
-                                 f"{1.6 * math.pi * min(radii):.3g} h")
+            check_column_length(column_length_over_h, radii)
             dom = lattice_domain(dx, (0.0, 0.0, 0.0), (x0 + 4.0 * h, column_length_over_h * h, side),
                                  periodic=(False, True, False))
         self.params = water_parameters(dx, h_over_dx=h_over_dx, sigma=_sigma_for_scale(s_ff_scale), gravity=0.0,
@@ -681,7 +687,7 @@ class _LaplaceRun:
         self.sim = Simulation(scene.params, scene.particles, device=device)
         x = np.array(scene.particles.positions, dtype=np.float64)
         if self.axis is not None:
-            x[:, 1] = mid[0]  # a column's particles belong to the nearest axis, wherever they are along it
+            x[:, self.axis] = mid[0]  # a column's particles belong to the nearest axis, wherever they are along it
         self.label = _nearest_centre_labels(x, [(xc, mid[0], mid[1]) for xc in centres])
         self.probe_radii = [
             probe_radius_over_h * h if probe_radius_over_h is not None else max(min(0.5 * R, R - 1.5 * h), 0.5 * h)
