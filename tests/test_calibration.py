@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from warpsph.checkpoint import CheckpointError
 from warpsph.calibration import (
     AnglePoint,
     CalibrationTable,
@@ -382,7 +383,7 @@ def test_thermal_laplace_resumes_from_its_checkpoint_bit_for_bit(tmp_path):
     (late,) = measure_laplace_thermal(checkpoint=early, checkpoint_every=6, **kw)
     assert late == whole
     for other in ({"sample_every": 10}, {"checkpoint_every": 7}, {"probe_radius_over_h": 0.7}):
-        with pytest.raises(ValueError, match="holds another run"):
+        with pytest.raises(CheckpointError, match="holds another run"):
             measure_laplace_thermal(checkpoint=path, **{"checkpoint_every": 6, **kw, **other})
 
 
@@ -414,7 +415,7 @@ def test_thermal_laplace_of_a_liquid_column(tmp_path):
     assert {row[0]["axis"] for row in saved["taken"]} == {1}  # the probes were cylinders along y
     (resumed,) = measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **kw)
     assert resumed == pt
-    with pytest.raises(ValueError, match="other parameters"):  # a column's file is no droplet's (its box differs)
+    with pytest.raises(CheckpointError, match="other parameters"):  # a column's file is no droplet's (its box differs)
         measure_laplace_thermal(checkpoint=path, checkpoint_every=6, **{**kw, "geometry": "sphere"})
     with pytest.raises(ValueError, match="breaks up"):
         measure_laplace_thermal(**{**kw, "column_length_over_h": 13.0})

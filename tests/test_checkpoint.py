@@ -13,7 +13,7 @@ import pytest
 
 import warpsph as ws
 import warpsph.checkpoint as ck
-from warpsph.checkpoint import read_checkpoint, write_checkpoint
+from warpsph.checkpoint import CheckpointError, read_checkpoint, write_checkpoint
 
 DX = 1.0e-4
 needs_engine = pytest.mark.skipif(not hasattr(ws, "Simulation"), reason="warpsph.Simulation is not there yet")
@@ -105,7 +105,7 @@ def test_errors_name_the_problem(tmp_path):
     other = tmp_path / "other.h5"
     with h5py.File(other, "w") as f:
         f.attrs["format"] = "something-else"
-    with pytest.raises(ValueError, match="not a warpsph checkpoint"):
+    with pytest.raises(CheckpointError, match="not a warpsph checkpoint"):
         read_checkpoint(other)
     for attr, value, message in (
         ("warpsph_version", "0.0.1", "written by warpsph 0.0.1"),
@@ -120,7 +120,7 @@ def test_errors_name_the_problem(tmp_path):
             read_checkpoint(path)
     _, snap = read_checkpoint(tmp_path / "warpsph_version.h5", check_version=False)
     assert snap.extra["warpsph_version"] == "0.0.1"
-    with pytest.raises(ValueError, match=r"other parameters[\s\S]*sound_speed: 1.0 != 2.0"):
+    with pytest.raises(CheckpointError, match=r"other parameters[\s\S]*sound_speed: 1.0 != 2.0"):
         read_checkpoint(good, params=sim.params.replace(sound_speed=2.0))
 
 

@@ -27,6 +27,7 @@ import warp as wp
 
 from warpsph.calibration import (LAPLACE_GEOMETRIES, REFERENCE_DX, CalibrationTable, check_column_length,
                                  measure_laplace_thermal)
+from warpsph.checkpoint import CheckpointError
 from warpsph.scene import WATER_SURFACE_TENSION, water_parameters
 
 
@@ -112,9 +113,7 @@ def main(argv=None) -> int:
                                           s_ff_scale=a.s_ff_scale, relax_steps=a.relax_steps,
                                           equilibrate_steps=a.equilibrate_steps, window_steps=a.window_steps,
                                           sample_every=a.sample_every, block=a.block, device=dev, **body)
-        except ValueError as e:
-            if ckpt is None or "checkpoint" not in str(e):
-                raise
+        except CheckpointError as e:
             raise SystemExit(f"{e}\nmove {ckpt} away to start this run afresh (u0 = {m:g} c was not run)") from None
         table = CalibrationTable(h_over_dx=a.h_over_dx, options=probe.options(), laplace=pts, meta={
             "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),

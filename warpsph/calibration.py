@@ -531,7 +531,7 @@ def measure_laplace_thermal(
     and the samples taken so far, written every ``checkpoint_every`` samples (and every
     ``checkpoint_every * sample_every`` steps before the window). If it exists when the call starts,
     the run continues from it (its parameters, radii, probe radii, sampling and ``checkpoint_every``
-    must be this call's, else ValueError) and returns the same points, bit for bit, as a run with the
+    must be this call's, else :class:`warpsph.checkpoint.CheckpointError`, a ValueError) and returns the same points, bit for bit, as a run with the
     same checkpoint settings that was never stopped: a run killed by a time limit loses at most
     ``checkpoint_every`` samples. (Each save before the window starts another ``Simulation.run`` call,
     whose neighbour-list rebuild changes the sums at round-off level, so a run with a checkpoint and one
@@ -611,21 +611,21 @@ _SAMPLING_DEFAULTS = {"geometry": "sphere", "periodic_length": None}
 def _resume_thermal(run, path, sampling: dict) -> tuple[list, float]:
     """Restore a thermal Laplace run from ``path``; returns the samples it had taken and the run
     time [s] up to its save."""
-    from .checkpoint import read_checkpoint, restore
+    from .checkpoint import CheckpointError, read_checkpoint, restore
 
     _, snap = read_checkpoint(path, params=run.sim.params)
     saved = snap.extra["metadata"].get("laplace_thermal")
     if saved is None:
-        raise ValueError(f"checkpoint {str(path)!r} is no thermal Laplace run (no laplace_thermal metadata)")
+        raise CheckpointError(f"checkpoint {str(path)!r} is no thermal Laplace run (no laplace_thermal metadata)")
     # keys added after the first checkpoints were written take their values of then (droplets)
     mine = {k: saved.get(k, _SAMPLING_DEFAULTS.get(k)) for k in sampling}
     if mine != sampling:
-        raise ValueError(f"checkpoint {str(path)!r} holds another run: {mine}, not {sampling}")
+        raise CheckpointError(f"checkpoint {str(path)!r} holds another run: {mine}, not {sampling}")
     rows = saved["taken"]
     first = sampling["window_start_step"]
     want = first + len(rows) * sampling["sample_every"]
     if snap.step != want and not (not rows and snap.step < first):
-        raise ValueError(f"checkpoint {str(path)!r} is at step {snap.step}; its {len(rows)} samples put it at {want}")
+        raise CheckpointError(f"checkpoint {str(path)!r} is at step {snap.step}; its {len(rows)} samples put it at {want}")
     restore(run.sim, snap)
     fields = [f.name for f in dataclasses.fields(analysis.ProbePressure)]
     return [[(analysis.ProbePressure(**{k: (np.asarray(d[k]) if k == "centre" else d.get(k) if k == "axis" else d[k]) for k in fields}),

@@ -30,11 +30,18 @@ import numpy as np
 from .params import Parameters
 from .particles import Snapshot
 
-__all__ = ["FORMAT_VERSION", "write_checkpoint", "read_checkpoint", "restore", "parameter_differences"]
+__all__ = ["FORMAT_VERSION", "CheckpointError", "write_checkpoint", "read_checkpoint", "restore", "parameter_differences"]
 
 FORMAT_VERSION = 1
 _FORMAT_NAME = "warpsph-checkpoint"
 _ARRAYS = ("positions", "velocities", "types", "ids", "density", "pressure", "number_density")
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot resume this run: missing, damaged, of another format or version, or
+    written by another run (other parameters, or, for the runners that keep their own state in its
+    metadata, another protocol). A ``ValueError``, so callers that catch those keep working; a caller
+    that must tell "move the checkpoint away" from other bad input catches this class."""
 
 
 def _warpsph_version() -> str:
@@ -146,7 +153,7 @@ def read_checkpoint(
     Args:
         path: The checkpoint file.
         params: When given, the parameters of the run being resumed: any difference from the
-            checkpoint's raises ``ValueError`` naming the fields.
+            checkpoint's raises :class:`CheckpointError` naming the fields.
         check_version: Refuse a checkpoint written by another warpsph version (a restart is
             only bit-identical with the code that wrote it).
 
@@ -154,12 +161,12 @@ def read_checkpoint(
         ``(parameters, snapshot)``; the runner's metadata is in ``snapshot.extra["metadata"]``.
 
     Raises:
-        ValueError: the file is missing, truncated or damaged, is not a warpsph checkpoint, has
+        CheckpointError: (a ``ValueError``) the file is missing, truncated or damaged, is not a warpsph checkpoint, has
             another format or warpsph version, or its parameters differ from ``params``.
     """
     path = Path(path)
     if not path.is_file():
-        raise ValueError(f"checkpoint {str(path)!r} does not exist")
+        raise CheckpointError(f"checkpoint {str(path)!r} does not exist")
     try:
         with h5py.File(path, "r") as f:
             attrs = dict(f.attrs)
@@ -167,53 +174,53 @@ def read_checkpoint(
             if isinstance(fmt, bytes):
                 fmt = fmt.decode()
             if fmt != _FORMAT_NAME:
-                raise ValueError(f"{str(path)!r} is not a warpsph checkpoint (format attribute {fmt!r})")
+                raise CheckpointError(f"{str(path)!r} is not a warpsph checkpoint (format attribute {fmt!r})")
             fv = int(attrs.get("format_version", -1))
             if fv != FORMAT_VERSION:
-                raise ValueError(
+                raise CheckpointError(
                     f"checkpoint {str(path)!r} has format version {fv}; this warpsph reads format version "
                     f"{FORMAT_VERSION}"
                 )
             if not attrs.get("complete", False):
-                raise ValueError(f"checkpoint {str(path)!r} is incomplete (its writer did not finish)")
+                raise CheckpointError(f"checkpoint {str(path)!r} is incomplete (its writer did not finish)")
             version = str(attrs.get("warpsph_version"))
             if check_version and version != _warpsph_version():
-                raise ValueError(
+                raise CheckpointError(
                     f"checkpoint {str(path)!r} was written by warpsph {version}; this is warpsph "
                     f"{_warpsph_version()} (a restart is only exact with the version that wrote it; "
                     "pass check_version=False to read it anyway)"
                 )
             missing = [k for k in _ARRAYS if k not in f]
             if missing:
-                raise ValueError(f"checkpoint {str(path)!r} lacks the datasets {missing}")
+                raise CheckpointError(f"checkpoint {str(path)!r} lacks the datasets {missing}")
             arrays = {k: f[k][()] for k in _ARRAYS}
             accelerations = f["accelerations"][()] if "accelerations" in f else None
     except OSError as e:
-        raise ValueError(f"checkpoint {str(path)!r} cannot be read (truncated or damaged file): {e}") from None
+        raise CheckpointError(f"checkpoint {str(path)!r} cannot be read (truncated or damaged file): {e}") from None
 
     try:
         saved = Parameters.from_dict(json.loads(attrs["parameters"]))
         metadata = json.loads(attrs.get("metadata", "{}"))
     except (KeyError, TypeError, ValueError) as e:
-        raise ValueError(f"checkpoint {str(path)!r} has unreadable parameters: {e}") from None
+        raise CheckpointError(f"checkpoint {str(path)!r} has unreadable parameters: {e}") from None
     n = int(attrs.get("particle_count", -1))
     for k, a in arrays.items():
         if a.shape[:1] != (n,):
-            raise ValueError(f"checkpoint {str(path)!r}: dataset {k!r} has shape {a.shape}, expected {n} rows")
+            raise CheckpointError(f"checkpoint {str(path)!r}: dataset {k!r} has shape {a.shape}, expected {n} rows")
     for k in ("positions", "velocities"):
         if arrays[k].shape != (n, 3):
-            raise ValueError(f"checkpoint {str(path)!r}: {k} has shape {arrays[k].shape}, expected ({n}, 3)")
+            raise CheckpointError(f"checkpoint {str(path)!r}: {k} has shape {arrays[k].shape}, expected ({n}, 3)")
     time, dt = float(attrs["time"]), float(attrs["dt"])
     if not (math.isfinite(time) and math.isfinite(dt)):
-        raise ValueError(f"checkpoint {str(path)!r} holds time = {time!r} s, dt = {dt!r} s; both must be finite")
+        raise CheckpointError(f"checkpoint {str(path)!r} holds time = {time!r} s, dt = {dt!r} s; both must be finite")
     if n and (arrays["types"].min() < 0 or arrays["types"].max() >= saved.type_count):
-        raise ValueError(
+        raise CheckpointError(
             f"checkpoint {str(path)!r} has particle types outside 0..{saved.type_count - 1} of its parameters"
         )
     if params is not None:
         diff = parameter_differences(saved, params)
         if diff:
-            raise ValueError(
+            raise CheckpointError(
                 f"checkpoint {str(path)!r} was written with other parameters than this run; differing "
                 "fields (checkpoint != run):\n  " + "\n  ".join(diff)
             )
