@@ -235,6 +235,48 @@ def test_annealed_sessile_droplet_reaches_one_angle_from_both_sides():
     assert lo.detached == hi.detached == 0
 
 
+@pytest.mark.skipif(not CPU_KERNELS, reason="no CPU kernel compiler on this host")
+def test_sessile_run_resumes_from_its_checkpoint(tmp_path):
+    """A sessile run (anneal, traced settling, window) killed after two saves and resumed from its
+    checkpoint returns the same angle points and the same trace entries, bit for bit, as the run
+    with the same checkpoint settings that was never stopped; a checkpoint of other starts is refused."""
+    from warpsph.checkpoint import read_checkpoint
+    from warpsph.simulation import Simulation
+
+    sch = RelaxationSchedule(relax_steps=160, relax_damping=0.02, ramp_steps=100, anneal_steps=80, anneal_speed=2.0,
+                             settle_steps=120, trace_every=50, measure_steps=40, samples=2)
+    kw = dict(ratios=[0.5], initial_angles=[100.0], h_over_dx=3.0, radius_over_dx=5.0, schedule=sch, device="cpu",
+              checkpoint_every=70)
+    whole_trace: list = []
+    (whole,) = measure_contact_angles(checkpoint=tmp_path / "whole.h5", traces=whole_trace, **kw)
+    assert [e[0] for e in whole_trace] == [210, 260, 280, 300, 320]  # settling traces, then the two samples
+    _, snap = read_checkpoint(tmp_path / "whole.h5")
+    assert snap.step == 300  # saved at every stop (70, 140, the relaxation's end 160, 210, 280, 300) but the last
+    real_run, calls = Simulation.run, []
+
+    def run_then_die(self, *a, **k):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real_run(self, *a, **k)
+
+    path = tmp_path / "killed.h5"
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(Simulation, "run", run_then_die)
+        with pytest.raises(KeyboardInterrupt):
+            measure_contact_angles(checkpoint=path, traces=[], **kw)
+    assert read_checkpoint(path)[1].step == 140  # saved at 70 and 140, killed in the third piece
+    trace: list = []
+    (resumed,) = measure_contact_angles(checkpoint=path, traces=trace, **kw)
+    assert resumed == whole
+    assert [(s, t, list(map(list, v))) for s, t, v in trace] == [(s, t, list(map(list, v))) for s, t, v in whole_trace]
+    for other in ({"checkpoint_every": 60}, {"schedule": dataclasses.replace(sch, measure_steps=50)}):
+        with pytest.raises(CheckpointError, match="holds another run"):
+            measure_contact_angles(checkpoint=tmp_path / "whole.h5", **{**kw, **other})
+    with pytest.raises(CheckpointError, match="other parameters"):  # other starts: other tiles, another box
+        measure_contact_angles(checkpoint=tmp_path / "whole.h5", **{**kw, "initial_angles": [110.0]})
+
+
 def test_droplets_that_left_the_wall_are_not_in_the_angle_curve():
     # a droplet whose lowest particle is > dx / 2 above the wall has no contact layer: its
     # 'angle' (here 175 deg at ratio 0.1) must not enter theta(ratio) or its inverse

@@ -365,28 +365,100 @@ def _none_to_nan(o, key=None):
 
 
 def _window(sim, schedule: RelaxationSchedule, measure: Callable[[Any], Any], trace: list | None = None,
-            settle_measure: Callable[[Any], Any] | None = None) -> list:
-    """Relax, settle (tracing ``settle_measure``, default ``measure``), then sample ``measure``."""
+            settle_measure: Callable[[Any], Any] | None = None, *, checkpoint: str | Path | None = None,
+            checkpoint_every: int = 2000, run_key: dict | None = None) -> list:
+    """Relax, settle (tracing ``settle_measure``, default ``measure``), then sample ``measure``.
+
+    The sim starts at step 0. With ``checkpoint`` (an HDF5 path) the steps are cut into pieces of
+    at most ``checkpoint_every`` and the state, the samples and the trace entries taken so far are
+    saved after each piece (with ``run_key``, which a resume must match, and the run time [s] up to
+    the save); a call that finds the file continues from it and returns, and appends to ``trace``,
+    what the uninterrupted call with the same checkpoint settings would have. (Each piece is its
+    own ``Simulation.run`` call, whose fresh neighbour list changes sums at round-off level, so a
+    checkpointed run and one without a checkpoint differ at round-off.) Measurements must be
+    plain numbers and sequences of them: they go through JSON.
+    """
     settle_measure = measure if settle_measure is None else settle_measure
-    sim.run(steps=schedule.relax_steps)
-    left = schedule.settle_steps
-    every = schedule.trace_every if trace is not None and schedule.trace_every > 0 else left
-    while left > 0:
-        m = min(every, left)
-        sim.run(steps=m)
-        left -= m
-        if trace is not None and schedule.trace_every > 0:
-            trace.append((sim.step_count, sim.time, settle_measure(sim.snapshot())))
-    out = []
-    done = 0
+    relax_end = schedule.relax_steps
+    settle_end = relax_end + schedule.settle_steps
+    traced = trace is not None and schedule.trace_every > 0
+    events: dict[int, list[str]] = {}  # step -> what is measured there, in order
+    if traced:
+        s = relax_end
+        while s < settle_end:
+            s = min(s + schedule.trace_every, settle_end)
+            events.setdefault(s, []).append("trace")
     for k in range(1, schedule.samples + 1):
-        target = schedule.measure_steps * k // schedule.samples
-        sim.run(steps=target - done)
-        done = target
-        out.append(measure(sim.snapshot()))
+        events.setdefault(settle_end + schedule.measure_steps * k // schedule.samples, []).append("sample")
+    stops = set(events) | {relax_end, settle_end}
+    if checkpoint is not None:
+        if int(checkpoint_every) != checkpoint_every or checkpoint_every < 1:
+            raise ValueError(f"checkpoint_every = {checkpoint_every!r}; it must be a whole number of steps >= 1")
+        stops |= set(range(checkpoint_every, max(stops), checkpoint_every))
+    stops = sorted(s for s in stops if s > 0)
+    key = {"schedule": dataclasses.asdict(schedule), "checkpoint_every": int(checkpoint_every), "traced": bool(traced),
+           **({"run": run_key} if run_key is not None else {})}
+    key = json.loads(json.dumps(key))  # as a saved key reads back (tuples as lists)
+    out: list = []
+    entries: list = []  # what this call appends to ``trace``
+    t_call, before = time.perf_counter(), 0.0
+    if checkpoint is not None and Path(checkpoint).exists():
+        out, entries, before = _resume_window(sim, checkpoint, key, stops)
         if trace is not None:
-            trace.append((sim.step_count, sim.time, out[-1]))
+            trace.extend(entries)
+    for stop in stops:
+        if stop <= sim.step_count:
+            continue
+        sim.run(steps=stop - sim.step_count)
+        for what in events.get(stop, ()):
+            snap = sim.snapshot()
+            if what == "trace":
+                entry = (sim.step_count, sim.time, settle_measure(snap))
+            else:
+                out.append(measure(snap))
+                entry = (sim.step_count, sim.time, out[-1])
+            if trace is not None:
+                entries.append(entry)
+                trace.append(entry)
+        if checkpoint is not None and stop != stops[-1]:
+            from .checkpoint import write_checkpoint
+
+            write_checkpoint(checkpoint, sim, metadata={"window": {**key, "elapsed_s": before + time.perf_counter() - t_call,
+                                                                   "samples": _plain(out), "trace": _plain(entries)}})
     return out
+
+
+def _plain(o):
+    """``o`` as JSON's types (lists, floats, ints), to write a checkpoint's samples exactly."""
+    if isinstance(o, (list, tuple, np.ndarray)):
+        return [_plain(v) for v in o]
+    if isinstance(o, (bool, np.bool_)):
+        return bool(o)
+    if isinstance(o, (int, np.integer)):
+        return int(o)
+    if isinstance(o, (float, np.floating)):
+        return float(o)
+    raise TypeError(f"a window measurement holds {type(o).__name__!r}; checkpoints keep numbers and sequences only")
+
+
+def _resume_window(sim, path, key: dict, stops: list[int]) -> tuple[list, list, float]:
+    """Restore a calibration window from ``path``; returns its samples, its trace entries and the run time [s] up
+    to its save."""
+    from .checkpoint import CheckpointError, read_checkpoint, restore
+
+    _, snap = read_checkpoint(path, params=sim.params)
+    saved = snap.extra["metadata"].get("window")
+    if saved is None:
+        raise CheckpointError(f"checkpoint {str(path)!r} is no calibration window (no window metadata)")
+    mine = {k: saved.get(k) for k in key}
+    if mine != key:
+        diff = sorted(k for k in key if mine[k] != key[k])
+        raise CheckpointError(f"checkpoint {str(path)!r} holds another run (it differs in {diff}): {mine}, not {key}")
+    if snap.step not in stops:
+        raise CheckpointError(f"checkpoint {str(path)!r} is at step {snap.step}, where this run saves no checkpoint")
+    restore(sim, snap)
+    entries = [(int(e[0]), float(e[1]), e[2]) for e in saved["trace"]]
+    return list(saved["samples"]), entries, float(saved.get("elapsed_s", 0.0))
 
 
 def reduced_surface_tension(sigma: float, *, dx: float, h_over_dx: float, normalisation=KernelNormalisation.EXACT) -> float:
@@ -797,6 +869,8 @@ def measure_contact_angles(
     schedule: RelaxationSchedule = RelaxationSchedule(),
     device=None,
     traces: list | None = None,
+    checkpoint: str | Path | None = None,
+    checkpoint_every: int = 2000,
     **overrides,
 ) -> list[AnglePoint]:
     """Static contact angles of sessile droplets (g = 0) on a flat wall, s_fs / s_ff = ``ratios``.
@@ -817,6 +891,13 @@ def measure_contact_angles(
     (step, t, [(theta_cap, error, theta_2atan, lowest height) per droplet]) is appended per trace
     point (the cap fit only in the window; during the settling theta_cap is 2 atan(H/a), which
     needs no neighbour search).
+
+    ``checkpoint``: an HDF5 file that holds the state, the samples and the trace entries so far,
+    written every ``checkpoint_every`` steps; a call that finds it continues from it (its
+    parameters, ratios, starts, droplet size and schedule must be this call's, else
+    :class:`warpsph.checkpoint.CheckpointError`) and returns the same points, and appends the
+    same ``traces``, as a run with the same checkpoint settings that was never stopped. A run
+    killed by a time limit loses at most ``checkpoint_every`` steps.
     """
     from .simulation import Simulation
 
@@ -919,7 +1000,10 @@ def measure_contact_angles(
             out.append((cap.theta, cap.error, hr, low, gone))
         return out
 
-    vals = np.array(_window(sim, schedule, measure, traces, settle_measure=quick))  # [sample, droplet, 5]
+    key = {"ratios": ratios, "initial_angles": thetas, "radius_over_dx": float(radius_over_dx), "dx": float(dx),
+           "h_over_dx": float(h_over_dx)}
+    vals = np.array(_window(sim, schedule, measure, traces, settle_measure=quick, checkpoint=checkpoint,
+                            checkpoint_every=checkpoint_every, run_key=key))  # [sample, droplet, 5]
     points = []
     for k, q in enumerate(ratios):
         v = vals[:, k, :]
@@ -956,6 +1040,7 @@ def calibrate(
     laplace_equilibrate_steps: int = 3000,
     laplace_window_steps: int = 20000,
     laplace_geometry: str = "sphere",
+    sessile_checkpoint: str | Path | None = None,
     **overrides,
 ) -> CalibrationTable:
     """Laplace points for every (radius / h, s_ff scale) and angle points for every ratio.
@@ -976,7 +1061,8 @@ def calibrate(
     s_ff), so one u0 / c is one reduced temperature at every s_ff scale. ``laplace_geometry="cylinder"``
     measures liquid columns across a periodic length of 4 h instead of droplets (P = sigma / R; at
     R = 20 h 15 % of a droplet's particles per step, but a less precise sigma per step: see
-    :func:`measure_laplace_batch`).
+    :func:`measure_laplace_batch`). ``sessile_checkpoint``: the sessile run's checkpoint file (see
+    :func:`measure_contact_angles`; a resumed run continues from it).
 
     Args:
         radii: Free-droplet radii in units of h (model.md: 6-20).
@@ -1045,7 +1131,7 @@ def calibrate(
         table.meta["sessile_start_offsets_deg"] = [float(o) for o in start_offsets]
         pts = measure_contact_angles(ratios=qs, initial_angles=starts, h_over_dx=h_over_dx,
                                      radius_over_dx=droplet_radius_over_dx, schedule=schedule, device=dev,
-                                     traces=traces, **overrides)
+                                     traces=traces, checkpoint=sessile_checkpoint, **overrides)
         table.angles.extend(pts)
         for a in pts:
             if progress:
