@@ -458,8 +458,10 @@ def test_cylindrical_probe_across_a_periodic_axis():
     assert cyl.pair_virial == pytest.approx(ball.pair_virial, rel=1e-9)
     assert cyl.pair_virial / (s_ff * n * n * p.h**4) == pytest.approx(-0.28542, abs=5e-5)  # the h/dx = 3 lattice sum
     assert cyl.eos == pytest.approx(40.0, rel=1e-12)
-    geo = A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=1, volume="sphere")
+    geo = A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=1, volume="geometric")
     assert geo.volume == pytest.approx(math.pi * r * r * ny * DX, rel=1e-12)
+    old = A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=1, volume="sphere")  # the older name
+    assert (old.volume, old.pressure) == (geo.volume, geo.pressure)
     assert A.in_probe(x, (0.0, 0.0, 0.0), r, axis=1, domain=dom).sum() == inside.sum()
     with pytest.raises(ValueError, match="periodic along"):
         A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=0)

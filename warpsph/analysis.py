@@ -1669,9 +1669,9 @@ def probe_pressure(
         radius: Probe radius [m]; particles with |x_i - centre| < radius are in the probe (the
             distance across ``axis`` only, if given: :func:`in_probe`).
         centre: Probe centre [m]; default the fluid centre of mass.
-        volume: ``"particles"``: V = sum_{i in V} 1/n_i (needs the snapshot's n); ``"sphere"``:
-            the probe's geometric volume, 4/3 pi radius^3 (a cylinder: pi radius^2 L, L the
-            box's length along ``axis``).
+        volume: ``"particles"``: V = sum_{i in V} 1/n_i (needs the snapshot's n); ``"geometric"``
+            (or its older name ``"sphere"``): the probe's geometric volume, 4/3 pi radius^3 (a
+            cylinder: pi radius^2 L, L the box's length along ``axis``).
         include_kinetic: Add the kinetic (thermal) part.
         interaction_scale: Factor on s_ab (the ramp value if measured during the ramp).
         domain: Periodic box (default ``params.domain``).
@@ -1682,8 +1682,8 @@ def probe_pressure(
         axis: None (a ball) or the periodic axis a cylindrical probe runs along.
     """
     radius = _positive("radius", radius, "m")
-    if volume not in ("particles", "sphere"):
-        raise ValueError(f"volume = {volume!r}; choose 'particles' or 'sphere'")
+    if volume not in ("particles", "geometric", "sphere"):
+        raise ValueError(f"volume = {volume!r}; choose 'particles' or 'geometric'")
     dom = _domain(params, domain)
     x = np.asarray(snapshot.positions, dtype=np.float64)
     types = np.asarray(snapshot.types)
