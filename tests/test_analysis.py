@@ -461,7 +461,7 @@ def test_cylindrical_probe_across_a_periodic_axis():
     geo = A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=1, volume="geometric")
     assert geo.volume == pytest.approx(math.pi * r * r * ny * DX, rel=1e-12)
     old = A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=1, volume="sphere")  # the older name
-    assert (old.volume, old.pressure) == (geo.volume, geo.pressure)
+    assert (old.volume, old.eos, old.pair_virial) == (geo.volume, geo.eos, geo.pair_virial)
     assert A.in_probe(x, (0.0, 0.0, 0.0), r, axis=1, domain=dom).sum() == inside.sum()
     with pytest.raises(ValueError, match="periodic along"):
         A.probe_pressure(snap, p, radius=r, centre=(0.0, 0.0, 0.0), axis=0)
