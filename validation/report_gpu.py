@@ -1122,6 +1122,13 @@ class ThermalGroup:
 
     table: CalibrationTable
 
+    def __post_init__(self):
+        # run_laplace_thermal merges only runs of the same settings, geometry included; the factor below relies on it
+        odd = sorted({p.geometry for p in self.table.laplace} - {self.geometry})
+        if odd:
+            raise ValueError(f"a thermal Laplace table of {self.geometry} points also holds {odd} points; "
+                             "sigma = P R / k needs one geometry per table")
+
     @property
     def devices(self) -> list[str]:
         """The device of each run merged into the table (one entry where all runs had the same)."""
