@@ -549,7 +549,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("    PYTHONPATH=. python validation/run_film_nusselt.py --h-over-dx 3 --overwrite  # CPU, films against Nusselt (~11 min)")
     w("    PYTHONPATH=. python validation/run_film_nusselt.py --h-over-dx 3 --layers 8 --gravity 156.96 --tag _g16 --overwrite  # 16 g")
     w("")
-    w("Newer sliding data files keep their command line (`command`), shown with each ensemble above.")
+    w("Newer sliding data files keep their command line (`command`), shown with each ensemble above. The runs that the")
+    w("bars still need are queued in `validation/gpu_queue.txt` for `validation/gpu_batch.py` (several runs side by side")
+    w("on one GPU inside a time budget, data and logs packed into one archive).")
     w("")
     w("`warpsph calibrate --device cuda --out validation/data` runs both measurements per h/dx (defaults: h/dx = 3, 4, 5,")
     w("R = 6-20 h, ratios 0.1-1.1, sessile equivalent radius 32 dx, 20000 undamped settling steps); check that")
@@ -560,9 +562,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
 
 
 def critical_row(sli) -> str:
-    """The bar row of one ensemble's critical droplets: k in 1.2-1.8 at the verge of sliding, so every volume needs a
-    pinned and a sliding lane."""
-    status = ("met" if sli.bracketed and 1.2 <= sli.k <= 1.8 else
+    """The bar row of one ensemble's critical droplets: k in 1.2-1.8 at the verge of sliding for every volume, so
+    every volume needs a pinned lane below a sliding one."""
+    status = ("met" if sli.bracketed and sli.k_verge and all(1.2 <= k <= 1.8 for k in sli.k_verge) else
               "not met" + ("" if sli.bracketed else " (the verge of sliding is not bracketed for every volume)"))
     return (f"| Critical droplets ({sli.label}): retention factor k in 1.2-1.8 | {status} | "
             f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'} |")

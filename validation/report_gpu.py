@@ -298,8 +298,9 @@ class SlidingSummary:
     re_max: float = math.nan
     reached: int = 0
     label: str = ""
-    k: float = math.nan
-    bracketed: bool = False  # every volume has a pinned and a sliding lane
+    k: float = math.nan  # mean of k_verge where every volume is bracketed and every k determined
+    k_verge: list[float] = field(default_factory=list)  # k at the verge lane of each bracketed volume (nan: undetermined)
+    bracketed: bool = False  # every volume has a pinned lane below a sliding one
 
 
 def sliding_runs() -> list[str]:
@@ -530,34 +531,68 @@ def pinned_force_balance(pinned: list[dict], rho: float, sigma: float) -> tuple[
     return slope, float(1.0 / math.sqrt((wgt * x * x).sum())), float((wgt * (y - slope * x) ** 2).sum()), len(x)
 
 
+def _angles_text(fa: dict, dcos: float, err: float) -> str:
+    return (f"advancing {fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- "
+            f"{fa['receding_error']:.1f} deg, cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}")
+
+
+def retention_factor(r: dict, rho: float, sigma: float) -> tuple[float, float, float]:
+    """k = rho g V sin(alpha) / (sigma w (cos(rec) - cos(adv))) of a pinned lane, with dcos and its error; k is nan
+    where dcos is within two errors of 0 (no resolved hysteresis to divide by)."""
+    dcos, err = _dcos(r["fa"])
+    k = _contact_line_load(r, rho, sigma) / dcos if abs(dcos) > 2 * err else math.nan
+    return k, dcos, err
+
+
 def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma: float) -> None:
-    """Per volume, the steepest pinned and the gentlest sliding lane; k from the steepest pinned droplet's angles and
-    from the force balance of all pinned droplets."""
+    """Per volume, the steepest pinned lane below the gentlest sliding one (the verge of sliding) and that sliding
+    lane. The bar's k is each bracketed volume's k at its verge lane (``s.k_verge``; ``s.k`` their mean where every
+    volume is bracketed and every k determined); the force balance of all pinned droplets is a check below the
+    verge. Lanes pinned above the gentlest sliding one are named (no monotonic verge)."""
     s.bracketed = True
+    verge_notes = []
     for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
         rv = sorted((r for r in dry if r["lane"]["volume_ul"] == vol), key=lambda r: r["lane"]["inclination_deg"])
         pinned = [r for r in rv if r["u_end"] <= 1e-3]
         sliding = [r for r in rv if r["u_end"] > 1e-3]
-        lo = pinned[-1]["bo"] if pinned else 0.0
-        s.bracketed &= bool(pinned and sliding)
+        below = [r for r in pinned if not sliding or r["lane"]["inclination_deg"] < sliding[0]["lane"]["inclination_deg"]]
+        above = [r for r in pinned if r not in below]
+        lo = below[-1]["bo"] if below else 0.0
+        s.bracketed &= bool(below and sliding)
         bracket = (f"critical Bo sin(alpha) in ({lo:.3f}, {sliding[0]['bo']:.3f}]" if sliding else
                    f"critical Bo sin(alpha) > {lo:.3f} (no lane slid)")
+        if above:
+            bracket += (" (pinned again at " + ", ".join(f"{r['lane']['inclination_deg']:g}" for r in above)
+                        + " deg, above the gentlest sliding lane)")
         s.critical.append(f"{vol:g} uL: {bracket}")
         w(f"- Critical droplet, {vol:g} uL: pinned at " + (", ".join(f"{r['lane']['inclination_deg']:g}" for r in pinned) + " deg"
                                                          if pinned else "no inclination")
           + ", sliding from " + (f"{sliding[0]['lane']['inclination_deg']:g} deg" if sliding else "none") + f": {bracket}.")
+        if below and sliding:
+            r = below[-1]
+            if "advancing" not in r["fa"]:
+                s.k_verge.append(math.nan)
+                verge_notes.append(f"{vol:g} uL at {r['lane']['inclination_deg']:g} deg: no angles")
+                continue
+            k, dcos, err = retention_factor(r, rho, sigma)
+            s.k_verge.append(k)
+            verge_notes.append(f"{vol:g} uL at {r['lane']['inclination_deg']:g} deg (slides at "
+                               f"{sliding[0]['lane']['inclination_deg']:g}): {_angles_text(r['fa'], dcos, err)}, k = "
+                               + (f"{k:.3g}" if math.isfinite(k) else "undetermined (dcos within 2 sigma of 0)"))
+    if s.bracketed and s.k_verge and all(math.isfinite(k) for k in s.k_verge):
+        s.k = float(np.mean(s.k_verge))
     pin = [r for r in dry if r["u_end"] <= 1e-3 and "advancing" in r["fa"]]
-    if not pin:
+    if verge_notes:
+        s.k_note = ("k = rho g V sin(alpha) / (sigma w dcos) at the verge (steepest pinned lane): " + "; ".join(verge_notes)
+                    + (f"; mean k = {s.k:.3g}" if math.isfinite(s.k) else ""))
+    elif pin:
+        r = pin[-1]
+        k, dcos, err = retention_factor(r, rho, sigma)
+        s.k_note = (f"pinned {r['lane']['volume_ul']:g} uL droplet at {r['lane']['inclination_deg']:g} deg (below the verge): "
+                    f"{_angles_text(r['fa'], dcos, err)}; k = rho g V sin(alpha) / (sigma w dcos) = "
+                    + (f"{k:.3g}" if math.isfinite(k) else "undetermined (dcos within 2 sigma of 0)"))
+    else:
         return
-    r = pin[-1]
-    fa = r["fa"]
-    dcos, err = _dcos(fa)
-    if abs(dcos) > 2 * err:
-        s.k = _contact_line_load(r, rho, sigma) / dcos
-    s.k_note = (f"pinned {r['lane']['volume_ul']:g} uL droplet at {r['lane']['inclination_deg']:g} deg: advancing "
-                f"{fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- {fa['receding_error']:.1f} deg, "
-                f"cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}; k = rho g V sin(alpha) / (sigma w dcos) = "
-                + (f"{s.k:.3g}" if math.isfinite(s.k) else "undetermined (dcos within 2 sigma of 0)"))
     fit = pinned_force_balance(pin, rho, sigma)
     if fit is not None:
         slope, e, chi2, n = fit

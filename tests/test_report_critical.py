@@ -1,0 +1,72 @@
+"""The report's critical-droplet bar (validation/report_gpu.py): per volume the verge of sliding is the
+steepest pinned lane below the gentlest sliding one, and k there is rho g V sin(alpha) / (sigma w dcos)."""
+
+from __future__ import annotations
+
+import importlib
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+RHO, SIGMA = 1000.0, 0.07  # kg/m^3, N/m
+
+
+@pytest.fixture(scope="module")
+def report():
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
+    try:
+        yield importlib.import_module("report_gpu")
+    finally:
+        sys.path.pop(0)
+
+
+def lane(volume, inclination, u_end, adv=62.0, rec=55.0, err=0.5, width=3.0e-3):
+    bo = RHO * 9.81 * (volume * 1e-9) ** (2 / 3) * math.sin(math.radians(inclination)) / SIGMA
+    return {"lane": {"volume_ul": volume, "inclination_deg": inclination}, "u_end": u_end, "bo": bo,
+            "fa": {"advancing": adv, "receding": rec, "advancing_error": err, "receding_error": err,
+                   "contact_width": width}}
+
+
+def expected_k(r):
+    load = RHO * 9.81 * r["lane"]["volume_ul"] * 1e-9 * math.sin(math.radians(r["lane"]["inclination_deg"]))
+    dcos = math.cos(math.radians(r["fa"]["receding"])) - math.cos(math.radians(r["fa"]["advancing"]))
+    return load / (SIGMA * r["fa"]["contact_width"] * dcos)
+
+
+def summarise(report, rows):
+    s = report.SlidingSummary()
+    lines = []
+    report._critical_droplets(lines.append, s, rows, RHO, SIGMA)
+    return s, lines
+
+
+def test_k_at_each_volumes_verge(report):
+    rows = [lane(5, 50, 0.1e-3), lane(5, 60, 0.3e-3, adv=63.0, rec=54.0), lane(5, 70, 4.8e-3),
+            lane(10, 30, 0.4e-3, adv=61.0, rec=57.0, width=4.0e-3), lane(10, 33, 2.9e-3), lane(10, 60, 7.6e-3)]
+    s, lines = summarise(report, rows)
+    assert s.bracketed
+    assert s.k_verge == pytest.approx([expected_k(rows[1]), expected_k(rows[3])], rel=1e-12)
+    assert s.k == pytest.approx(0.5 * (expected_k(rows[1]) + expected_k(rows[3])), rel=1e-12)
+    assert s.critical[0] == f"5 uL: critical Bo sin(alpha) in ({rows[1]['bo']:.3f}, {rows[2]['bo']:.3f}]"
+    assert "5 uL at 60 deg (slides at 70)" in s.k_note and "10 uL at 30 deg (slides at 33)" in s.k_note
+    assert any(line.startswith("- Retention factor:") for line in lines)
+
+
+def test_unbracketed_and_non_monotonic_volumes(report):
+    rows = [lane(5, 40, 0.5e-3), lane(5, 50, 1.5e-3), lane(5, 60, 0.2e-3),  # pinned again above a sliding lane
+            lane(10, 30, 0.4e-3), lane(10, 40, 0.6e-3)]  # no lane slid
+    s, _ = summarise(report, rows)
+    assert not s.bracketed and math.isnan(s.k)
+    assert s.critical[0].endswith("(pinned again at 60 deg, above the gentlest sliding lane)")
+    assert s.critical[0].startswith(f"5 uL: critical Bo sin(alpha) in ({rows[0]['bo']:.3f}, {rows[1]['bo']:.3f}]")
+    assert s.critical[1] == f"10 uL: critical Bo sin(alpha) > {rows[4]['bo']:.3f} (no lane slid)"
+    assert s.k_verge == [pytest.approx(expected_k(rows[0]), rel=1e-12)]  # the 5 uL verge still has its k
+
+
+def test_unresolved_hysteresis_leaves_k_undetermined(report):
+    rows = [lane(5, 20, 0.2e-3, adv=60.0, rec=59.8, err=1.0), lane(5, 30, 3.0e-3)]
+    s, _ = summarise(report, rows)
+    assert s.bracketed and math.isnan(s.k_verge[0]) and math.isnan(s.k)
+    assert "k = undetermined (dcos within 2 sigma of 0)" in s.k_note
