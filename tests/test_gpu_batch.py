@@ -83,3 +83,11 @@ def test_batch_runs_stops_and_fetches(gb, tmp_path):
 def test_bad_batch_lines_are_named(gb, tmp_path, text, message):
     with pytest.raises(ValueError, match=message):
         gb.read_batch(write_batch(tmp_path, text))
+
+
+def test_only_selects_runs_in_batch_order(gb, tmp_path):
+    jobs = gb.read_batch(write_batch(tmp_path, "a 1 echo a\nb 1 echo b\nc 1 echo c\n"))
+    assert [j.name for j in gb.select(jobs, ["c", "a"])] == ["a", "c"]
+    assert gb.select(jobs, None) == jobs
+    with pytest.raises(ValueError, match="no run named d in the batch"):
+        gb.select(jobs, ["d", "a"])
