@@ -483,7 +483,11 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   force-balance fit over these eight gives 1/k = 0.47 +- 0.13 (k = 2.12, one-sigma range 1.65-2.96; chi^2 = 9.5
   for 7 degrees of freedom) with sigma = 0.111 N/m (k = 1.11 with the constant-temperature 0.212 N/m), against
   1/k = 0.70 +- 0.20 at 4-14 degrees: the two agree within one combined error.
-- Next: steeper inclinations (40-70 degrees) or larger volumes, to find where a 60-degree droplet slides.""",
+- Next: steeper inclinations (40-70 degrees) or larger volumes, to find where a 60-degree droplet slides.
+- Session 10 ran 33-70 degrees on an H100; its data files were lost before they were fetched (runs without
+  data, above). By the call's printed tail 10 uL slid from 33 degrees (2.9 mm/s) and 5 uL stayed below
+  1 mm/s up to 60 degrees and slid at 70 (4.8 mm/s); with no file these do not enter the bar. The same
+  lanes are queued as `_mu20_crit60e` in `validation/gpu_queue.txt`.""",
     "_mu20_wet_film2": """Findings (written from the table above, as measured; H200, session 9).
 
 - The same four lanes as `sliding_gpu_mu20_wet_film.json`, rerun with the band-based far-film test: every lane's
