@@ -6,8 +6,12 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
+import signal
+import subprocess
 import sys
 import tarfile
+import time
 from pathlib import Path
 
 import pytest
@@ -36,7 +40,7 @@ def test_batch_runs_stops_and_fetches(gb, tmp_path):
     batch = write_batch(tmp_path, "\n".join([
         "# name min_s command",
         "quick  0   " + writer.replace("COUNT", "3").replace("STEM", "quick"),
-        "slow   0   " + writer.replace("COUNT", "1000").replace("STEM", "slow") + "  # stopped by the budget",
+        "slow   0   " + writer.replace("COUNT", "1000").replace("STEM", "slow"),  # stopped by the budget
         "late   60  " + writer.replace("COUNT", "1").replace("STEM", "late"),
         "fails  0   {python} -c 'raise SystemExit(3)'",
     ]))
@@ -67,7 +71,7 @@ def test_batch_runs_stops_and_fetches(gb, tmp_path):
     summary = (data / "gpu_logs" / "session0_call1_gpu.txt").read_text()
     assert "late\tnot started" in summary and "fails\tfinished\t3" in summary
     assert len(written) == 6  # 2 data files, 3 logs (late has none), the summary
-    gb.fetch(out / "out.tgz", "session0_call1", data, overwrite=True)
+    gb.fetch(out / "out.tgz", "session0_call1", data, overwrite=["slow.json"])
     assert json.loads((data / "slow.json").read_text())["samples"] == stopped
     tails = gb.log_tails(list(jobs.values()), work)
     assert "--- quick (finished, rc 0)\nsample 0\nsample 1\nsample 2" in tails
@@ -91,3 +95,68 @@ def test_only_selects_runs_in_batch_order(gb, tmp_path):
     assert gb.select(jobs, None) == jobs
     with pytest.raises(ValueError, match="no run named d in the batch"):
         gb.select(jobs, ["d", "a"])
+
+
+def test_runs_that_ignore_sigterm_are_killed_together(gb, tmp_path):
+    stubborn = ("{python} -c 'import os, signal, sys, time; signal.signal(signal.SIGTERM, signal.SIG_IGN); "
+                "open(sys.argv[1], \"w\").write(str(os.getpid())); time.sleep(60)' {data}/NAME.pid; echo after")
+    batch = write_batch(tmp_path, "".join(f"s{k} 0 {stubborn.replace('NAME', f's{k}')}\n" for k in range(3)))
+    t0 = time.monotonic()
+    jobs = gb.run_batch(gb.read_batch(batch), tmp_path / "out", budget_s=1.5, parallel=3, ckpt=tmp_path / "ckpt",
+                        work=tmp_path / "work", poll_s=0.05)
+    assert time.monotonic() - t0 < 13.0  # one shared 5 s grace after the 1.5 s budget, not one per run (16.5 s)
+    assert all(j.status == "stopped by the budget" and j.rc != 0 for j in jobs)
+    pids = [int((tmp_path / "work" / "data" / f"s{k}.pid").read_text()) for k in range(3)]
+    assert not any(running(pid) for pid in pids)  # the shell's child that ignored SIGTERM is gone too
+
+
+def test_budget_counts_from_started_at(gb, tmp_path):
+    batch = write_batch(tmp_path, "a 30 {python} -c pass\n")
+    jobs = gb.run_batch(gb.read_batch(batch), tmp_path / "out", budget_s=40.0, ckpt=tmp_path / "ckpt",
+                        work=tmp_path / "work", poll_s=0.05, started_at=time.time() - 20.0)
+    assert jobs[0].status.startswith("not started (20 s left, needs 30 s)")
+
+
+def test_driver_stopped_by_sigterm_packs_and_stops_its_runs(tmp_path):
+    script = Path(__file__).resolve().parents[1] / "validation" / "gpu_batch.py"
+    pid_file = tmp_path / "child.pid"
+    batch = write_batch(tmp_path, f"long 0 {{python}} -c 'import os, time; open(\"{pid_file}\", \"w\").write(str(os.getpid())); "
+                                  f"print(\"started\", flush=True); time.sleep(60)'\n")
+    driver = subprocess.Popen([sys.executable, str(script), "run", str(batch), "--out", str(tmp_path / "out"),
+                               "--work", str(tmp_path / "work"), "--checkpoint-dir", str(tmp_path / "ckpt"),
+                               "--budget", "60"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.monotonic() + 30.0
+    while not pid_file.exists() or not pid_file.read_text():
+        assert time.monotonic() < deadline and driver.poll() is None
+        time.sleep(0.05)
+    driver.send_signal(signal.SIGTERM)
+    out, _ = driver.communicate(timeout=30)
+    assert driver.returncode == 1
+    assert "long\tstopped: the driver got SIGTERM" in (tmp_path / "out" / "summary.txt").read_text()
+    assert "--- long (stopped: the driver got SIGTERM" in out and "started" in out
+    with tarfile.open(tmp_path / "out" / "out.tgz") as tar:
+        assert "logs/long.log" in tar.getnames()
+    assert not running(int(pid_file.read_text()))
+
+
+def running(pid: int) -> bool:
+    """Whether a process is alive (a zombie waiting for a parent that is gone counts as ended)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    stat = Path(f"/proc/{pid}/stat")
+    return not (stat.exists() and stat.read_text().rsplit(")", 1)[1].split()[0] == "Z")
+
+
+def test_fetch_keeps_a_cut_json_beside(gb, tmp_path):
+    work = tmp_path / "work"
+    (work / "data").mkdir(parents=True)
+    (work / "data" / "cut.json").write_text('{"samples": [1, 2')
+    gb.pack(work, tmp_path / "out.tgz")
+    data = tmp_path / "data"
+    data.mkdir()
+    assert gb.fetch(tmp_path / "out.tgz", "s1", data) == [data / "cut.json.s1"]
+    assert not (data / "cut.json").exists()
+    with pytest.raises(ValueError, match="--overwrite names other.json"):
+        gb.fetch(tmp_path / "out.tgz", "s1", data, overwrite=["other.json"])

@@ -59,6 +59,8 @@ def test_unbracketed_and_non_monotonic_volumes(report):
             lane(10, 30, 0.4e-3), lane(10, 40, 0.6e-3)]  # no lane slid
     s, _ = summarise(report, rows)
     assert not s.bracketed and math.isnan(s.k)
+    alone, _ = summarise(report, rows[:3])
+    assert not alone.bracketed and math.isnan(alone.k)  # not monotonic: no verge, though a sliding lane has a pinned one below
     assert s.critical[0].endswith("(pinned again at 60 deg, above the gentlest sliding lane)")
     assert s.critical[0].startswith(f"5 uL: critical Bo sin(alpha) in ({rows[0]['bo']:.3f}, {rows[1]['bo']:.3f}]")
     assert s.critical[1] == f"10 uL: critical Bo sin(alpha) > {rows[4]['bo']:.3f} (no lane slid)"

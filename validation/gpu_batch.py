@@ -4,35 +4,40 @@ what they measured back into ``validation/data``.
     python3 validation/gpu_batch.py run BATCH --out "$OUT" --budget 530 [--parallel 3] [--only NAME ...]
     python validation/gpu_batch.py fetch OUT.tgz --prefix session12_call2
 
-A batch file holds one run per line (``#`` starts a comment)::
+A batch file holds one run per line (lines starting with ``#`` are comments)::
 
     # name     min_s  command (placeholders: {data} {ckpt} {python})
     crit60e    150    {python} validation/run_sliding_gpu.py --device cuda ... --out {data}
 
 ``run`` starts the runs in file order, at most ``--parallel`` at a time on the one GPU; a run
 starts only while at least ``min_s`` seconds of the budget are left (otherwise it is recorded as
-not started), and every run still going when the budget ends is stopped (SIGTERM, then SIGKILL
-5 s later). ``{data}`` is the folder its data files go to, ``{ckpt}`` a folder on the machine
-that outlives the call (``--checkpoint-dir``: a later call on the same warm machine resumes from
-it), ``{python}`` the interpreter. Each run's output goes to ``logs/NAME.log``; ``summary.txt``
-gives per run the exit status, start and wall seconds, and the card. The runs write under
-``--work`` (on the machine); everything there is packed into ``OUT/out.tgz`` beside a copy of the
-summary: the machine returns at most 8 files, so one archive carries any number of runs, also
-those stopped by the budget (a sliding run writes its JSON after every sample, so a stopped run
-keeps what it measured). The last lines of every log are printed too, so the call's printed tail
-keeps the numbers if its files are lost.
+not started). The budget counts from ``--started-at`` (``$(date +%s)`` at the start of the call,
+so that unpacking counts too; default: when the driver starts). When it ends, or when the driver
+itself gets SIGTERM, every run still going is stopped (SIGTERM to all at once, SIGKILL to those
+left 5 s later) and what they wrote is packed. ``{data}`` is the folder its data files go to,
+``{ckpt}`` a folder on the machine that outlives the call (``--checkpoint-dir``: a later call on
+the same warm machine resumes from it, ``--only NAME ...``), ``{python}`` the interpreter. Runs
+stay in the driver's session, so whatever ends that session ends them too. Each run's output goes
+to ``logs/NAME.log``; ``summary.txt`` gives per run the exit status, start and wall seconds, and
+the card. The runs write under ``--work`` (on the machine); everything there is packed into
+``OUT/out.tgz`` beside a copy of the summary: the machine returns at most 8 files, so one archive
+carries any number of runs, also those stopped (a sliding run rewrites its JSON after every sample,
+so a stopped one keeps its speeds; its final angles come only at its end). The last lines of every
+log are printed too, so the call's printed tail keeps the numbers if its files are lost.
 
-``fetch`` unpacks such an archive here: data files into ``validation/data`` (an existing file
-with other content is kept and the new one written beside it as ``NAME.json.PREFIX``, which no
-report reads, so nothing measured earlier is lost), logs into
+``fetch`` unpacks such an archive here: data files into ``validation/data``, logs into
 ``validation/data/gpu_logs/PREFIX_NAME.log`` and the summary into
-``validation/data/gpu_logs/PREFIX_gpu.txt``.
+``validation/data/gpu_logs/PREFIX_gpu.txt``. A data file is written beside, as
+``NAME.json.PREFIX`` (which no report reads), where a file of its name with other content is
+there (unless ``--overwrite NAME``: a table the run merged into; git keeps the old one) or where
+it is not valid JSON (cut short), so nothing measured earlier is lost.
 """
 
 from __future__ import annotations
 
 import argparse
 import io
+import json
 import os
 import shlex
 import shutil
@@ -43,6 +48,7 @@ import tarfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Collection
 
 HERE = Path(__file__).resolve().parent
 ARCHIVE_LIMIT = 16 * 2**20  # bytes: the largest file the device machine returns
@@ -66,8 +72,8 @@ def read_batch(path: Path) -> list[Job]:
     """The jobs of a batch file; a malformed line raises ValueError naming its line number."""
     jobs, names = [], set()
     for number, line in enumerate(Path(path).read_text().splitlines(), 1):
-        line = line.split("#", 1)[0].strip()
-        if not line:
+        line = line.strip()
+        if not line or line.startswith("#"):
             continue
         parts = line.split(None, 2)
         if len(parts) < 3:
@@ -101,30 +107,69 @@ def select(jobs: list[Job], names: list[str] | None) -> list[Job]:
 def _card() -> str:
     try:
         out = subprocess.run(["nvidia-smi", "--query-gpu=name,driver_version", "--format=csv,noheader"],
-                             capture_output=True, text=True, timeout=30)
+                             capture_output=True, text=True, timeout=10)
         return out.stdout.strip() or "no card reported"
     except (OSError, subprocess.SubprocessError):
         return "no nvidia-smi"
 
 
-def _stop(job: Job) -> None:
-    """SIGTERM to the run's process group, SIGKILL if it is still there 5 s later."""
-    p = job.process
-    if p is None or p.poll() is not None:
-        return
-    os.killpg(p.pid, signal.SIGTERM)
+def _own_group() -> dict:
+    """Popen arguments that put a run in its own process group (so it can be stopped with its children) but
+    leave it in the driver's session, so that whatever ends the driver's session ends the runs too."""
+    return {"process_group": 0} if sys.version_info >= (3, 11) else {"preexec_fn": os.setpgrp}
+
+
+def _group_alive(pgid: int) -> bool:
     try:
-        p.wait(timeout=5)
-    except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
-        p.wait()
+        os.killpg(pgid, 0)
+    except (ProcessLookupError, PermissionError):
+        return False
+    return True
+
+
+def _stop_all(jobs: list[Job], grace_s: float = 5.0) -> None:
+    """SIGTERM to every run's process group at once; SIGKILL to the groups with a process left ``grace_s`` later
+    (a shell's child that ignores SIGTERM outlives its shell)."""
+    groups = [j.process.pid for j in jobs if j.process is not None]
+    for g in groups:
+        try:
+            os.killpg(g, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+    deadline = time.monotonic() + grace_s
+    for j in jobs:
+        if j.process is not None:
+            try:
+                j.process.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                pass
+    while any(_group_alive(g) for g in groups) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    for g in groups:
+        try:
+            os.killpg(g, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    for j in jobs:
+        if j.process is not None:
+            j.process.wait()
+
+
+class _Terminated(Exception):
+    """The driver got SIGTERM (a call's limit): stop the runs, pack what they wrote."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
 
 
 def run_batch(jobs: list[Job], out: Path, budget_s: float, parallel: int = 1, ckpt: Path | None = None,
-              work: Path | None = None, poll_s: float = 0.5) -> list[Job]:
+              work: Path | None = None, poll_s: float = 0.5, started_at: float | None = None) -> list[Job]:
     """Run ``jobs`` as the module docstring says; returns them with status, rc and times set. The runs
     write under ``work`` (default ``/tmp/warpsph-batch``, emptied first), and only ``out.tgz`` and a
-    copy of ``summary.txt`` go to ``out``."""
+    copy of ``summary.txt`` go to ``out``. The budget counts from ``started_at`` (seconds since the
+    epoch, e.g. when the call began; default now). If the driver gets SIGTERM, it stops the runs and
+    packs what they wrote before it exits."""
     if parallel < 1:
         raise ValueError(f"parallel must be at least 1, got {parallel}")
     work = Path(work or "/tmp/warpsph-batch")
@@ -138,43 +183,55 @@ def run_batch(jobs: list[Job], out: Path, budget_s: float, parallel: int = 1, ck
     ckpt.mkdir(parents=True, exist_ok=True)
     subst = {"{data}": shlex.quote(str(data)), "{ckpt}": shlex.quote(str(ckpt)),
              "{python}": shlex.quote(sys.executable)}
-    t0 = time.monotonic()
+    t0 = time.monotonic() - (0.0 if started_at is None else max(0.0, time.time() - started_at))
     pending, running = list(jobs), []
-    while pending or running:
-        left = budget_s - (time.monotonic() - t0)
+
+    def reap(label: str) -> None:
         for job in [j for j in running if j.process.poll() is not None]:
-            job.rc, job.status = job.process.returncode, "finished"
+            job.rc, job.status = job.process.returncode, label
             job.wall_s = time.monotonic() - t0 - job.start_s
             running.remove(job)
-        if left <= 0:
-            for job in running:
-                _stop(job)
-                job.rc, job.status = job.process.returncode, "stopped by the budget"
-                job.wall_s = time.monotonic() - t0 - job.start_s
-            running = []
-            break
-        while pending and len(running) < parallel:
-            job = pending.pop(0)
-            if left < job.min_s:
-                job.status = f"not started ({left:.0f} s left, needs {job.min_s:.0f} s)"
-                continue
-            log = open(logs / f"{job.name}.log", "w")
-            job.start_s = time.monotonic() - t0
-            command = job.command
-            for key, value in subst.items():
-                command = command.replace(key, value)
-            job.process = subprocess.Popen(command, shell=True, stdout=log,
-                                           stderr=subprocess.STDOUT, start_new_session=True,
-                                           env={**os.environ, "PYTHONUNBUFFERED": "1"})
-            log.close()
-            job.status = "running"
-            running.append(job)
-        time.sleep(poll_s)
-    for job in pending:
-        job.status = "not started (the budget was spent)"
-    (work / "summary.txt").write_text(summary(jobs, budget_s))
-    shutil.copy(work / "summary.txt", out / "summary.txt")
-    pack(work, out / "out.tgz")
+
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    stop_reason = "stopped by the budget"
+    try:
+        while pending or running:
+            reap("finished")
+            left = budget_s - (time.monotonic() - t0)
+            if left <= 0:
+                break
+            while pending and len(running) < parallel:
+                job = pending.pop(0)
+                if left < job.min_s:
+                    job.status = f"not started ({left:.0f} s left, needs {job.min_s:.0f} s)"
+                    continue
+                command = job.command
+                for key, value in subst.items():
+                    command = command.replace(key, value)
+                with open(logs / f"{job.name}.log", "w") as log:
+                    job.start_s = time.monotonic() - t0
+                    job.process = subprocess.Popen(command, shell=True, stdout=log, stderr=subprocess.STDOUT,
+                                                   env={**os.environ, "PYTHONUNBUFFERED": "1"}, **_own_group())
+                job.status = "running"
+                running.append(job)
+            time.sleep(poll_s)
+    except _Terminated:
+        stop_reason = "stopped: the driver got SIGTERM"
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)  # a second TERM must not cut the packing short
+        reap("finished")  # ended on their own before the stop
+        _stop_all(running)
+        for job in running:  # exit status 0: it finished between the last look and the stop
+            job.rc = job.process.returncode
+            job.status = "finished" if job.rc == 0 else stop_reason
+            job.wall_s = time.monotonic() - t0 - job.start_s
+        running.clear()
+        for job in pending:
+            job.status = "not started (the budget was spent)" if stop_reason.endswith("budget") else "not started"
+        (work / "summary.txt").write_text(summary(jobs, budget_s))
+        shutil.copy(work / "summary.txt", out / "summary.txt")
+        pack(work, out / "out.tgz")
+        signal.signal(signal.SIGTERM, previous)
     return jobs
 
 
@@ -222,26 +279,34 @@ def pack(work: Path, archive: Path) -> None:
               file=sys.stderr)
 
 
-def fetch(archive: Path, prefix: str, data_dir: Path = HERE / "data", overwrite: bool = False) -> list[Path]:
-    """Unpack an ``out.tgz`` of ``run`` into ``data_dir`` as the module docstring says (``overwrite``:
-    a data file replaces the file of its name, as for a table a run merged into); returns the files
-    written."""
+def fetch(archive: Path, prefix: str, data_dir: Path = HERE / "data", overwrite: Collection[str] = ()) -> list[Path]:
+    """Unpack an ``out.tgz`` of ``run`` into ``data_dir`` as the module docstring says (``overwrite``: names of data
+    files that replace the file of their name); returns the files written."""
     if not prefix.replace("_", "").replace("-", "").isalnum():
         raise ValueError(f"prefix {prefix!r} may hold only letters, digits, '_' and '-'")
     logs = data_dir / "gpu_logs"
     logs.mkdir(parents=True, exist_ok=True)
     written = []
     with tarfile.open(archive, "r:gz") as tar:
-        for member in tar.getmembers():
-            if not member.isfile():
-                continue
+        members = [m for m in tar.getmembers() if m.isfile()]
+        for member in members:
             parts = Path(member.name).parts
             if ".." in parts or Path(member.name).is_absolute():
                 raise ValueError(f"{archive}: member {member.name!r} points outside the archive")
+        names = {Path(m.name).name for m in members if Path(m.name).parts[0] == "data"}
+        unknown = sorted(set(overwrite) - names)
+        if unknown:
+            raise ValueError(f"--overwrite names {', '.join(unknown)}, which {archive} does not hold")
+        for member in members:
+            parts = Path(member.name).parts
             blob = tar.extractfile(member).read()
             if parts[0] == "data" and len(parts) == 2:
                 dest = data_dir / parts[1]
-                if dest.exists() and dest.read_bytes() != blob and not overwrite:
+                if dest.suffix == ".json" and not _valid_json(blob):
+                    print(f"gpu_batch: {parts[1]} is not valid JSON (cut short?); kept as {dest.name}.{prefix}",
+                          file=sys.stderr)
+                    dest = dest.with_name(f"{dest.name}.{prefix}")
+                elif dest.exists() and dest.read_bytes() != blob and parts[1] not in overwrite:
                     dest = dest.with_name(f"{dest.name}.{prefix}")
             elif parts[0] == "logs" and len(parts) == 2:
                 dest = logs / f"{prefix}_{parts[1]}"
@@ -254,6 +319,14 @@ def fetch(archive: Path, prefix: str, data_dir: Path = HERE / "data", overwrite:
     return written
 
 
+def _valid_json(blob: bytes) -> bool:
+    try:
+        json.loads(blob)
+    except ValueError:
+        return False
+    return True
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="verb", required=True)
@@ -261,6 +334,9 @@ def main(argv=None) -> int:
     r.add_argument("batch", type=Path)
     r.add_argument("--out", type=Path, default=Path(os.environ.get("OUT", "gpu_out")))
     r.add_argument("--budget", type=float, default=530.0, help="seconds until every run is stopped")
+    r.add_argument("--started-at", type=float, default=None, metavar="EPOCH",
+                   help="when the budget's clock started, in seconds since the epoch (e.g. $(date +%%s) at the start "
+                        "of the call, so that unpacking counts too); default: now")
     r.add_argument("--parallel", type=int, default=1, help="runs at a time on the GPU")
     r.add_argument("--checkpoint-dir", type=Path, default=None, help="{ckpt} (default /tmp/warpsph-checkpoints)")
     r.add_argument("--work", type=Path, default=Path("/tmp/warpsph-batch"), help="where the runs write (emptied)")
@@ -270,13 +346,14 @@ def main(argv=None) -> int:
     f.add_argument("archive", type=Path)
     f.add_argument("--prefix", required=True, help="names the logs, e.g. session12_call2")
     f.add_argument("--data-dir", type=Path, default=HERE / "data")
-    f.add_argument("--overwrite", action="store_true",
-                   help="replace data files of the same name (a table the run merged into); git keeps the old one")
+    f.add_argument("--overwrite", nargs="+", default=(), metavar="NAME",
+                   help="data files (names in the archive) that replace the file of their name, e.g. a table the run "
+                        "merged into; git keeps the old one")
     a = ap.parse_args(argv)
     try:
         if a.verb == "run":
             jobs = select(read_batch(a.batch), a.only)
-            jobs = run_batch(jobs, a.out, a.budget, a.parallel, a.checkpoint_dir, a.work)
+            jobs = run_batch(jobs, a.out, a.budget, a.parallel, a.checkpoint_dir, a.work, started_at=a.started_at)
             print(log_tails(jobs, a.work) + (a.out / "summary.txt").read_text(), end="")
             return 0 if all(j.status == "finished" and j.rc == 0 for j in jobs) else 1
         for path in fetch(a.archive, a.prefix, a.data_dir, a.overwrite):

@@ -354,7 +354,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
       + "; see below |")
     crit = [x for x in slis if x.critical]
     w("| 2. critical droplets on inclines (k) | " + ("; ".join(
-        f"{x.label}: {', '.join(x.critical)}, k at the verge " + (f"{x.k:.2f}" if x.bracketed and math.isfinite(x.k) else "not determined")
+        f"{x.label}: {', '.join(x.critical)}, k at the verge "
+        + (f"{' and '.join(f'{k:.2f}' for k in x.k_verge)} (mean {x.k:.2f})" if x.bracketed and math.isfinite(x.k)
+           else "not determined")
         for x in crit) or "not run") + " |")
     ens = [x for x in slis if x.r2]
     w("| 3. sliding droplets, Podgorski collapse | " + (f"GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "

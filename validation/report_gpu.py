@@ -323,6 +323,14 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     s.label = _sliding_label(d, pairs_only, tag)
     _sliding_intro(w, d, tag, sigma, t, s.label)
     rows = _sliding_table(w, d, t, sigma, tag)
+    if "final_angles" not in d:  # written after every sample: a run stopped before its end
+        w("")
+        w(f"This run stopped at {t[-1] * 1e3:.1f} ms" + (f" of {d['t_end'] * 1e3:.0f} ms" if "t_end" in d else "")
+          + " (no final angles): its table is shown, and it enters no bar.")
+        w("")
+        w(f"![sliding traces](sliding_traces_gpu{tag}.png)")
+        w("")
+        return s
     dry = [r for r in rows if not r["lane"]["prewetted"]]
     moving = [r for r in dry if r["u_end"] > 1e-3]
     s.runs = len(moving)
@@ -550,9 +558,9 @@ def retention_factor(r: dict, rho: float, sigma: float) -> tuple[float, float, f
 
 def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma: float) -> None:
     """Per volume, the steepest pinned lane below the gentlest sliding one (the verge of sliding) and that sliding
-    lane. The bar's k is each bracketed volume's k at its verge lane (``s.k_verge``; ``s.k`` their mean where every
-    volume is bracketed and every k determined); the force balance of all pinned droplets is a check below the
-    verge. Lanes pinned above the gentlest sliding one are named (no monotonic verge)."""
+    lane. The bar's k is each volume's k at its verge lane (``s.k_verge``; ``s.k`` their mean where every volume is
+    bracketed and every k determined); the force balance of all pinned droplets is a check beside it. A lane pinned
+    above the gentlest sliding one is named and leaves its volume unbracketed (no monotonic verge)."""
     s.bracketed = True
     verge_notes = []
     for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
@@ -562,7 +570,7 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
         below = [r for r in pinned if not sliding or r["lane"]["inclination_deg"] < sliding[0]["lane"]["inclination_deg"]]
         above = [r for r in pinned if r not in below]
         lo = below[-1]["bo"] if below else 0.0
-        s.bracketed &= bool(below and sliding)
+        s.bracketed &= bool(below and sliding) and not above  # a verge needs pinned below, sliding above
         bracket = (f"critical Bo sin(alpha) in ({lo:.3f}, {sliding[0]['bo']:.3f}]" if sliding else
                    f"critical Bo sin(alpha) > {lo:.3f} (no lane slid)")
         if above:
@@ -602,7 +610,7 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
         slope, e, chi2, n = fit
         k_txt = (f"k = {1.0 / slope:.2f} (1-sigma range {1.0 / (slope + e):.2f}-"
                  + (f"{1.0 / (slope - e):.2f})" if slope > e else "inf)") if slope > 0 else "no k (slope <= 0)")
-        s.k_note += (f"; force balance of the {n} pinned droplets with angles (not at the verge of sliding), weighted fit "
+        s.k_note += (f"; force balance of the {n} pinned droplets with angles (every pinned lane), weighted fit "
                      f"through 0 of dcos = (1/k) rho g V sin(alpha) / (sigma w): 1/k = {slope:.3f} +- {e:.3f}, {k_txt}, "
                      f"chi^2 = {chi2:.1f} for {n - 1} degrees of freedom; k scales as 1 / sigma (sigma = {sigma:.4g} N/m here)")
     w(f"- Retention factor: {s.k_note}.")

@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import shlex
 import sys
 import time
@@ -45,6 +46,14 @@ INCLINATIONS = [10.0, 20.0, 35.0, 50.0, 70.0]
 PREWETTED = ["10:50:1"]  # volume [uL] : inclination [deg] : film layers, one lane each
 CONTACT_ANGLE = 90.0
 VISCOSITY = 5.0e-3  # [Pa s]
+
+
+def write_json(path: Path, rec: dict) -> None:
+    """``rec`` to ``path`` through a temporary file renamed over it, so a run stopped while writing leaves the last
+    whole record (a file without ``final_angles`` is a run stopped before its end)."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(rec, indent=1) + "\n")
+    os.replace(tmp, path)
 
 
 def lane_parameters(base, inclinations, viscosity: float, s_fs=None):
@@ -212,7 +221,7 @@ def main(argv=None) -> int:
         "command": command_line(sys.argv[1:] if argv is None else argv),
         "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
         "dx": a.dx, "h_over_dx": a.h_over_dx, "viscosity": a.viscosity, "density": 1000.0, "clamp_negative_pressure": a.clamp, "options": params.options(),
-        "target_surface_tension": 0.0728, "target_contact_angle": a.contact_angle,
+        "target_surface_tension": 0.0728, "target_contact_angle": a.contact_angle, "t_end": a.t_end,
         "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
         "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": bool(layers), "film_layers": layers,
                    "count": int((np.asarray(scene.particles.types) == k).sum())} for k, (v, al, layers) in enumerate(lanes)],
@@ -230,7 +239,7 @@ def main(argv=None) -> int:
                                "lanes": [lane_record(snap, params, k, a.dx, wall_z, lanes[k][2]) for k in range(len(lanes))]})
         rec["wall_s"] = round(time.time() - t0, 1)
         rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
-        path.write_text(json.dumps(rec, indent=1) + "\n")
+        write_json(path, rec)
     final = []
     for k in range(len(lanes)):
         sel = np.asarray(snap.types) == k
@@ -248,7 +257,7 @@ def main(argv=None) -> int:
             entry["error"] = str(e)
         final.append(entry)
     rec["final_angles"] = final
-    path.write_text(json.dumps(rec, indent=1) + "\n")
+    write_json(path, rec)
     last = rec["samples"][-1]["lanes"]
     for k, (v, al, layers) in enumerate(lanes):
         print(f"lane {k}: {v:g} uL at {al:g} deg{f' (film of {layers} layers)' if layers else ''}: u_bulk {last[k]['u_bulk']:.4g} m/s, "
