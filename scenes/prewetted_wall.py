@@ -10,14 +10,12 @@ film under it.
 
 from __future__ import annotations
 
-import math
-
 from warpsph import heightfield
 from warpsph.scene import (
     Scene,
     SceneBuilder,
-    cap_radius,
-    lattice_domain,
+    cap_half_width,
+    droplet_domain,
     lattice_spacing,
     scene_options,
     water_parameters,
@@ -41,14 +39,9 @@ def build(resolution: float = 1.0, **options) -> Scene:
     dx = lattice_spacing(o["dx"], resolution)
     theta = o["contact_angle"]
     h = o["h_over_dx"] * dx
-    R = cap_radius(o["volume_ul"] * 1e-9, theta)
-    footprint = R * math.sin(math.radians(theta)) if theta < 90.0 else R
-    length = 3.0 * footprint + 6.0 * h
-    width = 2.0 * footprint + 6.0 * h
-    height = R * (1.0 - math.cos(math.radians(theta)))
-    domain = lattice_domain(
-        dx, (0.0, 0.0, -2.0 * h - 2.0 * dx), (length, width, height + max(R, 10.0 * h)), periodic=(True, True, False)
-    )
+    volume = o["volume_ul"] * 1e-9
+    footprint = cap_half_width(volume, theta)
+    domain = droplet_domain(dx, h, volume, theta, length=3.0 * footprint + 6.0 * h)
     params = water_parameters(
         dx, h_over_dx=o["h_over_dx"], contact_angles=theta, inclination=o["inclination"], domain=domain
     )

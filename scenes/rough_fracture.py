@@ -16,6 +16,7 @@ from warpsph import heightfield
 from warpsph.scene import (
     Scene,
     SceneBuilder,
+    cap_half_width,
     cap_radius,
     lattice_domain,
     lattice_spacing,
@@ -47,7 +48,7 @@ def build(resolution: float = 1.0, **options) -> Scene:
     theta = o["contact_angle"]
     h = o["h_over_dx"] * dx
     R = cap_radius(o["volume_ul"] * 1e-9, theta)
-    footprint = R * math.sin(math.radians(theta)) if theta < 90.0 else R
+    footprint = cap_half_width(o["volume_ul"] * 1e-9, theta)
     side = o["side"] if o["side"] is not None else 3.0 * footprint + 6.0 * h
     n = max(2, int(round(side / dx)))
     side = n * dx  # periodic: whole lattice spacings

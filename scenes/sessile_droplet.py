@@ -9,14 +9,11 @@ the calibration run of model.md sec. 8.
 
 from __future__ import annotations
 
-import math
-
 from warpsph import heightfield
 from warpsph.scene import (
     Scene,
     SceneBuilder,
-    cap_radius,
-    lattice_domain,
+    droplet_domain,
     lattice_spacing,
     scene_options,
     wall_depth,
@@ -38,15 +35,8 @@ def build(resolution: float = 1.0, **options) -> Scene:
     o = scene_options("sessile_droplet", DEFAULTS, options)
     dx = lattice_spacing(o["dx"], resolution)
     theta = o["contact_angle"]
-    R = cap_radius(o["volume_ul"] * 1e-9, theta)
-    footprint = R * math.sin(math.radians(theta)) if theta < 90.0 else R
     h = o["h_over_dx"] * dx
-    side = 2.0 * footprint + 6.0 * h  # periodic: the droplet stays clear of its images
-    height = R * (1.0 - math.cos(math.radians(theta)))
-    depth = 2.0 * h  # wall_depth() of own-summation walls
-    domain = lattice_domain(
-        dx, (0.0, 0.0, -depth - 2.0 * dx), (side, side, height + max(R, 10.0 * h)), periodic=(True, True, False)
-    )
+    domain = droplet_domain(dx, h, o["volume_ul"] * 1e-9, theta)  # periodic, the droplet clear of its images
     params = water_parameters(
         dx, h_over_dx=o["h_over_dx"], contact_angles=theta, gravity=o["gravity"], domain=domain
     )

@@ -147,6 +147,24 @@ def test_droplet_volume_from_count_within_2_percent(volume, theta):
     assert fluid[:, 2].min() == pytest.approx(0.5 * DX, abs=1e-12)
 
 
+@pytest.mark.parametrize("theta", [30.0, 90.0, 140.0])
+def test_droplet_domain_holds_the_cap_clear_of_its_images(theta):
+    volume, h = 2.0e-9, 4.0 * DX  # m^3, m
+    R = sc.cap_radius(volume, theta)
+    a = sc.cap_half_width(volume, theta)
+    assert a == pytest.approx(R * math.sin(math.radians(theta)) if theta < 90.0 else R, rel=1e-12)
+    dom = sc.droplet_domain(DX, h, volume, theta)
+    size = np.subtract(dom.upper, dom.lower)
+    assert dom.periodic == (True, True, False)
+    for axis in (0, 1):  # whole lattice spacings within half a spacing of 2 a + 6 h
+        assert size[axis] / DX == pytest.approx(round(size[axis] / DX), abs=1e-9)
+        assert abs(size[axis] - (2.0 * a + 6.0 * h)) <= 0.5 * DX + 1e-15
+    assert dom.lower[2] == pytest.approx(-2.0 * h - 2.0 * DX)
+    assert dom.upper[2] == pytest.approx(R * (1.0 - math.cos(math.radians(theta))) + max(R, 10.0 * h))
+    long = sc.droplet_domain(DX, h, volume, theta, length=5.0e-3, width=4.0e-3)
+    assert (long.upper[0], long.upper[1]) == pytest.approx((5.0e-3, 4.0e-3), abs=0.5 * DX)
+
+
 def test_droplet_by_radius_and_free_sphere():
     b = make_builder(n=48)
     b.add_wall(hf.flat(4, 4, DX, height=-0.9e-3))

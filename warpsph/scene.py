@@ -305,6 +305,31 @@ def cap_radius(volume: float, contact_angle: float) -> float:
     return (volume / cap_volume(1.0, contact_angle)) ** (1.0 / 3.0)
 
 
+def cap_half_width(volume: float, contact_angle: float) -> float:
+    """Half the widest horizontal extent [m] of a spherical cap of ``volume`` [m^3] and contact angle
+    theta [degrees]: the contact radius R sin(theta) below 90 degrees, R (the equator) from 90 up."""
+    R = cap_radius(volume, contact_angle)
+    return R * math.sin(math.radians(contact_angle)) if contact_angle < 90.0 else R
+
+
+def droplet_domain(
+    dx: float, h: float, volume: float, contact_angle: float, *, length: float | None = None, width: float | None = None
+) -> Domain:
+    """A box periodic along x and y over a flat floor at z = 0, for one cap of ``volume`` [m^3] and
+    contact angle theta [degrees]: x in [0, length], y in [0, width] (each by default 2 a + 6 h, a =
+    :func:`cap_half_width`, so the droplet stays clear of its periodic images), z from -(2 h + 2 dx)
+    (room for the wall layers) to the cap's height R (1 - cos theta) plus max(R, 10 h) of headroom."""
+    R = cap_radius(volume, contact_angle)
+    side = 2.0 * cap_half_width(volume, contact_angle) + 6.0 * h
+    top = R * (1.0 - math.cos(math.radians(contact_angle))) + max(R, 10.0 * h)
+    return lattice_domain(
+        dx,
+        (0.0, 0.0, -2.0 * h - 2.0 * dx),
+        (side if length is None else length, side if width is None else width, top),
+        periodic=(True, True, False),
+    )
+
+
 def scene_options(name: str, defaults: Mapping[str, Any], options: Mapping[str, Any]) -> dict[str, Any]:
     """``defaults`` updated by ``options``; an unknown option is a ValueError listing the known ones.
 
