@@ -1,6 +1,7 @@
 """Runner and command line (warpsph.runner, warpsph.cli, warpsph.progress)."""
 
 import io
+import json
 import logging
 import os
 import subprocess
@@ -297,6 +298,55 @@ def test_bad_arguments(build, tmp_path, scene_file, capsys):
     with pytest.raises(SystemExit) as e:
         cli.main(["run", str(scene_file), "--steps", "3", "--t-end", "1.0"])
     assert e.value.code == 2
+
+
+@needs_engine
+def test_sweep_runs_every_combination_into_its_own_folder(scene_file, tmp_path, capsys):
+    out = tmp_path / "sweep"
+    code = cli.main(["run", str(scene_file), "--device", DEVICE, "--out", str(out), "--steps", "2", "--frames", "1",
+                     "--format", "hdf5", "--no-progress", "--sweep", "sound_speed=6,7.5"])
+    assert code == 0
+    table = json.loads((out / "sweep.json").read_text())
+    assert table["swept"] == ["sound_speed"] and table["steps"] == 2
+    assert [(r["folder"], r["options"], r["status"]) for r in table["runs"]] == [
+        ("sound_speed-6", {"sound_speed": 6}, 0), ("sound_speed-7.5", {"sound_speed": 7.5}, 0)]
+    for r in table["runs"]:
+        params, snap = read_checkpoint(out / r["folder"] / "tiny.checkpoint.h5")
+        assert params.sound_speed == r["options"]["sound_speed"] and snap.step == 2
+        assert len(vtkhdf_frames(out / r["folder"] / "tiny.vtkhdf")) == 2
+    assert "sweep done: 2 of 2 runs finished" in capsys.readouterr().out
+    # a run that cannot be built is recorded and the sweep goes on
+    code = cli.main(["run", str(scene_file), "--device", DEVICE, "--out", str(tmp_path / "bad"), "--steps", "2",
+                     "--frames", "1", "--format", "hdf5", "--no-progress", "--sweep", "sound_speed=-1,6"])
+    table = json.loads((tmp_path / "bad" / "sweep.json").read_text())
+    assert code == 2 and [r["status"] for r in table["runs"]] == [2, 0]
+    assert table["runs"][0]["outcome"].startswith("not built:") and "sound_speed" in table["runs"][0]["outcome"]
+    assert (tmp_path / "bad" / "sound_speed-6" / "tiny.vtkhdf").exists()
+
+
+def test_scene_options_are_checked_before_anything_runs(tmp_path, capsys):
+    scene = Path(__file__).resolve().parents[1] / "scenes" / "sessile_droplet.py"
+    out = tmp_path / "never"
+    for argv, message in [
+        (["--set", "volum=3"], "unknown scene option(s) ['volum']"),
+        (["--sweep", "volume_ul=1.5,abc"], "scene option volume_ul takes a number (default 1.0), not 'abc'"),
+        (["--set", "contact_angle=30", "--sweep", "contact_angle=60,90"], "given more than once"),
+        (["--sweep", "contact_angle="], "give NAME=V1,V2,..."),
+        (["--set", "contact_angle"], "give NAME=VALUE"),
+        (["--sweep", "contact_angle=60,90", "--resume", str(tmp_path / "x.h5")], "--resume continues one run"),
+    ]:
+        assert cli.main(["run", str(scene), "--out", str(out), *argv]) == 2
+        assert message in capsys.readouterr().err
+    assert not out.exists()
+    assert cli.main(["run", str(scene), "--options"]) == 0
+    listed = capsys.readouterr().out
+    assert "volume_ul = 1.0" in listed and "contact_angle = 90.0" in listed
+
+
+@pytest.mark.parametrize("text, value", [("30", 30), ("1e-4", 1e-4), ("true", True), ("False", False), ("none", None),
+                                         ("[1, 2.5]", [1, 2.5]), ("water", "water"), (" 0.5 ", 0.5)])
+def test_option_values_from_the_command_line(text, value):
+    assert runner.option_value(text) == value and type(runner.option_value(text)) is type(value)
 
 
 def test_info_lists_versions_and_devices(capsys):

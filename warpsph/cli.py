@@ -1,9 +1,11 @@
 """The ``warpsph`` command: ``warpsph run SCENE.py [options]``, ``warpsph calibrate`` and ``warpsph info``.
 
-``warpsph run`` loads the scene script from its file, calls its ``build(resolution=...)`` and
-runs the scene with :func:`warpsph.runner.run_scene` (the same path a scene script's own
-``main_for_scene`` takes). Exit status: 0 done, 1 the simulation blew up (the frames written
-before are kept and readable), 2 bad arguments, scene file, output directory or checkpoint.
+``warpsph run`` loads the scene script from its file, calls its ``build(resolution=..., **options)``
+(``--set NAME=VALUE``; ``--sweep NAME=V1,V2,...`` runs every combination, each into its own folder,
+with a table in ``OUT/sweep.json``) and runs the scene with :func:`warpsph.runner.run_scene` (the
+same path a scene script's own ``main_for_scene`` takes). Exit status: 0 done, 1 the simulation
+blew up (the frames written before are kept and readable), 2 bad arguments, scene file, output
+directory or checkpoint (for a sweep: the largest of its runs').
 
 ``warpsph calibrate`` measures sigma(s_ff) (Laplace test, by default under constant Langevin noise:
 :func:`warpsph.calibration.measure_laplace_thermal`) and theta(s_fs / s_ff) (sessile droplets)

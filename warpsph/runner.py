@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import logging
 import math
 import os
@@ -417,6 +418,13 @@ def _add_run_arguments(parser: argparse.ArgumentParser):
     parser.add_argument("--checkpoint-every", type=int, default=None, metavar="N", help="checkpoint every N frames")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar or progress lines")
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="a scene option passed to build(), e.g. --set inclination=30 (repeatable; VALUE is a "
+                             "number, true/false, none, a JSON list or a string)")
+    parser.add_argument("--sweep", action="append", default=[], metavar="NAME=V1,V2,...",
+                        help="run the scene once per value (several --sweep: every combination), each into its own "
+                             "folder OUT/NAME-V1[_NAME2-W1...] with a table of the runs in OUT/sweep.json")
+    parser.add_argument("--options", action="store_true", help="list the scene's options and defaults, and exit")
 
 
 def _setup_logging(verbose: bool):
@@ -438,23 +446,108 @@ def _quiet_warp(quiet: bool = True):
         wp.config.quiet = quiet
 
 
-def _run_from_args(build: Callable, args: argparse.Namespace, prog: str) -> int:
-    """Build the scene from parsed arguments and run it; returns the exit status."""
+def option_value(text: str):
+    """A scene option's value from the command line: true/false, none/null, a JSON number or list, else the
+    string itself."""
+    t = text.strip()
+    if t.lower() in ("true", "false"):
+        return t.lower() == "true"
+    if t.lower() in ("none", "null"):
+        return None
+    try:
+        return json.loads(t)
+    except ValueError:
+        return t
+
+
+def parse_set(text: str) -> tuple[str, object]:
+    """``NAME=VALUE`` of ``--set`` as (name, value); ValueError names a malformed one."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip().isidentifier():
+        raise ValueError(f"--set {text!r}: give NAME=VALUE with an option name, e.g. --set inclination=30")
+    return name.strip(), option_value(value)
+
+
+def parse_sweep(text: str) -> tuple[str, list]:
+    """``NAME=V1,V2,...`` of ``--sweep`` as (name, values); ValueError names a malformed one."""
+    name, sep, values = text.partition("=")
+    items = [v for v in values.split(",") if v.strip()]
+    if not sep or not name.strip().isidentifier() or not items:
+        raise ValueError(f"--sweep {text!r}: give NAME=V1,V2,... with an option name, e.g. --sweep inclination=20,35,50")
+    return name.strip(), [option_value(v) for v in items]
+
+
+def scene_defaults(build: Callable) -> dict | None:
+    """The ``DEFAULTS`` dict of the module that defines ``build`` (the scene scripts' options), if it has one."""
+    d = getattr(build, "__globals__", {}).get("DEFAULTS")
+    return dict(d) if isinstance(d, dict) else None
+
+
+def check_scene_options(defaults: dict, runs: Sequence[dict]) -> None:
+    """Every option of ``runs`` is one of the scene's ``defaults`` and of its kind (a number where the default is a
+    number, true/false where it is a bool, text where it is text); ValueError names the first that is not, so no
+    run of a sweep starts with a value another would fail on."""
+    for run in runs:
+        unknown = sorted(set(run) - set(defaults))
+        if unknown:
+            raise ValueError(f"unknown scene option(s) {unknown}; the scene's options and defaults: {defaults}")
+        for name, value in run.items():
+            d = defaults[name]
+            if isinstance(d, bool):
+                ok, kind = isinstance(value, bool), "true or false"
+            elif isinstance(d, (int, float)):
+                ok, kind = isinstance(value, (int, float)) and not isinstance(value, bool), "a number"
+            elif isinstance(d, str):
+                ok, kind = isinstance(value, str), "text"
+            else:
+                ok, kind = True, ""
+            if not ok:
+                raise ValueError(f"scene option {name} takes {kind} (default {d!r}), not {value!r}")
+
+
+def sweep_options(fixed: dict, sweeps: Sequence[tuple[str, list]]) -> list[dict]:
+    """Every combination of the swept values (the first ``--sweep`` varies slowest), each on top of ``fixed``.
+    A name given twice (in two sweeps, or set and swept) is a ValueError."""
+    names = [n for n, _ in sweeps]
+    twice = sorted({n for n in names if names.count(n) > 1} | (set(names) & set(fixed)))
+    if twice:
+        raise ValueError(f"option(s) {twice} given more than once (--set and --sweep, or two --sweep)")
+    runs = [dict(fixed)]
+    for name, values in sweeps:
+        runs = [{**r, name: v} for r in runs for v in values]
+    return runs
+
+
+def _sweep_folder(run: dict, sweeps: Sequence[tuple[str, list]]) -> str:
+    parts = []
+    for name, _ in sweeps:
+        v = run[name]
+        text = f"{v:g}" if isinstance(v, float) else str(v)
+        parts.append(f"{name}-{text}")
+    return _file_stem("_".join(parts))
+
+
+def _write_sweep_table(path: Path, common: dict, rows: list[dict]) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps({**common, "runs": rows}, indent=1) + "\n")
+    os.replace(tmp, path)
+
+
+def _run_one(build: Callable, args: argparse.Namespace, options: dict, out, formats, prog: str) -> tuple[int, str]:
+    """Build the scene with ``options`` and run it into ``out``; (exit status, what happened)."""
     import warpsph
 
-    _setup_logging(args.verbose)
     try:
-        formats = parse_formats(args.format)
-        scene = build(resolution=args.resolution)
-    except ValueError as e:
+        scene = build(resolution=args.resolution, **options)
+    except (ValueError, TypeError) as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
-        return 2
+        return 2, f"not built: {e}"
     error_type = getattr(warpsph, "SimulationError", RuntimeError)
     try:
         run_scene(
             scene,
             device=args.device,
-            out=args.out,
+            out=out,
             t_end=args.t_end,
             steps=args.steps,
             frames=args.frames,
@@ -465,14 +558,67 @@ def _run_from_args(build: Callable, args: argparse.Namespace, prog: str) -> int:
         )
     except error_type as e:
         print(f"{prog}: simulation stopped: {e}", file=sys.stderr)
-        return 1
+        return 1, f"simulation stopped: {e}"
     except (ValueError, OSError) as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2, f"error: {e}"
+    return 0, "finished"
+
+
+def _run_from_args(build: Callable, args: argparse.Namespace, prog: str) -> int:
+    """Build the scene (or each scene of a sweep) from parsed arguments and run it; returns the exit status
+    (a sweep's: the largest of its runs')."""
+    _setup_logging(args.verbose)
+    defaults = scene_defaults(build)
+    try:
+        formats = parse_formats(args.format)
+        fixed = dict(parse_set(t) for t in args.set)
+        sweeps = [parse_sweep(t) for t in args.sweep]
+        runs = sweep_options(fixed, sweeps)
+        if defaults is not None:
+            check_scene_options(defaults, runs)
+        if sweeps and args.resume is not None:
+            raise ValueError("--resume continues one run; run it without --sweep, with --set for its options")
+    except ValueError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"{prog}: interrupted; the frames written so far are closed and readable", file=sys.stderr)
-        return 130
-    return 0
+    if args.options:
+        if defaults is None:
+            print("this scene script defines no DEFAULTS: see its build() for the options it takes")
+        for name, value in (defaults or {}).items():
+            print(f"{name} = {value!r}")
+        return 0
+    if not sweeps:
+        try:
+            return _run_one(build, args, fixed, args.out, formats, prog)[0]
+        except KeyboardInterrupt:
+            print(f"{prog}: interrupted; the frames written so far are closed and readable", file=sys.stderr)
+            return 130
+    try:
+        root = _check_output_dir(args.out)
+    except PermissionError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2
+    rows = [{"folder": _sweep_folder(r, sweeps), "options": r, "status": None, "outcome": "not run"} for r in runs]
+    common = {"swept": [n for n, _ in sweeps], "resolution": args.resolution, "device": args.device,
+              "t_end": args.t_end, "steps": args.steps, "frames": args.frames, "formats": list(formats)}
+    for k, row in enumerate(rows):
+        print(f"{prog}: sweep run {k + 1} of {len(rows)}: "
+              + ", ".join(f"{n} = {row['options'][n]!r}" for n, _ in sweeps) + f" -> {root / row['folder']}", flush=True)
+        try:
+            row["status"], row["outcome"] = _run_one(build, args, row["options"], root / row["folder"], formats, prog)
+        except KeyboardInterrupt:
+            row["status"], row["outcome"] = 130, "interrupted (its frames so far are closed and readable)"
+            _write_sweep_table(root / "sweep.json", common, rows)
+            print(f"{prog}: sweep interrupted at run {k + 1} of {len(rows)}; {root / 'sweep.json'} lists the runs",
+                  file=sys.stderr)
+            return 130
+        _write_sweep_table(root / "sweep.json", common, rows)
+    failed = [r for r in rows if r["status"]]
+    print(f"{prog}: sweep done: {len(rows) - len(failed)} of {len(rows)} runs finished"
+          + (f"; not finished: {', '.join(r['folder'] for r in failed)}" if failed else "")
+          + f" (table: {root / 'sweep.json'})", flush=True)
+    return max(r["status"] for r in rows)
 
 
 def main_for_scene(build: Callable, argv: Sequence[str] | None = None) -> int:
