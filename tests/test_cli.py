@@ -259,6 +259,26 @@ def test_resume_refuses_other_parameters_and_bad_checkpoints(build, tmp_path, sc
 
 
 @needs_engine
+def test_a_runs_vtkhdf_reads_back_as_its_snapshots(build, tmp_path):
+    from warpsph.output import read_vtkhdf
+
+    scene = build()
+    res = runner.run_scene(scene, device=DEVICE, out=tmp_path, steps=6, frames=3, formats=("hdf5",), progress=False)
+    run = read_vtkhdf(tmp_path / "tiny.vtkhdf")
+    assert run.params.to_dict() == scene.params.to_dict() and run.info["note"] == "test"
+    assert list(run.steps) == [0, 2, 4, 6] and run.times[0] == 0.0
+    last = run.frame(-1)
+    _, snap = read_checkpoint(res.checkpoint)
+    assert last.step == snap.step == 6 and last.time == snap.time
+    order = np.argsort(snap.ids)  # a checkpoint keeps the device order
+    for name in ("positions", "velocities", "types", "ids", "pressure"):
+        want = np.asarray(getattr(snap, name))[order].astype(getattr(last, name).dtype)
+        np.testing.assert_array_equal(getattr(last, name), want, err_msg=name)
+    u = ws.analysis.centre_of_mass_velocity(last, run.params)
+    np.testing.assert_allclose(u, ws.analysis.centre_of_mass_velocity(snap, scene.params), rtol=1e-6)
+
+
+@needs_engine
 def test_steps_runs_and_the_usda_format(build, tmp_path):
     if Usd is None:
         pytest.skip("usd-core (pxr) is not installed")

@@ -231,3 +231,49 @@ def test_vtk_reader_sees_times_vectors_and_changing_counts(tmp_path):
         assert pd.GetVectors().GetName() == "Velocity"
         np.testing.assert_array_equal(vtk_to_numpy(pd.GetArray("Velocity")), s.velocities[fl])
         np.testing.assert_array_equal(vtk_to_numpy(pd.GetArray("Pressure")), s.pressure[fl])
+
+
+@pytest.mark.parametrize("solids", ["separate", "every_frame"])
+def test_read_back_gives_the_written_snapshots(tmp_path, solids):
+    from warpsph.output import read_vtkhdf
+
+    snaps = snapshots([30, 42, 17])
+    for s in snaps[1:]:  # walls do not change (the wall file holds the first frame's)
+        for name in ("velocities", "density", "pressure", "number_density"):
+            getattr(s, name)[:25] = getattr(snaps[0], name)[:25]
+    for s in snaps[1:]:  # device order: ids shuffled, as a reordered run writes them
+        perm = np.random.default_rng(1).permutation(len(s.ids))
+        for name in ("positions", "velocities", "types", "ids", "density", "pressure", "number_density"):
+            setattr(s, name, getattr(s, name)[perm])
+    write(tmp_path / "run.vtkhdf", snaps, solids=solids, info={"note": "read back"})
+    run = read_vtkhdf(tmp_path / "run.vtkhdf")
+    assert len(run) == 3 and run.info == {"note": "read back"}
+    assert run.params.to_dict() == params().to_dict()
+    np.testing.assert_array_equal(run.times, [s.time for s in snaps])
+    np.testing.assert_array_equal(run.steps, [s.step for s in snaps])
+    np.testing.assert_array_equal(run.dts, [s.dt for s in snaps])
+    assert (run.walls is not None) == (solids == "separate")
+    for want, got in zip(snaps, run):
+        order = np.argsort(want.ids)
+        np.testing.assert_array_equal(got.ids, np.sort(want.ids))
+        for name in ("positions", "velocities", "types", "density", "pressure", "number_density"):
+            np.testing.assert_array_equal(getattr(got, name), np.asarray(getattr(want, name))[order], err_msg=name)
+        assert got.positions.dtype == np.float64
+    fluid_only = run.frame(-1, walls=False)
+    assert len(fluid_only.ids) == (17 if solids == "separate" else 42)
+    with pytest.raises(IndexError, match="holds 3 frames"):
+        run.frame(3)
+
+
+def test_read_back_refuses_other_files(tmp_path):
+    from warpsph.output import read_vtkhdf
+
+    with pytest.raises(ValueError, match="does not exist"):
+        read_vtkhdf(tmp_path / "none.vtkhdf")
+    with h5py.File(tmp_path / "other.h5", "w") as f:
+        f["x"] = [1]
+    with pytest.raises(ValueError, match="not a transient VTKHDF file written by warpsph"):
+        read_vtkhdf(tmp_path / "other.h5")
+    (tmp_path / "junk.vtkhdf").write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 64)
+    with pytest.raises(ValueError, match="truncated or damaged"):
+        read_vtkhdf(tmp_path / "junk.vtkhdf")

@@ -26,10 +26,12 @@ import json
 import os
 from pathlib import Path
 
+from dataclasses import dataclass
+
 import h5py
 import numpy as np
 
-__all__ = ["VTKHDFWriter"]
+__all__ = ["VTKHDFRun", "VTKHDFWriter", "read_vtkhdf"]
 
 _VERSION = (2, 0)
 _TOPOLOGIES = ("Vertices", "Lines", "Polygons", "Strips")
@@ -339,3 +341,103 @@ class VTKHDFWriter:
         finally:
             if tmp.exists():
                 tmp.unlink()
+
+
+# -- reading back ---------------------------------------------------------------------------------
+
+
+def _read_part(root, start: int, count: int) -> dict[str, np.ndarray]:
+    out = {"positions": np.asarray(root["Points"][start : start + count], dtype=np.float64)}
+    for name, _, _, dtype, field, _ in _POINT_ARRAYS:
+        a = root["PointData"][name][start : start + count]
+        out[field] = np.asarray(a, dtype=np.float64 if np.issubdtype(dtype, np.floating) else dtype)
+    return out
+
+
+@dataclass
+class VTKHDFRun:
+    """A transient VTKHDF file written by :class:`VTKHDFWriter`, read back for analysis.
+
+    Attributes:
+        path: The transient file.
+        params: The run's :class:`warpsph.Parameters` (from the file's JSON).
+        info: The scene's description (``Scene.info``: options, bodies, ...).
+        times: [F] exact physical time of every frame [s] (0 during the relaxation).
+        steps: [F] step number of every frame.
+        dts: [F] time step of every frame [s].
+        walls: The static solid particles of ``<stem>_walls<suffix>`` (``solids="separate"``) as
+            Snapshot fields, or None (walls in every frame, or none written).
+
+    ``run.frame(k)`` (or iterating over ``run``) gives frame k as a :class:`warpsph.Snapshot` in id
+    order, walls included, so :mod:`warpsph.analysis` takes it as it takes a live run's snapshot.
+    Positions and the point arrays are stored in float32: lengths come back to about 1e-7 of the
+    domain size. Frames are read one at a time from the file.
+    """
+
+    path: Path
+    params: object
+    info: dict
+    times: np.ndarray
+    steps: np.ndarray
+    dts: np.ndarray
+    walls: dict | None
+
+    def __len__(self) -> int:
+        return len(self.times)
+
+    def __iter__(self):
+        return (self.frame(k) for k in range(len(self)))
+
+    def frame(self, k: int, *, walls: bool = True):
+        """Frame ``k`` (negative counts from the end) as a Snapshot; ``walls=False`` leaves the wall file's
+        solids out."""
+        from ..particles import Snapshot
+
+        n = len(self)
+        if not -n <= k < n:
+            raise IndexError(f"frame {k} of {str(self.path)!r}, which holds {n} frames")
+        k %= n
+        with h5py.File(self.path, "r") as f:
+            root = f["VTKHDF"]
+            st = root["Steps"]
+            part = int(st["PartOffsets"][k])
+            fields = _read_part(root, int(st["PointOffsets"][k]), int(root["NumberOfPoints"][part]))
+        if walls and self.walls is not None:
+            fields = {key: np.concatenate([fields[key], self.walls[key]]) for key in fields}
+        order = np.argsort(fields["ids"], kind="stable")
+        fields = {key: v[order] for key, v in fields.items()}
+        return Snapshot(time=float(self.times[k]), step=int(self.steps[k]), dt=float(self.dts[k]),
+                        relaxing=bool(self.steps[k] < self.params.relax_steps), **fields)
+
+
+def read_vtkhdf(path: str | os.PathLike) -> VTKHDFRun:
+    """Open a transient VTKHDF file of a warpsph run (``out/NAME.vtkhdf``) for analysis: its parameters,
+    scene info and frame times now, the frames on demand (:class:`VTKHDFRun`). A file that warpsph did not
+    write, or that is damaged, is a ValueError naming it."""
+    from ..params import Parameters
+
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{str(path)!r} does not exist")
+    try:
+        with h5py.File(path, "r") as f:
+            if "warpsph" not in f or "VTKHDF/Steps" not in f:
+                raise ValueError(f"{str(path)!r} is not a transient VTKHDF file written by warpsph")
+            meta = f["warpsph"]
+            params = Parameters.from_dict(json.loads(meta.attrs["parameters"]))
+            info = json.loads(meta.attrs["info"]) if "info" in meta.attrs else {}
+            n = int(f["VTKHDF/Steps"].attrs["NSteps"])
+            times, steps, dts = (np.asarray(meta[key][:n]) for key in ("Time", "Step", "TimeStep"))
+    except OSError as e:
+        raise ValueError(f"{str(path)!r} cannot be read as HDF5 (truncated or damaged?): {e}") from None
+    walls = None
+    walls_path = path.with_name(f"{path.stem}_walls{path.suffix}")
+    if walls_path.is_file():
+        try:
+            with h5py.File(walls_path, "r") as f:
+                walls = _read_part(f["VTKHDF"], 0, int(f["VTKHDF/Points"].shape[0]))
+        except (OSError, KeyError) as e:
+            raise ValueError(f"{str(walls_path)!r} cannot be read as the run's wall file: {e}") from None
+    return VTKHDFRun(path=path, params=params, info=info, times=times, steps=steps.astype(np.int64), dts=dts,
+                     walls=walls)
+
