@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import warpsph as ws
-from warpsph import cli, runner
+from warpsph import cli, runner, sweep
 from warpsph.checkpoint import read_checkpoint
 from warpsph.progress import Progress, progress_mode
 
@@ -329,7 +329,8 @@ def test_sweep_runs_every_combination_into_its_own_folder(scene_file, tmp_path, 
     table = json.loads((out / "sweep.json").read_text())
     assert table["swept"] == ["sound_speed"] and table["steps"] == 2
     assert [(r["folder"], r["options"], r["status"]) for r in table["runs"]] == [
-        ("sound_speed-6", {"sound_speed": 6}, 0), ("sound_speed-7.5", {"sound_speed": 7.5}, 0)]
+        ("sound_speed-6", {"resolution": 1.0, "sound_speed": 6}, 0),
+        ("sound_speed-7.5", {"resolution": 1.0, "sound_speed": 7.5}, 0)]
     for r in table["runs"]:
         params, snap = read_checkpoint(out / r["folder"] / "tiny.checkpoint.h5")
         assert params.sound_speed == r["options"]["sound_speed"] and snap.step == 2
@@ -342,6 +343,16 @@ def test_sweep_runs_every_combination_into_its_own_folder(scene_file, tmp_path, 
     assert code == 2 and [r["status"] for r in table["runs"]] == [2, 0]
     assert table["runs"][0]["outcome"].startswith("not built:") and "sound_speed" in table["runs"][0]["outcome"]
     assert (tmp_path / "bad" / "sound_speed-6" / "tiny.vtkhdf").exists()
+    # any exception of a run's build is recorded, and the sweep goes on
+    boom = tmp_path / "boom.py"
+    boom.write_text(SCENE.replace("def build(resolution: float = 1.0, sound_speed: float = 6.0, **options):",
+                                  "def build(resolution: float = 1.0, sound_speed: float = 6.0, boom=0, **options):\n"
+                                  "    if boom:\n        raise ZeroDivisionError('boom')"))
+    code = cli.main(["run", str(boom), "--device", DEVICE, "--out", str(tmp_path / "boom"), "--steps", "2",
+                     "--frames", "1", "--format", "hdf5", "--no-progress", "--sweep", "boom=1,0"])
+    table = json.loads((tmp_path / "boom" / "sweep.json").read_text())
+    assert code == 2 and [(r["status"], r["outcome"]) for r in table["runs"]] == [
+        (2, "error: ZeroDivisionError: boom"), (0, "finished")]
 
 
 def test_scene_options_are_checked_before_anything_runs(tmp_path, capsys):
@@ -349,7 +360,7 @@ def test_scene_options_are_checked_before_anything_runs(tmp_path, capsys):
     out = tmp_path / "never"
     for argv, message in [
         (["--set", "volum=3"], "unknown scene option(s) ['volum']"),
-        (["--sweep", "volume_ul=1.5,abc"], "scene option volume_ul takes a number (default 1.0), not 'abc'"),
+        (["--sweep", "volume_ul=1.5,abc"], "scene option volume_ul takes a finite number (default 1.0), not 'abc'"),
         (["--set", "contact_angle=30", "--sweep", "contact_angle=60,90"], "given more than once"),
         (["--sweep", "contact_angle="], "give NAME=V1,V2,..."),
         (["--set", "contact_angle"], "give NAME=VALUE"),
@@ -360,13 +371,52 @@ def test_scene_options_are_checked_before_anything_runs(tmp_path, capsys):
     assert not out.exists()
     assert cli.main(["run", str(scene), "--options"]) == 0
     listed = capsys.readouterr().out
-    assert "volume_ul = 1.0" in listed and "contact_angle = 90.0" in listed
+    assert "volume_ul = 1.0  # droplet volume [uL]" in listed and "contact_angle = 90.0" in listed
+    assert "resolution = 1.0" in listed
 
 
 @pytest.mark.parametrize("text, value", [("30", 30), ("1e-4", 1e-4), ("true", True), ("False", False), ("none", None),
-                                         ("[1, 2.5]", [1, 2.5]), ("water", "water"), (" 0.5 ", 0.5)])
-def test_option_values_from_the_command_line(text, value):
-    assert runner.option_value(text) == value and type(runner.option_value(text)) is type(value)
+                                         ("[1, 2.5]", [1, 2.5]), ("water", "water"), (" 0.5 ", 0.5), (".5", 0.5),
+                                         ("+5", 5), ("-2.", -2.0), ("1_000", 1000), ("2024", 2024)])
+def test_option_values_with_no_default_to_go_by(text, value):
+    assert sweep.option_value(text) == value and type(sweep.option_value(text)) is type(value)
+
+
+@pytest.mark.parametrize("default, text, value", [(1.0, "30", 30.0), (1.0, ".5", 0.5), (50, "20", 20), (50, "2e1", 20),
+                                                  (True, "false", False), (True, "1", True), ("x", "2024", "2024"),
+                                                  (None, "0.005", 0.005), (None, "[64, 32]", [64, 32])])
+def test_option_values_take_their_defaults_kind(default, text, value):
+    got = sweep.convert("opt", text, default)
+    assert got == value and type(got) is type(value)
+
+
+@pytest.mark.parametrize("default, text, message", [(50, "2.5", "a whole number"), (1.0, "abc", "a finite number"),
+                                                    (1.0, "nan", "a finite number"), (1.0, "1e400", "a finite number"),
+                                                    (True, "maybe", "true or false")])
+def test_option_values_of_the_wrong_kind_are_named(default, text, message):
+    with pytest.raises(ValueError, match=f"scene option opt takes {message}"):
+        sweep.convert("opt", text, default)
+
+
+def test_sweep_plans_every_combination_and_refuses_clashes():
+    defaults = {"inclination": 20.0, "grid": None, "label": "a"}
+    runs = sweep.plan_runs([("label", "b")], [("inclination", ["20", "35"]), ("grid", ["[64,32]", "[128,64]"])], defaults, 1.0)
+    assert runs == [{"resolution": 1.0, "label": "b", "inclination": i, "grid": g}
+                    for i in (20.0, 35.0) for g in ([64, 32], [128, 64])]
+    assert [sweep.folder_name(r, ["inclination", "grid"]) for r in runs][:2] == [
+        "inclination-20.0_grid-_64_32", "inclination-20.0_grid-_128_64"]
+    res = sweep.plan_runs([], [("resolution", ["1", "2"])], defaults, 1.0)
+    assert [r["resolution"] for r in res] == [1.0, 2.0]
+    for sets, sweeps, message in [
+        ([], [("inclination", ["6", "6.0"])], "value 6.0 is given twice"),
+        ([], [("label", ["a/b", "a_b"])], "would share the output folder"),
+        ([("inclination", "3")], [("inclination", ["6"])], "given more than once"),
+        ([], [("resolution", ["0"])], "resolution must be a positive number"),
+        ([("incline", "3")], [], "unknown scene option"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            sweep.plan_runs(sets, sweeps, defaults, 1.0)
+    assert sweep.split_values("[64,32],[128,64], 3") == ["[64,32]", "[128,64]", "3"]
 
 
 def test_info_lists_versions_and_devices(capsys):

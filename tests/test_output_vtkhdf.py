@@ -265,6 +265,21 @@ def test_read_back_gives_the_written_snapshots(tmp_path, solids):
         run.frame(3)
 
 
+@pytest.mark.parametrize("solids", ["every_frame", "omit"])
+def test_an_earlier_runs_wall_file_is_not_read_as_this_runs(tmp_path, solids):
+    from warpsph.output import read_vtkhdf
+
+    snaps = snapshots([30, 42])
+    write(tmp_path / "run.vtkhdf", snaps, solids="separate")
+    assert (tmp_path / "run_walls.vtkhdf").exists()
+    write(tmp_path / "run.vtkhdf", snaps, solids=solids)  # a new run into the same folder
+    assert not (tmp_path / "run_walls.vtkhdf").exists()
+    run = read_vtkhdf(tmp_path / "run.vtkhdf")
+    assert run.walls is None
+    last = run.frame(-1)
+    assert len(np.unique(last.ids)) == len(last.ids) == (25 + 42 if solids == "every_frame" else 42)
+
+
 def test_read_back_refuses_other_files(tmp_path):
     from warpsph.output import read_vtkhdf
 

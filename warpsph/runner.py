@@ -41,6 +41,7 @@ import numpy as np
 from .checkpoint import read_checkpoint, restore, write_checkpoint
 from .particles import Snapshot
 from .progress import Progress, progress_mode
+from .sweep import RESOLUTION, describe_options, folder_name, parse_set, parse_sweep, plan_runs, scene_defaults
 
 __all__ = ["RunResult", "run_scene", "main_for_scene", "parse_formats"]
 
@@ -446,99 +447,21 @@ def _quiet_warp(quiet: bool = True):
         wp.config.quiet = quiet
 
 
-def option_value(text: str):
-    """A scene option's value from the command line: true/false, none/null, a JSON number or list, else the
-    string itself."""
-    t = text.strip()
-    if t.lower() in ("true", "false"):
-        return t.lower() == "true"
-    if t.lower() in ("none", "null"):
-        return None
-    try:
-        return json.loads(t)
-    except ValueError:
-        return t
-
-
-def parse_set(text: str) -> tuple[str, object]:
-    """``NAME=VALUE`` of ``--set`` as (name, value); ValueError names a malformed one."""
-    name, sep, value = text.partition("=")
-    if not sep or not name.strip().isidentifier():
-        raise ValueError(f"--set {text!r}: give NAME=VALUE with an option name, e.g. --set inclination=30")
-    return name.strip(), option_value(value)
-
-
-def parse_sweep(text: str) -> tuple[str, list]:
-    """``NAME=V1,V2,...`` of ``--sweep`` as (name, values); ValueError names a malformed one."""
-    name, sep, values = text.partition("=")
-    items = [v for v in values.split(",") if v.strip()]
-    if not sep or not name.strip().isidentifier() or not items:
-        raise ValueError(f"--sweep {text!r}: give NAME=V1,V2,... with an option name, e.g. --sweep inclination=20,35,50")
-    return name.strip(), [option_value(v) for v in items]
-
-
-def scene_defaults(build: Callable) -> dict | None:
-    """The ``DEFAULTS`` dict of the module that defines ``build`` (the scene scripts' options), if it has one."""
-    d = getattr(build, "__globals__", {}).get("DEFAULTS")
-    return dict(d) if isinstance(d, dict) else None
-
-
-def check_scene_options(defaults: dict, runs: Sequence[dict]) -> None:
-    """Every option of ``runs`` is one of the scene's ``defaults`` and of its kind (a number where the default is a
-    number, true/false where it is a bool, text where it is text); ValueError names the first that is not, so no
-    run of a sweep starts with a value another would fail on."""
-    for run in runs:
-        unknown = sorted(set(run) - set(defaults))
-        if unknown:
-            raise ValueError(f"unknown scene option(s) {unknown}; the scene's options and defaults: {defaults}")
-        for name, value in run.items():
-            d = defaults[name]
-            if isinstance(d, bool):
-                ok, kind = isinstance(value, bool), "true or false"
-            elif isinstance(d, (int, float)):
-                ok, kind = isinstance(value, (int, float)) and not isinstance(value, bool), "a number"
-            elif isinstance(d, str):
-                ok, kind = isinstance(value, str), "text"
-            else:
-                ok, kind = True, ""
-            if not ok:
-                raise ValueError(f"scene option {name} takes {kind} (default {d!r}), not {value!r}")
-
-
-def sweep_options(fixed: dict, sweeps: Sequence[tuple[str, list]]) -> list[dict]:
-    """Every combination of the swept values (the first ``--sweep`` varies slowest), each on top of ``fixed``.
-    A name given twice (in two sweeps, or set and swept) is a ValueError."""
-    names = [n for n, _ in sweeps]
-    twice = sorted({n for n in names if names.count(n) > 1} | (set(names) & set(fixed)))
-    if twice:
-        raise ValueError(f"option(s) {twice} given more than once (--set and --sweep, or two --sweep)")
-    runs = [dict(fixed)]
-    for name, values in sweeps:
-        runs = [{**r, name: v} for r in runs for v in values]
-    return runs
-
-
-def _sweep_folder(run: dict, sweeps: Sequence[tuple[str, list]]) -> str:
-    parts = []
-    for name, _ in sweeps:
-        v = run[name]
-        text = f"{v:g}" if isinstance(v, float) else str(v)
-        parts.append(f"{name}-{text}")
-    return _file_stem("_".join(parts))
-
-
 def _write_sweep_table(path: Path, common: dict, rows: list[dict]) -> None:
     tmp = path.with_name(f".{path.name}.tmp")
     tmp.write_text(json.dumps({**common, "runs": rows}, indent=1) + "\n")
     os.replace(tmp, path)
 
 
-def _run_one(build: Callable, args: argparse.Namespace, options: dict, out, formats, prog: str) -> tuple[int, str]:
-    """Build the scene with ``options`` and run it into ``out``; (exit status, what happened)."""
+def _run_one(build: Callable, args: argparse.Namespace, run: dict, out, formats, prog: str) -> tuple[int, str]:
+    """Build the scene with the options of ``run`` (``resolution`` among them) and run it into ``out``;
+    (exit status, what happened)."""
     import warpsph
 
+    options = dict(run)
+    resolution = options.pop(RESOLUTION)
     try:
-        scene = build(resolution=args.resolution, **options)
+        scene = build(resolution=resolution, **options)
     except (ValueError, TypeError) as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2, f"not built: {e}"
@@ -569,55 +492,61 @@ def _run_from_args(build: Callable, args: argparse.Namespace, prog: str) -> int:
     """Build the scene (or each scene of a sweep) from parsed arguments and run it; returns the exit status
     (a sweep's: the largest of its runs')."""
     _setup_logging(args.verbose)
-    defaults = scene_defaults(build)
     try:
         formats = parse_formats(args.format)
-        fixed = dict(parse_set(t) for t in args.set)
         sweeps = [parse_sweep(t) for t in args.sweep]
-        runs = sweep_options(fixed, sweeps)
-        if defaults is not None:
-            check_scene_options(defaults, runs)
+        runs = plan_runs([parse_set(t) for t in args.set], sweeps, scene_defaults(build), args.resolution)
         if sweeps and args.resume is not None:
             raise ValueError("--resume continues one run; run it without --sweep, with --set for its options")
     except ValueError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
     if args.options:
-        if defaults is None:
-            print("this scene script defines no DEFAULTS: see its build() for the options it takes")
-        for name, value in (defaults or {}).items():
-            print(f"{name} = {value!r}")
+        print("\n".join(describe_options(build)))
         return 0
     if not sweeps:
         try:
-            return _run_one(build, args, fixed, args.out, formats, prog)[0]
+            return _run_one(build, args, runs[0], args.out, formats, prog)[0]
         except KeyboardInterrupt:
             print(f"{prog}: interrupted; the frames written so far are closed and readable", file=sys.stderr)
             return 130
+    return _run_sweep(build, args, runs, [n for n, _ in sweeps], formats, prog)
+
+
+def _run_sweep(build: Callable, args: argparse.Namespace, runs: list[dict], swept: list[str], formats, prog: str) -> int:
+    """Every run of a sweep into its own folder under ``args.out``, with ``sweep.json`` rewritten before and after
+    each run (so it is current if the sweep is stopped); a run that fails, however, is recorded and the next one
+    starts."""
     try:
         root = _check_output_dir(args.out)
     except PermissionError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
-    rows = [{"folder": _sweep_folder(r, sweeps), "options": r, "status": None, "outcome": "not run"} for r in runs]
-    common = {"swept": [n for n, _ in sweeps], "resolution": args.resolution, "device": args.device,
-              "t_end": args.t_end, "steps": args.steps, "frames": args.frames, "formats": list(formats)}
+    rows = [{"folder": folder_name(r, swept), "options": r, "status": None, "outcome": "not run"} for r in runs]
+    common = {"swept": swept, "device": args.device, "t_end": args.t_end, "steps": args.steps, "frames": args.frames,
+              "formats": list(formats)}
+    table = root / "sweep.json"
+    _write_sweep_table(table, common, rows)
     for k, row in enumerate(rows):
         print(f"{prog}: sweep run {k + 1} of {len(rows)}: "
-              + ", ".join(f"{n} = {row['options'][n]!r}" for n, _ in sweeps) + f" -> {root / row['folder']}", flush=True)
+              + ", ".join(f"{n} = {row['options'][n]!r}" for n in swept) + f" -> {root / row['folder']}", flush=True)
+        row["outcome"] = "running (or stopped while running)"
+        _write_sweep_table(table, common, rows)
         try:
             row["status"], row["outcome"] = _run_one(build, args, row["options"], root / row["folder"], formats, prog)
         except KeyboardInterrupt:
             row["status"], row["outcome"] = 130, "interrupted (its frames so far are closed and readable)"
-            _write_sweep_table(root / "sweep.json", common, rows)
-            print(f"{prog}: sweep interrupted at run {k + 1} of {len(rows)}; {root / 'sweep.json'} lists the runs",
-                  file=sys.stderr)
+            _write_sweep_table(table, common, rows)
+            print(f"{prog}: sweep interrupted at run {k + 1} of {len(rows)}; {table} lists the runs", file=sys.stderr)
             return 130
-        _write_sweep_table(root / "sweep.json", common, rows)
+        except Exception as e:  # noqa: BLE001 - one run's failure must not end the sweep
+            print(f"{prog}: error in sweep run {k + 1}: {type(e).__name__}: {e}", file=sys.stderr)
+            row["status"], row["outcome"] = 2, f"error: {type(e).__name__}: {e}"
+        _write_sweep_table(table, common, rows)
     failed = [r for r in rows if r["status"]]
     print(f"{prog}: sweep done: {len(rows) - len(failed)} of {len(rows)} runs finished"
           + (f"; not finished: {', '.join(r['folder'] for r in failed)}" if failed else "")
-          + f" (table: {root / 'sweep.json'})", flush=True)
+          + f" (table: {table})", flush=True)
     return max(r["status"] for r in rows)
 
 

@@ -301,7 +301,12 @@ def cap_volume(radius: float, contact_angle: float) -> float:
 
 
 def cap_radius(volume: float, contact_angle: float) -> float:
-    """Curvature radius R [m] of a spherical cap of ``volume`` [m^3] and contact angle [degrees]."""
+    """Curvature radius R [m] of a spherical cap of ``volume`` [m^3] and contact angle [degrees];
+    ValueError unless volume > 0 and 0 < theta <= 180."""
+    if not (math.isfinite(volume) and volume > 0.0):
+        raise ValueError(f"a droplet volume must be positive, not {volume!r} m^3")
+    if not (0.0 < contact_angle <= 180.0):
+        raise ValueError(f"a contact angle must lie in (0, 180] degrees, not {contact_angle!r}")
     return (volume / cap_volume(1.0, contact_angle)) ** (1.0 / 3.0)
 
 

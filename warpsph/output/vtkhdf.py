@@ -204,8 +204,9 @@ class VTKHDFWriter:
             self._create()
         self._nsteps = int(self._file["VTKHDF/Steps"].attrs["NSteps"])
         self._walls_done = solids != "separate" or (keep_frames > 0 and self.walls_path.exists())
-        if solids == "separate" and not self._walls_done and self.walls_path.exists():
-            self.walls_path.unlink()
+        if not self._walls_done or (solids != "separate" and keep_frames == 0):
+            if self.walls_path.exists():  # an earlier run's: it would be read back as this run's walls
+                self.walls_path.unlink()
 
     # -- public -------------------------------------------------------------------------------
 
@@ -279,6 +280,7 @@ class VTKHDFWriter:
     # -- internals ----------------------------------------------------------------------------
 
     def _describe(self, group):
+        group.attrs["solids"] = self._solids
         group.attrs["parameters"] = json.dumps(self._params.to_dict(), sort_keys=True)
         group.attrs["warpsph_version"] = _warpsph_version()
         group.attrs["info"] = json.dumps(self._info, sort_keys=True, default=str)
@@ -397,7 +399,7 @@ class VTKHDFRun:
         if not -n <= k < n:
             raise IndexError(f"frame {k} of {str(self.path)!r}, which holds {n} frames")
         k %= n
-        with h5py.File(self.path, "r") as f:
+        with h5py.File(self.path, "r", locking=False) as f:
             root = f["VTKHDF"]
             st = root["Steps"]
             part = int(st["PartOffsets"][k])
@@ -420,21 +422,22 @@ def read_vtkhdf(path: str | os.PathLike) -> VTKHDFRun:
     if not path.is_file():
         raise ValueError(f"{str(path)!r} does not exist")
     try:
-        with h5py.File(path, "r") as f:
+        with h5py.File(path, "r", locking=False) as f:  # also while the run still writes it (NSteps comes last)
             if "warpsph" not in f or "VTKHDF/Steps" not in f:
                 raise ValueError(f"{str(path)!r} is not a transient VTKHDF file written by warpsph")
             meta = f["warpsph"]
             params = Parameters.from_dict(json.loads(meta.attrs["parameters"]))
             info = json.loads(meta.attrs["info"]) if "info" in meta.attrs else {}
+            solids = meta.attrs.get("solids", "separate")  # files before the attribute: walls file if there
             n = int(f["VTKHDF/Steps"].attrs["NSteps"])
             times, steps, dts = (np.asarray(meta[key][:n]) for key in ("Time", "Step", "TimeStep"))
     except OSError as e:
         raise ValueError(f"{str(path)!r} cannot be read as HDF5 (truncated or damaged?): {e}") from None
     walls = None
     walls_path = path.with_name(f"{path.stem}_walls{path.suffix}")
-    if walls_path.is_file():
+    if solids == "separate" and walls_path.is_file():
         try:
-            with h5py.File(walls_path, "r") as f:
+            with h5py.File(walls_path, "r", locking=False) as f:
                 walls = _read_part(f["VTKHDF"], 0, int(f["VTKHDF/Points"].shape[0]))
         except (OSError, KeyError) as e:
             raise ValueError(f"{str(walls_path)!r} cannot be read as the run's wall file: {e}") from None
