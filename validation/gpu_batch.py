@@ -45,12 +45,14 @@ import signal
 import subprocess
 import sys
 import tarfile
+import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Collection
 
 HERE = Path(__file__).resolve().parent
+TMP = Path(tempfile.gettempdir())
 ARCHIVE_LIMIT = 16 * 2**20  # bytes: the largest file the device machine returns
 
 
@@ -166,20 +168,20 @@ def _on_sigterm(signum, frame):
 def run_batch(jobs: list[Job], out: Path, budget_s: float, parallel: int = 1, ckpt: Path | None = None,
               work: Path | None = None, poll_s: float = 0.5, started_at: float | None = None) -> list[Job]:
     """Run ``jobs`` as the module docstring says; returns them with status, rc and times set. The runs
-    write under ``work`` (default ``/tmp/warpsph-batch``, emptied first), and only ``out.tgz`` and a
+    write under ``work`` (default ``TMPDIR/warpsph-batch``, emptied first), and only ``out.tgz`` and a
     copy of ``summary.txt`` go to ``out``. The budget counts from ``started_at`` (seconds since the
     epoch, e.g. when the call began; default now). If the driver gets SIGTERM, it stops the runs and
     packs what they wrote before it exits."""
     if parallel < 1:
         raise ValueError(f"parallel must be at least 1, got {parallel}")
-    work = Path(work or "/tmp/warpsph-batch")
+    work = Path(work or TMP / "warpsph-batch")
     if work.exists():
         shutil.rmtree(work)
     out.mkdir(parents=True, exist_ok=True)
     data, logs = work / "data", work / "logs"
     data.mkdir(parents=True, exist_ok=True)
     logs.mkdir(parents=True, exist_ok=True)
-    ckpt = Path(ckpt or "/tmp/warpsph-checkpoints")
+    ckpt = Path(ckpt or TMP / "warpsph-checkpoints")
     ckpt.mkdir(parents=True, exist_ok=True)
     subst = {"{data}": shlex.quote(str(data)), "{ckpt}": shlex.quote(str(ckpt)),
              "{python}": shlex.quote(sys.executable)}
@@ -338,8 +340,8 @@ def main(argv=None) -> int:
                    help="when the budget's clock started, in seconds since the epoch (e.g. $(date +%%s) at the start "
                         "of the call, so that unpacking counts too); default: now")
     r.add_argument("--parallel", type=int, default=1, help="runs at a time on the GPU")
-    r.add_argument("--checkpoint-dir", type=Path, default=None, help="{ckpt} (default /tmp/warpsph-checkpoints)")
-    r.add_argument("--work", type=Path, default=Path("/tmp/warpsph-batch"), help="where the runs write (emptied)")
+    r.add_argument("--checkpoint-dir", type=Path, default=None, help="{ckpt} (default TMPDIR/warpsph-checkpoints)")
+    r.add_argument("--work", type=Path, default=TMP / "warpsph-batch", help="where the runs write (emptied)")
     r.add_argument("--only", nargs="+", default=None, metavar="NAME",
                    help="run only these of the batch (in the file's order), e.g. to resume checkpointed runs")
     f = sub.add_parser("fetch", help="unpack a run's out.tgz into validation/data")
