@@ -1,4 +1,4 @@
-"""The report's critical-droplet bar (validation/report_gpu.py): per volume the verge of sliding is the
+"""The report's critical-droplet bar and film uptake (validation/report_gpu.py): per volume the verge of sliding is the
 steepest pinned lane below the gentlest sliding one, and k there is rho g V sin(alpha) / (sigma w dcos)."""
 
 from __future__ import annotations
@@ -8,6 +8,7 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 RHO, SIGMA = 1000.0, 0.07  # kg/m^3, N/m
@@ -72,3 +73,14 @@ def test_unresolved_hysteresis_leaves_k_undetermined(report):
     s, _ = summarise(report, rows)
     assert s.bracketed and math.isnan(s.k_verge[0]) and math.isnan(s.k)
     assert "k = undetermined (dcos within 2 sigma of 0)" in s.k_note
+
+
+def test_film_uptake_is_the_momentum_flux_over_the_drive(report):
+    t = np.linspace(0.0, 0.03, 61)  # s
+    rate, n0, u, alpha = 2.0e5, 16000.0, 0.02, 50.0  # particles/s, particles, m/s, deg
+    bulk = n0 + rate * t
+    mean, peak = report.film_uptake(t, bulk, np.full_like(t, u), alpha)
+    want = rate * u / (bulk * 9.81 * math.sin(math.radians(alpha)))
+    assert mean == pytest.approx(want[t > 1e-3].mean(), rel=1e-9) and peak == pytest.approx(want[t > 1e-3].max(), rel=1e-9)
+    assert report._uptake_too_small([{"end": 0.7, "uptake_mean": mean}])  # about 3 % against a 30 % shortfall
+    assert not report._uptake_too_small([{"end": 0.98, "uptake_mean": mean}])

@@ -621,6 +621,19 @@ def film_layers(lane: dict) -> int:
     return int(lane.get("film_layers", 1 if lane["prewetted"] else 0))
 
 
+def film_uptake(t: np.ndarray, bulk: np.ndarray, u: np.ndarray, inclination_deg: float) -> tuple[float, float]:
+    """Mean (after 1 ms) and largest ratio of the momentum a droplet spends accelerating the film it takes up to
+    the weight that drives it: (dN/dt) U / (N g sin alpha), N the bulk's particle count (film particles at rest
+    that join the bulk must be brought to U). A few per cent at most means the uptake cannot explain a
+    prewetted droplet that is tens of per cent slower."""
+    n = np.asarray(bulk, dtype=float)
+    ratio = np.gradient(n, t) * np.asarray(u) / (n * G_EARTH * math.sin(math.radians(inclination_deg)))
+    late = t > 1.0e-3
+    if not late.any():
+        return math.nan, math.nan
+    return float(np.mean(ratio[late])), float(np.max(ratio[late]))
+
+
 def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndarray) -> None:
     """U_wet / U_dry of every prewetted lane against its dry twin (same volume and inclination), at the end, by the
     asymptotes (undetermined where a fit gives U_inf <= 0) and along the run (from 2 ms, where the twin moves)."""
@@ -639,6 +652,7 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
                 "bulk_start": int(r["bulk"][0]), "bulk_end": int(r["bulk"][-1]),
                 "gain": (r["bulk"][-1] - r["bulk"][0]) / r["bulk"][0] if r["bulk"][0] else math.nan,
                 "gain_dry": (q["bulk"][-1] - q["bulk"][0]) / q["bulk"][0] if q["bulk"][0] else math.nan}
+        pair.update(zip(("uptake_mean", "uptake_max"), film_uptake(t, r["bulk"], r["u"], r["lane"]["inclination_deg"])))
         ok = (t >= 2.0e-3) & (q["u"] > 0.1 * np.nanmax(q["u"]))
         if ok.any():
             ratio = np.where(ok, r["u"] / np.where(ok, q["u"], 1.0), -np.inf)
@@ -653,6 +667,8 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
           f"(exponential fits{'' if math.isfinite(asym) else '; a decelerating trace has none'}); largest ratio "
           f"{_or_dash(pair['peak_ratio'], '{:.3f}')} at {_or_dash(pair['peak_ms'], '{:.1f}')} ms{until}; bulk "
           f"{pair['bulk_start']} -> {pair['bulk_end']} particles ({pair['gain']:+.1%}; dry twin {pair['gain_dry']:+.1%}); "
+          f"momentum taken up with the film, (dN/dt) U / (N g sin alpha), {pair['uptake_mean']:.2%} of the drive on average "
+          f"after 1 ms (at most {pair['uptake_max']:.1%}); "
           f"the lane's other particles (film and the droplet's foot) move at {pair['rest_end']:.2f} U at the end "
           f"(the dry twin's foot at {pair['rest_end_dry']:.2f} U)"
           + (f"; the film more than 2 h outside the droplet's footprint at {pair['film_end']:.2f} U" if math.isfinite(pair["film_end"])
@@ -687,7 +703,17 @@ def _pairs_summary(w, pairs: list[dict]) -> None:
           " (no film particle was found ahead of or behind the droplet in the band clear of the lane's sides)"
           if any(x["film_seen"] == 0 for x in pairs) else
           " (the far film was found in some samples but not in the last)" if any(x["film_seen"] for x in pairs) else
-          " (these samples hold lane means only, not the film apart)") + ".")
+          " (these samples hold lane means only, not the film apart)") + ". Taking up the film costs "
+      f"{span('uptake_mean', '{:.1%}')} of the driving weight on average after 1 ms (at most {span('uptake_max', '{:.0%}')}"
+      f" for a moment), " + ("too little to explain" if _uptake_too_small(pairs) else "comparable to the shortfall of")
+      + f" a wet droplet that ends {span('end', '{:.2f}')} times as fast as its twin.")
+
+
+def _uptake_too_small(pairs: list[dict]) -> bool:
+    """Whether the film's momentum uptake (the mean ratio to the drive) stays below half of every slower pair's
+    shortfall 1 - U_wet / U_dry at the end."""
+    slow = [x for x in pairs if x["end"] < 1.0 and math.isfinite(x["uptake_mean"])]
+    return bool(slow) and all(x["uptake_mean"] < 0.5 * (1.0 - x["end"]) for x in slow)
 
 
 def oscillation_section(w, laplace_c4: float) -> str:
