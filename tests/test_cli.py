@@ -336,6 +336,21 @@ def test_sweep_runs_every_combination_into_its_own_folder(scene_file, tmp_path, 
         assert params.sound_speed == r["options"]["sound_speed"] and snap.step == 2
         assert len(vtkhdf_frames(out / r["folder"] / "tiny.vtkhdf")) == 2
     assert "sweep done: 2 of 2 runs finished" in capsys.readouterr().out
+    # the same folder again: refused without --resume-sweep; with it, finished runs are skipped and a run that was
+    # stopped continues from its own checkpoint
+    again = ["run", str(scene_file), "--device", DEVICE, "--out", str(out), "--steps", "2", "--frames", "1",
+             "--format", "hdf5", "--no-progress", "--sweep", "sound_speed=6,7.5"]
+    assert cli.main(again) == 2 and "holds a sweep already" in capsys.readouterr().err
+    assert cli.main([*again[:-1], "sound_speed=6,8", "--resume-sweep"]) == 2 and "records another sweep" in capsys.readouterr().err
+    first = (out / "sound_speed-6" / "tiny.vtkhdf").stat().st_mtime_ns
+    table["runs"][1].update(status=None, outcome="running (or stopped while running)")
+    (out / "sweep.json").write_text(json.dumps(table))
+    assert cli.main([*again, "--resume-sweep"]) == 0
+    printed = capsys.readouterr().out
+    assert "sound_speed-6 finished" in printed and "resuming from" in printed
+    assert (out / "sound_speed-6" / "tiny.vtkhdf").stat().st_mtime_ns == first  # not run again
+    assert [r["status"] for r in json.loads((out / "sweep.json").read_text())["runs"]] == [0, 0]
+    assert len(vtkhdf_frames(out / "sound_speed-7.5" / "tiny.vtkhdf")) == 2
     # a run that cannot be built is recorded and the sweep goes on
     code = cli.main(["run", str(scene_file), "--device", DEVICE, "--out", str(tmp_path / "bad"), "--steps", "2",
                      "--frames", "1", "--format", "hdf5", "--no-progress", "--sweep", "sound_speed=-1,6"])

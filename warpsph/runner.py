@@ -425,6 +425,9 @@ def _add_run_arguments(parser: argparse.ArgumentParser):
     parser.add_argument("--sweep", action="append", default=[], metavar="NAME=V1,V2,...",
                         help="run the scene once per value (several --sweep: every combination), each into its own "
                              "folder OUT/NAME-V1[_NAME2-W1...] with a table of the runs in OUT/sweep.json")
+    parser.add_argument("--resume-sweep", action="store_true",
+                        help="continue the sweep recorded in OUT/sweep.json: skip its finished (and blown-up) runs, "
+                             "resume the others from their checkpoints where they have one")
     parser.add_argument("--options", action="store_true", help="list the scene's options and defaults, and exit")
 
 
@@ -453,9 +456,11 @@ def _write_sweep_table(path: Path, common: dict, rows: list[dict]) -> None:
     os.replace(tmp, path)
 
 
-def _run_one(build: Callable, args: argparse.Namespace, run: dict, out, formats, prog: str) -> tuple[int, str]:
+def _run_one(build: Callable, args: argparse.Namespace, run: dict, out, formats, prog: str, *,
+             resume_own: bool = False) -> tuple[int, str]:
     """Build the scene with the options of ``run`` (``resolution`` among them) and run it into ``out``;
-    (exit status, what happened)."""
+    (exit status, what happened). ``resume_own``: continue from the checkpoint the scene's run left in ``out``,
+    if there is one (a sweep's run that was stopped)."""
     import warpsph
 
     options = dict(run)
@@ -465,6 +470,12 @@ def _run_one(build: Callable, args: argparse.Namespace, run: dict, out, formats,
     except (ValueError, TypeError) as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2, f"not built: {e}"
+    resume = args.resume
+    if resume_own:
+        own = Path(out) / f"{_file_stem(scene.name)}.checkpoint.h5"
+        resume = own if own.is_file() else None
+        if resume is not None:
+            print(f"{prog}: resuming from {resume}", flush=True)
     error_type = getattr(warpsph, "SimulationError", RuntimeError)
     try:
         run_scene(
@@ -475,7 +486,7 @@ def _run_one(build: Callable, args: argparse.Namespace, run: dict, out, formats,
             steps=args.steps,
             frames=args.frames,
             formats=formats,
-            resume=args.resume,
+            resume=resume,
             checkpoint_every=args.checkpoint_every,
             progress=not args.no_progress,
         )
@@ -497,7 +508,10 @@ def _run_from_args(build: Callable, args: argparse.Namespace, prog: str) -> int:
         sweeps = [parse_sweep(t) for t in args.sweep]
         runs = plan_runs([parse_set(t) for t in args.set], sweeps, scene_defaults(build), args.resolution)
         if sweeps and args.resume is not None:
-            raise ValueError("--resume continues one run; run it without --sweep, with --set for its options")
+            raise ValueError("--resume continues one run; run it without --sweep, with --set for its options "
+                             "(--resume-sweep continues a sweep)")
+        if args.resume_sweep and not sweeps:
+            raise ValueError("--resume-sweep continues a sweep: give the sweep's --sweep and --set arguments again")
     except ValueError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
@@ -513,6 +527,35 @@ def _run_from_args(build: Callable, args: argparse.Namespace, prog: str) -> int:
     return _run_sweep(build, args, runs, [n for n, _ in sweeps], formats, prog)
 
 
+def _earlier_sweep(table: Path, common: dict, rows: list[dict], resume: bool) -> set[int]:
+    """Indices of ``rows`` that an earlier sweep in the same folder ended for good (finished, or blew up: a rerun
+    would repeat it), with their status and outcome copied in. Without ``resume`` an earlier table is refused
+    (its runs' output would be overwritten); with it, the earlier sweep must be this one (same runs, settings)."""
+    if not table.exists():
+        if resume:
+            raise ValueError(f"--resume-sweep: there is no {table} to continue")
+        return set()
+    if not resume:
+        raise ValueError(f"{table.parent} holds a sweep already ({table}); pass --resume-sweep to continue it, or "
+                         "give another --out")
+    try:
+        old = json.loads(table.read_text())
+    except ValueError as e:
+        raise ValueError(f"--resume-sweep: {table} is not readable: {e}") from None
+    mine = [(r["folder"], json.loads(json.dumps(r["options"]))) for r in rows]
+    theirs = [(r.get("folder"), r.get("options")) for r in old.get("runs", [])]
+    settings = {k: old.get(k) for k in common}
+    if mine != theirs or settings != json.loads(json.dumps(common)):
+        raise ValueError(f"--resume-sweep: {table} records another sweep (other runs, or other --t-end, --steps, "
+                         "--frames, --format or --device); give the same arguments, or another --out")
+    done = set()
+    for k, r in enumerate(old["runs"]):
+        if r.get("status") in (0, 1):
+            rows[k]["status"], rows[k]["outcome"] = r["status"], r["outcome"]
+            done.add(k)
+    return done
+
+
 def _run_sweep(build: Callable, args: argparse.Namespace, runs: list[dict], swept: list[str], formats, prog: str) -> int:
     """Every run of a sweep into its own folder under ``args.out``, with ``sweep.json`` rewritten before and after
     each run (so it is current if the sweep is stopped); a run that fails, however, is recorded and the next one
@@ -526,14 +569,23 @@ def _run_sweep(build: Callable, args: argparse.Namespace, runs: list[dict], swep
     common = {"swept": swept, "device": args.device, "t_end": args.t_end, "steps": args.steps, "frames": args.frames,
               "formats": list(formats)}
     table = root / "sweep.json"
+    try:
+        done = _earlier_sweep(table, common, rows, args.resume_sweep)
+    except ValueError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2
     _write_sweep_table(table, common, rows)
     for k, row in enumerate(rows):
+        if k in done:
+            print(f"{prog}: sweep run {k + 1} of {len(rows)}: {row['folder']} {row['outcome']}", flush=True)
+            continue
         print(f"{prog}: sweep run {k + 1} of {len(rows)}: "
               + ", ".join(f"{n} = {row['options'][n]!r}" for n in swept) + f" -> {root / row['folder']}", flush=True)
-        row["outcome"] = "running (or stopped while running)"
+        row["status"], row["outcome"] = None, "running (or stopped while running)"
         _write_sweep_table(table, common, rows)
         try:
-            row["status"], row["outcome"] = _run_one(build, args, row["options"], root / row["folder"], formats, prog)
+            row["status"], row["outcome"] = _run_one(build, args, row["options"], root / row["folder"], formats, prog,
+                                                     resume_own=args.resume_sweep)
         except KeyboardInterrupt:
             row["status"], row["outcome"] = 130, "interrupted (its frames so far are closed and readable)"
             _write_sweep_table(table, common, rows)
