@@ -184,7 +184,7 @@ def _text(v: Any) -> str:
     if isinstance(v, float):
         return repr(v)
     if isinstance(v, (list, tuple, dict)):
-        return json.dumps(v, separators=(",", ""))
+        return json.dumps(v, separators=(",", ":"))
     return str(v)
 
 
