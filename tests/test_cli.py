@@ -3,6 +3,7 @@
 import io
 import json
 import logging
+import math
 import os
 import subprocess
 import sys
@@ -368,6 +369,34 @@ def test_sweep_runs_every_combination_into_its_own_folder(scene_file, tmp_path, 
     table = json.loads((tmp_path / "boom" / "sweep.json").read_text())
     assert code == 2 and [(r["status"], r["outcome"]) for r in table["runs"]] == [
         (2, "error: ZeroDivisionError: boom"), (0, "finished")]
+
+
+@needs_engine
+def test_summarize_a_sweep(scene_file, tmp_path, capsys):
+    from warpsph import summary
+    from warpsph.output import read_vtkhdf
+
+    out = tmp_path / "study"
+    assert cli.main(["run", str(scene_file), "--device", DEVICE, "--out", str(out), "--steps", "32", "--frames", "16",
+                     "--format", "hdf5", "--no-progress", "--sweep", "sound_speed=-1,6,7"]) == 2  # -1: not built
+    capsys.readouterr()
+    rows = summary.summarize(out)
+    assert [(r["folder"], r["status"]) for r in rows] == [("sound_speed--1", 2), ("sound_speed-6", 0), ("sound_speed-7", 0)]
+    assert rows[0]["note"].startswith("not built") and "u_x" not in rows[0]
+    for r in rows[1:]:
+        run = read_vtkhdf(out / r["folder"] / "tiny.vtkhdf")
+        frames = [s for s in run if s.step >= run.params.relax_steps]
+        u = [ws.analysis.centre_of_mass_velocity(s, run.params)[0] for s in frames]
+        assert r["frames"] == len(frames) == 17 and r["t_end"] == frames[-1].time
+        assert r["u_x"] == pytest.approx(u[-1], rel=1e-12)
+        assert r["u_terminal"] == pytest.approx(ws.analysis.terminal_velocity([s.time for s in frames], u).value, rel=1e-12)
+        assert math.isfinite(r["theta"]) or "contact angle" in r["note"]  # a block on a slab: a fit, or why not
+    assert cli.main(["summarize", str(out), "--csv", str(tmp_path / "s.csv")]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert printed[0].split()[:4] == ["folder", "resolution", "sound_speed", "status"] and len(printed) == 4
+    lines = (tmp_path / "s.csv").read_text().splitlines()
+    assert lines[0].startswith("folder,resolution,sound_speed,status") and len(lines) == 4
+    assert cli.main(["summarize", str(tmp_path / "none")]) == 2 and "does not exist" in capsys.readouterr().err
 
 
 def test_scene_options_are_checked_before_anything_runs(tmp_path, capsys):

@@ -1,4 +1,5 @@
-"""The ``warpsph`` command: ``warpsph run SCENE.py [options]``, ``warpsph calibrate`` and ``warpsph info``.
+"""The ``warpsph`` command: ``warpsph run SCENE.py [options]``, ``warpsph summarize OUT``, ``warpsph calibrate``
+and ``warpsph info``.
 
 ``warpsph run`` loads the scene script from its file, calls its ``build(resolution=..., **options)``
 (``--set NAME=VALUE``; ``--sweep NAME=V1,V2,...`` runs every combination, each into its own folder,
@@ -73,6 +74,20 @@ def _info() -> int:
             mem = getattr(d, "total_memory", 0) / 2**30
             line += f"  ({mem:.1f} GiB, sm_{d.arch})"
         print(line)
+    return 0
+
+
+def _summarize(args: argparse.Namespace) -> int:
+    from .summary import format_table, summarize, write_csv
+
+    try:
+        rows = summarize(args.path)
+        if args.csv:
+            write_csv(rows, args.csv)
+    except (ValueError, OSError) as e:
+        print(f"warpsph: error: {e}", file=sys.stderr)
+        return 2
+    print(format_table(rows))
     return 0
 
 
@@ -152,6 +167,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     run.add_argument("scene", help="path of the scene script; it must define build(resolution=1.0, **options)")
     _add_run_arguments(run)
     sub.add_parser("info", help="versions and devices")
+    summ = sub.add_parser(
+        "summarize",
+        help="what a run or a sweep ended with (speed, contact angle, footprint)",
+        description="One row per run (of a sweep folder, a run folder or a run's .vtkhdf file): end time, liquid "
+                    "velocity, terminal velocity, contact angle, contact width and height (warpsph.summary).",
+    )
+    summ.add_argument("path", help="a sweep's --out folder (with sweep.json), a run's --out folder or its .vtkhdf file")
+    summ.add_argument("--csv", default=None, metavar="FILE", help="also write the table as CSV")
     cal = sub.add_parser(
         "calibrate",
         help="measure sigma(s_ff) and theta(s_fs/s_ff) tables",
@@ -221,6 +244,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                          "(200 samples in blocks of 10)")
     if args.command == "info":
         return _info()
+    if args.command == "summarize":
+        return _summarize(args)
     if args.command == "calibrate":
         return _calibrate(args)
     try:

@@ -1,0 +1,133 @@
+"""What a run, or every run of a sweep, ended with: ``warpsph summarize OUT`` (a table, and a CSV with ``--csv``).
+
+Per run, from its VTKHDF file (:func:`warpsph.output.read_vtkhdf`), over the frames after the relaxation:
+
+- ``t_end`` [s] and ``frames``;
+- ``u_x`` [m/s]: the liquid's centre-of-mass velocity along +x (down the slope in the incline scenes, where
+  gravity's component along the wall points along +x) in the last frame, and ``u_z`` [m/s] normal to the wall;
+- ``u_terminal`` [m/s] and ``plateau``: :func:`warpsph.analysis.terminal_velocity` of u_x (the mean of the last
+  20 % of the frames, and whether it is flat; needs 15 frames or more, else blank);
+- ``theta``, ``theta_error`` [degrees]: static contact angle by the spherical-cap fit
+  (:func:`warpsph.analysis.contact_angle_cap_fit`) in the last frame, on runs with walls;
+- ``width``, ``height`` [m]: contact width and height of the liquid (:func:`warpsph.analysis.droplet_geometry`).
+
+A quantity that cannot be measured on a run (no wall, a film rather than a droplet, too few frames) is left
+blank, with the reason in ``note``. For a sweep folder (``sweep.json``) every run is a row with its options and
+status; a run that did not finish gets its status and no measurements.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis
+from .output.vtkhdf import read_vtkhdf
+
+__all__ = ["COLUMNS", "summarize", "summarize_run", "write_csv"]
+
+COLUMNS = ("t_end", "frames", "u_x", "u_z", "u_terminal", "plateau", "theta", "theta_error", "width", "height")
+
+
+def _run_file(folder: Path) -> Path:
+    files = sorted(p for p in folder.glob("*.vtkhdf") if not p.stem.endswith("_walls"))
+    if not files:
+        raise ValueError(f"{str(folder)!r} holds no VTKHDF file of a run (run with --format hdf5)")
+    if len(files) > 1:
+        raise ValueError(f"{str(folder)!r} holds several runs' VTKHDF files ({', '.join(p.name for p in files)}); "
+                         "give one of them")
+    return files[0]
+
+
+def summarize_run(path: str | os.PathLike) -> dict:
+    """The measurements of the module docstring for one run: ``path`` is its VTKHDF file or its folder."""
+    path = Path(path)
+    run = read_vtkhdf(_run_file(path) if path.is_dir() else path)
+    row: dict = {"file": str(run.path), **{c: math.nan for c in COLUMNS}, "plateau": "", "note": ""}
+    notes = []
+    steps = np.asarray(run.steps)
+    keep = [k for k in range(len(run)) if steps[k] >= run.params.relax_steps] or [len(run) - 1]
+    last = run.frame(keep[-1])
+    row.update(t_end=float(last.time), frames=len(keep))
+    u = np.array([analysis.centre_of_mass_velocity(run.frame(k, walls=False), run.params) for k in keep])
+    row.update(u_x=float(u[-1, 0]), u_z=float(u[-1, 2]))
+    if len(keep) >= 15:
+        try:
+            p = analysis.terminal_velocity([float(run.times[k]) for k in keep], u[:, 0])
+            row.update(u_terminal=float(p.value), plateau="yes" if p.reached else "no")
+        except ValueError as e:
+            notes.append(f"terminal velocity: {e}")
+    else:
+        notes.append(f"{len(keep)} frames after the relaxation: too few for a plateau (15)")
+    if np.isin(last.types, run.params.fluid_type_ids).all():
+        notes.append("no wall: no contact angle")
+    else:
+        for name, measure in (("contact angle", _angle), ("geometry", _geometry)):
+            try:
+                row.update(measure(last, run.params))
+            except ValueError as e:
+                notes.append(f"{name}: {e}")
+    row["note"] = "; ".join(notes)
+    return row
+
+
+def _angle(snap, params) -> dict:
+    a = analysis.contact_angle_cap_fit(snap, params)
+    return {"theta": float(a.theta), "theta_error": float(a.error)}
+
+
+def _geometry(snap, params) -> dict:
+    g = analysis.droplet_geometry(snap, params)
+    return {"width": float(g.contact_width), "height": float(g.height)}
+
+
+def summarize(path: str | os.PathLike) -> list[dict]:
+    """One row per run: of a sweep folder (``sweep.json``: each run's options and status first), a run folder or a
+    run's VTKHDF file. ValueError names a path that holds none."""
+    path = Path(path)
+    table = path / "sweep.json"
+    if not (path.is_dir() and table.is_file()):
+        return [summarize_run(path)]
+    rows = []
+    for r in json.loads(table.read_text())["runs"]:
+        row = {"folder": r["folder"], **r["options"], "status": r["status"]}
+        if r["status"] == 0:
+            try:
+                row.update(summarize_run(path / r["folder"]))
+            except ValueError as e:
+                row["note"] = str(e)
+        else:
+            row["note"] = r["outcome"]
+        rows.append(row)
+    return rows
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return "" if math.isnan(v) else f"{v:.4g}"
+    return "" if v is None else str(v)
+
+
+def format_table(rows: list[dict]) -> str:
+    """The rows as aligned text columns (every key of any row, ``note`` last)."""
+    keys = [k for k in dict.fromkeys(k for r in rows for k in r) if k not in ("note", "file")] + ["note"]
+    cells = [[_fmt(r.get(k)) for k in keys] for r in rows]
+    widths = [max(len(k), *(len(c[j]) for c in cells)) for j, k in enumerate(keys)]
+    lines = ["  ".join(k.ljust(w) for k, w in zip(keys, widths)).rstrip()]
+    lines += ["  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in cells]
+    return "\n".join(lines)
+
+
+def write_csv(rows: list[dict], path: str | os.PathLike) -> None:
+    """The rows as CSV (every key of any row; blanks for what a row lacks)."""
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: _fmt(r.get(k)) for k in keys})
