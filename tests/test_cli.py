@@ -387,7 +387,7 @@ def test_summarize_a_sweep(scene_file, tmp_path, capsys):
         run = read_vtkhdf(out / r["folder"] / "tiny.vtkhdf")
         frames = [s for s in run if s.step >= run.params.relax_steps]
         u = [ws.analysis.centre_of_mass_velocity(s, run.params)[0] for s in frames]
-        assert r["frames"] == len(frames) == 17 and r["t_end"] == frames[-1].time
+        assert r["n_frames"] == len(frames) == 17 and r["t_last"] == frames[-1].time
         assert r["u_x"] == pytest.approx(u[-1], rel=1e-12)
         assert r["u_terminal"] == pytest.approx(ws.analysis.terminal_velocity([s.time for s in frames], u).value, rel=1e-12)
         assert math.isfinite(r["theta"]) or "contact angle" in r["note"]  # a block on a slab: a fit, or why not

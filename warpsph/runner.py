@@ -494,8 +494,9 @@ def _run_one(build: Callable, args: argparse.Namespace, run: dict, out, formats,
         print(f"{prog}: simulation stopped: {e}", file=sys.stderr)
         return 1, f"simulation stopped: {e}"
     except (ValueError, OSError) as e:
-        print(f"{prog}: error: {e}", file=sys.stderr)
-        return 2, f"error: {e}"
+        hint = f" (delete {resume} to start this run over)" if resume_own and resume is not None else ""
+        print(f"{prog}: error: {e}{hint}", file=sys.stderr)
+        return 2, f"error: {e}{hint}"
     return 0, "finished"
 
 
@@ -546,8 +547,9 @@ def _earlier_sweep(table: Path, common: dict, rows: list[dict], resume: bool) ->
     theirs = [(r.get("folder"), r.get("options")) for r in old.get("runs", [])]
     settings = {k: old.get(k) for k in common}
     if mine != theirs or settings != json.loads(json.dumps(common)):
-        raise ValueError(f"--resume-sweep: {table} records another sweep (other runs, or other --t-end, --steps, "
-                         "--frames, --format or --device); give the same arguments, or another --out")
+        raise ValueError(f"--resume-sweep: {table} records another sweep (another scene, other runs, or other "
+                         "--t-end, --steps, --frames, --format or --device; or a table from an older warpsph); give "
+                         "the same arguments, or another --out")
     done = set()
     for k, r in enumerate(old["runs"]):
         if r.get("status") in (0, 1):
@@ -566,7 +568,9 @@ def _run_sweep(build: Callable, args: argparse.Namespace, runs: list[dict], swep
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
     rows = [{"folder": folder_name(r, swept), "options": r, "status": None, "outcome": "not run"} for r in runs]
-    common = {"swept": swept, "device": args.device, "t_end": args.t_end, "steps": args.steps, "frames": args.frames,
+    script = getattr(build, "__globals__", {}).get("__file__")
+    common = {"scene": Path(script).name if script else getattr(build, "__module__", None), "swept": swept,
+              "device": args.device, "t_end": args.t_end, "steps": args.steps, "frames": args.frames,
               "formats": list(formats)}
     table = root / "sweep.json"
     try:

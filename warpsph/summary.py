@@ -2,18 +2,21 @@
 
 Per run, from its VTKHDF file (:func:`warpsph.output.read_vtkhdf`), over the frames after the relaxation:
 
-- ``t_end`` [s] and ``frames``;
+- ``t_last`` [s] and ``n_frames``: time of the last frame, and the frames after the relaxation;
 - ``u_x`` [m/s]: the liquid's centre-of-mass velocity along +x (down the slope in the incline scenes, where
   gravity's component along the wall points along +x) in the last frame, and ``u_z`` [m/s] normal to the wall;
 - ``u_terminal`` [m/s] and ``plateau``: :func:`warpsph.analysis.terminal_velocity` of u_x (the mean of the last
   20 % of the frames, and whether it is flat; needs 15 frames or more, else blank);
-- ``theta``, ``theta_error`` [degrees]: static contact angle by the spherical-cap fit
-  (:func:`warpsph.analysis.contact_angle_cap_fit`) in the last frame, on runs with walls;
+- ``theta``, ``theta_error`` [degrees]: contact angle by the spherical-cap fit
+  (:func:`warpsph.analysis.contact_angle_cap_fit`) in the last frame (on a sliding droplet, a mean over its
+  advancing and receding sides);
 - ``width``, ``height`` [m]: contact width and height of the liquid (:func:`warpsph.analysis.droplet_geometry`).
 
-A quantity that cannot be measured on a run (no wall, a film rather than a droplet, too few frames) is left
-blank, with the reason in ``note``. For a sweep folder (``sweep.json``) every run is a row with its options and
-status; a run that did not finish gets its status and no measurements.
+The angle and footprint are those of a droplet on one flat wall below it: they are left blank, with the reason in
+``note``, for a run still in its relaxation, with no wall, with walls above the liquid too (an aperture), or whose
+liquid spans the periodic box (a film). On a rough wall they are taken against the plane through its highest solid
+(said in ``note``). For a sweep folder (``sweep.json``) every run is a row with its options and status; a run that
+did not finish gets its status and no measurements. The printed table rounds to 4 digits, the CSV does not.
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from .output.vtkhdf import read_vtkhdf
 
 __all__ = ["COLUMNS", "summarize", "summarize_run", "write_csv"]
 
-COLUMNS = ("t_end", "frames", "u_x", "u_z", "u_terminal", "plateau", "theta", "theta_error", "width", "height")
+COLUMNS = ("t_last", "n_frames", "u_x", "u_z", "u_terminal", "plateau", "theta", "theta_error", "width", "height")
 
 
 def _run_file(folder: Path) -> Path:
@@ -49,11 +52,14 @@ def summarize_run(path: str | os.PathLike) -> dict:
     path = Path(path)
     run = read_vtkhdf(_run_file(path) if path.is_dir() else path)
     row: dict = {"file": str(run.path), **{c: math.nan for c in COLUMNS}, "plateau": "", "note": ""}
-    notes = []
     steps = np.asarray(run.steps)
-    keep = [k for k in range(len(run)) if steps[k] >= run.params.relax_steps] or [len(run) - 1]
+    keep = [k for k in range(len(run)) if steps[k] >= run.params.relax_steps]
+    if not keep:
+        row.update(n_frames=0, note=f"still relaxing (no frame at or after step {run.params.relax_steps})")
+        return row
+    notes = []
     last = run.frame(keep[-1])
-    row.update(t_end=float(last.time), frames=len(keep))
+    row.update(t_last=float(last.time), n_frames=len(keep))
     u = np.array([analysis.centre_of_mass_velocity(run.frame(k, walls=False), run.params) for k in keep])
     row.update(u_x=float(u[-1, 0]), u_z=float(u[-1, 2]))
     if len(keep) >= 15:
@@ -64,9 +70,12 @@ def summarize_run(path: str | os.PathLike) -> dict:
             notes.append(f"terminal velocity: {e}")
     else:
         notes.append(f"{len(keep)} frames after the relaxation: too few for a plateau (15)")
-    if np.isin(last.types, run.params.fluid_type_ids).all():
-        notes.append("no wall: no contact angle")
+    why_not = _not_a_droplet_on_a_wall(last, run.params)
+    if why_not:
+        notes.append(why_not)
     else:
+        if _rough(last, run.params):
+            notes.append("rough wall: angle and height against the plane through its highest solid")
         for name, measure in (("contact angle", _angle), ("geometry", _geometry)):
             try:
                 row.update(measure(last, run.params))
@@ -74,6 +83,36 @@ def summarize_run(path: str | os.PathLike) -> dict:
                 notes.append(f"{name}: {e}")
     row["note"] = "; ".join(notes)
     return row
+
+
+def _not_a_droplet_on_a_wall(snap, params) -> str:
+    """Why the last frame has no droplet on one wall below it ('' if it has one)."""
+    types = np.asarray(snap.types)
+    fluid = np.isin(types, params.fluid_type_ids)
+    solid = ~fluid
+    if not solid.any():
+        return "no wall: no contact angle or footprint"
+    z, x = np.asarray(snap.positions)[:, 2], np.asarray(snap.positions)
+    if (z[solid] > z[fluid].max()).any():
+        return "walls above the liquid too (an aperture): no single wall for an angle or footprint"
+    d = params.domain
+    for axis, name in ((0, "x"), (1, "y")):
+        if d.periodic[axis]:
+            span = np.ptp(x[fluid][:, axis])
+            if span >= d.upper[axis] - d.lower[axis] - 2.0 * params.dx:
+                return f"the liquid spans the periodic box along {name} (a film): no droplet angle or footprint"
+    return ""
+
+
+def _rough(snap, params) -> bool:
+    """Whether the wall's top solids lie more than one spacing apart in height."""
+    solid = ~np.isin(np.asarray(snap.types), params.fluid_type_ids)
+    x = np.asarray(snap.positions)[solid]
+    cols = np.floor(x[:, :2] / params.dx).astype(np.int64)
+    _, inverse = np.unique(cols, axis=0, return_inverse=True)
+    top = np.full(inverse.max() + 1, -np.inf)
+    np.maximum.at(top, inverse.ravel(), x[:, 2])
+    return bool(np.ptp(top) > 1.01 * params.dx)
 
 
 def _angle(snap, params) -> dict:
@@ -123,11 +162,17 @@ def format_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def _full(v) -> str:
+    if isinstance(v, float):
+        return "" if math.isnan(v) else repr(v)
+    return "" if v is None else str(v)
+
+
 def write_csv(rows: list[dict], path: str | os.PathLike) -> None:
-    """The rows as CSV (every key of any row; blanks for what a row lacks)."""
+    """The rows as CSV (every key of any row; blanks for what a row lacks; numbers in full)."""
     keys = list(dict.fromkeys(k for r in rows for k in r))
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in rows:
-            w.writerow({k: _fmt(r.get(k)) for k in keys})
+            w.writerow({k: _full(r.get(k)) for k in keys})
