@@ -70,6 +70,11 @@ class Job:
     process: subprocess.Popen | None = field(default=None, repr=False)
 
 
+def _plain(name: str) -> bool:
+    """Letters, digits, '_' and '-' only: a name the device machine returns and a file name here."""
+    return name.replace("_", "").replace("-", "").isalnum()
+
+
 def read_batch(path: Path) -> list[Job]:
     """The jobs of a batch file; a malformed line raises ValueError naming its line number."""
     jobs, names = [], set()
@@ -81,7 +86,7 @@ def read_batch(path: Path) -> list[Job]:
         if len(parts) < 3:
             raise ValueError(f"{path}:{number}: expected 'name min_s command', got {line!r}")
         name, min_s, command = parts
-        if not name.replace("_", "").replace("-", "").isalnum():
+        if not _plain(name):
             raise ValueError(f"{path}:{number}: run name {name!r} may hold only letters, digits, '_' and '-'")
         if name in names:
             raise ValueError(f"{path}:{number}: run name {name!r} is used twice")
@@ -284,7 +289,7 @@ def pack(work: Path, archive: Path) -> None:
 def fetch(archive: Path, prefix: str, data_dir: Path = HERE / "data", overwrite: Collection[str] = ()) -> list[Path]:
     """Unpack an ``out.tgz`` of ``run`` into ``data_dir`` as the module docstring says (``overwrite``: names of data
     files that replace the file of their name); returns the files written."""
-    if not prefix.replace("_", "").replace("-", "").isalnum():
+    if not _plain(prefix):
         raise ValueError(f"prefix {prefix!r} may hold only letters, digits, '_' and '-'")
     logs = data_dir / "gpu_logs"
     logs.mkdir(parents=True, exist_ok=True)

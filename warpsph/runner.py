@@ -28,7 +28,6 @@ import json
 import logging
 import math
 import os
-import re
 import sys
 import tempfile
 import time as _time
@@ -41,7 +40,9 @@ import numpy as np
 from .checkpoint import read_checkpoint, restore, write_checkpoint
 from .particles import Snapshot
 from .progress import Progress, progress_mode
-from .sweep import RESOLUTION, describe_options, folder_name, parse_set, parse_sweep, plan_runs, scene_defaults
+from .sweep import (
+    RESOLUTION, describe_options, folder_name, parse_set, parse_sweep, plan_runs, safe_name, scene_defaults,
+)
 
 __all__ = ["RunResult", "run_scene", "main_for_scene", "parse_formats"]
 
@@ -107,8 +108,7 @@ def parse_formats(formats: str | Sequence[str]) -> tuple[str, ...]:
 
 
 def _file_stem(name: str) -> str:
-    stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", str(name)).strip("._") or "scene"
-    return stem
+    return safe_name(name, "scene")
 
 
 def _check_output_dir(out: str | os.PathLike) -> Path:

@@ -92,8 +92,8 @@ def _not_a_droplet_on_a_wall(snap, params) -> str:
     solid = ~fluid
     if not solid.any():
         return "no wall: no contact angle or footprint"
-    z, x = np.asarray(snap.positions)[:, 2], np.asarray(snap.positions)
-    if (z[solid] > z[fluid].max()).any():
+    x = np.asarray(snap.positions)
+    if (x[solid, 2] > x[fluid, 2].max()).any():
         return "walls above the liquid too (an aperture): no single wall for an angle or footprint"
     d = params.domain
     for axis, name in ((0, "x"), (1, "y")):
@@ -146,9 +146,10 @@ def summarize(path: str | os.PathLike) -> list[dict]:
     return rows
 
 
-def _fmt(v) -> str:
+def _fmt(v, *, full: bool = False) -> str:
+    """A cell: blank for nan and None, floats to 4 digits (in full for the CSV)."""
     if isinstance(v, float):
-        return "" if math.isnan(v) else f"{v:.4g}"
+        return "" if math.isnan(v) else (repr(v) if full else f"{v:.4g}")
     return "" if v is None else str(v)
 
 
@@ -162,12 +163,6 @@ def format_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def _full(v) -> str:
-    if isinstance(v, float):
-        return "" if math.isnan(v) else repr(v)
-    return "" if v is None else str(v)
-
-
 def write_csv(rows: list[dict], path: str | os.PathLike) -> None:
     """The rows as CSV (every key of any row; blanks for what a row lacks; numbers in full)."""
     keys = list(dict.fromkeys(k for r in rows for k in r))
@@ -175,4 +170,4 @@ def write_csv(rows: list[dict], path: str | os.PathLike) -> None:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in rows:
-            w.writerow({k: _full(r.get(k)) for k in keys})
+            w.writerow({k: _fmt(r.get(k), full=True) for k in keys})

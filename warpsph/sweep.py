@@ -188,8 +188,13 @@ def _text(v: Any) -> str:
     return str(v)
 
 
+def safe_name(text: str, fallback: str) -> str:
+    """``text`` as a file or folder name: runs of characters other than letters, digits and ``._-`` become
+    ``_``, leading and trailing ``._`` go; ``fallback`` if nothing is left."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", str(text)).strip("._") or fallback
+
+
 def folder_name(run: dict, swept: Sequence[str]) -> str:
     """``NAME-VALUE_NAME2-VALUE2`` of the swept options of ``run`` (floats in full, so close values get
-    different folders), with characters other than letters, digits, ``._-`` replaced by ``_``."""
-    text = "_".join(f"{name}-{_text(run[name])}" for name in swept)
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("._") or "run"
+    different folders), made a :func:`safe_name`."""
+    return safe_name("_".join(f"{name}-{_text(run[name])}" for name in swept), "run")

@@ -24,9 +24,8 @@ from __future__ import annotations
 
 import json
 import os
-from pathlib import Path
-
 from dataclasses import dataclass
+from pathlib import Path
 
 import h5py
 import numpy as np
