@@ -144,6 +144,17 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         "bulk_count": int(bulk.sum()),
         "layer_count": int((~bulk).sum()),
     }
+    if bulk.any():
+        # the droplet body's shape above the cut, to compare wet and dry twins: its height above the wall plane and
+        # the half width (across the lane) and half length (along it) of its lowest dx-thick band (99.5th
+        # percentiles about the bulk's centre, so that a few splashed particles do not stretch them)
+        zb = z[bulk]
+        low = zb < (layers + 2.5) * dx
+        yc = x[sel, 1][bulk]
+        xb = (x[sel, 0][bulk] - com[0] + 0.5 * params.domain.size[0]) % params.domain.size[0] - 0.5 * params.domain.size[0]
+        out.update(bulk_height=float(np.quantile(zb, 0.995) + 0.5 * dx),
+                   base_half_width=float(np.quantile(np.abs(yc[low] - com[1]), 0.995)) if low.any() else math.nan,
+                   base_half_length=float(np.quantile(np.abs(xb[low]), 0.995)) if low.any() else math.nan)
     if layers and bulk.any():
         # the film away from the droplet: lane particles below the bulk cut, inside a band along the lane's middle
         # that keeps 4 h from the lane's sides (the film ends 2 h from them, and its edges may bead up into rims that
