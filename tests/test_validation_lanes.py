@@ -119,3 +119,18 @@ def test_lane_length_option(lanes_module):
     assert long_ == pytest.approx(8.0 * foot + 6.0 * 3.0 * DX, abs=DX)
     with pytest.raises(ValueError, match="at least 4 footprint radii"):
         lanes_module.build(DX, 3.0, [10.0], [30.0], lane_length=3.0)
+
+
+def test_body_shape_of_a_built_hemisphere(lanes_module, prewetted_scene):
+    """A 10 uL droplet built as a 90-degree cap is a hemisphere of R = (3V / 2 pi)^(1/3): its body's
+    height and the half width and half length of its lowest layer above the cut are R within 1.5 dx
+    on the dry lane; on the prewetted lane the height is the dry twin's within one spacing and the
+    lowest body layer (one film layer higher up the cap) is narrower."""
+    params, x, types, wall_z = prewetted_scene
+    radius = (3.0 * 10.0e-9 / (2.0 * math.pi)) ** (1.0 / 3.0)
+    dry = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, 0, DX, wall_z, layers=0)
+    wet = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, 1, DX, wall_z, layers=1)
+    for key in ("bulk_height", "base_half_width", "base_half_length"):
+        assert dry[key] == pytest.approx(radius, abs=1.5 * DX), key
+    assert wet["bulk_height"] == pytest.approx(dry["bulk_height"], abs=DX)
+    assert wet["base_half_width"] < dry["base_half_width"] and wet["base_half_length"] < dry["base_half_length"]

@@ -146,10 +146,10 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     }
     if bulk.any():
         # the droplet body's shape above the cut, to compare wet and dry twins: its height above the wall plane and
-        # the half width (across the lane) and half length (along it) of its lowest dx-thick band (99.5th
+        # the half width (across the lane) and half length (along it) of its lowest dx-thick layer (99.5th
         # percentiles about the bulk's centre, so that a few splashed particles do not stretch them)
         zb = z[bulk]
-        low = zb < (layers + 2.5) * dx
+        low = zb < zb.min() + dx
         yc = x[sel, 1][bulk]
         xb = (x[sel, 0][bulk] - com[0] + 0.5 * params.domain.size[0]) % params.domain.size[0] - 0.5 * params.domain.size[0]
         out.update(bulk_height=float(np.quantile(zb, 0.995) + 0.5 * dx),
