@@ -298,7 +298,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     for an in annealed:
         slow = -protocol(an)[0] < 0.1
         lines.append(convergence_line(f"water's viscosity, {an}", (mu_w, 4.0, an), (mu_w, 5.0, an),
-                                      "R = 16 dx at both h/dx; " + (
+                                      ("" if ", R = " in an else "R = 16 dx at both h/dx; ") + (
                                           "non-wetting ratios only (the gentler noise for the ratios that leave the wall "
                                           "at 0.13 c)" if slow else
                                           "the lowest annealed angle is the most wetting ratio's, the highest the least "

@@ -133,7 +133,8 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
     return summary
 
 
-SESSILE_TAGS = ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56", "_water_anneal56lo", "_water_anneal112lo")
+SESSILE_TAGS = ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56", "_water_anneal56lo", "_water_anneal112lo",
+                "_water_anneal56lo_R24")
 """File tags (calibration_gpu_hdx{H}{tag}.json) of the GPU sessile runs, in the report's order."""
 
 
@@ -170,6 +171,9 @@ def run_key(t: CalibrationTable, hdx: float) -> tuple:
         parts.append(f"wall repulsion k = {t.options['wall_repulsion']:g}")
     if anneal_of(t, hdx):
         parts.append(anneal_label(t, hdx))
+    r = t.meta.get("sessile_sessile_equivalent_radius_dx", 16.0)
+    if anneal_of(t, hdx) and r != 16.0:  # the annealed protocol's droplets are R = 16 dx unless said otherwise
+        parts.append(f"R = {r:g} dx")
     return (mu, hdx, ", ".join(parts)) if parts else (mu, hdx)
 
 
