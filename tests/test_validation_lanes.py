@@ -121,16 +121,29 @@ def test_lane_length_option(lanes_module):
         lanes_module.build(DX, 3.0, [10.0], [30.0], lane_length=3.0)
 
 
-def test_body_shape_of_a_built_hemisphere(lanes_module, prewetted_scene):
-    """A 10 uL droplet built as a 90-degree cap is a hemisphere of R = (3V / 2 pi)^(1/3): its body's
-    height and the half width and half length of its lowest layer above the cut are R within 1.5 dx
-    on the dry lane; on the prewetted lane the height is the dry twin's within one spacing and the
-    lowest body layer (one film layer higher up the cap) is narrower."""
-    params, x, types, wall_z = prewetted_scene
+def test_body_shape_of_a_built_hemisphere(lanes_module):
+    """A 10 uL droplet built as a 90-degree cap is a hemisphere of R = (3V / 2 pi)^(1/3) (at dx = 100 um, 17 dx):
+    its body's height is R within 1.5 dx, on the prewetted lane too, and the cap on the cut plane c = (layers + 1.5)
+    dx with the body's volume and height stands within 8 degrees of that of the hemisphere cut at c (volume
+    2/3 pi R^3 - pi (R^2 c - c^3 / 3), height R - c; the lattice droplet is not an exact hemisphere). A body
+    flattened to half its height stands lower by more than 20 degrees."""
+    dx = 1.0e-4
+    scene, lanes, _, _ = lanes_module.build(dx, 3.0, [10.0], [30.0], prewetted=[(10.0, 30.0, 1)])
+    params = scene.params
+    x = np.asarray(scene.particles.positions, dtype=np.float64)
+    types = np.asarray(scene.particles.types)
+    wall_z = float(x[types == len(lanes), 2].max()) + 0.5 * dx
     radius = (3.0 * 10.0e-9 / (2.0 * math.pi)) ** (1.0 / 3.0)
-    dry = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, 0, DX, wall_z, layers=0)
-    wet = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, 1, DX, wall_z, layers=1)
-    for key in ("bulk_height", "base_half_width", "base_half_length"):
-        assert dry[key] == pytest.approx(radius, abs=1.5 * DX), key
-    assert wet["bulk_height"] == pytest.approx(dry["bulk_height"], abs=DX)
-    assert wet["base_half_width"] < dry["base_half_width"] and wet["base_half_length"] < dry["base_half_length"]
+    for k, layers in ((0, 0), (1, 1)):
+        rec = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, k, dx, wall_z, layers=layers)
+        assert rec["bulk_height"] == pytest.approx(radius, abs=1.5 * dx)
+        c = (layers + 1.5) * dx
+        vol, hc = 2.0 / 3.0 * math.pi * radius**3 - math.pi * (radius**2 * c - c**3 / 3.0), radius - c
+        a = math.sqrt((6.0 * vol / (math.pi * hc) - hc * hc) / 3.0)
+        assert rec["body_cap_angle"] == pytest.approx(2.0 * math.degrees(math.atan2(hc, a)), abs=8.0), k
+    flat = x.copy()
+    sel = types == 0
+    flat[sel, 2] = wall_z + 0.5 * (flat[sel, 2] - wall_z)
+    dry = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, 0, dx, wall_z)
+    low = lanes_module.lane_record(snapshot(flat, types, np.zeros_like(x)), params, 0, dx, wall_z)
+    assert low["bulk_height"] < 0.6 * dry["bulk_height"] and low["body_cap_angle"] < dry["body_cap_angle"] - 20.0

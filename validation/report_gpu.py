@@ -416,8 +416,8 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         # the far-film test ran (film_count recorded) and which one: since session 8 a band clear of the lane's sides
         film_seen = max((e["film_count"] for e in rec if e.get("film_count") is not None), default=None)
         film_band = any("footprint_half_length" in e for e in rec)
-        # the body's shape (recorded since session 12): height above the wall plane, half width of its lowest layer
-        shape = {key: np.array([e.get(key, math.nan) for e in rec]) for key in ("bulk_height", "base_half_width")}
+        # the body's shape (recorded since session 12): height above the wall plane, angle of the cap on the cut plane
+        shape = {key: np.array([e.get(key, math.nan) for e in rec]) for key in ("bulk_height", "body_cap_angle")}
         rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
                          u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band, **shape))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
@@ -662,7 +662,8 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
         # the bodies' heights, first and last sample [m] (nan where not recorded)
         pair.update(height_start=r["bulk_height"][0], height_end=r["bulk_height"][-1],
                     height_start_dry=q["bulk_height"][0], height_end_dry=q["bulk_height"][-1],
-                    half_width_end=r["base_half_width"][-1], half_width_end_dry=q["base_half_width"][-1])
+                    cap_start=r["body_cap_angle"][0], cap_end=r["body_cap_angle"][-1],
+                    cap_start_dry=q["body_cap_angle"][0], cap_end_dry=q["body_cap_angle"][-1])
         ok = (t >= 2.0e-3) & (q["u"] > 0.1 * np.nanmax(q["u"]))
         if ok.any():
             ratio = np.where(ok, r["u"] / np.where(ok, q["u"], 1.0), -np.inf)
@@ -684,9 +685,10 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
           + (f"; the film more than 2 h outside the droplet's footprint at {pair['film_end']:.2f} U" if math.isfinite(pair["film_end"])
              else "")
           + (f"; body height {pair['height_start'] * 1e3:.2f} -> {pair['height_end'] * 1e3:.2f} mm (dry twin "
-             f"{pair['height_start_dry'] * 1e3:.2f} -> {pair['height_end_dry'] * 1e3:.2f} mm), half width of the body's "
-             f"lowest layer at the end {pair['half_width_end'] * 1e3:.2f} mm (dry twin {pair['half_width_end_dry'] * 1e3:.2f}"
-             f" mm; the wet body's lowest layer lies {pair['layers']} layer(s) higher)"
+             f"{pair['height_start_dry'] * 1e3:.2f} -> {pair['height_end_dry'] * 1e3:.2f} mm)"
+             + (f", angle of the body's cap on the cut plane {pair['cap_start']:.0f} -> {pair['cap_end']:.0f} deg (dry twin "
+                f"{pair['cap_start_dry']:.0f} -> {pair['cap_end_dry']:.0f} deg)"
+                if all(math.isfinite(pair[k]) for k in ("cap_start", "cap_end", "cap_start_dry", "cap_end_dry")) else "")
              if math.isfinite(pair["height_end"]) and math.isfinite(pair["height_end_dry"]) else "") + ".")
 
 

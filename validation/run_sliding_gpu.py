@@ -145,16 +145,15 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         "layer_count": int((~bulk).sum()),
     }
     if bulk.any():
-        # the droplet body's shape above the cut, to compare wet and dry twins: its height above the wall plane and
-        # the half width (across the lane) and half length (along it) of its lowest dx-thick layer (99.5th
-        # percentiles about the bulk's centre, so that a few splashed particles do not stretch them)
-        zb = z[bulk]
-        low = zb < zb.min() + dx
-        yc = x[sel, 1][bulk]
-        xb = (x[sel, 0][bulk] - com[0] + 0.5 * params.domain.size[0]) % params.domain.size[0] - 0.5 * params.domain.size[0]
-        out.update(bulk_height=float(np.quantile(zb, 0.995) + 0.5 * dx),
-                   base_half_width=float(np.quantile(np.abs(yc[low] - com[1]), 0.995)) if low.any() else math.nan,
-                   base_half_length=float(np.quantile(np.abs(xb[low]), 0.995)) if low.any() else math.nan)
+        # the droplet body's shape, to compare wet and dry twins: its height above the wall plane (99.5th percentile of
+        # the bulk's heights plus dx/2, so that a few splashed particles do not lift it), and the angle of the spherical
+        # cap on the cut plane (layers + 1.5) dx that has the body's volume V = N / n0 and height H' above that plane:
+        # V = pi H' (3 a^2 + H'^2) / 6, theta = 2 atan(H' / a). The film can lift in patches above the cut, so the
+        # body's footprint is not measured directly.
+        top = float(np.quantile(z[bulk], 0.995) + 0.5 * dx)
+        hc = top - (layers + 1.5) * dx
+        a2 = (6.0 * bulk.sum() / params.number_density0 / (math.pi * hc) - hc * hc) / 3.0 if hc > 0 else math.nan
+        out.update(bulk_height=top, body_cap_angle=math.degrees(2.0 * math.atan2(hc, math.sqrt(a2))) if a2 > 0 else math.nan)
     if layers and bulk.any():
         # the film away from the droplet: lane particles below the bulk cut, inside a band along the lane's middle
         # that keeps 4 h from the lane's sides (the film ends 2 h from them, and its edges may bead up into rims that
