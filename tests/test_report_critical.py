@@ -84,3 +84,40 @@ def test_film_uptake_is_the_momentum_flux_over_the_drive(report):
     assert mean == pytest.approx(want[t > 1e-3].mean(), rel=1e-9) and peak == pytest.approx(want[t > 1e-3].max(), rel=1e-9)
     assert report._uptake_too_small([{"end": 0.7, "uptake_mean": mean}])  # about 3 % against a 30 % shortfall
     assert not report._uptake_too_small([{"end": 0.98, "uptake_mean": mean}])
+
+
+def wet_row(volume, inclination, u_end, layers, t):
+    """A lane row as _sliding_table makes it: constant speed u_end along the run."""
+    n = t.size
+    u = np.full(n, u_end)
+    return {"lane": {"volume_ul": volume, "inclination_deg": inclination, "prewetted": bool(layers), "film_layers": layers},
+            "u_end": u_end, "u_inf": u_end, "u": u, "bulk": np.full(n, 1000), "u_rest": u, "u_film": np.full(n, math.nan),
+            "film_seen": None, "film_band": False, "bulk_height": np.full(n, math.nan), "body_cap_angle": np.full(n, math.nan)}
+
+
+def test_wet_droplet_beside_a_pinned_dry_twin(report):
+    """U_wet / U_dry: a finite ratio where the twin slides; > 1 without bound where the twin is pinned (U(end) <= 1 mm/s)
+    and the wet droplet slides; no ratio (listed, not counted in the bar) where both are pinned."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
+    try:
+        make_report = importlib.import_module("make_report")
+    finally:
+        sys.path.pop(0)
+    t = np.linspace(0.0, 0.03, 61)
+    dry = [wet_row(10, 60, 8.0e-3, 0, t), wet_row(10, 40, 0.4e-3, 0, t), wet_row(5, 40, 0.2e-3, 0, t)]
+    wet = [wet_row(10, 60, 6.0e-3, 1, t), wet_row(10, 40, 3.0e-3, 1, t), wet_row(5, 40, 0.5e-3, 1, t)]
+    s, lines = report.SlidingSummary(), []
+    report._wet_dry(lines.append, s, dry + wet, dry, t)
+    sliding, freed, both = s.wet_dry
+    assert sliding["end"] == pytest.approx(0.75) and not sliding["dry_pinned"]
+    assert freed["dry_pinned"] and math.isinf(freed["end"]) and math.isinf(freed["asymptote"])
+    assert both["dry_pinned"] and math.isnan(both["end"])
+    assert "U_wet / U_dry > 1 without bound" in lines[1] and "no ratio" in lines[2]
+    s.label = "test"
+    row = make_report.wet_dry_row(s)
+    assert "| met for some pairs, not all |" in row  # 0.75 is not > 1; the freed droplet is
+    assert "dry twin pinned (0.40 mm/s), wet slides (3.00 mm/s)" in row and "both pinned (0.50 / 0.20 mm/s)" in row
+    s.wet_dry = [freed, both]
+    assert "| met |" in make_report.wet_dry_row(s)  # the pair pinned on both lanes is not counted
+    s.wet_dry = [both]
+    assert "not determined" in make_report.wet_dry_row(s)

@@ -348,7 +348,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("| 1. static angles vs ratio and resolution | GPU, h/dx = " + (", ".join(f"{h:g}" for h in ang_gpu) or "-") +
       ", R = 4 h (model.md: >= 8 h), starts from both sides: after plain settling they meet for non-wetting and neutral "
       "ratios at water's viscosity and stay apart for wetting ones (a spread droplet does not retract)"
-      + "".join(f"; {lab} (R = 16 dx): starts within 5 deg at both h/dx at ratio(s) {', '.join(f'{q:g}' for q in ok_q) or 'none'}, "
+      + "".join(f"; {lab}{'' if ', R = ' in lab else ' (R = 16 dx)'}: starts within 5 deg at both h/dx at ratio(s) {', '.join(f'{q:g}' for q in ok_q) or 'none'}, "
                 f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q in conv_numbers
                 if "anneal" in lab)
       + "; see below |")
@@ -574,13 +574,24 @@ def critical_row(sli) -> str:
 
 def wet_dry_row(sli) -> str:
     """The prewetted bar's row of one ensemble: met where every pair has U_wet / U_dry > 1 at the end of the run and by
-    the asymptotes (an undetermined asymptote does not count as > 1)."""
-    above = [x["end"] > 1.0 and x["asymptote"] > 1.0 for x in sli.wet_dry]
-    status = "met" if all(above) else ("met for some pairs, not all" if any(above) else "not met")
-    pairs = "; ".join(f"{x['volume']:g} uL at {x['inclination']:g} deg, film of {x['layers']} layer(s): {x['end']:.3f} (end of run), "
-                      + (f"{x['asymptote']:.3f}" if math.isfinite(x["asymptote"]) else "undetermined") + " (asymptotes)"
-                      + (f", largest {x['peak_ratio']:.2f} at {x['peak_ms']:.1f} ms" if math.isfinite(x["peak_ratio"]) else "")
-                      for x in sli.wet_dry)
+    the asymptotes (an undetermined asymptote does not count as > 1). A wet droplet that slides beside a pinned dry
+    twin is > 1 without bound; a pair pinned on both lanes has no ratio and is listed, not counted."""
+
+    def one(x):
+        head = f"{x['volume']:g} uL at {x['inclination']:g} deg, film of {x['layers']} layer(s): "
+        if x.get("dry_pinned"):
+            return head + (f"dry twin pinned ({x['u_dry'] * 1e3:.2f} mm/s), wet slides ({x['u_wet'] * 1e3:.2f} mm/s)"
+                           if math.isinf(x["end"]) else
+                           f"both pinned ({x['u_wet'] * 1e3:.2f} / {x['u_dry'] * 1e3:.2f} mm/s), no ratio")
+        return (head + f"{x['end']:.3f} (end of run), "
+                + (f"{x['asymptote']:.3f}" if math.isfinite(x["asymptote"]) else "undetermined") + " (asymptotes)"
+                + (f", largest {x['peak_ratio']:.2f} at {x['peak_ms']:.1f} ms" if math.isfinite(x["peak_ratio"]) else ""))
+
+    counted = [x for x in sli.wet_dry if not (x.get("dry_pinned") and math.isnan(x["end"]))]
+    above = [x["end"] > 1.0 and x["asymptote"] > 1.0 for x in counted]
+    status = ("met" if above and all(above) else ("met for some pairs, not all" if any(above) else "not met")
+              if counted else "not determined (every pair pinned on both lanes)")
+    pairs = "; ".join(one(x) for x in sli.wet_dry)
     return f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {status} | U_wet / U_dry: {pairs} ({len(sli.wet_dry)} pair(s)) |"
 
 

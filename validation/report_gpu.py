@@ -307,6 +307,10 @@ class SlidingSummary:
     bracketed: bool = False  # every volume has a pinned lane below a sliding one
 
 
+PINNED_SPEED = 1.0e-3
+"""m/s: a droplet whose U(end) is at most this is pinned (critical droplets, prewetted pairs)."""
+
+
 def sliding_runs() -> list[str]:
     """Tags of the sliding ensembles on file: "" (sliding_gpu.json) first, then the others."""
     tags = [p.stem[len("sliding_gpu"):] for p in sorted(DATA.glob("sliding_gpu*.json"))]
@@ -336,7 +340,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
         w("")
         return s
     dry = [r for r in rows if not r["lane"]["prewetted"]]
-    moving = [r for r in dry if r["u_end"] > 1e-3]
+    moving = [r for r in dry if r["u_end"] > PINNED_SPEED]
     s.runs = len(moving)
     s.volumes = len({r["lane"]["volume_ul"] for r in moving})
     s.angles = len({r["lane"]["inclination_deg"] for r in moving})
@@ -571,8 +575,8 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
     verge_notes = []
     for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
         rv = sorted((r for r in dry if r["lane"]["volume_ul"] == vol), key=lambda r: r["lane"]["inclination_deg"])
-        pinned = [r for r in rv if r["u_end"] <= 1e-3]
-        sliding = [r for r in rv if r["u_end"] > 1e-3]
+        pinned = [r for r in rv if r["u_end"] <= PINNED_SPEED]
+        sliding = [r for r in rv if r["u_end"] > PINNED_SPEED]
         below = [r for r in pinned if not sliding or r["lane"]["inclination_deg"] < sliding[0]["lane"]["inclination_deg"]]
         above = [r for r in pinned if r not in below]
         lo = below[-1]["bo"] if below else 0.0
@@ -599,7 +603,7 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
                                + (f"{k:.3g}" if math.isfinite(k) else "undetermined (dcos within 2 sigma of 0)"))
     if s.bracketed and s.k_verge and all(math.isfinite(k) for k in s.k_verge):
         s.k = float(np.mean(s.k_verge))
-    pin = [r for r in dry if r["u_end"] <= 1e-3 and "advancing" in r["fa"]]
+    pin = [r for r in dry if r["u_end"] <= PINNED_SPEED and "advancing" in r["fa"]]
     if verge_notes:
         s.k_note = ("k = rho g V sin(alpha) / (sigma w dcos) at the verge (steepest pinned lane): " + "; ".join(verge_notes)
                     + (f"; mean k = {s.k:.3g}" if math.isfinite(s.k) else ""))
@@ -649,9 +653,17 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
         if not twin:
             continue
         q = twin[0]
-        asym = r["u_inf"] / q["u_inf"] if r["u_inf"] > 0 and q["u_inf"] > 0 else math.nan
+        # a pinned dry twin (U(end) <= 1 mm/s, the critical droplets' test) has no speed to divide by: a wet droplet
+        # that slides beside it is infinitely faster, and one that is pinned too gives no ratio
+        dry_pinned, wet_slides = q["u_end"] <= PINNED_SPEED, r["u_end"] > PINNED_SPEED
+        if dry_pinned:
+            end = asym = math.inf if wet_slides else math.nan
+        else:
+            end = r["u_end"] / q["u_end"]
+            asym = r["u_inf"] / q["u_inf"] if r["u_inf"] > 0 and q["u_inf"] > 0 else math.nan
         pair = {"volume": r["lane"]["volume_ul"], "inclination": r["lane"]["inclination_deg"],
-                "layers": film_layers(r["lane"]), "end": r["u_end"] / q["u_end"], "asymptote": asym,
+                "layers": film_layers(r["lane"]), "end": end, "asymptote": asym, "dry_pinned": dry_pinned,
+                "u_wet": r["u_end"], "u_dry": q["u_end"],
                 "peak_ratio": math.nan, "peak_ms": math.nan, "faster_until_ms": math.nan,
                 "rest_end": r["u_rest"][-1] / r["u"][-1], "rest_end_dry": q["u_rest"][-1] / q["u"][-1],
                 "film_end": r["u_film"][-1] / r["u"][-1], "film_seen": r["film_seen"], "film_band": r["film_band"],
@@ -665,7 +677,7 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
                     cap_start=r["body_cap_angle"][0], cap_end=r["body_cap_angle"][-1],
                     cap_start_dry=q["body_cap_angle"][0], cap_end_dry=q["body_cap_angle"][-1])
         ok = (t >= 2.0e-3) & (q["u"] > 0.1 * np.nanmax(q["u"]))
-        if ok.any():
+        if ok.any() and not dry_pinned:
             ratio = np.where(ok, r["u"] / np.where(ok, q["u"], 1.0), -np.inf)
             i = int(np.argmax(ratio))
             after = np.nonzero(ok & (np.arange(t.size) > i) & (ratio < 1.0))[0]
@@ -673,10 +685,16 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
                         faster_until_ms=float(t[after[0]]) * 1e3 if ratio[i] > 1.0 and after.size else math.nan)
         s.wet_dry.append(pair)
         until = (f", faster until {pair['faster_until_ms']:.1f} ms" if math.isfinite(pair["faster_until_ms"]) else "")
+        if dry_pinned:
+            ratio_txt = (f"the dry twin is pinned (U(end) = {q['u_end'] * 1e3:.2f} mm/s) and the wet droplet "
+                         + (f"slides at {r['u_end'] * 1e3:.2f} mm/s: U_wet / U_dry > 1 without bound" if wet_slides else
+                            f"is pinned too (U(end) = {r['u_end'] * 1e3:.2f} mm/s): no ratio"))
+        else:
+            ratio_txt = (f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {_or_dash(asym, '{:.3f}')} by the "
+                         f"asymptotes (exponential fits{'' if math.isfinite(asym) else '; a decelerating trace has none'}); "
+                         f"largest ratio {_or_dash(pair['peak_ratio'], '{:.3f}')} at {_or_dash(pair['peak_ms'], '{:.1f}')} ms{until}")
         w(f"- Prewetted vs dry ({pair['volume']:g} uL, {pair['inclination']:g} deg, film of {pair['layers']} layer(s)): "
-          f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {_or_dash(asym, '{:.3f}')} by the asymptotes "
-          f"(exponential fits{'' if math.isfinite(asym) else '; a decelerating trace has none'}); largest ratio "
-          f"{_or_dash(pair['peak_ratio'], '{:.3f}')} at {_or_dash(pair['peak_ms'], '{:.1f}')} ms{until}; bulk "
+          f"{ratio_txt}; bulk "
           f"{pair['bulk_start']} -> {pair['bulk_end']} particles ({pair['gain']:+.1%}; dry twin {pair['gain_dry']:+.1%}); "
           f"momentum taken up with the film, (dN/dt) U / (N g sin alpha), {pair['uptake_mean']:.2%} of the drive on average "
           f"after 1 ms (at most {pair['uptake_max']:.1%}); "
