@@ -308,7 +308,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w(x)
     if not lines:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | no h/dx = 4 and 5 sessile pair on the GPU |")
-    for sli in slis:
+    for sli in (x for x in slis if not x.reduced):  # reduced-size CPU runs are shown in their sections only
         if not sli.r2:  # prewetted pairs, or a critical-droplet study where (almost) nothing slides
             if sli.critical:
                 w(critical_row(sli))
@@ -352,20 +352,26 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                 f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q in conv_numbers
                 if "anneal" in lab)
       + "; see below |")
-    crit = [x for x in slis if x.critical]
+    crit = [x for x in slis if x.critical and not x.reduced]
     w("| 2. critical droplets on inclines (k) | " + ("; ".join(
         f"{x.label}: {', '.join(x.critical)}, k at the verge "
         + (f"{' and '.join(f'{k:.2f}' for k in x.k_verge)} (mean {x.k:.2f})" if x.bracketed and math.isfinite(x.k)
            else "not determined")
         for x in crit) or "not run") + " |")
-    ens = [x for x in slis if x.r2]
+    ens = [x for x in slis if x.r2 and not x.reduced]
     w("| 3. sliding droplets, Podgorski collapse | " + (f"GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "
       "30 ms each |" if ens else "not run |"))
     w(f"| 4. trailing films | {films} |")
     w(f"| 4. (film flow) uniform films against Nusselt | {nusselt} |")
-    pairs = [(x.label, len(x.wet_dry), sorted({q["layers"] for q in x.wet_dry})) for x in slis if x.wet_dry]
-    w("| 5. prewetted vs dry walls | GPU: " + ("; ".join(f"{lab}: {n} pair(s), film(s) of {', '.join(map(str, ls))} layer(s)"
-                                                   for lab, n, ls in pairs) or "not run") + " |")
+
+    def pair_list(reduced):
+        return "; ".join(f"{x.label}: {len(x.wet_dry)} pair(s), film(s) of "
+                         f"{', '.join(map(str, sorted({q['layers'] for q in x.wet_dry})))} layer(s)"
+                         for x in slis if x.wet_dry and x.reduced == reduced)
+
+    cpu_pairs = pair_list(True)
+    w("| 5. prewetted vs dry walls | GPU: " + (pair_list(False) or "not run")
+      + (f"; CPU at reduced size (no bar): {cpu_pairs}" if cpu_pairs else "") + " |")
     w(f"| 6. rough vs smooth walls | {rough} |")
     w(f"| sec. 8 (b) l = 2 oscillation of a free droplet | GPU, h/dx = 4: {osc} |")
     w("")

@@ -305,6 +305,7 @@ class SlidingSummary:
     k: float = math.nan  # mean of k_verge where every volume is bracketed and every k determined
     k_verge: list[float] = field(default_factory=list)  # k at the verge lane of each bracketed volume (nan: undetermined)
     bracketed: bool = False  # every volume has a pinned lane below a sliding one
+    reduced: bool = False  # a reduced-size CPU run: shown, but enters no bar
 
 
 PINNED_SPEED = 1.0e-3
@@ -329,6 +330,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     dry_volumes = {lane["volume_ul"] for lane in d["lanes"] if not lane["prewetted"]}
     pairs_only = any(lane["prewetted"] for lane in d["lanes"]) and len(dry_volumes) < 2  # a prewetted study
     s.label = _sliding_label(d, pairs_only, tag)
+    s.reduced = d["device"].startswith("cpu")
     _sliding_intro(w, d, tag, sigma, t, s.label)
     rows = _sliding_table(w, d, t, sigma, tag)
     if "final_angles" not in d:  # written after every sample: a run stopped before its end
@@ -375,6 +377,8 @@ def _sliding_label(d: dict, pairs_only: bool, tag: str = "") -> str:
     wall_repulsion = (d.get("options") or {}).get("wall_repulsion", 0.0)  # files before the option ran without it
     if wall_repulsion:
         label += f", wall repulsion k = {wall_repulsion:g}"
+    if d["device"].startswith("cpu"):
+        label += f", CPU reduced size (dx = {d['dx'] * 1e6:.0f} um, h = {d['h_over_dx']:g} dx)"
     return label + (f", prewetted pairs of sliding_gpu{tag}.json" if pairs_only else "")
 
 
@@ -382,7 +386,7 @@ def _sliding_intro(w, d: dict, tag: str, sigma: float, t: np.ndarray, label: str
     mu, rho = d["viscosity"], d["density"]
     clamp = d.get("clamp_negative_pressure", False)
     theta = d.get("target_contact_angle", 90.0)
-    w(f"### Sliding, critical and prewetted droplets (GPU ensemble, {label})")
+    w(f"### Sliding, critical and prewetted droplets ({'' if d['device'].startswith('cpu') else 'GPU ensemble, '}{label})")
     w("")
     command = d.get("command", f"validation/run_sliding_gpu.py{' --viscosity %g' % mu if tag else ''}{' --clamp' if clamp else ''}")
     w(f"`{command}`: {len(d['lanes'])} lanes in one run ({d['particles']} particles, {d['fluid_particles']} fluid; "
@@ -519,7 +523,32 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   little about the film itself: 0.5 % of the band's bulk particles (tens of them) far from the droplet set
   that percentile, and the bulk gained only about 830 of the 4006 film particles by 3 ms (about 1950 by 30 ms),
   so most of the film still lay below the cut. A far-film speed needs a longer lane (or a footprint that
-  ignores scattered particles above the cut).""" }
+  ignores scattered particles above the cut).""",
+    "_cpuA": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
+
+- On the 90-degree wall the dry droplet glides with little hysteresis (advancing / receding 91.0 / 86.3 deg at
+  the end). Both wet droplets are faster for the first 3-5.5 ms and slower from then on: 0.82 (one layer) and
+  0.59 (three layers) times the dry speed at 30 ms, as in the full-size GPU pairs (0.29-0.98).
+- The wet bodies flatten while the dry one keeps its shape: body height 1.53 -> 1.32 mm (one layer) and
+  1.53 -> 1.27 mm (three layers) against 1.58 -> 1.55 mm dry; the angle of the cap with the body's volume and
+  height falls 63 -> 37 and 44 -> 24 deg against 71 -> 70 deg dry. A film of the liquid is a fully wetting
+  substrate for the droplet, and the droplet spreads over it.
+- The slower wet droplets are the flatter ones. That the spreading is what slows them (a thinner body over a
+  larger footprint dissipates more for the same speed) is the reading these numbers suggest, not a measurement:
+  the viscous dissipation was not computed. The GPU pairs of `_mu20_wet_len8` record the same shape fields at
+  full size.""",
+    "_cpuB": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
+
+- On the 60-degree wall the dry 10 uL droplet at 50 deg is pinned (U(end) 0.14 mm/s; advancing / receding 63.2 /
+  59.0 deg). Its wet twin does not stop: its body's centre moves 83 um from 10.5 to 30 ms (4.3 mm/s on average)
+  while the dry one's moves -3 um, and its speed swings between -1.2 and 6.8 mm/s without a plateau (1.84 mm/s at
+  the end by the plateau test's mean, 0.68 mm/s in the last sample).
+- The wet body flattens (height 1.07 -> 0.82 mm, cap angle 35 -> 18 deg; dry 1.10 -> 1.12 mm, 40 -> 42 deg) and
+  loses particles to the film (367 -> 266 in the bulk), so part of its centre's motion is a change of what the
+  bulk holds, not flow.
+- So at this size the film frees a droplet that the dry wall pins, which is the sense of model.md's test 5, while
+  on the 90-degree wall (`_cpuA`) it slows a droplet that was not pinned. `_mu20_wet60` in
+  `validation/gpu_queue.txt` is the full-size run of both volumes on this wall.""" }
 
 
 def _dcos(fa: dict) -> tuple[float, float]:
@@ -711,7 +740,9 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
 
 
 def _pairs_summary(w, pairs: list[dict]) -> None:
-    """One line over the prewetted pairs of a prewetted study."""
+    """One line over the prewetted pairs of a prewetted study (the pairs with a pinned dry twin are stated above, one
+    by one: they have no ratio to summarise)."""
+    pairs = [x for x in pairs if not x.get("dry_pinned")]
     if not pairs:
         return
 
