@@ -541,7 +541,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 
 - On the 60-degree wall the dry 10 uL droplet at 50 deg is pinned (U(end) 0.14 mm/s; advancing / receding 63.2 /
   59.0 deg). Its wet twin does not stop: its body's centre moves 83 um from 10.5 to 30 ms (4.3 mm/s on average)
-  while the dry one's moves -3 um, and its speed swings between -1.2 and 6.8 mm/s without a plateau (1.84 mm/s at
+  while the dry one's moves -3 um, and from 10.5 ms its speed swings between 0.68 and 6.8 mm/s without a plateau (1.84 mm/s at
   the end by the plateau test's mean, 0.68 mm/s in the last sample).
 - The wet body flattens (height 1.07 -> 0.82 mm, cap angle 35 -> 18 deg; dry 1.10 -> 1.12 mm, 40 -> 42 deg) and
   loses particles to the film (367 -> 266 in the bulk), so part of its centre's motion is a change of what the
