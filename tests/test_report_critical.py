@@ -121,3 +121,17 @@ def test_wet_droplet_beside_a_pinned_dry_twin(report):
     assert "| met |" in make_report.wet_dry_row(s)  # the pair pinned on both lanes is not counted
     s.wet_dry = [both]
     assert "not determined" in make_report.wet_dry_row(s)
+
+
+def test_pair_at_rest_is_compared_by_shape_only(report):
+    """At 0 degrees nothing drives the droplets along the wall: the pair gets a shape line and no speed ratio."""
+    t = np.linspace(0.0, 0.03, 61)
+    dry, wet = wet_row(10, 0, 0.2e-3, 0, t), wet_row(10, 0, 0.1e-3, 1, t)
+    dry["bulk_height"], wet["bulk_height"] = np.full(t.size, 1.55e-3), np.linspace(1.53e-3, 1.31e-3, t.size)
+    dry["body_cap_angle"], wet["body_cap_angle"] = np.full(t.size, 70.0), np.linspace(63.0, 38.0, t.size)
+    s, lines = report.SlidingSummary(), []
+    report._wet_dry(lines.append, s, [dry, wet], [dry], t)
+    assert s.wet_dry == []
+    assert lines == ["- At rest (10 uL, 0 deg, film of 1 layer(s); no speed ratio): body height 1.53 -> 1.31 mm (dry twin "
+                     "1.55 -> 1.55 mm), angle of the body's cap on the cut plane 63 -> 38 deg (dry twin 70 -> 70 deg); "
+                     "bulk 1000 -> 1000 particles."]

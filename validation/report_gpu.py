@@ -682,6 +682,15 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
         if not twin:
             continue
         q = twin[0]
+        if r["lane"]["inclination_deg"] == 0.0:  # no drive along the wall: a pair at rest, compared by shape only
+            if math.isfinite(r["bulk_height"][-1]) and math.isfinite(q["bulk_height"][-1]):
+                w(f"- At rest ({r['lane']['volume_ul']:g} uL, 0 deg, film of {film_layers(r['lane'])} layer(s); no speed "
+                  f"ratio): body height {r['bulk_height'][0] * 1e3:.2f} -> {r['bulk_height'][-1] * 1e3:.2f} mm (dry twin "
+                  f"{q['bulk_height'][0] * 1e3:.2f} -> {q['bulk_height'][-1] * 1e3:.2f} mm), angle of the body's cap on the "
+                  f"cut plane {r['body_cap_angle'][0]:.0f} -> {r['body_cap_angle'][-1]:.0f} deg (dry twin "
+                  f"{q['body_cap_angle'][0]:.0f} -> {q['body_cap_angle'][-1]:.0f} deg); bulk {int(r['bulk'][0])} -> "
+                  f"{int(r['bulk'][-1])} particles.")
+            continue
         # a pinned dry twin (U(end) <= 1 mm/s, the critical droplets' test) has no speed to divide by: a wet droplet
         # that slides beside it is infinitely faster, and one that is pinned too gives no ratio
         dry_pinned, wet_slides = q["u_end"] <= PINNED_SPEED, r["u_end"] > PINNED_SPEED
