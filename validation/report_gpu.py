@@ -532,7 +532,8 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The wet bodies flatten while the dry one keeps its shape: body height 1.53 -> 1.32 mm (one layer) and
   1.53 -> 1.27 mm (three layers) against 1.58 -> 1.55 mm dry; the angle of the cap with the body's volume and
   height falls 63 -> 37 and 44 -> 24 deg against 71 -> 70 deg dry. A film of the liquid is a fully wetting
-  substrate for the droplet, and the droplet spreads over it.
+  substrate for the droplet, and the droplet spreads over it. The same pairs at rest (`_cpuC`, 0 deg) flatten
+  just as far (1.31 and 1.28 mm, 38 and 25 deg): the spreading is the film's, not the sliding's.
 - The slower wet droplets are the flatter ones. That the spreading is what slows them (a thinner body over a
   larger footprint dissipates more for the same speed) is the reading these numbers suggest, not a measurement:
   the viscous dissipation was not computed. The GPU pairs of `_mu20_wet_len8` record the same shape fields at
@@ -548,7 +549,15 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   bulk holds, not flow.
 - So at this size the film frees a droplet that the dry wall pins, which is the sense of model.md's test 5, while
   on the 90-degree wall (`_cpuA`) it slows a droplet that was not pinned. `_mu20_wet60` in
-  `validation/gpu_queue.txt` is the full-size run of both volumes on this wall.""" }
+  `validation/gpu_queue.txt` is the full-size run of both volumes on this wall.""",
+    "_cpuC": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
+
+- The pairs of `_cpuA` with nothing driving them along the wall (gravity normal to it). The dry droplet keeps its
+  shape (body height 1.58 -> 1.54 mm, cap angle 71 -> 70 deg; it rocks along x at up to 9 mm/s, so its speeds are
+  not a drift). Both wet droplets flatten to a body height of 1.31 mm (one layer) and 1.28 mm (three layers) and a
+  cap angle of 38 and 25 deg, within 0.05 mm and 2 deg of the sliding wet droplets of `_cpuA` at 30 ms.
+- So the film lowers the droplet's apparent contact angle whether or not it slides: the angle on a prewetted wall
+  is a property of the film, and a calibration of theta(s_fs/s_ff) on dry walls does not give it.""" }
 
 
 def _dcos(fa: dict) -> tuple[float, float]:
