@@ -97,7 +97,8 @@ def wet_row(volume, inclination, u_end, layers, t):
 
 def test_wet_droplet_beside_a_pinned_dry_twin(report):
     """U_wet / U_dry: a finite ratio where the twin slides; > 1 without bound where the twin is pinned (U(end) <= 1 mm/s)
-    and the wet droplet slides; no ratio (listed, not counted in the bar) where both are pinned."""
+    and the wet droplet slides; no ratio (listed, not counted in the bar) where both are pinned, or where the wet one
+    still moves at the end but its fitted asymptote says it is stopping."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
     try:
         make_report = importlib.import_module("make_report")
@@ -116,9 +117,15 @@ def test_wet_droplet_beside_a_pinned_dry_twin(report):
     s.label = "test"
     row = make_report.wet_dry_row(s)
     assert "| met for some pairs, not all |" in row  # 0.75 is not > 1; the freed droplet is
-    assert "dry twin pinned (0.40 mm/s), wet slides (3.00 mm/s)" in row and "both pinned (0.50 / 0.20 mm/s)" in row
+    assert "dry twin pinned (0.40 mm/s), wet slides (3.00 mm/s)" in row
+    assert "dry twin pinned (0.20 mm/s), wet pinned or slowing (U(end) 0.50 mm/s, U_inf 0.50 mm/s), no ratio" in row
     s.wet_dry = [freed, both]
     assert "| met |" in make_report.wet_dry_row(s)  # the pair pinned on both lanes is not counted
+    slowing = wet_row(10, 40, 1.8e-3, 1, t)
+    slowing["u_inf"] = -0.066  # a decelerating fit: the droplet moves at the end but is stopping
+    s2, lines2 = report.SlidingSummary(), []
+    report._wet_dry(lines2.append, s2, [dry[1], slowing], [dry[1]], t)
+    assert math.isnan(s2.wet_dry[0]["end"]) and "slowing towards it" in lines2[0] and "without bound" not in lines2[0]
     s.wet_dry = [both]
     assert "not determined" in make_report.wet_dry_row(s)
 

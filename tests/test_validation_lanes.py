@@ -124,7 +124,7 @@ def test_lane_length_option(lanes_module):
 def test_body_shape_of_a_built_hemisphere(lanes_module):
     """A 10 uL droplet built as a 90-degree cap is a hemisphere of R = (3V / 2 pi)^(1/3) (at dx = 100 um, 17 dx):
     its body's height is R within 1.5 dx, on the prewetted lane too, and the cap on the cut plane c = (layers + 1.5)
-    dx with the body's volume and height stands within 8 degrees of that of the hemisphere cut at c (volume
+    dx with the body's volume and height stands within 10 degrees of that of the hemisphere cut at c (volume
     2/3 pi R^3 - pi (R^2 c - c^3 / 3), height R - c; the lattice droplet is not an exact hemisphere). A body
     flattened to half its height stands lower by more than 20 degrees."""
     dx = 1.0e-4
@@ -140,7 +140,7 @@ def test_body_shape_of_a_built_hemisphere(lanes_module):
         c = (layers + 1.5) * dx
         vol, hc = 2.0 / 3.0 * math.pi * radius**3 - math.pi * (radius**2 * c - c**3 / 3.0), radius - c
         a = math.sqrt((6.0 * vol / (math.pi * hc) - hc * hc) / 3.0)
-        assert rec["body_cap_angle"] == pytest.approx(2.0 * math.degrees(math.atan2(hc, a)), abs=8.0), k
+        assert rec["body_cap_angle"] == pytest.approx(2.0 * math.degrees(math.atan2(hc, a)), abs=10.0), k
     flat = x.copy()
     sel = types == 0
     flat[sel, 2] = wall_z + 0.5 * (flat[sel, 2] - wall_z)

@@ -184,7 +184,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     lap = G.laplace_section(body.append, gl)
     runs = [(f"mu = {t.meta.get('sessile_fluid', {}).get('viscosity', float('nan')):g} Pa s"
              + (f", wall repulsion k = {t.options['wall_repulsion']:g}" if t.options.get("wall_repulsion") else "")
-             + (f", {G.anneal_label(t, h)}" if G.anneal_of(t, h) else ""), tabs)
+             + (f", {G.anneal_label(t, h)}" if G.anneal_of(t, h) else "")
+             + (f", R = {G.sessile_radius_dx(t):g} dx" if G.anneal_of(t, h) and G.sessile_radius_dx(t) != 16.0 else ""), tabs)
             for tabs in sessile for h, t in list(tabs.items())[:1] if any(x.angles for x in tabs.values())]
     ses = G.sessile_section(body.append, runs) if runs else G.SessileSummary()
     G.seepage_section(body.append)
@@ -193,6 +194,10 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     c4 = lap.mean(4.0)
     sigma = G.WATER_SIGMA * c4 / G.FIRST_GUESS_C if math.isfinite(c4) else G.WATER_SIGMA
     slis = [x for x in (G.sliding_section(body.append, sigma, tag) for tag in G.sliding_runs()) if x is not None]
+    same = [sum(y.label == x.label for y in slis) > 1 for x in slis]
+    for x, twin in zip(slis, same):  # ensembles of the same settings (e.g. two critical-droplet runs): named by file
+        if twin:
+            x.label += f" (sliding_gpu{x.tag}.json)"
     osc = G.oscillation_section(body.append, c4)
     rough = G.rough_section(body.append)
     films = G.films_section(body.append)
@@ -337,7 +342,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w(critical_row(sli))
         if sli.wet_dry:
             w(wet_dry_row(sli))
-    if not slis:
+    if not any(not x.reduced for x in slis):
         w("| Podgorski | not run | - |")
     w("| REPORT.md states every bar as met / not met with the measured number | met | this table |")
     w("")
@@ -581,14 +586,16 @@ def critical_row(sli) -> str:
 def wet_dry_row(sli) -> str:
     """The prewetted bar's row of one ensemble: met where every pair has U_wet / U_dry > 1 at the end of the run and by
     the asymptotes (an undetermined asymptote does not count as > 1). A wet droplet that slides beside a pinned dry
-    twin is > 1 without bound; a pair pinned on both lanes has no ratio and is listed, not counted."""
+    twin is > 1 without bound; a pair whose wet droplet is pinned too, or slowing towards it, has no ratio and is
+    listed, not counted."""
 
     def one(x):
         head = f"{x['volume']:g} uL at {x['inclination']:g} deg, film of {x['layers']} layer(s): "
         if x.get("dry_pinned"):
             return head + (f"dry twin pinned ({x['u_dry'] * 1e3:.2f} mm/s), wet slides ({x['u_wet'] * 1e3:.2f} mm/s)"
                            if math.isinf(x["end"]) else
-                           f"both pinned ({x['u_wet'] * 1e3:.2f} / {x['u_dry'] * 1e3:.2f} mm/s), no ratio")
+                           f"dry twin pinned ({x['u_dry'] * 1e3:.2f} mm/s), wet pinned or slowing (U(end) "
+                           f"{x['u_wet'] * 1e3:.2f} mm/s, U_inf {x['u_inf_wet'] * 1e3:.2f} mm/s), no ratio")
         return (head + f"{x['end']:.3f} (end of run), "
                 + (f"{x['asymptote']:.3f}" if math.isfinite(x["asymptote"]) else "undetermined") + " (asymptotes)"
                 + (f", largest {x['peak_ratio']:.2f} at {x['peak_ms']:.1f} ms" if math.isfinite(x["peak_ratio"]) else ""))
@@ -596,7 +603,7 @@ def wet_dry_row(sli) -> str:
     counted = [x for x in sli.wet_dry if not (x.get("dry_pinned") and math.isnan(x["end"]))]
     above = [x["end"] > 1.0 and x["asymptote"] > 1.0 for x in counted]
     status = ("met" if above and all(above) else ("met for some pairs, not all" if any(above) else "not met")
-              if counted else "not determined (every pair pinned on both lanes)")
+              if counted else "not determined (no pair has a ratio: every dry twin pinned, no wet droplet sliding)")
     pairs = "; ".join(one(x) for x in sli.wet_dry)
     return f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {status} | U_wet / U_dry: {pairs} ({len(sli.wet_dry)} pair(s)) |"
 

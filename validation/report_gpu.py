@@ -163,6 +163,11 @@ def anneal_label(t: CalibrationTable, hdx: float) -> str:
     return f"annealed {anneal_of(t, hdx).split(' at ')[0]} ms at u0 = {mach:.2g} c"
 
 
+def sessile_radius_dx(t: CalibrationTable) -> float:
+    """Equivalent radius of a sessile table's droplets in spacings (files before it was recorded: 16)."""
+    return float(t.meta.get("sessile_sessile_equivalent_radius_dx", 16.0))
+
+
 def run_key(t: CalibrationTable, hdx: float) -> tuple:
     """(viscosity, h/dx[, what else sets the run apart]) of a sessile table."""
     mu = t.meta.get("sessile_fluid", {}).get("viscosity", math.nan)
@@ -171,9 +176,8 @@ def run_key(t: CalibrationTable, hdx: float) -> tuple:
         parts.append(f"wall repulsion k = {t.options['wall_repulsion']:g}")
     if anneal_of(t, hdx):
         parts.append(anneal_label(t, hdx))
-    r = t.meta.get("sessile_sessile_equivalent_radius_dx", 16.0)
-    if anneal_of(t, hdx) and r != 16.0:  # the annealed protocol's droplets are R = 16 dx unless said otherwise
-        parts.append(f"R = {r:g} dx")
+    if anneal_of(t, hdx) and sessile_radius_dx(t) != 16.0:  # the annealed protocol's droplets are R = 16 dx unless said
+        parts.append(f"R = {sessile_radius_dx(t):g} dx")
     return (mu, hdx, ", ".join(parts)) if parts else (mu, hdx)
 
 
@@ -209,7 +213,8 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
     w("angle is established where the two starts end at the same angle.")
     w("")
     w("Annealed runs (anneal column): the relaxation ends with a Langevin anneal of that length (see \"Annealed sessile")
-    w("droplets\" below), then 6 ms of settling and the window; droplets of R = 16 dx at every h/dx; ratios >= 1 (first")
+    w("droplets\" below), then 6 ms of settling and the window; droplets of R = 16 dx at every h/dx (R = 24 dx where the")
+    w("label says so); ratios >= 1 (first")
     w("guess 0 deg) and the h/dx = 3 run start -30 and +60 deg from the first guess (`run_calibration_gpu.py --start-offsets`).")
     w("")
     w("| mu [Pa s] | wall repulsion k | anneal [ms] at u0 [m/s] | h/dx | s_fs/s_ff | Young-Dupre [deg] | from low start [deg] | from high start [deg] | high - low [deg] | 2 atan(H/a), low / high [deg] | N | detached |")
@@ -306,6 +311,7 @@ class SlidingSummary:
     k_verge: list[float] = field(default_factory=list)  # k at the verge lane of each bracketed volume (nan: undetermined)
     bracketed: bool = False  # every volume has a pinned lane below a sliding one
     reduced: bool = False  # a reduced-size CPU run: shown, but enters no bar
+    tag: str = ""  # the file's: sliding_gpu{tag}.json
 
 
 PINNED_SPEED = 1.0e-3
@@ -331,6 +337,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     pairs_only = any(lane["prewetted"] for lane in d["lanes"]) and len(dry_volumes) < 2  # a prewetted study
     s.label = _sliding_label(d, pairs_only, tag)
     s.reduced = d["device"].startswith("cpu")
+    s.tag = tag
     _sliding_intro(w, d, tag, sigma, t, s.label)
     rows = _sliding_table(w, d, t, sigma, tag)
     if "final_angles" not in d:  # written after every sample: a run stopped before its end
@@ -394,7 +401,9 @@ def _sliding_intro(w, d: dict, tag: str, sigma: float, t: np.ndarray, label: str
       f"liquid rho = {rho:g} kg/m^3, mu = {mu:g} Pa s, wall target {theta:g} degrees (s_fs/s_ff = {d['s_fs'] / d['s_ff']:.3g}), "
       f"{t[-1] * 1e3:.0f} ms after a {d['relax_steps']}-step relaxation. U is the mean x velocity of the particles more than")
     w(f"1.5 dx above the wall (above the film plus 1.5 dx on a prewetted lane). Ca = mu U / sigma and Bo = rho g V^(2/3) / sigma use sigma = {sigma:.4g} N/m (the GPU Laplace")
-    w("C at h/dx = 4 times the first-guess target 0.0728 N/m over the first-guess C); Re = rho U w / mu with w the contact width.")
+    w("C at h/dx = 4 times the first-guess target 0.0728 N/m over the first-guess C); Re = rho U w / mu with w the contact width."
+      + (f" This run is at h = {d['h_over_dx']:g} dx, so its Bo, Ca and Re on that sigma are only indicative."
+         if d["device"].startswith("cpu") and d["h_over_dx"] != 4.0 else ""))
     w("`analysis.terminal_velocity` gives the plateau test (last 20 % of the run flat within 2 %) and the asymptote")
     w("U_inf of an exponential fit.")
     w("")
@@ -530,10 +539,12 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   the end). Both wet droplets are faster for the first 3-5.5 ms and slower from then on: 0.82 (one layer) and
   0.59 (three layers) times the dry speed at 30 ms, as in the full-size GPU pairs (0.29-0.98).
 - The wet bodies flatten while the dry one keeps its shape: body height 1.53 -> 1.32 mm (one layer) and
-  1.53 -> 1.27 mm (three layers) against 1.58 -> 1.55 mm dry; the angle of the cap with the body's volume and
-  height falls 63 -> 37 and 44 -> 24 deg against 71 -> 70 deg dry. A film of the liquid is a fully wetting
-  substrate for the droplet, and the droplet spreads over it. The same pairs at rest (`_cpuC`, 0 deg) flatten
-  just as far (1.31 and 1.28 mm, 38 and 25 deg): the spreading is the film's, not the sliding's.
+  1.53 -> 1.27 mm (three layers) against 1.58 -> 1.55 mm dry, and the angle of the cap with the body's volume and
+  height falls by 26 and 20 deg (63 -> 37 and 44 -> 24) against 1 deg dry. (That angle is not a contact angle:
+  it depends on where the cut plane lies, one film thickness higher on a wet lane, so only its change compares;
+  the one-layer body also gains half its particles, some perhaps film lifted above the cut.) The droplet spreads
+  over the film of its own liquid. The same pairs at rest (`_cpuC`, 0 deg) flatten just as far (1.31 and
+  1.28 mm): the spreading is the film's, not the sliding's.
 - The slower wet droplets are the flatter ones. That the spreading is what slows them (a thinner body over a
   larger footprint dissipates more for the same speed) is the reading these numbers suggest, not a measurement:
   the viscous dissipation was not computed. The GPU pairs of `_mu20_wet_len8` record the same shape fields at
@@ -541,23 +552,22 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
     "_cpuB": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
 
 - On the 60-degree wall the dry 10 uL droplet at 50 deg is pinned (U(end) 0.14 mm/s; advancing / receding 63.2 /
-  59.0 deg). Its wet twin does not stop: its body's centre moves 83 um from 10.5 to 30 ms (4.3 mm/s on average)
-  while the dry one's moves -3 um, and from 10.5 ms its speed swings between 0.68 and 6.8 mm/s without a plateau (1.84 mm/s at
-  the end by the plateau test's mean, 0.68 mm/s in the last sample).
-- The wet body flattens (height 1.07 -> 0.82 mm, cap angle 35 -> 18 deg; dry 1.10 -> 1.12 mm, 40 -> 42 deg) and
-  loses particles to the film (367 -> 266 in the bulk), so part of its centre's motion is a change of what the
-  bulk holds, not flow.
-- So at this size the film frees a droplet that the dry wall pins, which is the sense of model.md's test 5, while
-  on the 90-degree wall (`_cpuA`) it slows a droplet that was not pinned. `_mu20_wet60` in
-  `validation/gpu_queue.txt` is the full-size run of both volumes on this wall.""",
+  59.0 deg). Its wet twin still moves at 30 ms but is slowing: from 10.5 ms its speed averages 3.1 mm/s (the dry
+  one's 0.16), swings between 0.68 and 6.8 mm/s, and falls steadily over its last 10 samples, 2.7 -> 0.68 mm/s;
+  its fitted asymptote is negative. Its body's centre moves 83 um from 10.5 to 30 ms (the dry one's -3 um), but
+  the bulk loses particles to the film meanwhile (367 -> 266), so part of that is a change of what the bulk holds.
+- The wet body flattens (height 1.07 -> 0.82 mm, cap angle 35 -> 18 deg; dry 1.10 -> 1.12 mm, 40 -> 42 deg).
+- Whether the film frees a droplet that the dry wall pins is not established by this run: the wet droplet had
+  not stopped by its end, and it was stopping. `_mu20_wet60` in `validation/gpu_queue.txt` is the full-size run
+  of both volumes on this wall.""",
     "_cpuC": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
 
 - The pairs of `_cpuA` with nothing driving them along the wall (gravity normal to it). The dry droplet keeps its
   shape (body height 1.58 -> 1.54 mm, cap angle 71 -> 70 deg; it rocks along x at up to 9 mm/s, so its speeds are
-  not a drift). Both wet droplets flatten to a body height of 1.31 mm (one layer) and 1.28 mm (three layers) and a
-  cap angle of 38 and 25 deg, within 0.05 mm and 2 deg of the sliding wet droplets of `_cpuA` at 30 ms.
-- So the film lowers the droplet's apparent contact angle whether or not it slides: the angle on a prewetted wall
-  is a property of the film, and a calibration of theta(s_fs/s_ff) on dry walls does not give it.""" }
+  not a drift). Both wet droplets flatten to a body height of 1.31 mm (one layer) and 1.28 mm (three layers), their
+  cap angles falling 63 -> 38 and 44 -> 25 deg, within 0.05 mm and 2 deg of the sliding wet droplets of `_cpuA` at
+  30 ms.
+- So the film flattens the droplet whether or not it slides.""" }
 
 
 def _dcos(fa: dict) -> tuple[float, float]:
@@ -692,17 +702,16 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
             continue
         q = twin[0]
         if r["lane"]["inclination_deg"] == 0.0:  # no drive along the wall: a pair at rest, compared by shape only
-            if math.isfinite(r["bulk_height"][-1]) and math.isfinite(q["bulk_height"][-1]):
+            shape = _shape_text(r, q)
+            if shape:
                 w(f"- At rest ({r['lane']['volume_ul']:g} uL, 0 deg, film of {film_layers(r['lane'])} layer(s); no speed "
-                  f"ratio): body height {r['bulk_height'][0] * 1e3:.2f} -> {r['bulk_height'][-1] * 1e3:.2f} mm (dry twin "
-                  f"{q['bulk_height'][0] * 1e3:.2f} -> {q['bulk_height'][-1] * 1e3:.2f} mm), angle of the body's cap on the "
-                  f"cut plane {r['body_cap_angle'][0]:.0f} -> {r['body_cap_angle'][-1]:.0f} deg (dry twin "
-                  f"{q['body_cap_angle'][0]:.0f} -> {q['body_cap_angle'][-1]:.0f} deg); bulk {int(r['bulk'][0])} -> "
-                  f"{int(r['bulk'][-1])} particles.")
+                  f"ratio): {shape}; bulk {int(r['bulk'][0])} -> {int(r['bulk'][-1])} particles.")
             continue
         # a pinned dry twin (U(end) <= 1 mm/s, the critical droplets' test) has no speed to divide by: a wet droplet
-        # that slides beside it is infinitely faster, and one that is pinned too gives no ratio
-        dry_pinned, wet_slides = q["u_end"] <= PINNED_SPEED, r["u_end"] > PINNED_SPEED
+        # that slides beside it (its end speed and its fitted asymptote both above that) is infinitely faster; one that
+        # is pinned too, or slowing towards it (U_inf <= 1 mm/s), gives no ratio
+        dry_pinned = q["u_end"] <= PINNED_SPEED
+        wet_slides = r["u_end"] > PINNED_SPEED and r["u_inf"] > PINNED_SPEED
         if dry_pinned:
             end = asym = math.inf if wet_slides else math.nan
         else:
@@ -710,10 +719,10 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
             asym = r["u_inf"] / q["u_inf"] if r["u_inf"] > 0 and q["u_inf"] > 0 else math.nan
         pair = {"volume": r["lane"]["volume_ul"], "inclination": r["lane"]["inclination_deg"],
                 "layers": film_layers(r["lane"]), "end": end, "asymptote": asym, "dry_pinned": dry_pinned,
-                "u_wet": r["u_end"], "u_dry": q["u_end"],
+                "u_wet": r["u_end"], "u_dry": q["u_end"], "u_inf_wet": r["u_inf"],
                 "peak_ratio": math.nan, "peak_ms": math.nan, "faster_until_ms": math.nan,
-                "rest_end": r["u_rest"][-1] / r["u"][-1], "rest_end_dry": q["u_rest"][-1] / q["u"][-1],
-                "film_end": r["u_film"][-1] / r["u"][-1], "film_seen": r["film_seen"], "film_band": r["film_band"],
+                "rest_end": _ratio(r["u_rest"][-1], r["u"][-1]), "rest_end_dry": _ratio(q["u_rest"][-1], q["u"][-1]),
+                "film_end": _ratio(r["u_film"][-1], r["u"][-1]), "film_seen": r["film_seen"], "film_band": r["film_band"],
                 "bulk_start": int(r["bulk"][0]), "bulk_end": int(r["bulk"][-1]),
                 "gain": (r["bulk"][-1] - r["bulk"][0]) / r["bulk"][0] if r["bulk"][0] else math.nan,
                 "gain_dry": (q["bulk"][-1] - q["bulk"][0]) / q["bulk"][0] if q["bulk"][0] else math.nan}
@@ -734,8 +743,10 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
         until = (f", faster until {pair['faster_until_ms']:.1f} ms" if math.isfinite(pair["faster_until_ms"]) else "")
         if dry_pinned:
             ratio_txt = (f"the dry twin is pinned (U(end) = {q['u_end'] * 1e3:.2f} mm/s) and the wet droplet "
-                         + (f"slides at {r['u_end'] * 1e3:.2f} mm/s: U_wet / U_dry > 1 without bound" if wet_slides else
-                            f"is pinned too (U(end) = {r['u_end'] * 1e3:.2f} mm/s): no ratio"))
+                         + (f"slides at {r['u_end'] * 1e3:.2f} mm/s (U_inf {r['u_inf'] * 1e3:.2f} mm/s): U_wet / U_dry > 1 "
+                            "without bound" if wet_slides else
+                            f"is pinned too or slowing towards it (U(end) = {r['u_end'] * 1e3:.2f} mm/s, U_inf = "
+                            f"{r['u_inf'] * 1e3:.2f} mm/s): no ratio"))
         else:
             ratio_txt = (f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {_or_dash(asym, '{:.3f}')} by the "
                          f"asymptotes (exponential fits{'' if math.isfinite(asym) else '; a decelerating trace has none'}); "
@@ -745,16 +756,36 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
           f"{pair['bulk_start']} -> {pair['bulk_end']} particles ({pair['gain']:+.1%}; dry twin {pair['gain_dry']:+.1%}); "
           f"momentum taken up with the film, (dN/dt) U / (N g sin alpha), {pair['uptake_mean']:.2%} of the drive on average "
           f"after 1 ms (at most {pair['uptake_max']:.1%}); "
-          f"the lane's other particles (film and the droplet's foot) move at {pair['rest_end']:.2f} U at the end "
-          f"(the dry twin's foot at {pair['rest_end_dry']:.2f} U)"
-          + (f"; the film more than 2 h outside the droplet's footprint at {pair['film_end']:.2f} U" if math.isfinite(pair["film_end"])
-             else "")
-          + (f"; body height {pair['height_start'] * 1e3:.2f} -> {pair['height_end'] * 1e3:.2f} mm (dry twin "
-             f"{pair['height_start_dry'] * 1e3:.2f} -> {pair['height_end_dry'] * 1e3:.2f} mm)"
-             + (f", angle of the body's cap on the cut plane {pair['cap_start']:.0f} -> {pair['cap_end']:.0f} deg (dry twin "
-                f"{pair['cap_start_dry']:.0f} -> {pair['cap_end_dry']:.0f} deg)"
-                if all(math.isfinite(pair[k]) for k in ("cap_start", "cap_end", "cap_start_dry", "cap_end_dry")) else "")
-             if math.isfinite(pair["height_end"]) and math.isfinite(pair["height_end_dry"]) else "") + ".")
+          + (f"the lane's other particles (film and the droplet's foot) move at {r['u_rest'][-1] * 1e3:.2f} mm/s at the end "
+             f"(the dry twin's foot at {q['u_rest'][-1] * 1e3:.2f} mm/s)"
+             + (f"; the film more than 2 h outside the droplet's footprint at {r['u_film'][-1] * 1e3:.2f} mm/s"
+                if math.isfinite(r["u_film"][-1]) else "")
+             if dry_pinned else
+             f"the lane's other particles (film and the droplet's foot) move at {pair['rest_end']:.2f} U at the end "
+             f"(the dry twin's foot at {pair['rest_end_dry']:.2f} U)"
+             + (f"; the film more than 2 h outside the droplet's footprint at {pair['film_end']:.2f} U"
+                if math.isfinite(pair["film_end"]) else ""))
+          + (f"; {shape}" if (shape := _shape_text(r, q)) else "") + ".")
+
+
+def _ratio(a: float, b: float) -> float:
+    return a / b if b != 0.0 and math.isfinite(b) else math.nan
+
+
+def _shape_text(r: dict, q: dict) -> str:
+    """The wet body's height and cap angle (first -> last sample) beside its dry twin's, where recorded (session 12 on);
+    '' where not. The cap angle depends on where the cut plane lies, which differs between wet and dry lanes: its
+    change along the run is what compares."""
+    def arrow(row, key, scale, fmt):
+        a, b = row[key][0] * scale, row[key][-1] * scale
+        return f"{fmt.format(a)} -> {fmt.format(b)}" if math.isfinite(a) and math.isfinite(b) else ""
+
+    h, hd = arrow(r, "bulk_height", 1e3, "{:.2f}"), arrow(q, "bulk_height", 1e3, "{:.2f}")
+    if not (h and hd):
+        return ""
+    c, cd = arrow(r, "body_cap_angle", 1.0, "{:.0f}"), arrow(q, "body_cap_angle", 1.0, "{:.0f}")
+    return (f"body height {h} mm (dry twin {hd} mm)"
+            + (f", angle of the body's cap on the cut plane {c} deg (dry twin {cd} deg)" if c and cd else ""))
 
 
 def _pairs_summary(w, pairs: list[dict]) -> None:
