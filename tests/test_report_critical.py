@@ -118,14 +118,16 @@ def test_wet_droplet_beside_a_pinned_dry_twin(report):
     row = make_report.wet_dry_row(s)
     assert "| met for some pairs, not all |" in row  # 0.75 is not > 1; the freed droplet is
     assert "dry twin pinned (0.40 mm/s), wet slides (3.00 mm/s)" in row
-    assert "dry twin pinned (0.20 mm/s), wet pinned or slowing (U(end) 0.50 mm/s, U_inf 0.50 mm/s), no ratio" in row
+    assert "both pinned (0.50 / 0.20 mm/s), no ratio" in row
     s.wet_dry = [freed, both]
     assert "| met |" in make_report.wet_dry_row(s)  # the pair pinned on both lanes is not counted
     slowing = wet_row(10, 40, 1.8e-3, 1, t)
     slowing["u_inf"] = -0.066  # a decelerating fit: the droplet moves at the end but is stopping
     s2, lines2 = report.SlidingSummary(), []
     report._wet_dry(lines2.append, s2, [dry[1], slowing], [dry[1]], t)
-    assert math.isnan(s2.wet_dry[0]["end"]) and "slowing towards it" in lines2[0] and "without bound" not in lines2[0]
+    assert math.isnan(s2.wet_dry[0]["end"]) and "not shown to slide" in lines2[0] and "without bound" not in lines2[0]
+    s2.label = "test"
+    assert "wet not shown to slide (U(end) 1.80 mm/s, U_inf -66.00 mm/s), no ratio" in make_report.wet_dry_row(s2)
     s.wet_dry = [both]
     assert "not determined" in make_report.wet_dry_row(s)
 

@@ -586,15 +586,19 @@ def critical_row(sli) -> str:
 def wet_dry_row(sli) -> str:
     """The prewetted bar's row of one ensemble: met where every pair has U_wet / U_dry > 1 at the end of the run and by
     the asymptotes (an undetermined asymptote does not count as > 1). A wet droplet that slides beside a pinned dry
-    twin is > 1 without bound; a pair whose wet droplet is pinned too, or slowing towards it, has no ratio and is
-    listed, not counted."""
+    twin is > 1 without bound; a pair whose wet droplet is pinned too, or not shown to slide (its fitted asymptote
+    not above 1 mm/s), has no ratio and is listed, not counted."""
+
+    import report_gpu as G
 
     def one(x):
         head = f"{x['volume']:g} uL at {x['inclination']:g} deg, film of {x['layers']} layer(s): "
         if x.get("dry_pinned"):
             return head + (f"dry twin pinned ({x['u_dry'] * 1e3:.2f} mm/s), wet slides ({x['u_wet'] * 1e3:.2f} mm/s)"
                            if math.isinf(x["end"]) else
-                           f"dry twin pinned ({x['u_dry'] * 1e3:.2f} mm/s), wet pinned or slowing (U(end) "
+                           f"both pinned ({x['u_wet'] * 1e3:.2f} / {x['u_dry'] * 1e3:.2f} mm/s), no ratio"
+                           if x["u_wet"] <= G.PINNED_SPEED else
+                           f"dry twin pinned ({x['u_dry'] * 1e3:.2f} mm/s), wet not shown to slide (U(end) "
                            f"{x['u_wet'] * 1e3:.2f} mm/s, U_inf {x['u_inf_wet'] * 1e3:.2f} mm/s), no ratio")
         return (head + f"{x['end']:.3f} (end of run), "
                 + (f"{x['asymptote']:.3f}" if math.isfinite(x["asymptote"]) else "undetermined") + " (asymptotes)"

@@ -567,7 +567,18 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   not a drift). Both wet droplets flatten to a body height of 1.31 mm (one layer) and 1.28 mm (three layers), their
   cap angles falling 63 -> 38 and 44 -> 25 deg, within 0.05 mm and 2 deg of the sliding wet droplets of `_cpuA` at
   30 ms.
-- So the film flattens the droplet whether or not it slides.""" }
+- So the film flattens the droplet whether or not it slides.""",
+    "_cpuE": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
+
+- The pair of `_cpuB` at 70 deg. At this size the dry droplet is pinned even there (U(end) 0.90 mm/s; from
+  10.5 ms its speed averages 1.1 mm/s and its centre moves 20 um; advancing / receding 63.1 / 56.3 deg).
+- The wet one keeps moving: from 10.5 ms its speed averages 5.6 mm/s (1.1-10.9 mm/s, no steady fall: 5.1 -> 1.9
+  -> 3.4 mm/s over the last 10 samples) and its centre moves 171 um, while its bulk loses particles to the film
+  (367 -> 270). Its body flattens as on the other walls (1.07 -> 0.82 mm, cap angle 35 -> 18 deg; dry 1.10 ->
+  1.11 mm, 40 -> 42 deg).
+- The report's rule gives no ratio here: the exponential fit, pulled down by the start's transient (both droplets
+  peak at 22-23 mm/s at 3-4.5 ms), has a negative asymptote. Read from the traces, the wet droplet creeps at a few
+  mm/s beside a pinned twin; a run long enough for a plateau would show whether it stays on.""" }
 
 
 def _dcos(fa: dict) -> tuple[float, float]:
@@ -709,7 +720,7 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
             continue
         # a pinned dry twin (U(end) <= 1 mm/s, the critical droplets' test) has no speed to divide by: a wet droplet
         # that slides beside it (its end speed and its fitted asymptote both above that) is infinitely faster; one that
-        # is pinned too, or slowing towards it (U_inf <= 1 mm/s), gives no ratio
+        # is pinned too, or not shown to slide (moving at the end, but U_inf <= 1 mm/s), gives no ratio
         dry_pinned = q["u_end"] <= PINNED_SPEED
         wet_slides = r["u_end"] > PINNED_SPEED and r["u_inf"] > PINNED_SPEED
         if dry_pinned:
@@ -745,8 +756,10 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
             ratio_txt = (f"the dry twin is pinned (U(end) = {q['u_end'] * 1e3:.2f} mm/s) and the wet droplet "
                          + (f"slides at {r['u_end'] * 1e3:.2f} mm/s (U_inf {r['u_inf'] * 1e3:.2f} mm/s): U_wet / U_dry > 1 "
                             "without bound" if wet_slides else
-                            f"is pinned too or slowing towards it (U(end) = {r['u_end'] * 1e3:.2f} mm/s, U_inf = "
-                            f"{r['u_inf'] * 1e3:.2f} mm/s): no ratio"))
+                            (f"is pinned too (U(end) = {r['u_end'] * 1e3:.2f} mm/s): no ratio" if r["u_end"] <= PINNED_SPEED
+                             else f"moves at U(end) = {r['u_end'] * 1e3:.2f} mm/s, but its fitted asymptote U_inf = "
+                                  f"{r['u_inf'] * 1e3:.2f} mm/s is not above {PINNED_SPEED * 1e3:g} mm/s: not shown to "
+                                  "slide, no ratio")))
         else:
             ratio_txt = (f"U_wet / U_dry = {pair['end']:.3f} at the end of the run, {_or_dash(asym, '{:.3f}')} by the "
                          f"asymptotes (exponential fits{'' if math.isfinite(asym) else '; a decelerating trace has none'}); "
