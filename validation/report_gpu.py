@@ -558,8 +558,19 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   the bulk loses particles to the film meanwhile (367 -> 266), so part of that is a change of what the bulk holds.
 - The wet body flattens (height 1.07 -> 0.82 mm, cap angle 35 -> 18 deg; dry 1.10 -> 1.12 mm, 40 -> 42 deg).
 - Whether the film frees a droplet that the dry wall pins is not established by this run: the wet droplet had
-  not stopped by its end, and it was stopping. `_mu20_wet60` in `validation/gpu_queue.txt` is the full-size run
-  of both volumes on this wall.""",
+  not stopped by its end, and it was stopping. The same run carried on to 60 ms (`_cpuD`) shows it stop.
+  `_mu20_wet60` in `validation/gpu_queue.txt` is the full-size run of both volumes on this wall.""",
+    "_cpuD": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
+
+- `_cpuB` run on to 60 ms (every sample up to 29.6 ms is bit for bit `_cpuB`'s; its last sample stopped at 30 ms).
+- The wet droplet stops: its speed averages 3.2, 3.0 and 1.3 mm/s over 10.5-30, 30-45 and 45-60 ms, and its last
+  10 samples lie within -0.35 to 0.66 mm/s; its centre moves 83, 48 and 11 um over those windows. The dry one
+  stays pinned (0.16, 0.17 and 0.01 mm/s; -3, 5 and 1 um).
+- The report's rule above calls the wet droplet sliding, because its U(end), the mean over the last 20 % of the
+  run (48-60 ms), is 1.30 mm/s and the fit's asymptote 1.38 mm/s, both just above the 1 mm/s limit: the stop
+  falls inside that window. Read from the samples, a film of one layer delays the pinning on the 60-degree wall
+  by some tens of ms at this size but does not prevent it. (This run enters no bar.) The wet body ends flatter
+  (0.81 mm, cap angle 18 deg) than its dry twin (1.12 mm, 42 deg).""",
     "_cpuC": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
 
 - The pairs of `_cpuA` with nothing driving them along the wall (gravity normal to it). The dry droplet keeps its
