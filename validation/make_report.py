@@ -182,11 +182,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     sessile = [G.load(tag) for tag in G.SESSILE_TAGS]
     body: list[str] = []
     lap = G.laplace_section(body.append, gl)
-    runs = [(f"mu = {t.meta.get('sessile_fluid', {}).get('viscosity', float('nan')):g} Pa s"
-             + (f", wall repulsion k = {t.options['wall_repulsion']:g}" if t.options.get("wall_repulsion") else "")
-             + (f", {G.anneal_label(t, h)}" if G.anneal_of(t, h) else "")
-             + (f", R = {G.sessile_radius_dx(t):g} dx" if G.anneal_of(t, h) and G.sessile_radius_dx(t) != 16.0 else ""), tabs)
-            for tabs in sessile for h, t in list(tabs.items())[:1] if any(x.angles for x in tabs.values())]
+    runs = [(f"mu = {key[0]:g} Pa s" + (f", {key[2]}" if len(key) > 2 else ""), tabs)
+            for tabs in sessile for h, t in list(tabs.items())[:1] if any(x.angles for x in tabs.values())
+            for key in [G.run_key(t, h)]]
     ses = G.sessile_section(body.append, runs) if runs else G.SessileSummary()
     G.seepage_section(body.append)
     G.anneal_section(body.append)
@@ -198,6 +196,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     for x, twin in zip(slis, same):  # ensembles of the same settings (e.g. two critical-droplet runs): named by file
         if twin:
             x.label += f" (sliding_gpu{x.tag}.json)"
+    gpu_slis = [x for x in slis if not x.reduced]  # reduced-size CPU runs are shown in their sections only, in no bar
     osc = G.oscillation_section(body.append, c4)
     rough = G.rough_section(body.append)
     films = G.films_section(body.append)
@@ -313,7 +312,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w(x)
     if not lines:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | no h/dx = 4 and 5 sessile pair on the GPU |")
-    for sli in (x for x in slis if not x.reduced):  # reduced-size CPU runs are shown in their sections only
+    for sli in gpu_slis:
         if not sli.r2:  # prewetted pairs, or a critical-droplet study where (almost) nothing slides
             if sli.critical:
                 w(critical_row(sli))
@@ -342,7 +341,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w(critical_row(sli))
         if sli.wet_dry:
             w(wet_dry_row(sli))
-    if not any(not x.reduced for x in slis):
+    if not gpu_slis:
         w("| Podgorski | not run | - |")
     w("| REPORT.md states every bar as met / not met with the measured number | met | this table |")
     w("")
@@ -357,13 +356,13 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                 f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q in conv_numbers
                 if "anneal" in lab)
       + "; see below |")
-    crit = [x for x in slis if x.critical and not x.reduced]
+    crit = [x for x in gpu_slis if x.critical]
     w("| 2. critical droplets on inclines (k) | " + ("; ".join(
         f"{x.label}: {', '.join(x.critical)}, k at the verge "
         + (f"{' and '.join(f'{k:.2f}' for k in x.k_verge)} (mean {x.k:.2f})" if x.bracketed and math.isfinite(x.k)
            else "not determined")
         for x in crit) or "not run") + " |")
-    ens = [x for x in slis if x.r2 and not x.reduced]
+    ens = [x for x in gpu_slis if x.r2]
     w("| 3. sliding droplets, Podgorski collapse | " + (f"GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "
       "30 ms each |" if ens else "not run |"))
     w(f"| 4. trailing films | {films} |")

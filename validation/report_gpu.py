@@ -749,11 +749,6 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
                 "gain": (r["bulk"][-1] - r["bulk"][0]) / r["bulk"][0] if r["bulk"][0] else math.nan,
                 "gain_dry": (q["bulk"][-1] - q["bulk"][0]) / q["bulk"][0] if q["bulk"][0] else math.nan}
         pair.update(zip(("uptake_mean", "uptake_max"), film_uptake(t, r["bulk"], r["u"], r["lane"]["inclination_deg"])))
-        # the bodies' heights, first and last sample [m] (nan where not recorded)
-        pair.update(height_start=r["bulk_height"][0], height_end=r["bulk_height"][-1],
-                    height_start_dry=q["bulk_height"][0], height_end_dry=q["bulk_height"][-1],
-                    cap_start=r["body_cap_angle"][0], cap_end=r["body_cap_angle"][-1],
-                    cap_start_dry=q["body_cap_angle"][0], cap_end_dry=q["body_cap_angle"][-1])
         ok = (t >= 2.0e-3) & (q["u"] > 0.1 * np.nanmax(q["u"]))
         if ok.any() and not dry_pinned:
             ratio = np.where(ok, r["u"] / np.where(ok, q["u"], 1.0), -np.inf)

@@ -131,7 +131,8 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - wall_z
-    bulk = z > (layers + 1.5) * dx
+    cut = (layers + 1.5) * dx  # the bulk cut above the wall plane
+    bulk = z > cut
     v = np.asarray(snap.velocities)[sel]
     in_bulk = sel.copy()
     in_bulk[sel] = bulk
@@ -147,11 +148,11 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     if bulk.any():
         # the droplet body's shape, to compare wet and dry twins: its height above the wall plane (99.5th percentile of
         # the bulk's heights plus dx/2, so that a few splashed particles do not lift it), and the angle of the spherical
-        # cap on the cut plane (layers + 1.5) dx that has the body's volume V = N / n0 and height H' above that plane:
+        # cap on the cut plane that has the body's volume V = N / n0 and height H' above that plane:
         # V = pi H' (3 a^2 + H'^2) / 6, theta = 2 atan(H' / a). The film can lift in patches above the cut, so the
         # body's footprint is not measured directly.
         top = float(np.quantile(z[bulk], 0.995) + 0.5 * dx)
-        hc = top - (layers + 1.5) * dx
+        hc = top - cut
         a2 = (6.0 * bulk.sum() / params.number_density0 / (math.pi * hc) - hc * hc) / 3.0 if hc > 0 else math.nan
         out.update(bulk_height=top, body_cap_angle=math.degrees(2.0 * math.atan2(hc, math.sqrt(a2))) if a2 > 0 else math.nan)
     if layers and bulk.any():
