@@ -144,3 +144,65 @@ def test_pair_at_rest_is_compared_by_shape_only(report):
     assert lines == ["- At rest (10 uL, 0 deg, film of 1 layer(s); no speed ratio): body height 1.53 -> 1.31 mm (dry twin "
                      "1.55 -> 1.55 mm), angle of the body's cap on the cut plane 63 -> 38 deg (dry twin 70 -> 70 deg); "
                      "bulk 1000 -> 1000 particles."]
+
+
+class _Thermal:
+    """Stands in for report_gpu.ThermalSummary: the sigma(s_ff) radii (R / h) per h/dx."""
+
+    def __init__(self, radii):
+        self._radii = radii
+
+    def radii(self, mach, h_over_dx):
+        return self._radii.get(h_over_dx, set())
+
+
+@pytest.fixture(scope="module")
+def make_report(report):
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
+    try:
+        yield importlib.import_module("make_report")
+    finally:
+        sys.path.pop(0)
+
+
+def glance(make_report, report, slis, radii=None, spans=()):
+    rows = make_report.glance_rows(_Thermal(radii or {}), list(spans), [], slis, [0.2])
+    return {r.split(" | ")[0].lstrip("| "): r.split(" | ")[1:] for r in rows if r.startswith("| ") and "---" not in r}
+
+
+def pair(end, asymptote, inclination=20.0, layers=1):
+    return {"volume": 10.0, "inclination": inclination, "layers": layers, "end": end, "asymptote": asymptote,
+            "peak_ratio": 1.5, "peak_ms": 5.0}
+
+
+def test_glance_counts_a_bit_for_bit_rerun_once_and_needs_every_pair_above_one(make_report, report):
+    a, b = report.SlidingSummary(label="a"), report.SlidingSummary(label="a rerun")
+    a.wet_dry = [pair(0.70, 0.88), pair(1.20, 1.10, inclination=50.0)]
+    b.wet_dry = [pair(0.70, 0.88)]
+    row = glance(make_report, report, [a, b])["Prewetted / dry velocity ratio > 1"]
+    assert row[0] == "not met"
+    assert "0.70-1.20 over 2 GPU pairs (1 above 1 at the end and by the asymptotes)" in row[1]
+    a.wet_dry, b.wet_dry = [pair(1.20, 1.10)], [pair(1.05, 1.02, layers=2)]
+    assert glance(make_report, report, [a, b])["Prewetted / dry velocity ratio > 1"][0] == "met"
+
+
+def test_glance_k_is_decided_by_the_bracketed_ensembles_only(make_report, report):
+    key = "Critical droplets: retention factor k in 1.2-1.8 at the verge of sliding"
+    inside = report.SlidingSummary(label="in", critical=["5 uL: ..."], bracketed=True, k_verge=[1.3, 1.6])
+    open_ = report.SlidingSummary(label="open", critical=["5 uL: ..."], bracketed=False, k_fit=(2.1, 1.6, 3.0))
+    row = glance(make_report, report, [inside, open_])[key]
+    assert row[0] == "met" and "in 1 of 2 ensembles, k there 1.30, 1.60" in row[1] and "2.10 (1.60-3.00, open)" in row[1]
+    outside = report.SlidingSummary(label="out", critical=["5 uL: ..."], bracketed=True, k_verge=[1.1, 1.5])
+    assert glance(make_report, report, [inside, outside])[key][0] == "met in 1 of 2 bracketed ensembles"
+    assert glance(make_report, report, [open_])[key][0] == "not met"
+
+
+def test_glance_calibration_needs_all_three_resolutions_over_the_whole_span(make_report, report):
+    key = "Calibration tables for h/dx = 3, 4, 5: sigma(s_ff) over R = 6-20 h, theta(s_fs/s_ff) over 0.1-1.2"
+    full = {h: {6.0, 12.0, 20.0} for h in (3.0, 4.0, 5.0)}
+    spans = [(h, 0.1, 1.2, 20.0, 150.0) for h in (3.0, 4.0, 5.0)]
+    assert glance(make_report, report, [], full, spans)[key][0] == "met"
+    short = {**full, 5.0: {4.0, 12.0}}
+    row = glance(make_report, report, [], short, spans)[key]
+    assert row[0] == "not met" and "h/dx 5: R = 4-12 h" in row[1]
+    assert glance(make_report, report, [], full, spans[:2])[key][0] == "not met"

@@ -202,7 +202,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     films = G.films_section(body.append)
     nusselt = G.film_nusselt_section(body.append)
 
-    w("## Bars of issue 5")
+    glance_at = len(L)
+    w("## Bars of issue 5 in detail")
     w("")
     w("| bar | status | measured |")
     w("| --- | --- | --- |")
@@ -220,6 +221,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         if len(key) > 2 and "annealed" in key[2]:
             protos.setdefault((key[0], key[2]), []).append(key[1])
     theta_txt = "no annealed theta(ratio) table"
+    theta_spans = []  # (h/dx, lowest ratio, highest ratio) of the annealed tables
     if protos:
         best = max(protos, key=lambda k: (len(protos[k]), sum(len(ses.pairs[(k[0], h, k[1])]) for h in protos[k])))
         rows = []
@@ -227,6 +229,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
             pr = ses.pairs[(best[0], hdx, best[1])]
             m = [np.mean(v) for v in pr.values()]
             apart = [q for q, (a, b) in sorted(pr.items()) if abs(b - a) >= BAR_DTHETA]
+            theta_spans.append((hdx, min(pr), max(pr), min(m), max(m)))
             rows.append(f"h/dx {hdx:g}: ratios {min(pr):g}-{max(pr):g}, {min(m):.0f}-{max(m):.0f} deg"
                         + (f" (starts >= 5 deg apart at {', '.join(f'{q:g}' for q in apart)})" if apart else ""))
         theta_txt = (f"theta(ratio) tables (mu = {best[0]:g} Pa s, {best[1]}, mean of the two starts; `warpsph.calibration.ratio_for_angle`): "
@@ -281,7 +284,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                        f"two starts up to {max(diffs[q] for q in others):.1f} deg apart between h/dx")
         lifted = sorted(set(ses.lifted.get(key4, [])) | set(ses.lifted.get(key5, [])))
         lift = (f"; ratio(s) {', '.join(f'{q:g}' for q in lifted)} lifted off the wall (no contact angle)" if lifted else "")
-        conv_numbers.append((label, max(diffs.values()), lo, hi, met_starts_q))
+        conv_numbers.append((label, max(diffs.values()), lo, hi, met_starts_q, status))
         return (f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg ({label}) | {status} | mean of the two starts "
                 f"(low / high start) [deg]: {'; '.join(parts)}; largest difference {max(diffs.values()):.1f} deg{lift}; "
                 f"{note} |")
@@ -345,6 +348,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w("| Podgorski | not run | - |")
     w("| REPORT.md states every bar as met / not met with the measured number | met | this table |")
     w("")
+    lifted = sorted({q for k, v in ses.lifted.items() if len(k) > 2 and "annealed" in k[2] for q in v})
+    L[glance_at:glance_at] = glance_rows(thermal, theta_spans, conv_numbers, gpu_slis, lifted)
     w("## Model.md sec. 9 tests")
     w("")
     w("| test | status |")
@@ -353,7 +358,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
       ", R = 4 h (model.md: >= 8 h), starts from both sides: after plain settling they meet for non-wetting and neutral "
       "ratios at water's viscosity and stay apart for wetting ones (a spread droplet does not retract)"
       + "".join(f"; {lab}{'' if ', R = ' in lab else ' (R = 16 dx)'}: starts within 5 deg at both h/dx at ratio(s) {', '.join(f'{q:g}' for q in ok_q) or 'none'}, "
-                f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q in conv_numbers
+                f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q, _ in conv_numbers
                 if "anneal" in lab)
       + "; see below |")
     crit = [x for x in gpu_slis if x.critical]
@@ -571,6 +576,71 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("traces come from an exploratory run (same code path, 4000 undamped steps), kept because they were measured.")
     w("")
     return "\n".join(L)
+
+
+def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
+    """The bars of issue 5, one row each, with the single number that decides each; the table after it holds every
+    run behind them. ``lifted``: the ratios whose annealed droplets left the wall. A prewetted pair rerun bit for bit
+    (same lane, same ratios) counts once."""
+    out = ["## Bars of issue 5 at a glance", "",
+           "One row per bar of the issue, with the measurement that decides it; every run behind it is in the next "
+           "table and the sections below.", "", "| bar | status | deciding measurement |", "| --- | --- | --- |"]
+    sig = []
+    for h in (3.0, 4.0, 5.0):
+        r = thermal.radii(0.02, h)
+        sig.append(f"h/dx {h:g}: R = {min(r):g}-{max(r):g} h" if r else f"h/dx {h:g}: none")
+    sig_ok = all((r := thermal.radii(0.02, h)) and min(r) <= 6.0 and max(r) >= 20.0 for h in (3.0, 4.0, 5.0))
+    th_ok = (len({x[0] for x in theta_spans}) == 3 and all(lo <= 0.1 and hi >= 1.2 for _, lo, hi, _, _ in theta_spans))
+    theta = "; ".join(f"h/dx {h:g}: ratios {lo:g}-{hi:g} ({a:.0f}-{b:.0f} deg)" for h, lo, hi, a, b in theta_spans)
+    out.append(f"| Calibration tables for h/dx = 3, 4, 5: sigma(s_ff) over R = 6-20 h, theta(s_fs/s_ff) over 0.1-1.2 | "
+               f"{'met' if sig_ok and th_ok else 'not met'} | sigma at u0 = 0.02 c: {'; '.join(sig)}; theta (annealed): "
+               f"{theta or 'none'}" + (f"; annealed droplets at ratio(s) {', '.join(f'{q:g}' for q in lifted)} leave the wall"
+                                       if lifted else "") + " |")
+    if conv_numbers:
+        best = max(conv_numbers, key=lambda c: (len(c[4]), -c[1]))
+        out.append(f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | {'met' if best[5] == 'met' else 'not met'} | "
+                   f"{best[5]} ({best[0]}) |")
+    else:
+        out.append("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | - |")
+    pod = []
+    for x in (x for x in slis if x.r2):
+        ok = x.runs >= 8 and x.volumes >= 2 and x.angles >= 4
+        kinds = list(x.r2)
+        hit = [f"{'end-of-run speeds' if i == 0 else 'asymptotes'} R^2 = {x.r2[k]:.3f}" for i, k in enumerate(kinds)
+               if ok and x.r2[k] >= 0.95 and x.threshold[k] > 0]
+        pod.append((bool(hit), f"{x.label}: " + (", ".join(hit) if hit else "R^2 " + " / ".join(f"{x.r2[k]:.3f}" for k in kinds))
+                    + f", {x.reached} of {x.runs} runs at their plateau"))
+    if pod:
+        n_ok = sum(ok for ok, _ in pod)
+        out.append(f"| Podgorski: R^2 >= 0.95 over >= 8 runs (>= 2 volumes, >= 4 angles), positive threshold | "
+                   + ("met" if n_ok == len(pod) else f"met in {n_ok} of {len(pod)} ensembles" if n_ok else "not met")
+                   + " | " + "; ".join(t for _, t in pod) + " |")
+    crit = [x for x in slis if x.critical]
+    if crit:
+        met = [x for x in crit if x.bracketed and x.k_verge and all(1.2 <= k <= 1.8 for k in x.k_verge)]
+        brk = [x for x in crit if x.bracketed]
+        fits = [f"{x.k_fit[0]:.2f} ({x.k_fit[1]:.2f}-{x.k_fit[2]:.2f}, {x.label})" for x in crit if x.k_fit]
+        status = ("not met" if not met else "met" if len(met) == len(brk) else f"met in {len(met)} of {len(brk)} bracketed ensembles")
+        out.append(f"| Critical droplets: retention factor k in 1.2-1.8 at the verge of sliding | "
+                   f"{status} | verge bracketed for every volume in {len(brk)} of {len(crit)} "
+                   "ensembles" + (", k there " + ", ".join(", ".join(f"{k:.2f}" for k in x.k_verge) for x in brk) if brk else "")
+                   + ("; below the verge, the force balance of the pinned droplets gives k = " + "; ".join(fits)
+                      + " (1-sigma ranges), a check, not the bar" if fits else "") + " |")
+    pairs = list({(p["volume"], p["inclination"], p["layers"], p["end"], p["asymptote"]): p
+                  for x in slis for p in x.wet_dry if math.isfinite(p["end"])}.values())
+    free = sum(1 for x in slis for p in x.wet_dry if math.isinf(p["end"]))
+    if pairs or free:
+        ends = [p["end"] for p in pairs]
+        peaks = [p["peak_ratio"] for p in pairs if math.isfinite(p["peak_ratio"])]
+        above = [p for p in pairs if p["end"] > 1.0 and p["asymptote"] > 1.0]
+        out.append("| Prewetted / dry velocity ratio > 1 | " + ("met" if pairs and len(above) == len(pairs) else "not met")
+                   + f" | U_wet / U_dry at the end of the run: {min(ends):.2f}-{max(ends):.2f} over {len(pairs)} GPU pairs"
+                   + (f" ({len(above)} above 1 at the end and by the asymptotes)" if above else " (none above 1)")
+                   + (f"; wet droplets ahead early on (largest ratio {min(peaks):.2f}-{max(peaks):.2f}), then behind"
+                      if peaks and min(peaks) > 1.0 else "")
+                   + (f"; {free} wet droplet(s) sliding beside a pinned dry twin" if free else "") + " |")
+    out += ["| REPORT.md states every bar as met / not met with the measured number | met | this table and the next |", ""]
+    return out
 
 
 def critical_row(sli) -> str:

@@ -312,6 +312,7 @@ class SlidingSummary:
     bracketed: bool = False  # every volume has a pinned lane below a sliding one
     reduced: bool = False  # a reduced-size CPU run: shown, but enters no bar
     tag: str = ""  # the file's: sliding_gpu{tag}.json
+    k_fit: tuple[float, float, float] | None = None  # force balance of every pinned droplet: k and its 1-sigma range
 
 
 PINNED_SPEED = 1.0e-3
@@ -690,6 +691,8 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
         slope, e, chi2, n = fit
         k_txt = (f"k = {1.0 / slope:.2f} (1-sigma range {1.0 / (slope + e):.2f}-"
                  + (f"{1.0 / (slope - e):.2f})" if slope > e else "inf)") if slope > 0 else "no k (slope <= 0)")
+        if slope > 0:
+            s.k_fit = (1.0 / slope, 1.0 / (slope + e), 1.0 / (slope - e) if slope > e else math.inf)
         s.k_note += (f"; force balance of the {n} pinned droplets with angles (every pinned lane), weighted fit "
                      f"through 0 of dcos = (1/k) rho g V sin(alpha) / (sigma w): 1/k = {slope:.3f} +- {e:.3f}, {k_txt}, "
                      f"chi^2 = {chi2:.1f} for {n - 1} degrees of freedom; k scales as 1 / sigma (sigma = {sigma:.4g} N/m here)")
