@@ -206,3 +206,12 @@ def test_glance_calibration_needs_all_three_resolutions_over_the_whole_span(make
     row = glance(make_report, report, [], short, spans)[key]
     assert row[0] == "not met" and "h/dx 5: R = 4-12 h" in row[1]
     assert glance(make_report, report, [], full, spans[:2])[key][0] == "not met"
+
+
+def test_a_droplet_stopping_inside_the_end_window_is_pinned(report):
+    stopping = dict(lane(5, 60, 1.3e-3, adv=63.0, rec=54.0), u_last=0.4e-3)  # U(end) above 1 mm/s, last 10 % below
+    rows = [lane(5, 50, 0.1e-3), stopping, dict(lane(5, 70, 4.8e-3), u_last=4.5e-3)]
+    s, _ = summarise(report, rows)
+    assert report.is_pinned(stopping) and not report.is_pinned(rows[2])
+    assert s.bracketed and s.k_verge == pytest.approx([expected_k(stopping)], rel=1e-12)
+    assert s.critical[0] == f"5 uL: critical Bo sin(alpha) in ({stopping['bo']:.3f}, {rows[2]['bo']:.3f}]"

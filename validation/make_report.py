@@ -666,7 +666,7 @@ def wet_dry_row(sli) -> str:
             return head + (f"dry twin pinned ({x['u_dry'] * 1e3:.2f} mm/s), wet slides ({x['u_wet'] * 1e3:.2f} mm/s)"
                            if math.isinf(x["end"]) else
                            f"both pinned ({x['u_wet'] * 1e3:.2f} / {x['u_dry'] * 1e3:.2f} mm/s), no ratio"
-                           if x["u_wet"] <= G.PINNED_SPEED else
+                           if x.get("wet_pinned", x["u_wet"] <= G.PINNED_SPEED) else
                            f"dry twin pinned ({x['u_dry'] * 1e3:.2f} mm/s), wet not shown to slide (U(end) "
                            f"{x['u_wet'] * 1e3:.2f} mm/s, U_inf {x['u_inf_wet'] * 1e3:.2f} mm/s), no ratio")
         return (head + f"{x['end']:.3f} (end of run), "

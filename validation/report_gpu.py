@@ -316,7 +316,19 @@ class SlidingSummary:
 
 
 PINNED_SPEED = 1.0e-3
-"""m/s: a droplet whose U(end) is at most this is pinned (critical droplets, prewetted pairs)."""
+"""m/s: a droplet whose U(end), or whose mean speed over the run's last 10 %, is at most this is pinned (critical
+droplets, prewetted pairs)."""
+
+
+def _end_speeds(r: dict) -> str:
+    return (f"U(end) = {r['u_end'] * 1e3:.2f} mm/s"
+            + (f", {r['u_last'] * 1e3:.2f} mm/s over the last 10 %" if "u_last" in r else ""))
+
+
+def is_pinned(r: dict) -> bool:
+    """A lane's droplet is pinned when U(end) (the mean over the last 20 % of the run) or its mean over the last 10 %
+    ("u_last") is at most ``PINNED_SPEED``: one that stops inside the U(end) window is pinned, not sliding."""
+    return r["u_end"] <= PINNED_SPEED or r.get("u_last", r["u_end"]) <= PINNED_SPEED
 
 
 def sliding_runs() -> list[str]:
@@ -350,7 +362,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
         w("")
         return s
     dry = [r for r in rows if not r["lane"]["prewetted"]]
-    moving = [r for r in dry if r["u_end"] > PINNED_SPEED]
+    moving = [r for r in dry if not is_pinned(r)]
     s.runs = len(moving)
     s.volumes = len({r["lane"]["volume_ul"] for r in moving})
     s.angles = len({r["lane"]["inclination_deg"] for r in moving})
@@ -406,7 +418,8 @@ def _sliding_intro(w, d: dict, tag: str, sigma: float, t: np.ndarray, label: str
       + (f" This run is at h = {d['h_over_dx']:g} dx, so its Bo, Ca and Re on that sigma are only indicative."
          if d["device"].startswith("cpu") and d["h_over_dx"] != 4.0 else ""))
     w("`analysis.terminal_velocity` gives the plateau test (last 20 % of the run flat within 2 %) and the asymptote")
-    w("U_inf of an exponential fit.")
+    w(f"U_inf of an exponential fit. A droplet is pinned when U(end) or its mean speed over the last 10 % of the run is at most "
+      f"{PINNED_SPEED * 1e3:g} mm/s (one that stops inside the U(end) window is pinned), sliding otherwise.")
     w("")
 
 
@@ -426,6 +439,7 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         rest = lane["count"] - bulk  # film and the droplet's foot
         u_rest = np.where(rest > 0, (np.array([e["u_all"] for e in rec]) * lane["count"] - u * bulk) / np.maximum(rest, 1), math.nan)
         pl = analysis.terminal_velocity(t, u)
+        u_last = float(np.mean(u[t >= t[-1] - 0.1 * (t[-1] - t[0])]))  # the last 10 %: a droplet stopping in the window
         bo = rho * G_EARTH * (lane["volume_ul"] * 1e-9) ** (2.0 / 3.0) / sigma * math.sin(math.radians(lane["inclination_deg"]))
         fa = finals[k]
         width = fa.get("contact_width", math.nan)
@@ -436,7 +450,7 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         film_band = any("footprint_half_length" in e for e in rec)
         # the body's shape (recorded since session 12): height above the wall plane, angle of the cap on the cut plane
         shape = {key: np.array([e.get(key, math.nan) for e in rec]) for key in ("bulk_height", "body_cap_angle")}
-        rows.append(dict(lane=lane, u_end=pl.value, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
+        rows.append(dict(lane=lane, u_end=pl.value, u_last=u_last, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
                          u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band, **shape))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
@@ -567,9 +581,10 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The wet droplet stops: its speed averages 3.2, 3.0 and 1.3 mm/s over 10.5-30, 30-45 and 45-60 ms, and its last
   10 samples lie within -0.35 to 0.66 mm/s; its centre moves 83, 48 and 11 um over those windows. The dry one
   stays pinned (0.16, 0.17 and 0.01 mm/s; -3, 5 and 1 um).
-- The report's rule above calls the wet droplet sliding, because its U(end), the mean over the last 20 % of the
-  run (48-60 ms), is 1.30 mm/s and the fit's asymptote 1.38 mm/s, both just above the 1 mm/s limit: the stop
-  falls inside that window. Read from the samples, a film of one layer delays the pinning on the 60-degree wall
+- Its U(end), the mean over the last 20 % of the run (48-60 ms), is 1.30 mm/s and the fit's asymptote 1.38 mm/s,
+  both just above the 1 mm/s limit: the stop falls inside that window. The report's rule (since session 13) also
+  asks the mean over the last 10 %, 0.45 mm/s here, so it reads the wet droplet as pinned too (before, it read it
+  as sliding, with U_wet / U_dry > 1 without bound). A film of one layer delays the pinning on the 60-degree wall
   by some tens of ms at this size but does not prevent it. (This run enters no bar.) The wet body ends flatter
   (0.81 mm, cap angle 18 deg) than its dry twin (1.12 mm, 42 deg).""",
     "_cpuC": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
@@ -646,8 +661,8 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
     verge_notes = []
     for vol in sorted({r["lane"]["volume_ul"] for r in dry}):
         rv = sorted((r for r in dry if r["lane"]["volume_ul"] == vol), key=lambda r: r["lane"]["inclination_deg"])
-        pinned = [r for r in rv if r["u_end"] <= PINNED_SPEED]
-        sliding = [r for r in rv if r["u_end"] > PINNED_SPEED]
+        pinned = [r for r in rv if is_pinned(r)]
+        sliding = [r for r in rv if not is_pinned(r)]
         below = [r for r in pinned if not sliding or r["lane"]["inclination_deg"] < sliding[0]["lane"]["inclination_deg"]]
         above = [r for r in pinned if r not in below]
         lo = below[-1]["bo"] if below else 0.0
@@ -674,7 +689,7 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
                                + (f"{k:.3g}" if math.isfinite(k) else "undetermined (dcos within 2 sigma of 0)"))
     if s.bracketed and s.k_verge and all(math.isfinite(k) for k in s.k_verge):
         s.k = float(np.mean(s.k_verge))
-    pin = [r for r in dry if r["u_end"] <= PINNED_SPEED and "advancing" in r["fa"]]
+    pin = [r for r in dry if is_pinned(r) and "advancing" in r["fa"]]
     if verge_notes:
         s.k_note = ("k = rho g V sin(alpha) / (sigma w dcos) at the verge (steepest pinned lane): " + "; ".join(verge_notes)
                     + (f"; mean k = {s.k:.3g}" if math.isfinite(s.k) else ""))
@@ -732,11 +747,11 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
                 w(f"- At rest ({r['lane']['volume_ul']:g} uL, 0 deg, film of {film_layers(r['lane'])} layer(s); no speed "
                   f"ratio): {shape}; bulk {int(r['bulk'][0])} -> {int(r['bulk'][-1])} particles.")
             continue
-        # a pinned dry twin (U(end) <= 1 mm/s, the critical droplets' test) has no speed to divide by: a wet droplet
+        # a pinned dry twin (is_pinned, the critical droplets' test) has no speed to divide by: a wet droplet
         # that slides beside it (its end speed and its fitted asymptote both above that) is infinitely faster; one that
         # is pinned too, or not shown to slide (moving at the end, but U_inf <= 1 mm/s), gives no ratio
-        dry_pinned = q["u_end"] <= PINNED_SPEED
-        wet_slides = r["u_end"] > PINNED_SPEED and r["u_inf"] > PINNED_SPEED
+        dry_pinned = is_pinned(q)
+        wet_slides = not is_pinned(r) and r["u_inf"] > PINNED_SPEED
         if dry_pinned:
             end = asym = math.inf if wet_slides else math.nan
         else:
@@ -744,7 +759,7 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
             asym = r["u_inf"] / q["u_inf"] if r["u_inf"] > 0 and q["u_inf"] > 0 else math.nan
         pair = {"volume": r["lane"]["volume_ul"], "inclination": r["lane"]["inclination_deg"],
                 "layers": film_layers(r["lane"]), "end": end, "asymptote": asym, "dry_pinned": dry_pinned,
-                "u_wet": r["u_end"], "u_dry": q["u_end"], "u_inf_wet": r["u_inf"],
+                "u_wet": r["u_end"], "u_dry": q["u_end"], "u_inf_wet": r["u_inf"], "wet_pinned": is_pinned(r),
                 "peak_ratio": math.nan, "peak_ms": math.nan, "faster_until_ms": math.nan,
                 "rest_end": _ratio(r["u_rest"][-1], r["u"][-1]), "rest_end_dry": _ratio(q["u_rest"][-1], q["u"][-1]),
                 "film_end": _ratio(r["u_film"][-1], r["u"][-1]), "film_seen": r["film_seen"], "film_band": r["film_band"],
@@ -762,10 +777,10 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
         s.wet_dry.append(pair)
         until = (f", faster until {pair['faster_until_ms']:.1f} ms" if math.isfinite(pair["faster_until_ms"]) else "")
         if dry_pinned:
-            ratio_txt = (f"the dry twin is pinned (U(end) = {q['u_end'] * 1e3:.2f} mm/s) and the wet droplet "
+            ratio_txt = (f"the dry twin is pinned ({_end_speeds(q)}) and the wet droplet "
                          + (f"slides at {r['u_end'] * 1e3:.2f} mm/s (U_inf {r['u_inf'] * 1e3:.2f} mm/s): U_wet / U_dry > 1 "
                             "without bound" if wet_slides else
-                            (f"is pinned too (U(end) = {r['u_end'] * 1e3:.2f} mm/s): no ratio" if r["u_end"] <= PINNED_SPEED
+                            (f"is pinned too ({_end_speeds(r)}): no ratio" if is_pinned(r)
                              else f"moves at U(end) = {r['u_end'] * 1e3:.2f} mm/s, but its fitted asymptote U_inf = "
                                   f"{r['u_inf'] * 1e3:.2f} mm/s is not above {PINNED_SPEED * 1e3:g} mm/s: not shown to "
                                   "slide, no ratio")))
