@@ -23,8 +23,8 @@ from .quintic import quintic_dwdr, quintic_w
 wp.set_module_options({"fast_math": True, "enable_backward": False})
 
 __all__ = [
-    "cos_three_half_pi", "interaction_profile", "strength_ramp", "wall_repulsion", "pair_force", "compute_acceleration",
-    "pair_virials",
+    "cos_three_half_pi", "interaction_profile", "strength_ramp", "wall_repulsion", "pair_force_terms", "pair_force",
+    "compute_acceleration", "pair_virials", "pair_forces_by_group",
 ]
 
 
@@ -80,6 +80,67 @@ def wall_repulsion(r: float, c: SPHConstants):
 
 
 @wp.func
+def pair_force_terms(
+    j: int,
+    x: wp.vec3,
+    v: wp.vec3,
+    n_i: float,
+    pn_i: float,
+    mu_i: float,
+    m_i: float,
+    ti: int,
+    ramp: float,
+    c: SPHConstants,
+    packed_position: wp.array[wp.vec4],
+    packed_velocity: wp.array[wp.vec4],
+    types: wp.array[wp.int32],
+    type_is_fluid: wp.array[wp.int32],
+    type_viscosity: wp.array[float],
+    interaction: wp.array2d[float],
+):
+    """The terms of neighbour j's force on particle i (all zero beyond h): returns e_ij and
+
+        push      m_i k c^2 / r [(r0/r)^12 - (r0/r)^4]     [N]  wall repulsion (solid j, option; else 0)
+        pull      ramp s_ab phi(r_ij)                        [N]  pairwise
+        press     (P_i/n_i^2 + P_j/n_j^2) dW/dr(r_ij)        [N]  pressure (its force is -press e_ij)
+        viscous   (mu_i + mu_j) dW/dr (v_i - v_j) / (n_i n_j (r_ij + eps))   [N, vector]
+
+    ``pn_i`` is P_i / n_i^2; j's data come packed as (x_j, P_j/n_j^2) and (v_j, n_j) (see
+    ``density``; solids carry v = 0). Solids are mirrored (n_j = n_i, P_j = P_i) unless
+    WALL_SUMMATION gives them their own n, P.
+    """
+    xp = load_vec4(packed_position, j)
+    d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
+    r2 = wp.dot(d, d)
+    e = wp.vec3(0.0)
+    push = float(0.0)
+    pull = float(0.0)
+    press = float(0.0)
+    viscous = wp.vec3(0.0)
+    if r2 < c.h * c.h and r2 > 0.0:
+        vp = load_vec4(packed_velocity, j)
+        tj = types[j]
+        r = wp.sqrt(r2)
+        e = d * (1.0 / r)
+        dw = quintic_dwdr(r, c.h, c.kernel_a)
+        pn_j = xp[3]
+        n_j = vp[3]
+        mu_j = mu_i
+        if type_is_fluid[tj] != 0:
+            mu_j = type_viscosity[tj]
+        else:
+            if c.wall_pressure == WALL_MIRRORED:
+                n_j = n_i
+                pn_j = pn_i
+            if c.wall_repulsion > 0.0:
+                push = m_i * wall_repulsion(r, c)
+        pull = ramp * interaction[ti, tj] * interaction_profile(r, c)
+        press = (pn_i + pn_j) * dw
+        viscous = (mu_i + mu_j) * dw / (n_i * n_j * (r + c.viscosity_eps)) * (v - wp.vec3(vp[0], vp[1], vp[2]))
+    return e, push, pull, press, viscous
+
+
+@wp.func
 def pair_force(
     j: int,
     x: wp.vec3,
@@ -98,36 +159,11 @@ def pair_force(
     type_viscosity: wp.array[float],
     interaction: wp.array2d[float],
 ):
-    """Force [N] of neighbour j on particle i: pressure + viscosity + pairwise (zero beyond h).
-
-    ``pn_i`` is P_i / n_i^2; j's data come packed as (x_j, P_j/n_j^2) and (v_j, n_j) (see
-    ``density``; solids carry v = 0). Solids are mirrored (n_j = n_i, P_j = P_i) unless
-    WALL_SUMMATION gives them their own n, P.
-    """
-    xp = load_vec4(packed_position, j)
-    d = minimum_image(x - wp.vec3(xp[0], xp[1], xp[2]), c.box, c.periodic)
-    r2 = wp.dot(d, d)
-    f = wp.vec3(0.0)
-    if r2 < c.h * c.h and r2 > 0.0:
-        vp = load_vec4(packed_velocity, j)
-        tj = types[j]
-        r = wp.sqrt(r2)
-        e = d * (1.0 / r)
-        dw = quintic_dwdr(r, c.h, c.kernel_a)
-        pn_j = xp[3]
-        n_j = vp[3]
-        mu_j = mu_i
-        if type_is_fluid[tj] != 0:
-            mu_j = type_viscosity[tj]
-        else:
-            if c.wall_pressure == WALL_MIRRORED:
-                n_j = n_i
-                pn_j = pn_i
-            if c.wall_repulsion > 0.0:
-                f = m_i * wall_repulsion(r, c) * e
-        f += (ramp * interaction[ti, tj] * interaction_profile(r, c) - (pn_i + pn_j) * dw) * e
-        f += (mu_i + mu_j) * dw / (n_i * n_j * (r + c.viscosity_eps)) * (v - wp.vec3(vp[0], vp[1], vp[2]))
-    return f
+    """Force [N] of neighbour j on particle i: pressure + viscosity + pairwise (+ wall repulsion), the sum of
+    ``pair_force_terms``: push e + (pull - press) e + viscous."""
+    e, push, pull, press, viscous = pair_force_terms(j, x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c, packed_position,
+                                                     packed_velocity, types, type_is_fluid, type_viscosity, interaction)
+    return push * e + (pull - press) * e + viscous
 
 
 @wp.kernel
@@ -243,3 +279,64 @@ def pair_virials(
             vq -= (pn_i + pn_j) * quintic_dwdr(r, c.h, c.kernel_a) * r
     pairwise[i] = vp
     pressure_term[i] = vq
+
+
+FORCE_TERMS = 4
+"""Terms of ``pair_forces_by_group``, in this order: pressure, viscosity, pairwise, wall repulsion."""
+
+
+@wp.kernel
+def pair_forces_by_group(
+    grid: wp.uint64,
+    c: SPHConstants,
+    grid_points: wp.array[wp.vec3],
+    positions: wp.array[wp.vec3],
+    packed_position: wp.array[wp.vec4],
+    packed_velocity: wp.array[wp.vec4],
+    types: wp.array[wp.int32],
+    type_is_fluid: wp.array[wp.int32],
+    type_mass: wp.array[float],
+    type_viscosity: wp.array[float],
+    interaction: wp.array2d[float],
+    step: wp.array[wp.int32],
+    ramp_steps: int,
+    group: wp.array[wp.int32],
+    forces: wp.array3d[wp.vec3],
+):
+    """Per fluid particle i and group g, the forces [N] of its neighbours in g, term by term:
+
+        forces[i, g, 0] = -sum_{j in g} (P_i/n_i^2 + P_j/n_j^2) dW/dr(r_ij) e_ij            pressure
+        forces[i, g, 1] =  sum_{j in g} (mu_i + mu_j) dW/dr (v_i - v_j) / (n_i n_j (r_ij + eps))   viscosity
+        forces[i, g, 2] =  sum_{j in g} ramp s_ab phi(r_ij) e_ij                             pairwise
+        forces[i, g, 3] =  sum_{j in g, solid} m_i k c^2 / r_ij [...] e_ij                   wall repulsion
+
+    (``pair_force_terms``; solids and particles of group < 0 get none, nor act). Over all groups
+    and terms this is the force of the step's force pass, m_i (a_i - g_i): the pass's packed data
+    are read, v_i included, so the viscous term is the one the step applied.
+    """
+    i = wp.tid()
+    ti = types[i]
+    groups = forces.shape[1]
+    for g in range(groups):
+        for k in range(FORCE_TERMS):
+            forces[i, g, k] = wp.vec3(0.0)
+    if type_is_fluid[ti] == 0 or group[i] < 0:
+        return
+    ramp = strength_ramp(step[0], ramp_steps)
+    x = positions[i]
+    vi = load_vec4(packed_velocity, i)
+    v = wp.vec3(vi[0], vi[1], vi[2])
+    n_i = vi[3]
+    pn_i = packed_position[i][3]
+    mu_i = type_viscosity[ti]
+    m_i = type_mass[ti]
+    for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
+        g = group[j]
+        if g >= 0 and g < groups:
+            e, push, pull, press, viscous = pair_force_terms(j, x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c, packed_position,
+                                                             packed_velocity, types, type_is_fluid, type_viscosity,
+                                                             interaction)
+            forces[i, g, 0] = forces[i, g, 0] - press * e
+            forces[i, g, 1] = forces[i, g, 1] + viscous
+            forces[i, g, 2] = forces[i, g, 2] + pull * e
+            forces[i, g, 3] = forces[i, g, 3] + push * e

@@ -351,6 +351,35 @@ class Simulation:
         perm = self._order(order, self.state.ids.numpy(), self.state.types.numpy())
         return pair.numpy()[perm].astype(np.float64), press.numpy()[perm].astype(np.float64)
 
+    def pair_forces_by_group(self, group, *, order: str = "id") -> np.ndarray:
+        """Forces [N] on each particle from its neighbours, split by the neighbours' group and by term,
+        at the current time level: ``F[i, g, k] = sum_{j in group g} F_ij^(k)`` with the terms k =
+        pressure, viscosity, pairwise, wall repulsion (``kernels.forces.pair_forces_by_group``).
+
+        ``group`` is an int per particle of :meth:`snapshot` (same ``order``), from 0 to G - 1; a
+        particle of a negative group neither gets nor exerts a force here. Solids get none. Summed over g
+        and k, a fluid particle's row is the force of the last step's pass, m_i (a_i - g_i), when every
+        particle is in a group. Sums over a set of particles give what acts on it from outside: its
+        own pairs cancel (every term is antisymmetric in i, j), so the forces of a droplet's wall,
+        film and body on the droplet can be told apart (e.g. wall friction against film drag).
+
+        Returns an array of shape (N, G, 4, 3), float64, in the order of :meth:`snapshot`.
+        """
+        types = self.state.types.numpy()
+        perm = self._order(order, self.state.ids.numpy(), types)
+        rows = np.arange(types.size)[perm]
+        g = np.asarray(group)
+        if g.shape != rows.shape or not np.issubdtype(g.dtype, np.integer):
+            raise ValueError(f"group has shape {g.shape} and dtype {g.dtype}; it must be {rows.shape} integers, one per "
+                             f"snapshot particle (order {order!r})")
+        groups = int(g.max()) + 1 if g.size else 0
+        if groups < 1:
+            raise ValueError("group puts no particle in a group (every value < 0)")
+        dev_group = np.full(types.size, -1, dtype=np.int32)
+        dev_group[rows] = g
+        out = self.solver.pair_forces_by_group(self.state, wp.array(dev_group, dtype=wp.int32, device=self.device), groups)
+        return out.numpy()[perm].astype(np.float64)
+
     def diagnostics(self) -> Diagnostics:
         """Kinetic energy, momentum, max speed, density range and dt of the fluid (host copy)."""
         types = self.state.types.numpy()

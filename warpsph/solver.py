@@ -271,6 +271,24 @@ class PairwiseForceSolver:
         )
         return self._virials
 
+    def pair_forces_by_group(self, state: State, group: wp.array, groups: int) -> wp.array:
+        """Per fluid particle, the forces of its neighbours of each of ``groups`` groups, by term
+        (``K.forces.pair_forces_by_group``: shape (n, groups, 4) of vec3 [N]) at the current time
+        level; ``group`` in device order (< 0: in no group). Needs the grid and packed data of the
+        last step (device order)."""
+        out = wp.zeros((self.particle_count, groups, K.forces.FORCE_TERMS), dtype=wp.vec3, device=self.device)
+        wp.launch(
+            K.forces.pair_forces_by_group,
+            dim=self.particle_count,
+            inputs=[
+                self.grid.id, self.constants, self.grid_points, state.positions, self.packed_position,
+                self.packed_velocity, state.types, self.type_is_fluid, self.type_mass, self.type_viscosity,
+                self.interaction, state.step, self.params.ramp_steps, group, out,
+            ],
+            device=self.device,
+        )
+        return out
+
     def build_grid(self, state: State):
         """Hash grid over the grid coordinates of the current positions (unit cells); refreshes the
         x of the packed (x, P/n^2) that the list, density and force passes read."""
