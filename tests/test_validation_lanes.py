@@ -147,3 +147,34 @@ def test_body_shape_of_a_built_hemisphere(lanes_module):
     dry = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, 0, dx, wall_z)
     low = lanes_module.lane_record(snapshot(flat, types, np.zeros_like(x)), params, 0, dx, wall_z)
     assert low["bulk_height"] < 0.6 * dry["bulk_height"] and low["body_cap_angle"] < dry["body_cap_angle"] - 20.0
+
+
+def test_lane_forces_are_the_bulks_momentum_balance(lanes_module, prewetted_scene):
+    """On the built scene after a few steps: the wall's and the rest's forces on a lane's bulk along x are the bulk's
+    m sum (a - g) (its own pairs cancel, the lanes do not touch), and the groups follow the bulk cut."""
+    import warpsph as ws
+
+    params, x, types, wall_z = prewetted_scene
+    scene_p = ws.ParticleSet()
+    for t in np.unique(types):
+        scene_p.add(x[types == t], type=int(t))
+    sim = ws.Simulation(params, scene_p, device="cpu")
+    sim.run(steps=3)
+    sn = sim.snapshot()
+    layers = [0, 1]
+    group = lanes_module.force_groups(sn, 2, DX, wall_z, layers)
+    z = sn.positions[:, 2] - wall_z
+    for k in range(2):
+        sel = sn.types == k
+        assert np.array_equal(group[sel] == 1 + 2 * k, z[sel] > (layers[k] + 1.5) * DX)
+    assert np.all(group[sn.types == 2] == 0)
+    forces = sim.pair_forces_by_group(group)
+    for k in range(2):
+        rec = lanes_module.lane_forces(forces, group, k)
+        bulk = group == 1 + 2 * k
+        m = params.type_mass(k)
+        g = params.type_gravity(k)[0] if sn.step > params.relax_steps else 0.0
+        want = m * (sn.accelerations[bulk, 0] - g).sum()
+        scale = m * np.abs(sn.accelerations[bulk, 0]).sum()
+        assert abs(sum(rec["fx_wall_bulk"]) + sum(rec["fx_rest_bulk"]) - want) < 1e-4 * scale
+        assert scale > 0.0 and rec["fx_rest_bulk"][3] == 0.0  # no repulsion between fluid particles

@@ -123,6 +123,34 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), visc
     return scene, lanes, centres, {"s_ff": s_ff, "s_fs": s_fs, "length": dom.size[0], "lane_width": lane_w}
 
 
+def force_groups(snap, lanes: int, dx: float, wall_z: float, layer_counts) -> np.ndarray:
+    """The groups of ``Simulation.pair_forces_by_group`` for the lane records: 0 the wall (every solid), 1 + 2 k the
+    bulk of lane k (its particles more than (layers + 1.5) dx above the wall plane, as in ``lane_record``), 2 + 2 k
+    the rest of lane k (its film and the droplet's foot)."""
+    types = np.asarray(snap.types)
+    z = np.asarray(snap.positions)[:, 2] - wall_z
+    group = np.zeros(types.size, dtype=np.int32)
+    for k in range(lanes):
+        sel = types == k
+        group[sel] = np.where(z[sel] > (layer_counts[k] + 1.5) * dx, 1 + 2 * k, 2 + 2 * k)
+    return group
+
+
+FORCE_TERMS = ("pressure", "viscous", "pairwise", "repulsion")
+"""The terms of ``Simulation.pair_forces_by_group``, in its order."""
+
+
+def lane_forces(forces: np.ndarray, group: np.ndarray, k: int) -> dict:
+    """Along the lane (x, down the slope) [N], term by term (``FORCE_TERMS``): the wall's force on lane k's bulk
+    (``fx_wall_bulk``), its rest's (film and foot) on the bulk (``fx_rest_bulk``) and the wall's on the rest
+    (``fx_wall_rest``). In a steady slide the drive N m g sin(alpha) of the lane's liquid is balanced by the wall's
+    forces on bulk and rest; the bulk's own pairs cancel."""
+    bulk, rest = group == 1 + 2 * k, group == 2 + 2 * k
+    return {"fx_wall_bulk": forces[bulk, 0, :, 0].sum(axis=0).tolist(),
+            "fx_rest_bulk": forces[bulk, 2 + 2 * k, :, 0].sum(axis=0).tolist(),
+            "fx_wall_rest": forces[rest, 0, :, 0].sum(axis=0).tolist()}
+
+
 def lane_record(snap, params, k, dx, wall_z, layers=0):
     """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane. On a prewetted lane
     also the film far from the droplet (``film_count``, its mean x velocity ``u_film``; ``footprint_half_length``: the
@@ -236,7 +264,7 @@ def main(argv=None) -> int:
         "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
         "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": bool(layers), "film_layers": layers,
                    "count": int((np.asarray(scene.particles.types) == k).sum())} for k, (v, al, layers) in enumerate(lanes)],
-        **extra, "samples": [],
+        **extra, "force_terms": list(FORCE_TERMS), "samples": [],
     }
     sim.run(steps=params.relax_steps)
     snap = sim.snapshot()
@@ -246,8 +274,11 @@ def main(argv=None) -> int:
     while sim.time < a.t_end - 1e-12:
         sim.run(t_end=min(a.t_end, sim.time + a.sample))
         snap = sim.snapshot()
+        group = force_groups(snap, len(lanes), a.dx, wall_z, [x[2] for x in lanes])
+        forces = sim.pair_forces_by_group(group)
         rec["samples"].append({"time": snap.time, "step": snap.step,
-                               "lanes": [lane_record(snap, params, k, a.dx, wall_z, lanes[k][2]) for k in range(len(lanes))]})
+                               "lanes": [{**lane_record(snap, params, k, a.dx, wall_z, lanes[k][2]),
+                                          **lane_forces(forces, group, k)} for k in range(len(lanes))]})
         rec["wall_s"] = round(time.time() - t0, 1)
         rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
         write_json(path, rec)
