@@ -166,12 +166,13 @@ def test_lane_forces_are_the_bulks_momentum_balance(lanes_module, prewetted_scen
     z = sn.positions[:, 2] - wall_z
     for k in range(2):
         sel = sn.types == k
-        assert np.array_equal(group[sel] == 1 + 2 * k, z[sel] > (layers[k] + 1.5) * DX)
+        assert np.array_equal(group[sel] == 1, z[sel] > (layers[k] + 1.5) * DX)
+        assert np.all(np.isin(group[sel], (1, 2)))
     assert np.all(group[sn.types == 2] == 0)
     forces = sim.pair_forces_by_group(group)
     for k in range(2):
-        rec = lanes_module.lane_forces(forces, group, k)
-        bulk = group == 1 + 2 * k
+        rec = lanes_module.lane_forces(forces, group, sn.types, k)
+        bulk = (group == 1) & (sn.types == k)
         m = params.type_mass(k)
         g = params.type_gravity(k)[0] if sn.step > params.relax_steps else 0.0
         want = m * (sn.accelerations[bulk, 0] - g).sum()

@@ -124,15 +124,16 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), visc
 
 
 def force_groups(snap, lanes: int, dx: float, wall_z: float, layer_counts) -> np.ndarray:
-    """The groups of ``Simulation.pair_forces_by_group`` for the lane records: 0 the wall (every solid), 1 + 2 k the
-    bulk of lane k (its particles more than (layers + 1.5) dx above the wall plane, as in ``lane_record``), 2 + 2 k
-    the rest of lane k (its film and the droplet's foot)."""
+    """The groups of ``Simulation.pair_forces_by_group`` for the lane records: 0 the wall (every solid), 1 the bulk of
+    each lane (its particles more than (layers + 1.5) dx above the wall plane, as in ``lane_record``), 2 the rest of
+    each lane (its film and the droplet's foot). The lanes lie more than h apart, so a lane's particles feel only their
+    own lane's; three groups keep the output at 3 x 4 vectors a particle however many lanes there are."""
     types = np.asarray(snap.types)
     z = np.asarray(snap.positions)[:, 2] - wall_z
     group = np.zeros(types.size, dtype=np.int32)
     for k in range(lanes):
         sel = types == k
-        group[sel] = np.where(z[sel] > (layer_counts[k] + 1.5) * dx, 1 + 2 * k, 2 + 2 * k)
+        group[sel] = np.where(z[sel] > (layer_counts[k] + 1.5) * dx, 1, 2)
     return group
 
 
@@ -140,14 +141,15 @@ FORCE_TERMS = ("pressure", "viscous", "pairwise", "repulsion")
 """The terms of ``Simulation.pair_forces_by_group``, in its order."""
 
 
-def lane_forces(forces: np.ndarray, group: np.ndarray, k: int) -> dict:
+def lane_forces(forces: np.ndarray, group: np.ndarray, types: np.ndarray, k: int) -> dict:
     """Along the lane (x, down the slope) [N], term by term (``FORCE_TERMS``): the wall's force on lane k's bulk
     (``fx_wall_bulk``), its rest's (film and foot) on the bulk (``fx_rest_bulk``) and the wall's on the rest
     (``fx_wall_rest``). In a steady slide the drive N m g sin(alpha) of the lane's liquid is balanced by the wall's
     forces on bulk and rest; the bulk's own pairs cancel."""
-    bulk, rest = group == 1 + 2 * k, group == 2 + 2 * k
+    lane = np.asarray(types) == k
+    bulk, rest = lane & (group == 1), lane & (group == 2)
     return {"fx_wall_bulk": forces[bulk, 0, :, 0].sum(axis=0).tolist(),
-            "fx_rest_bulk": forces[bulk, 2 + 2 * k, :, 0].sum(axis=0).tolist(),
+            "fx_rest_bulk": forces[bulk, 2, :, 0].sum(axis=0).tolist(),
             "fx_wall_rest": forces[rest, 0, :, 0].sum(axis=0).tolist()}
 
 
@@ -278,7 +280,7 @@ def main(argv=None) -> int:
         forces = sim.pair_forces_by_group(group)
         rec["samples"].append({"time": snap.time, "step": snap.step,
                                "lanes": [{**lane_record(snap, params, k, a.dx, wall_z, lanes[k][2]),
-                                          **lane_forces(forces, group, k)} for k in range(len(lanes))]})
+                                          **lane_forces(forces, group, snap.types, k)} for k in range(len(lanes))]})
         rec["wall_s"] = round(time.time() - t0, 1)
         rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
         write_json(path, rec)
