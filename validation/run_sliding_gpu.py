@@ -265,7 +265,8 @@ def main(argv=None) -> int:
         "target_surface_tension": 0.0728, "target_contact_angle": a.contact_angle, "t_end": a.t_end,
         "relax_steps": params.relax_steps, "particles": sim.particle_count, "fluid_particles": n_fluid,
         "lanes": [{"volume_ul": v, "inclination_deg": al, "prewetted": bool(layers), "film_layers": layers,
-                   "count": int((np.asarray(scene.particles.types) == k).sum())} for k, (v, al, layers) in enumerate(lanes)],
+                   "count": int((np.asarray(scene.particles.types) == k).sum()), "particle_mass": params.type_mass(k)}
+                  for k, (v, al, layers) in enumerate(lanes)],
         **extra, "force_terms": list(FORCE_TERMS), "samples": [],
     }
     sim.run(steps=params.relax_steps)
