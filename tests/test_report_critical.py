@@ -215,3 +215,27 @@ def test_a_droplet_stopping_inside_the_end_window_is_pinned(report):
     assert report.is_pinned(stopping) and not report.is_pinned(rows[2])
     assert s.bracketed and s.k_verge == pytest.approx([expected_k(stopping)], rel=1e-12)
     assert s.critical[0] == f"5 uL: critical Bo sin(alpha) in ({stopping['bo']:.3f}, {rows[2]['bo']:.3f}]"
+
+
+def test_lane_forces_are_given_in_units_of_the_lanes_drive(report):
+    """Forces along the lane over the last 20 % of the run, divided by N m g sin(alpha); no drive (0 deg), no row."""
+    t = np.linspace(0.0, 0.03, 61)
+    m, count = 8.0e-9, 1000
+    drive = count * m * report.G_EARTH * math.sin(math.radians(30.0))
+    late = t >= 0.024
+
+    def sample(i):
+        f = -drive if late[i] else -5.0 * drive  # the early samples must not count
+        return {"fx_wall_bulk": [0.0, 0.25 * f, 0.0, 0.0], "fx_rest_bulk": [0.0, 0.5 * f, 0.0, 0.0],
+                "fx_wall_rest": [0.1 * f, 0.5 * f, 0.15 * f, 0.0]}
+
+    d = {"density": 1000.0, "dx": 2.0e-4,
+         "lanes": [{"inclination_deg": 30.0, "count": count, "particle_mass": m},
+                   {"inclination_deg": 0.0, "count": count, "particle_mass": m}],
+         "samples": [{"lanes": [sample(i), sample(i)]} for i in range(t.size)]}
+    f = report.lane_force_fractions(d, 0, t)
+    assert f["fx_wall_bulk"] == pytest.approx([0.0, -0.25, 0.0, 0.0])
+    assert f["fx_wall_bulk"].sum() + f["fx_wall_rest"].sum() == pytest.approx(-1.0)
+    assert report.lane_force_fractions(d, 1, t) is None
+    del d["samples"][0]["lanes"][0]["fx_rest_bulk"]
+    assert report.lane_force_fractions(d, 0, t) is None  # a file from before the forces were recorded

@@ -458,13 +458,61 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
           f"{mu * pl.asymptote / sigma:.3g} | {_or_dash(re, '{:.3g}')} | {ang} | {_or_dash(width * 1e3, '{:.2f}')} |")
         ax.plot(t * 1e3, u, label=f"{lane['volume_ul']:g} uL, {lane['inclination_deg']:g} deg"
                 + (f" film {film_layers(lane)}" if lane["prewetted"] else ""))
+        rows[-1]["forces"] = lane_force_fractions(d, k, t)
     w("")
+    _force_table(w, rows)
     ax.set_xlabel("t [ms]")
     ax.set_ylabel("droplet bulk velocity along the slope U [m/s]")
     ax.set_title("Sliding droplets (one lane each, one run)")
     ax.legend(fontsize=6, ncol=2)
     save_figure(fig, f"sliding_traces_gpu{tag}.png")
     return rows
+
+
+FORCE_KEYS = ("fx_wall_bulk", "fx_rest_bulk", "fx_wall_rest")
+"""The lane records' forces along the lane (run_sliding_gpu.lane_forces): wall on bulk, rest (film and foot) on bulk,
+wall on rest; each per term (the file's ``force_terms``: pressure, viscous, pairwise, repulsion)."""
+
+
+def lane_force_fractions(d: dict, k: int, t: np.ndarray) -> dict | None:
+    """Lane k's forces along the lane (``FORCE_KEYS``, per term) at the end of the run, the mean over its last 20 %,
+    in units of the lane's drive D = N m g sin(alpha) (N the lane's particles, m theirs: the file's particle_mass,
+    else rho dx^3, within 2e-5 of it in these scenes). In a steady slide the wall's forces on bulk and rest add up
+    to -1; the rest's on the bulk is what the film and foot pass on. None where the file has no forces or the lane
+    no drive (0 deg)."""
+    lane = d["lanes"][k]
+    rec = [e["lanes"][k] for e in d["samples"]]
+    if not all(key in rec[0] for key in FORCE_KEYS):
+        return None
+    m = lane.get("particle_mass", d["density"] * d["dx"] ** 3)
+    drive = lane["count"] * m * G_EARTH * math.sin(math.radians(lane["inclination_deg"]))
+    if abs(drive) < 1e-12 * lane["count"] * m * G_EARTH:
+        return None
+    end = t >= t[-1] - 0.2 * (t[-1] - t[0])
+    return {key: np.array([e[key] for e in rec], dtype=float)[end].mean(axis=0) / drive for key in FORCE_KEYS}
+
+
+def _force_table(w, rows: list[dict]) -> None:
+    """The lanes' forces along the lane at the end of the run, in units of their drive (``lane_force_fractions``)."""
+    have = [r for r in rows if r.get("forces") is not None]
+    if not have:
+        return
+    w("Forces along the lane at the end of the run (mean over its last 20 %), in units of the lane's drive N m g sin(alpha) "
+      "(`Simulation.pair_forces_by_group`; negative: against the motion). The bulk's own pairs cancel; in a steady "
+      "slide the wall's forces on bulk and rest add up to -1. \"rest\": the lane's particles below the bulk cut (film and "
+      "the droplet's foot).")
+    w("")
+    w("| V [uL] | alpha [deg] | film [layers] | wall on bulk | of it pressure / viscous / pairwise / repulsion | rest on bulk | "
+      "wall on rest | of it pressure / viscous / pairwise / repulsion | wall in all |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for r in have:
+        f, lane = r["forces"], r["lane"]
+        terms = lambda v: " / ".join(f"{x:+.3f}" for x in v)
+        w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | "
+          f"{f['fx_wall_bulk'].sum():+.3f} | {terms(f['fx_wall_bulk'])} | {f['fx_rest_bulk'].sum():+.3f} | "
+          f"{f['fx_wall_rest'].sum():+.3f} | {terms(f['fx_wall_rest'])} | "
+          f"{f['fx_wall_bulk'].sum() + f['fx_wall_rest'].sum():+.3f} |")
+    w("")
 
 
 def _or_dash(x: float, fmt: str) -> str:

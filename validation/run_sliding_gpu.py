@@ -236,6 +236,9 @@ def main(argv=None) -> int:
     ap.add_argument("--contact-angle", type=float, default=CONTACT_ANGLE,
                     help="target (first-guess) contact angle of the wall and the droplets' start [deg]")
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
+    ap.add_argument("--wall-repulsion", type=float, default=None, metavar="K",
+                    help="strength k of the short-range fluid-solid repulsion (Parameters.wall_repulsion; default: the "
+                         "scene builders' 0.01; 0 turns it off)")
     ap.add_argument("--lane-length", type=float, default=4.0,
                     help="lane length in footprint radii of the largest droplet, plus 6 h (default 4; longer lanes leave "
                          "room for the far-film test of prewetted lanes)")
@@ -248,7 +251,8 @@ def main(argv=None) -> int:
     try:
         scene, lanes, centres, extra = build(a.dx, a.h_over_dx, a.volumes, a.inclinations,
                                              () if a.no_prewetted else a.prewetted, a.viscosity, a.contact_angle,
-                                             a.lane_length, **({"clamp_negative_pressure": True} if a.clamp else {}))
+                                             a.lane_length, **({"clamp_negative_pressure": True} if a.clamp else {}),
+                                             **({} if a.wall_repulsion is None else {"wall_repulsion": a.wall_repulsion}))
     except ValueError as e:
         raise SystemExit(f"run_sliding_gpu: {e}") from None
     params = scene.params
