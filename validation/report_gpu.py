@@ -653,7 +653,53 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   1.11 mm, 40 -> 42 deg).
 - The report's rule gives no ratio here: the exponential fit, pulled down by the start's transient (both droplets
   peak at 22-23 mm/s at 3-4.5 ms), has a negative asymptote. Read from the traces, the wet droplet creeps at a few
-  mm/s beside a pinned twin; a run long enough for a plateau would show whether it stays on.""" }
+  mm/s beside a pinned twin; a run long enough for a plateau would show whether it stays on.""",
+    "_cpuF": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
+
+- `_cpuA`'s dry and one-layer lanes as a pair of their own (two lanes, so not bit for bit `_cpuA`): the wet droplet
+  ends at 0.80 of the dry one's speed (42.3 against 52.7 mm/s; `_cpuA` 0.82), and flattens as there.
+- Where the resistance comes from, summed over bulk and rest (units of each lane's drive N m g sin(alpha); the wet
+  lane's N counts its film, 2225 particles against the dry lane's 1250): dry, viscous -0.59, pressure -0.21, pairwise
+  -0.13, wall repulsion -0.07 (in all -1.00: a steady slide); wet, viscous -0.54, pairwise -0.12, repulsion -0.29,
+  pressure -0.02 (in all -0.97). The wall never reaches the wet bulk (it lies more than h above the wall): all of
+  the wet lane's resistance acts on its film and foot.
+- The wall repulsion (k = 0.01, acting within dx of a wall particle, where the film lies) carries 0.29 of the wet
+  lane's drive against 0.07 of the dry one's. `_cpuH` is this pair without it.
+- Per unit bulk speed, the viscous drag of the wall in newtons is 2.0 times the dry lane's on the wet lane, whose
+  drive is 1.78 times the dry lane's (its film weighs 0.78 times the droplet): the film, moving at 0.90 U at the end,
+  spreads the wall's viscous drag over the whole lane.""",
+    "_cpuG": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
+
+- `_cpuE` rerun with the forces recorded: every speed and shape in the tables is `_cpuE`'s bit for bit (same
+  lanes, same code path; the force pass only reads the state).
+- The pinned dry droplet is held by the wall's pressure (-0.78 of its drive) and the wall repulsion (-0.24); the
+  viscous and pairwise terms are -0.01 each (in all -1.05). The wet droplet, creeping at a few mm/s, is held back
+  through its film by the pairwise term (-0.57) and the repulsion (-0.41); viscous -0.03, pressure -0.02.
+- So on this wall the resistance is almost all static (the fluid held in the wall lattice's hollows by pressure,
+  pairwise attraction and repulsion), not viscous. `_cpuI` is this pair without the repulsion.""",
+    "_cpuH": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
+
+- `_cpuF` without the wall repulsion (`--wall-repulsion 0`; the seepage into the wall that it prevents was seen at
+  h >= 4 dx, and whether liquid entered the wall here was not recorded): the dry droplet slides as with it (52.8 against 52.7 mm/s), the wet one faster (50.1 against 42.3 mm/s), so
+  U_wet / U_dry at the end rises from 0.80 to 0.95. The wet droplet leads its twin until 21.6 ms (with the repulsion
+  until 6.5 ms). It flattens as with the repulsion (1.53 -> 1.35 mm, cap angle 62 -> 42 deg).
+- Resistance without the repulsion: dry, viscous -0.60, pressure -0.22, pairwise -0.11 (in all -0.93, still
+  accelerating); wet, viscous -0.67, pairwise -0.17, pressure -0.03 (in all -0.87). Per unit bulk speed the wall's
+  viscous drag in newtons is 2.1 times the dry lane's on the wet lane, against a drive 1.78 times: the mobile film
+  (0.90 U at the end) still leaves the wet droplet slower, by less.
+- The repulsion's share of `_cpuF`'s wet resistance (0.29 of the drive) is thus a cost of that option, and the
+  GPU pairs that ran with it (`_mu20_wet`, `_mu20_wet_film`) carry it; the GPU pair without it (mu = 0.02 Pa s,
+  one layer, 50 deg) ended at 0.94.""",
+    "_cpuI": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
+
+- `_cpuG` without the wall repulsion. The dry droplet, pinned with the repulsion (0.90 mm/s), slides without it:
+  U(end) 6.2 mm/s (from 10.5 ms 5.1 mm/s on average). The wet one moves at 5.9 mm/s at the end (10.4 on average from
+  10.5 ms, slowing: it led its twin until 25 ms), so U_wet / U_dry at the end is 0.95, as on the 90-degree wall.
+- Resistance: dry, pressure -0.60, pairwise -0.38, viscous -0.07; wet, pairwise -0.63, pressure -0.29, viscous -0.11
+  (in all -1.05 and -1.04: both slowing). As with the repulsion, the 60-degree wall resists mostly through the
+  static terms.
+- At this size, on both walls, the repulsion option is what pins the dry droplet here and what widens the gap of
+  the wet one; without it the prewetted ratio is 0.95, still below 1.""" }
 
 
 def _dcos(fa: dict) -> tuple[float, float]:
