@@ -179,3 +179,15 @@ def test_lane_forces_are_the_bulks_momentum_balance(lanes_module, prewetted_scen
         scale = m * np.abs(sn.accelerations[bulk, 0]).sum()
         assert abs(sum(rec["fx_wall_bulk"]) + sum(rec["fx_rest_bulk"]) - want) < 1e-4 * scale
         assert scale > 0.0 and rec["fx_rest_bulk"][3] == 0.0  # no repulsion between fluid particles
+
+
+def test_liquid_below_the_wall_plane_is_counted(lanes_module, prewetted_scene):
+    params, x, types, wall_z = prewetted_scene
+    k = 1
+    rec = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, k, DX, wall_z, layers=1)
+    assert rec["in_wall_count"] == 0  # the built film lies on the wall
+    x = x.copy()
+    sunk = np.flatnonzero(types == k)[:3]
+    x[sunk, 2] = wall_z - 0.5 * DX  # into the top wall layer's row
+    rec = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, k, DX, wall_z, layers=1)
+    assert rec["in_wall_count"] == 3

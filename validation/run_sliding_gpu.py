@@ -174,6 +174,7 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         "com_x": float(com[0]),
         "bulk_count": int(bulk.sum()),
         "layer_count": int((~bulk).sum()),
+        "in_wall_count": int((z < 0.0).sum()),  # below the wall plane: liquid that seeped into the wall
     }
     if bulk.any():
         # the droplet body's shape, to compare wet and dry twins: its height above the wall plane (99.5th percentile of
