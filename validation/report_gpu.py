@@ -459,7 +459,16 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         ax.plot(t * 1e3, u, label=f"{lane['volume_ul']:g} uL, {lane['inclination_deg']:g} deg"
                 + (f" film {film_layers(lane)}" if lane["prewetted"] else ""))
         rows[-1]["forces"] = lane_force_fractions(d, k, t)
+        rows[-1]["in_wall"] = np.array([e.get("in_wall_count", 0) for e in rec])
     w("")
+    seeped = [r for r in rows if r["in_wall"].any()]
+    for r in seeped:
+        lane = r["lane"]
+        w(f"- Liquid inside the wall (below the wall plane): {lane['volume_ul']:g} uL at {lane['inclination_deg']:g} deg"
+          f"{f', film of {film_layers(lane)} layer(s)' if lane['prewetted'] else ''}: {int(r['in_wall'][0])} particles at "
+          f"{t[0] * 1e3:.1f} ms, {int(r['in_wall'].max())} at most, {int(r['in_wall'][-1])} at the end (of {lane['count']}).")
+    if seeped:
+        w("")
     _force_table(w, rows)
     ax.set_xlabel("t [ms]")
     ax.set_ylabel("droplet bulk velocity along the slope U [m/s]")
@@ -699,7 +708,29 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   (in all -1.05 and -1.04: both slowing). As with the repulsion, the 60-degree wall resists mostly through the
   static terms.
 - At this size, on both walls, the repulsion option is what pins the dry droplet here and what widens the gap of
-  the wet one; without it the prewetted ratio is 0.95, still below 1.""" }
+  the wet one; without it the prewetted ratio is 0.95, still below 1.""",
+    "_cpuJ": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
+
+- `_cpuF` at h = 4 dx (same dx = 200 um, wall repulsion k = 0.01): here the wet droplet is the faster one. It
+  leads its dry twin from about 5 ms on, by 1.17-1.28 times, and ends at 1.18 times its speed (77.9 against
+  65.7 mm/s; 1.16 by the asymptotes), the ratio falling slowly from its 1.29 at 10 ms; neither droplet has reached a
+  plateau. At h = 3 dx the same pair ended at 0.80 (`_cpuF`), and the full-size GPU pairs with one layer (dx =
+  80 um, h = 4 dx, k = 0.01) at 0.61-0.74: the ratio changes with h / dx and with dx, and no full-size run has it
+  above 1.
+- The wet body hardly flattens at this h (height 1.39 -> 1.37 mm, cap angle 50 -> 38 deg; dry 1.55 -> 1.46 mm,
+  69 -> 64 deg).
+- Resistance: dry, viscous -0.52, pressure -0.23, repulsion -0.18, pairwise -0.02 (in all -0.95); wet, viscous -0.64,
+  repulsion -0.29, pairwise -0.009, pressure -0.003 (in all -0.94). The pairwise term, -0.12 on both lanes at
+  h = 3 dx, is nearly gone at h = 4 dx.""",
+    "_cpuK": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
+
+- `_cpuJ` without the wall repulsion. At h = 4 dx the film does not stay on the wall: 374 of its 1229 particles lay
+  below the wall plane after the relaxation (255 at the end), as the repulsion was brought in to prevent. The
+  dry lane kept all its liquid out of the wall.
+- Without the repulsion the dry droplet ends faster than with it (74.7 against 65.7 mm/s) and the wet one too
+  (90.0 against 77.9 mm/s): U_wet / U_dry 1.21 (`_cpuJ` 1.18). With part of its film inside the wall, the wet
+  lane here is not the prewetted wall of the test; it shows what the repulsion costs a dry droplet at h = 4 dx
+  (its -0.18 of the drive in `_cpuJ`).""" }
 
 
 def _dcos(fa: dict) -> tuple[float, float]:
@@ -935,9 +966,12 @@ def _pairs_summary(w, pairs: list[dict]) -> None:
 
     faster = sum(x["peak_ratio"] > 1.0 for x in pairs)
     slower = sum(x["end"] < 1.0 for x in pairs)
+    until = span("faster_until_ms", "{:.1f}")
     w(f"- Over the {len(pairs)} pairs: the wet droplet is faster than its dry twin after 2 ms in {faster} (largest "
-      f"ratios {span('peak_ratio', '{:.2f}')} at {span('peak_ms', '{:.1f}')} ms, faster until {span('faster_until_ms', '{:.1f}')} "
-      f"ms) and slower at the end in {slower} (ratios {span('end', '{:.2f}')}). The bulk count changes by "
+      f"ratios {span('peak_ratio', '{:.2f}')} at {span('peak_ms', '{:.1f}')} ms"
+      + (f", faster until {until} ms" if until != "-" else "") + ")"
+      + (f" and slower at the end in {slower}" if slower else " and faster at the end in all")
+      + f" (ratios {span('end', '{:.2f}')}). The bulk count changes by "
       f"{span('gain', '{:+.1%}')} (dry twins {span('gain_dry', '{:+.1%}')}; the bulk starts above the film, so a thicker "
       f"film starts it smaller); the lane's particles outside the bulk move at {span('rest_end', '{:.2f}')} U at the end, "
       f"the dry twins' feet at {span('rest_end_dry', '{:.2f}')} U: most of the film moves with the droplet rather than "
@@ -951,8 +985,8 @@ def _pairs_summary(w, pairs: list[dict]) -> None:
           " (the far film was found in some samples but not in the last)" if any(x["film_seen"] for x in pairs) else
           " (these samples hold lane means only, not the film apart)") + ". Taking up the film costs "
       f"{span('uptake_mean', '{:.1%}')} of the driving weight on average after 1 ms (at most {span('uptake_max', '{:.0%}')}"
-      f" for a moment), " + ("too little to explain" if _uptake_too_small(pairs) else "comparable to the shortfall of")
-      + f" a wet droplet that ends {span('end', '{:.2f}')} times as fast as its twin.")
+      f" for a moment)" + ((", " + ("too little to explain" if _uptake_too_small(pairs) else "comparable to the shortfall of")
+                            + f" a wet droplet that ends {span('end', '{:.2f}')} times as fast as its twin.") if slower else "."))
 
 
 def _uptake_too_small(pairs: list[dict]) -> bool:
