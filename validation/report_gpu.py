@@ -730,7 +730,18 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - Without the repulsion the dry droplet ends faster than with it (74.7 against 65.7 mm/s) and the wet one too
   (90.0 against 77.9 mm/s): U_wet / U_dry 1.21 (`_cpuJ` 1.18). With part of its film inside the wall, the wet
   lane here is not the prewetted wall of the test; it shows what the repulsion costs a dry droplet at h = 4 dx
-  (its -0.18 of the drive in `_cpuJ`).""" }
+  (its -0.18 of the drive in `_cpuJ`).""",
+    "_cpuL": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
+
+- `_cpuJ` run on to 60 ms (every sample up to 29.5 ms is `_cpuJ`'s bit for bit). Both droplets come to a steady
+  slide: the dry one reaches its plateau (70.9 mm/s), the wet one stays within 80.2-80.8 mm/s over its last 10
+  samples (its plateau test not passed; asymptote 81.9 mm/s), and the wall's forces balance the drive (-1.01 and
+  -1.02).
+- The wet droplet stays ahead: U_wet / U_dry averages 1.22, 1.18 and 1.15 over 10.5-30, 30-45 and 45-60 ms, and is
+  1.14 at the end (1.15 by the asymptotes). At this size and h = 4 dx a one-layer film speeds the droplet up, as
+  the test expects; at h = 3 dx (`_cpuF`) and at full size on the GPU it slows it.
+- At the steady slide the wall resists the wet lane through viscosity (-0.69 of its drive) and the repulsion
+  (-0.32), the dry lane through viscosity (-0.57), the repulsion (-0.20) and pressure (-0.22).""" }
 
 
 def _dcos(fa: dict) -> tuple[float, float]:
