@@ -126,8 +126,9 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), visc
 def force_groups(snap, lanes: int, dx: float, wall_z: float, layer_counts) -> np.ndarray:
     """The groups of ``Simulation.pair_forces_by_group`` for the lane records: 0 the wall (every solid), 1 the bulk of
     each lane (its particles more than (layers + 1.5) dx above the wall plane, as in ``lane_record``), 2 the rest of
-    each lane (its film and the droplet's foot). The lanes lie more than h apart, so a lane's particles feel only their
-    own lane's; three groups keep the output at 3 x 4 vectors a particle however many lanes there are."""
+    each lane (its film and the droplet's foot). The lanes' liquids start more than h apart (films 4 h, droplets 6 h),
+    so a lane's particles feel only their own lane's (tests/test_validation_lanes.py checks the balance); three groups
+    keep the output at 3 x 4 vectors a particle however many lanes there are."""
     types = np.asarray(snap.types)
     z = np.asarray(snap.positions)[:, 2] - wall_z
     group = np.zeros(types.size, dtype=np.int32)
