@@ -239,3 +239,10 @@ def test_lane_forces_are_given_in_units_of_the_lanes_drive(report):
     assert report.lane_force_fractions(d, 1, t) is None
     del d["samples"][0]["lanes"][0]["fx_rest_bulk"]
     assert report.lane_force_fractions(d, 0, t) is None  # a file from before the forces were recorded
+
+
+def test_glance_with_only_pinned_dry_twins(make_report, report):
+    a = report.SlidingSummary(label="a")
+    a.wet_dry = [dict(pair(math.inf, math.inf), dry_pinned=True)]
+    row = glance(make_report, report, [a])["Prewetted / dry velocity ratio > 1"]
+    assert row[0] == "met" and row[1].startswith("no pair with a finite ratio; 1 wet droplet(s) sliding")

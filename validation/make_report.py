@@ -633,12 +633,13 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
         ends = [p["end"] for p in pairs]
         peaks = [p["peak_ratio"] for p in pairs if math.isfinite(p["peak_ratio"])]
         above = [p for p in pairs if p["end"] > 1.0 and p["asymptote"] > 1.0]
-        out.append("| Prewetted / dry velocity ratio > 1 | " + ("met" if pairs and len(above) == len(pairs) else "not met")
-                   + f" | U_wet / U_dry at the end of the run: {min(ends):.2f}-{max(ends):.2f} over {len(pairs)} GPU pairs"
-                   + (f" ({len(above)} above 1 at the end and by the asymptotes)" if above else " (none above 1)")
-                   + (f"; wet droplets ahead early on (largest ratio {min(peaks):.2f}-{max(peaks):.2f}), then behind"
-                      if peaks and min(peaks) > 1.0 else "")
-                   + (f"; {free} wet droplet(s) sliding beside a pinned dry twin" if free else "") + " |")
+        measured = ((f"U_wet / U_dry at the end of the run: {min(ends):.2f}-{max(ends):.2f} over {len(pairs)} GPU pairs"
+                     + (f" ({len(above)} above 1 at the end and by the asymptotes)" if above else " (none above 1)")
+                     + (f"; wet droplets ahead early on (largest ratio {min(peaks):.2f}-{max(peaks):.2f}), then behind"
+                        if peaks and min(peaks) > 1.0 and not above else "")) if pairs else "no pair with a finite ratio")
+        out.append("| Prewetted / dry velocity ratio > 1 | " + ("met" if len(above) == len(pairs) else "not met")
+                   + f" | {measured}" + (f"; {free} wet droplet(s) sliding beside a pinned dry twin (> 1 without bound)"
+                                         if free else "") + " |")
     out += ["| REPORT.md states every bar as met / not met with the measured number | met | this table and the next |", ""]
     return out
 
