@@ -19,11 +19,12 @@ DX = 1.0e-4
 REFERENCE = Path(__file__).parent / "data" / "cpu_reference_droplet.npz"
 
 
-def droplet_on_wall():
-    """A sessile droplet (R = 5 dx, h = 3 dx) on a periodic wall with tilted gravity, 50 relaxation steps."""
+def droplet_on_wall(centre=(12.0, 12.0, 6.0), **options):
+    """A sessile droplet (R = 5 dx, h = 3 dx, centre in dx) on a periodic wall with tilted gravity, 50 relaxation
+    steps; ``options`` go to Parameters (the reference run takes none)."""
     nx = ny = 24
     wall = lattice_box(nx, ny, 4, DX, origin=(0.0, 0.0, -4 * DX))
-    drop = lattice_ball(5 * DX, DX, centre=(12 * DX, 12 * DX, 6 * DX))
+    drop = lattice_ball(5 * DX, DX, centre=tuple(c * DX for c in centre))
     s_ff = 5e-7
     p = ws.Parameters(
         dx=DX, h=3 * DX, sound_speed=100.0, types=(ws.FluidType(), ws.SolidType()),
@@ -31,6 +32,7 @@ def droplet_on_wall():
         domain=ws.Domain((0.0, 0.0, -4 * DX), (nx * DX, ny * DX, 20 * DX), (True, True, False)),
         ramp_steps=50,
         relax_steps=50,
+        **options,
     )
     p = p.replace(sound_speed=p.min_sound_speed())
     ps = ws.ParticleSet()

@@ -7,29 +7,15 @@ import pytest
 
 import warpsph as ws
 
-from conftest import lattice_ball, lattice_box
-
-DX = 1.0e-4
+from test_cpu_cuda import droplet_on_wall
 
 
 def sliding_droplet(device, wall_pressure):
-    """A droplet (R = 5 dx, h = 3 dx) on a periodic wall under tilted gravity, 100 steps (50 of them relaxation); with
-    own-summation wall pressure also the wall repulsion, so that all four terms act."""
-    nx = ny = 24
-    wall = lattice_box(nx, ny, 4, DX, origin=(0.0, 0.0, -4 * DX))
-    drop = lattice_ball(5 * DX, DX, centre=(12.5 * DX, 12.5 * DX, 4.6 * DX))  # its lowest layer within dx of the wall
-    s_ff = 5e-7
-    p = ws.Parameters(
-        dx=DX, h=3 * DX, sound_speed=100.0, types=(ws.FluidType(), ws.SolidType()),
-        interaction=((s_ff, 0.6 * s_ff), (0.6 * s_ff, 0.0)), gravity=(2.0, 0.0, -9.81),
-        domain=ws.Domain((0.0, 0.0, -4 * DX), (nx * DX, ny * DX, 20 * DX), (True, True, False)),
-        ramp_steps=50, relax_steps=50, wall_pressure=wall_pressure,
-        wall_repulsion=0.01 if wall_pressure is ws.WallPressure.SUMMATION else 0.0,
-    )
-    p = p.replace(sound_speed=p.min_sound_speed())
-    ps = ws.ParticleSet()
-    ps.add(drop, type=0)
-    ps.add(wall, type=1)
+    """tests/test_cpu_cuda.py's droplet on a wall, lowered so that its lowest layer lies within dx of wall particles,
+    after 100 steps (50 of them relaxation); with own-summation wall pressure also the wall repulsion, so that all
+    four terms act."""
+    p, ps = droplet_on_wall(centre=(12.5, 12.5, 4.6), wall_pressure=wall_pressure,
+                            wall_repulsion=0.01 if wall_pressure is ws.WallPressure.SUMMATION else 0.0)
     sim = ws.Simulation(p, ps, device=device)
     sim.run(steps=100)
     return p, sim

@@ -514,9 +514,11 @@ def _force_table(w, rows: list[dict]) -> None:
     w("| V [uL] | alpha [deg] | film [layers] | wall on bulk | of it pressure / viscous / pairwise / repulsion | rest on bulk | "
       "wall on rest | of it pressure / viscous / pairwise / repulsion | wall in all |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    def terms(v):
+        return " / ".join(f"{x:+.3f}" for x in v)
+
     for r in have:
         f, lane = r["forces"], r["lane"]
-        terms = lambda v: " / ".join(f"{x:+.3f}" for x in v)
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | "
           f"{f['fx_wall_bulk'].sum():+.3f} | {terms(f['fx_wall_bulk'])} | {f['fx_rest_bulk'].sum():+.3f} | "
           f"{f['fx_wall_rest'].sum():+.3f} | {terms(f['fx_wall_rest'])} | "

@@ -162,6 +162,7 @@ class PairwiseForceSolver:
         self.reference_positions = wp.zeros(n, dtype=wp.vec3, device=dev)
         self.rebuild_list = wp.ones(1, dtype=wp.int32, device=dev)
         self._virials: tuple[wp.array, wp.array] | None = None  # pair_virials' outputs, made on first use
+        self._forces_by_group: wp.array | None = None  # pair_forces_by_group's output, made on first use
         # rebuild the list only when rebuild_list is set (a conditional graph node on CUDA);
         # False rebuilds it every step, as with no skin
         self.conditional_rebuild = True
@@ -275,8 +276,12 @@ class PairwiseForceSolver:
         """Per fluid particle, the forces of its neighbours of each of ``groups`` groups, by term
         (``K.forces.pair_forces_by_group``: shape (n, groups, 4) of vec3 [N]) at the current time
         level; ``group`` in device order (< 0: in no group). Needs the grid and packed data of the
-        last step (device order)."""
-        out = wp.zeros((self.particle_count, groups, K.forces.FORCE_TERMS), dtype=wp.vec3, device=self.device)
+        last step (device order). The output array is kept for the next call with as many groups (the
+        kernel writes every entry)."""
+        out = self._forces_by_group
+        if out is None or out.shape[1] != groups:
+            out = wp.empty((self.particle_count, groups, K.forces.FORCE_TERMS), dtype=wp.vec3, device=self.device)
+            self._forces_by_group = out
         wp.launch(
             K.forces.pair_forces_by_group,
             dim=self.particle_count,
