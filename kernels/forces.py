@@ -23,7 +23,7 @@ from .quintic import quintic_dwdr, quintic_w
 wp.set_module_options({"fast_math": True, "enable_backward": False})
 
 __all__ = [
-    "cos_three_half_pi", "interaction_profile", "strength_ramp", "wall_repulsion", "pair_force_terms", "pair_force",
+    "cos_three_half_pi", "interaction_profile", "strength_ramp", "wall_repulsion", "pair_force_terms",
     "compute_acceleration", "pair_virials", "pair_forces_by_group",
 ]
 
@@ -140,32 +140,6 @@ def pair_force_terms(
     return e, push, pull, press, viscous
 
 
-@wp.func
-def pair_force(
-    j: int,
-    x: wp.vec3,
-    v: wp.vec3,
-    n_i: float,
-    pn_i: float,
-    mu_i: float,
-    m_i: float,
-    ti: int,
-    ramp: float,
-    c: SPHConstants,
-    packed_position: wp.array[wp.vec4],
-    packed_velocity: wp.array[wp.vec4],
-    types: wp.array[wp.int32],
-    type_is_fluid: wp.array[wp.int32],
-    type_viscosity: wp.array[float],
-    interaction: wp.array2d[float],
-):
-    """Force [N] of neighbour j on particle i: pressure + viscosity + pairwise (+ wall repulsion), the sum of
-    ``pair_force_terms``: push e + (pull - press) e + viscous."""
-    e, push, pull, press, viscous = pair_force_terms(j, x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c, packed_position,
-                                                     packed_velocity, types, type_is_fluid, type_viscosity, interaction)
-    return push * e + (pull - press) * e + viscous
-
-
 @wp.kernel
 def compute_acceleration(
     grid: wp.uint64,
@@ -217,12 +191,16 @@ def compute_acceleration(
             q = load_entry(neighbours, chunk, i)
             for lane in range(4):
                 if 4 * chunk + lane < count:
-                    f += pair_force(q[lane], x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c, packed_position, packed_velocity,
-                                    types, type_is_fluid, type_viscosity, interaction)
+                    e, push, pull, press, viscous = pair_force_terms(q[lane], x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c,
+                                                                     packed_position, packed_velocity, types,
+                                                                     type_is_fluid, type_viscosity, interaction)
+                    f += push * e + (pull - press) * e + viscous
     else:
         for j in wp.hash_grid_query(grid, grid_points[i], c.query_radius):
-            f += pair_force(j, x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c, packed_position, packed_velocity,
-                            types, type_is_fluid, type_viscosity, interaction)
+            e, push, pull, press, viscous = pair_force_terms(j, x, v, n_i, pn_i, mu_i, m_i, ti, ramp, c,
+                                                             packed_position, packed_velocity, types, type_is_fluid,
+                                                             type_viscosity, interaction)
+            f += push * e + (pull - press) * e + viscous
     a = f / m_i
     if k_step >= relax_steps:
         a += type_gravity[ti]
