@@ -102,12 +102,17 @@ def test_runs_that_ignore_sigterm_are_killed_together(gb, tmp_path):
                 "open(sys.argv[1], \"w\").write(str(os.getpid())); time.sleep(60)' {data}/NAME.pid; echo after")
     batch = write_batch(tmp_path, "".join(f"s{k} 0 {stubborn.replace('NAME', f's{k}')}\n" for k in range(3)))
     t0 = time.monotonic()
-    jobs = gb.run_batch(gb.read_batch(batch), tmp_path / "out", budget_s=1.5, parallel=3, ckpt=tmp_path / "ckpt",
+    # 4 s of budget: time for three Pythons to start and write their pid files on a loaded 2-core CI machine
+    jobs = gb.run_batch(gb.read_batch(batch), tmp_path / "out", budget_s=4.0, parallel=3, ckpt=tmp_path / "ckpt",
                         work=tmp_path / "work", poll_s=0.05)
-    assert time.monotonic() - t0 < 13.0  # one shared 5 s grace after the 1.5 s budget, not one per run (16.5 s)
+    assert time.monotonic() - t0 < 15.0  # one shared 5 s grace after the 4 s budget, not one per run (19 s)
     assert all(j.status == "stopped by the budget" and j.rc != 0 for j in jobs)
     pids = [int((tmp_path / "work" / "data" / f"s{k}.pid").read_text()) for k in range(3)]
-    assert not any(running(pid) for pid in pids)  # the shell's child that ignored SIGTERM is gone too
+    # the shell's child that ignored SIGTERM is gone too (SIGKILL is delivered asynchronously: allow it 2 s to exit)
+    deadline = time.monotonic() + 2.0
+    while any(running(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(running(pid) for pid in pids)
 
 
 def test_budget_counts_from_started_at(gb, tmp_path):
