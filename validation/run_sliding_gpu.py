@@ -26,9 +26,7 @@ Re). Written to ``sliding_gpu{--tag}.json`` under ``--out`` after every sample.
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import os
 import shlex
 import sys
 import time
@@ -39,6 +37,7 @@ import warp as wp
 
 from warpsph import Simulation, analysis, heightfield
 from warpsph.params import FluidType
+from warpsph.runner import write_json  # atomic: a file without final_angles is a run stopped before its end
 from warpsph.scene import SceneBuilder, cap_radius, inclined_gravity, lattice_domain, water_parameters
 
 VOLUMES_UL = [5.0, 10.0]
@@ -46,14 +45,6 @@ INCLINATIONS = [10.0, 20.0, 35.0, 50.0, 70.0]
 PREWETTED = ["10:50:1"]  # volume [uL] : inclination [deg] : film layers, one lane each
 CONTACT_ANGLE = 90.0
 VISCOSITY = 5.0e-3  # [Pa s]
-
-
-def write_json(path: Path, rec: dict) -> None:
-    """``rec`` to ``path`` through a temporary file renamed over it, so a run stopped while writing leaves the last
-    whole record (a file without ``final_angles`` is a run stopped before its end)."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(rec, indent=1) + "\n")
-    os.replace(tmp, path)
 
 
 def lane_parameters(base, inclinations, viscosity: float, s_fs=None):

@@ -450,10 +450,17 @@ def _quiet_warp(quiet: bool = True):
         wp.config.quiet = quiet
 
 
-def _write_sweep_table(path: Path, common: dict, rows: list[dict]) -> None:
+def write_json(path: Path, record: dict) -> None:
+    """``record`` to ``path`` as JSON through a temporary file renamed over it, so a run stopped while writing
+    leaves the last whole record."""
+    path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps({**common, "runs": rows}, indent=1) + "\n")
+    tmp.write_text(json.dumps(record, indent=1) + "\n")
     os.replace(tmp, path)
+
+
+def _write_sweep_table(path: Path, common: dict, rows: list[dict]) -> None:
+    write_json(path, {**common, "runs": rows})
 
 
 def _run_one(build: Callable, args: argparse.Namespace, run: dict, out, formats, prog: str, *,
