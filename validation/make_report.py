@@ -196,6 +196,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     for x, twin in zip(slis, same):  # ensembles of the same settings (e.g. two critical-droplet runs): named by file
         if twin:
             x.label += f" (sliding_gpu{x.tag}.json)"
+    G.wet_dry_overview(body.append, slis)
     gpu_slis = [x for x in slis if not x.reduced]  # reduced-size CPU runs are shown in their sections only, in no bar
     osc = G.oscillation_section(body.append, c4)
     rough = G.rough_section(body.append)

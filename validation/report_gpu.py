@@ -373,6 +373,10 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     if not pairs_only:
         _critical_droplets(w, s, dry, d["density"], sigma)
     _wet_dry(w, s, rows, dry, t)
+    run = {"tag": tag, "device": d["device"], "dx": d["dx"], "h_over_dx": d["h_over_dx"], "lane_length": d["length"],
+           "wall_repulsion": (d.get("options") or {}).get("wall_repulsion", 0.0)}
+    for pair in s.wet_dry:
+        pair["run"] = run
     if pairs_only:
         _pairs_summary(w, s.wet_dry)
     if tag in SLIDING_FINDINGS:
@@ -941,6 +945,47 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
              + (f"; the film more than 2 h outside the droplet's footprint at {pair['film_end']:.2f} U"
                 if math.isfinite(pair["film_end"]) else ""))
           + (f"; {shape}" if (shape := _shape_text(r, q)) else "") + ".")
+
+
+def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
+    """Every prewetted pair of every ensemble (GPU and reduced-size CPU runs) in one table, with what differs between
+    the runs: device, resolution (dx, h / dx, the droplet's radius in dx), wall repulsion, lane length and film."""
+    pairs = [p for x in slis for p in x.wet_dry if "run" in p and not p.get("dry_pinned")]
+    if not pairs:
+        return
+    seen, rows = set(), []
+    for p in pairs:  # a bit-for-bit rerun of a run (same speeds) is listed once
+        key = (p["run"]["dx"], p["run"]["h_over_dx"], p["volume"], p["inclination"], p["layers"], p["u_wet"], p["u_dry"])
+        if key not in seen:
+            seen.add(key)
+            rows.append(p)
+    rows.sort(key=lambda p: (p["run"]["device"].startswith("cpu"), -p["run"]["dx"], p["run"]["h_over_dx"],
+                             p["run"]["lane_length"], p["volume"], p["inclination"], p["layers"]))
+    w("### Prewetted vs dry: every pair side by side")
+    w("")
+    w("One row per prewetted pair with a sliding dry twin, from the sections above (a bit-for-bit rerun listed once). "
+      "R / dx is the radius of the droplet's volume as a sphere, in lattice spacings; the film is `layers` lattice layers "
+      "of dx. CPU rows are reduced size and enter no bar.")
+    w("")
+    w("| file | device | dx [um] | h / dx | R / dx | wall repulsion k | lane length [mm] | film [layers] ([um]) | V [uL] | "
+      "alpha [deg] | U_dry [mm/s] | U_wet [mm/s] | U_wet / U_dry (end) | (asymptotes) | wet bulk gain |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for p in rows:
+        run = p["run"]
+        radius = (3.0 * p["volume"] * 1e-9 / (4.0 * math.pi)) ** (1.0 / 3.0) / run["dx"]
+        device = "CPU" if run["device"].startswith("cpu") else run["device"].split("(")[-1].rstrip(")")
+        w(f"| sliding_gpu{run['tag']}.json | {device} | {run['dx'] * 1e6:.0f} | {run['h_over_dx']:g} | {radius:.1f} | "
+          f"{run['wall_repulsion']:g} | {run['lane_length'] * 1e3:.1f} | {p['layers']} ({p['layers'] * run['dx'] * 1e6:.0f}) | "
+          f"{p['volume']:g} | {p['inclination']:g} | {p['u_dry'] * 1e3:.2f} | {p['u_wet'] * 1e3:.2f} | {p['end']:.3f} | "
+          f"{_or_dash(p['asymptote'], '{:.3f}')} | {p['gain']:+.0%} |")
+    w("")
+    if WET_DRY_FINDINGS:
+        w(WET_DRY_FINDINGS)
+        w("")
+
+
+WET_DRY_FINDINGS = ""
+"""Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
 
 def _ratio(a: float, b: float) -> float:
