@@ -374,6 +374,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
         _critical_droplets(w, s, dry, d["density"], sigma)
     _wet_dry(w, s, rows, dry, t)
     run = {"tag": tag, "device": d["device"], "dx": d["dx"], "h_over_dx": d["h_over_dx"], "lane_length": d["length"],
+           "t_end": float(t[-1]),
            "wall_repulsion": (d.get("options") or {}).get("wall_repulsion", 0.0)}
     for pair in s.wet_dry:
         pair["run"] = run
@@ -968,15 +969,15 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
       "of dx. CPU rows are reduced size and enter no bar.")
     w("")
     w("| file | device | dx [um] | h / dx | R / dx | wall repulsion k | lane length [mm] | film [layers] ([um]) | V [uL] | "
-      "alpha [deg] | U_dry [mm/s] | U_wet [mm/s] | U_wet / U_dry (end) | (asymptotes) | wet bulk gain |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+      "alpha [deg] | run [ms] | U_dry [mm/s] | U_wet [mm/s] | U_wet / U_dry (end) | (asymptotes) | wet bulk gain |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for p in rows:
         run = p["run"]
         radius = (3.0 * p["volume"] * 1e-9 / (4.0 * math.pi)) ** (1.0 / 3.0) / run["dx"]
         device = "CPU" if run["device"].startswith("cpu") else run["device"].split("(")[-1].rstrip(")")
         w(f"| sliding_gpu{run['tag']}.json | {device} | {run['dx'] * 1e6:.0f} | {run['h_over_dx']:g} | {radius:.1f} | "
           f"{run['wall_repulsion']:g} | {run['lane_length'] * 1e3:.1f} | {p['layers']} ({p['layers'] * run['dx'] * 1e6:.0f}) | "
-          f"{p['volume']:g} | {p['inclination']:g} | {p['u_dry'] * 1e3:.2f} | {p['u_wet'] * 1e3:.2f} | {p['end']:.3f} | "
+          f"{p['volume']:g} | {p['inclination']:g} | {run['t_end'] * 1e3:.0f} | {p['u_dry'] * 1e3:.2f} | {p['u_wet'] * 1e3:.2f} | {p['end']:.3f} | "
           f"{_or_dash(p['asymptote'], '{:.3f}')} | {p['gain']:+.0%} |")
     w("")
     if WET_DRY_FINDINGS:
