@@ -738,6 +738,22 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   (90.0 against 77.9 mm/s): U_wet / U_dry 1.21 (`_cpuJ` 1.18). With part of its film inside the wall, the wet
   lane here is not the prewetted wall of the test; it shows what the repulsion costs a dry droplet at h = 4 dx
   (its -0.18 of the drive in `_cpuJ`).""",
+    "_cpuM": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
+
+- `_cpuF` (h = 3 dx) on a lane twice as long (`--lane-length 8`: 17.0 mm against 10.4 mm; 1734 film particles
+  against 975). The dry droplet is unchanged (51.9 against 52.8 mm/s at the end); the wet one is a little slower
+  (40.9 against 42.4 mm/s): U_wet / U_dry = 0.79 (`_cpuF` 0.80). Its bulk took up 478 particles (642 -> 1120)
+  against 306 on the short lane, and still ends slower.
+- So the short periodic lane, where the droplet meets its own wake again after one lap, is not what makes the
+  wet droplet slower at h = 3 dx: more film to take up slows it a little more.""",
+    "_cpuN": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
+
+- `_cpuJ` (h = 4 dx) on a lane twice as long (18.2 mm against 11.6 mm; 2054 film particles against 1229). The dry
+  droplet is unchanged (65.8 against 65.7 mm/s at the end); the wet one is a little slower (73.8 against 77.9
+  mm/s) while its bulk took up 674 particles (690 -> 1364) against 443: U_wet / U_dry = 1.12 at the end (`_cpuJ`
+  1.18), 1.08 by the asymptotes. At this size and h = 4 dx the wet droplet stays the faster one on the long lane.
+- Both lane lengths give the same sign at each h / dx (`_cpuM` / `_cpuF` below 1, `_cpuN` / `_cpuJ` above): the
+  sign follows h / dx and dx, not the lane length (the side-by-side table below).""",
     "_cpuL": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
 
 - `_cpuJ` run on to 60 ms (every sample up to 29.5 ms is `_cpuJ`'s bit for bit). Both droplets come to a steady
