@@ -246,3 +246,34 @@ def test_glance_with_only_pinned_dry_twins(make_report, report):
     a.wet_dry = [dict(pair(math.inf, math.inf), dry_pinned=True)]
     row = glance(make_report, report, [a])["Prewetted / dry velocity ratio > 1"]
     assert row[0] == "met" and row[1].startswith("no pair with a finite ratio; 1 wet droplet(s) sliding")
+
+
+def test_wet_dry_overview_lists_each_pair_once(report):
+    """The side-by-side table: one row per pair with a sliding dry twin (GPU first, then CPU by dx), a bit-for-bit rerun
+    (same run settings and speeds) once; R / dx is the radius of the volume as a sphere and the film is layers x dx."""
+    t = np.linspace(0.0, 0.03, 61)
+
+    def ensemble(device, dx, u_wet, u_dry=8.0e-3):
+        dry, wet = wet_row(10, 50, u_dry, 0, t), wet_row(10, 50, u_wet, 1, t)
+        s = report.SlidingSummary()
+        report._wet_dry(lambda line: None, s, [dry, wet], [dry], t)
+        run = {"tag": f"_{device}{dx:g}", "device": device, "dx": dx, "h_over_dx": 4.0, "lane_length": 8.6e-3,
+               "t_end": float(t[-1]), "wall_repulsion": 0.01}
+        for p in s.wet_dry:
+            p["run"] = run
+        return s
+
+    gpu, rerun = ensemble("cuda:0 (NVIDIA H200)", 80e-6, 6.0e-3), ensemble("cuda:0 (NVIDIA H200)", 80e-6, 6.0e-3)
+    cpu = ensemble("cpu", 200e-6, 9.0e-3)
+    pinned = ensemble("cpu", 200e-6, 3.0e-3, u_dry=0.4e-3)  # no ratio: not in the table
+    lines = []
+    report.wet_dry_overview(lines.append, [cpu, gpu, rerun, pinned])
+    rows = [line for line in lines if line.startswith("| sliding_gpu")]
+    assert len(rows) == 2
+    assert rows[0].startswith("| sliding_gpu_cuda:0 (NVIDIA H200)8e-05.json | NVIDIA H200 | 80 | 4 | 16.7 | 0.01 | 8.6 | 1 (80) |")
+    assert "| 8.00 | 6.00 | 0.750 |" in rows[0]
+    assert rows[1].startswith("| sliding_gpu_cpu0.0002.json | CPU | 200 | 4 | 6.7 | 0.01 | 8.6 | 1 (200) |")
+    assert "| 8.00 | 9.00 | 1.125 |" in rows[1]
+    empty = []
+    report.wet_dry_overview(empty.append, [pinned])
+    assert empty == []
