@@ -754,6 +754,25 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   1.18), 1.08 by the asymptotes. At this size and h = 4 dx the wet droplet stays the faster one on the long lane.
 - Both lane lengths give the same sign at each h / dx (`_cpuM` / `_cpuF` below 1, `_cpuN` / `_cpuJ` above): the
   sign follows h / dx and dx, not the lane length (the side-by-side table below).""",
+    "_cpuO": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
+
+- `_cpuJ` at dx = 160 um instead of 200 (h = 4 dx; the droplet's radius 8.4 dx instead of 6.7). The wet droplet
+  leads until 23 ms (by up to 1.38 times at 8.5 ms; 1.15 on average over 10.5-20 ms) and then falls behind: U_wet /
+  U_dry = 0.94 at the end (55.1 against 58.3 mm/s), 0.90 by the asymptotes, 0.97 on average over 20-30 ms. At
+  200 um the same pair ended at 1.18.
+- The wall's resistance: wet, viscous -0.68 and repulsion -0.28 of its drive on the film and foot; dry, viscous
+  -0.57 and -0.03, pressure -0.18, repulsion -0.10.""",
+    "_cpuP": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
+
+- `_cpuJ` at dx = 133 um (R = 10.0 dx; 2732 s on this CPU). The wet droplet leads until 17.6 ms (by up to 1.24 times
+  at 8 ms; 1.05 on average over 10.5-20 ms) and ends behind: U_wet / U_dry = 0.90 at the end (44.6 against 49.6
+  mm/s) and by the asymptotes, 0.92 on average over 20-30 ms.
+- With `_cpuJ` (200 um) and `_cpuO` (160 um), at h = 4 dx and k = 0.01: U_wet / U_dry at the end falls with the
+  spacing, 1.18 -> 0.94 -> 0.90 at R = 6.7 / 8.4 / 10.0 dx, and the full-size GPU pair of the same droplet and
+  incline (`_mu20_wet_film`, dx = 80 um, R = 16.7 dx) ended at 0.73. The wet droplet's lead above 1 at the
+  coarsest spacing does not survive refinement: it is a property of the coarse lattice, not of a prewetted wall.
+- The wall repulsion takes a like share of the wet lane's drive at every spacing (-0.25 to -0.32 on the film and
+  foot, against -0.10 to -0.20 on a dry lane).""",
     "_cpuL": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
 
 - `_cpuJ` run on to 60 ms (every sample up to 29.5 ms is `_cpuJ`'s bit for bit). Both droplets come to a steady
