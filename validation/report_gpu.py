@@ -760,8 +760,9 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   leads until 23 ms (by up to 1.38 times at 8.5 ms; 1.15 on average over 10.5-20 ms) and then falls behind: U_wet /
   U_dry = 0.94 at the end (55.1 against 58.3 mm/s), 0.90 by the asymptotes, 0.97 on average over 20-30 ms. At
   200 um the same pair ended at 1.18.
-- The wall's resistance: wet, viscous -0.68 and repulsion -0.28 of its drive on the film and foot; dry, viscous
-  -0.57 and -0.03, pressure -0.18, repulsion -0.10.""",
+- The wall's resistance, in units of each lane's drive: wet, viscous -0.68 and repulsion -0.28 on the film and
+  foot (next to nothing on the bulk); dry, viscous -0.61 (-0.57 on the foot, -0.03 on the bulk), pressure -0.18,
+  repulsion -0.10.""",
     "_cpuP": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
 
 - `_cpuJ` at dx = 133 um (R = 10.0 dx; 2732 s on this CPU). The wet droplet leads until 17.6 ms (by up to 1.24 times
