@@ -1030,8 +1030,8 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   1.18 (dx = 200 um, R = 6.7 dx) to 0.94 (160 um, 8.4 dx) and 0.90 (133 um, 10.0 dx), toward the GPU pair's 0.73 at
   16.7 dx; doubling the lane's length lowers it by 0.06 and 0.02 (1.18 -> 1.12, 0.80 -> 0.79). At h = 3 dx it is
   0.79-0.82 with the repulsion and 0.95 without.
-- Every pair that ends behind (the GPU pairs and the CPU pairs at 133-160 um) had the wet droplet ahead first (up
-  to 1.24-1.76 times, until 7.5-23 ms).
+- The GPU pairs and the CPU pairs at 133-160 um all had the wet droplet ahead first (up to 1.24-1.76 times, until
+  7.5-23 ms) and behind at the end.
 - So no run shows a prewetted wall speeding a resolved droplet up at 30 ms; the bar is not met, and the lead at the
   coarsest CPU spacing is not evidence for it."""
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
