@@ -774,6 +774,14 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   coarsest spacing does not survive refinement: it is a property of the coarse lattice, not of a prewetted wall.
 - The wall repulsion takes a like share of the wet lane's drive at every spacing (-0.25 to -0.32 on the film and
   foot, against -0.10 to -0.20 on a dry lane).""",
+    "_cpuQ": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
+
+- `_cpuO` (dx = 160 um, h = 4 dx) without the wall repulsion. As at 200 um (`_cpuK`), the film does not stay on
+  the wall: 380 of its 1565 particles lay below the wall plane after the relaxation (284 at the end); the dry
+  lane kept its liquid out (1 particle). The film that sank no longer moves (the film away from the droplet at
+  0.01 U), and the wall now resists the wet lane through pressure (-0.39 of its drive) and viscosity (-0.51).
+- U_wet / U_dry = 0.93 at the end (57.8 against 61.9 mm/s; 0.88 by the asymptotes), against 0.94 with the repulsion:
+  at this spacing the repulsion hardly changes the ratio, while it slows the dry droplet by 6 % (61.9 -> 58.3 mm/s).""",
     "_cpuL": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
 
 - `_cpuJ` run on to 60 ms (every sample up to 29.5 ms is `_cpuJ`'s bit for bit). Both droplets come to a steady
@@ -1029,7 +1037,8 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 - On the CPU, the sign follows the resolution, not the lane: at h = 4 dx and k = 0.01 the end ratio falls from
   1.18 (dx = 200 um, R = 6.7 dx) to 0.94 (160 um, 8.4 dx) and 0.90 (133 um, 10.0 dx), toward the GPU pair's 0.73 at
   16.7 dx; doubling the lane's length lowers it by 0.06 and 0.02 (1.18 -> 1.12, 0.80 -> 0.79). At h = 3 dx it is
-  0.79-0.82 with the repulsion and 0.95 without.
+  0.79-0.82 with the repulsion and 0.95 without; at h = 4 dx and 160 um 0.94 with it and 0.93 without (but a quarter
+  of that film sank into the wall: `_cpuQ`).
 - The GPU pairs and the CPU pairs at 133-160 um all had the wet droplet ahead first (up to 1.24-1.76 times, until
   7.5-23 ms) and behind at the end.
 - So no run shows a prewetted wall speeding a resolved droplet up at 30 ms; the bar is not met, and the lead at the
