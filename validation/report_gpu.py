@@ -744,8 +744,8 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   against 975). The dry droplet is unchanged (51.9 against 52.8 mm/s at the end); the wet one is a little slower
   (40.9 against 42.4 mm/s): U_wet / U_dry = 0.79 (`_cpuF` 0.80). Its bulk took up 478 particles (642 -> 1120)
   against 306 on the short lane, and still ends slower.
-- So the short periodic lane, where the droplet meets its own wake again after one lap, is not what makes the
-  wet droplet slower at h = 3 dx: more film to take up slows it a little more.""",
+- So the short lane, with less film on it, is not what makes the wet droplet slower at h = 3 dx: with twice the
+  film it is a little slower still.""",
     "_cpuN": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
 
 - `_cpuJ` (h = 4 dx) on a lane twice as long (18.2 mm against 11.6 mm; 2054 film particles against 1229). The dry
@@ -1033,7 +1033,9 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 
 - On the GPU (dx = 80 um, h = 4 dx, R = 16.7 dx) every wet droplet ends slower than its dry twin. With the wall
   repulsion (k = 0.01) a one-layer film gives 0.61-0.74, two layers 0.70, three 0.29-0.33; the three older pairs
-  without it (run before the option existed; their files record no options) gave 0.85-0.98.
+  whose files record no options, read as k = 0, gave 0.85-0.98 (sliding_gpu.json was committed before the option
+  existed; the clamp and 20 mPa s files came with the commit that added it, so their k is not certain; the queued
+  `wetk0` run repeats a pair without it).
 - On the CPU, the sign follows the resolution, not the lane: at h = 4 dx and k = 0.01 the end ratio falls from
   1.18 (dx = 200 um, R = 6.7 dx) to 0.94 (160 um, 8.4 dx) and 0.90 (133 um, 10.0 dx), toward the GPU pair's 0.73 at
   16.7 dx; doubling the lane's length lowers it by 0.06 and 0.02 (1.18 -> 1.12, 0.80 -> 0.79). At h = 3 dx it is
