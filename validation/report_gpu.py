@@ -782,6 +782,17 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   0.01 U), and the wall now resists the wet lane through pressure (-0.39 of its drive) and viscosity (-0.51).
 - U_wet / U_dry = 0.93 at the end (57.8 against 61.9 mm/s; 0.88 by the asymptotes), against 0.94 with the repulsion:
   at this spacing the repulsion hardly changes the ratio, while it slows the dry droplet by 6 % (61.9 -> 58.3 mm/s).""",
+    "_cpuR": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
+
+- `_cpuJ` at 20 degrees (dx = 200 um, h = 4 dx). The dry droplet barely slides (15.3 mm/s at the end; the wall's
+  pressure takes -0.55 of its drive, the lattice holding it), the wet one moves at 25.3 mm/s: U_wet / U_dry = 1.65
+  at the end, 1.54 by the asymptotes. The full-size GPU pairs at 20 degrees ended at 0.61-0.70.""",
+    "_cpuS": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
+
+- `_cpuR` at dx = 160 um (R = 8.4 dx): U_wet / U_dry = 1.19 at the end (18.9 against 15.8 mm/s), 1.28 by the
+  asymptotes, the ratio falling from 1.58 at 15 ms to 1.10 in the last sample. At 20 degrees the ratio falls with
+  refinement as at 50 (1.65 -> 1.19, against the GPU pairs' 0.61-0.70 at 16.7 dx), but is still above 1 at
+  160 um.""",
     "_cpuL": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
 
 - `_cpuJ` run on to 60 ms (every sample up to 29.5 ms is `_cpuJ`'s bit for bit). Both droplets come to a steady
@@ -1041,10 +1052,14 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   16.7 dx; doubling the lane's length lowers it by 0.06 and 0.02 (1.18 -> 1.12, 0.80 -> 0.79). At h = 3 dx it is
   0.79-0.82 with the repulsion and 0.95 without; at h = 4 dx and 160 um 0.94 with it and 0.93 without (but a quarter
   of that film sank into the wall: `_cpuQ`).
-- The GPU pairs and the CPU pairs at 133-160 um all had the wet droplet ahead first (up to 1.24-1.76 times, until
+- At 20 degrees (h = 4 dx, k = 0.01) the same refinement gives 1.65 (200 um) and 1.19 (160 um; the ratio still
+  falling at the end of the run), against the GPU pairs' 0.61-0.70: falling with refinement, as at 50 degrees,
+  but above 1 at both CPU spacings. The dry droplet there barely slides at 200 um (the wall's pressure holds it).
+- The GPU pairs and the CPU pairs at 50 degrees and 133-160 um all had the wet droplet ahead first (up to 1.24-1.76 times, until
   7.5-23 ms) and behind at the end.
-- So no run shows a prewetted wall speeding a resolved droplet up at 30 ms; the bar is not met, and the lead at the
-  coarsest CPU spacing is not evidence for it."""
+- So every full-size pair ends with the wet droplet slower, and at both inclines the reduced-size ratio falls toward
+  the full-size one as the droplet is resolved better; the bar is not met, and the CPU ratios above 1 at coarse
+  spacings are not evidence for it."""
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
 
