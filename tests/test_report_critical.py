@@ -257,10 +257,9 @@ def test_wet_dry_overview_lists_each_pair_once(report):
         dry, wet = wet_row(10, 50, u_dry, 0, t), wet_row(10, 50, u_wet, 1, t)
         s = report.SlidingSummary()
         report._wet_dry(lambda line: None, s, [dry, wet], [dry], t)
-        run = {"tag": f"_{device}{dx:g}", "device": device, "dx": dx, "h_over_dx": 4.0, "lane_length": 8.6e-3,
-               "t_end": float(t[-1]), "wall_repulsion": 0.01}
-        for p in s.wet_dry:
-            p["run"] = run
+        s.tag = f"_{device}{dx:g}"
+        s.run = {"device": device, "dx": dx, "h_over_dx": 4.0, "lane_length": 8.6e-3, "t_end": float(t[-1]),
+                 "wall_repulsion": 0.01}
         return s
 
     gpu, rerun = ensemble("cuda:0 (NVIDIA H200)", 80e-6, 6.0e-3), ensemble("cuda:0 (NVIDIA H200)", 80e-6, 6.0e-3)

@@ -313,6 +313,7 @@ class SlidingSummary:
     reduced: bool = False  # a reduced-size CPU run: shown, but enters no bar
     tag: str = ""  # the file's: sliding_gpu{tag}.json
     k_fit: tuple[float, float, float] | None = None  # force balance of every pinned droplet: k and its 1-sigma range
+    run: dict | None = None  # what the wet-dry overview compares between files: device, dx, h/dx, lane length, ...
 
 
 PINNED_SPEED = 1.0e-3
@@ -373,11 +374,8 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     if not pairs_only:
         _critical_droplets(w, s, dry, d["density"], sigma)
     _wet_dry(w, s, rows, dry, t)
-    run = {"tag": tag, "device": d["device"], "dx": d["dx"], "h_over_dx": d["h_over_dx"], "lane_length": d["length"],
-           "t_end": float(t[-1]),
-           "wall_repulsion": (d.get("options") or {}).get("wall_repulsion", 0.0)}
-    for pair in s.wet_dry:
-        pair["run"] = run
+    s.run = {"device": d["device"], "dx": d["dx"], "h_over_dx": d["h_over_dx"], "lane_length": d["length"],
+             "t_end": float(t[-1]), "wall_repulsion": (d.get("options") or {}).get("wall_repulsion", 0.0)}
     if pairs_only:
         _pairs_summary(w, s.wet_dry)
     if tag in SLIDING_FINDINGS:
@@ -1006,17 +1004,17 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
 def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
     """Every prewetted pair of every ensemble (GPU and reduced-size CPU runs) in one table, with what differs between
     the runs: device, resolution (dx, h / dx, the droplet's radius in dx), wall repulsion, lane length and film."""
-    pairs = [p for x in slis for p in x.wet_dry if "run" in p and not p.get("dry_pinned")]
-    if not pairs:
+    rows = {}  # a bit-for-bit rerun of a run (same settings and speeds) is listed once
+    for x in slis:
+        for p in x.wet_dry:
+            if x.run is not None and not p.get("dry_pinned"):
+                key = (x.run["dx"], x.run["h_over_dx"], p["volume"], p["inclination"], p["layers"], p["u_wet"], p["u_dry"])
+                rows.setdefault(key, (x, p))
+    if not rows:
         return
-    seen, rows = set(), []
-    for p in pairs:  # a bit-for-bit rerun of a run (same speeds) is listed once
-        key = (p["run"]["dx"], p["run"]["h_over_dx"], p["volume"], p["inclination"], p["layers"], p["u_wet"], p["u_dry"])
-        if key not in seen:
-            seen.add(key)
-            rows.append(p)
-    rows.sort(key=lambda p: (p["run"]["device"].startswith("cpu"), -p["run"]["dx"], p["run"]["h_over_dx"],
-                             p["run"]["lane_length"], p["volume"], p["inclination"], p["layers"]))
+    rows = sorted(rows.values(), key=lambda xp: (xp[0].run["device"].startswith("cpu"), -xp[0].run["dx"],
+                                                  xp[0].run["h_over_dx"], xp[0].run["lane_length"], xp[1]["volume"],
+                                                  xp[1]["inclination"], xp[1]["layers"]))
     w("### Prewetted vs dry: every pair side by side")
     w("")
     w("One row per prewetted pair with a sliding dry twin, from the sections above (a bit-for-bit rerun listed once). "
@@ -1026,11 +1024,11 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
     w("| file | device | dx [um] | h / dx | R / dx | wall repulsion k | lane length [mm] | film [layers] ([um]) | V [uL] | "
       "alpha [deg] | run [ms] | U_dry [mm/s] | U_wet [mm/s] | U_wet / U_dry (end) | (asymptotes) | wet bulk gain |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for p in rows:
-        run = p["run"]
+    for x, p in rows:
+        run = x.run
         radius = (3.0 * p["volume"] * 1e-9 / (4.0 * math.pi)) ** (1.0 / 3.0) / run["dx"]
         device = "CPU" if run["device"].startswith("cpu") else run["device"].split("(")[-1].rstrip(")")
-        w(f"| sliding_gpu{run['tag']}.json | {device} | {run['dx'] * 1e6:.0f} | {run['h_over_dx']:g} | {radius:.1f} | "
+        w(f"| sliding_gpu{x.tag}.json | {device} | {run['dx'] * 1e6:.0f} | {run['h_over_dx']:g} | {radius:.1f} | "
           f"{run['wall_repulsion']:g} | {run['lane_length'] * 1e3:.1f} | {p['layers']} ({p['layers'] * run['dx'] * 1e6:.0f}) | "
           f"{p['volume']:g} | {p['inclination']:g} | {run['t_end'] * 1e3:.0f} | {p['u_dry'] * 1e3:.2f} | {p['u_wet'] * 1e3:.2f} | {p['end']:.3f} | "
           f"{_or_dash(p['asymptote'], '{:.3f}')} | {p['gain']:+.0%} |")
