@@ -10,7 +10,7 @@ import pytest
 
 import warpsph as ws
 from warpsph import summary
-from warpsph.output import VTKHDFWriter
+from warpsph.output import VTKHDFWriter, read_vtkhdf
 
 DX = 1.0e-4  # m
 N = 24  # lattice columns per side
@@ -87,3 +87,26 @@ def test_measurements_that_do_not_apply_are_blank_with_the_reason(tmp_path, case
         assert math.isnan(row["theta"]) and math.isnan(row["width"])
     if case == "relaxing":
         assert row["n_frames"] == 0 and math.isnan(row["u_x"])
+
+
+def test_frames_from_one_opening_match_frame_by_frame(tmp_path):
+    run = read_vtkhdf(write_run(tmp_path / "drop.vtkhdf", droplet(), floor(), frames=4))
+    together = list(run.frames([3, 0, -1]))
+    for snap, k in zip(together, (3, 0, -1)):
+        one = run.frame(k)
+        assert snap.step == one.step and np.array_equal(snap.positions, one.positions)
+    assert [s.step for s in run] == [0, 1, 2, 3]
+    with pytest.raises(IndexError, match="frame 4 of .* holds 4 frames"):
+        list(run.frames([0, 4]))
+
+
+@pytest.mark.parametrize("text, message", [
+    ("{not json", "is not a sweep table"),
+    ('["a", "list"]', "is not a sweep table"),
+    ('{"table": []}', "has no list 'runs'"),
+    ('{"runs": [{"folder": "a", "options": {}}]}', "run 1 lacks 'status', 'outcome'"),
+])
+def test_a_sweep_table_that_is_not_warpsphs_is_an_error_naming_it(tmp_path, text, message):
+    (tmp_path / "sweep.json").write_text(text)
+    with pytest.raises(ValueError, match=message):
+        summary.summarize(tmp_path)

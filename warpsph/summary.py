@@ -60,7 +60,7 @@ def summarize_run(path: str | os.PathLike) -> dict:
     notes = []
     last = run.frame(keep[-1])
     row.update(t_last=float(last.time), n_frames=len(keep))
-    u = np.array([analysis.centre_of_mass_velocity(run.frame(k, walls=False), run.params) for k in keep])
+    u = np.array([analysis.centre_of_mass_velocity(snap, run.params) for snap in run.frames(keep, walls=False)])
     row.update(u_x=float(u[-1, 0]), u_z=float(u[-1, 2]))
     if len(keep) >= 15:
         try:
@@ -133,7 +133,7 @@ def summarize(path: str | os.PathLike) -> list[dict]:
     if not (path.is_dir() and table.is_file()):
         return [summarize_run(path)]
     rows = []
-    for r in json.loads(table.read_text())["runs"]:
+    for r in _sweep_runs(table):
         row = {"folder": r["folder"], **r["options"], "status": r["status"]}
         if r["status"] == 0:
             try:
@@ -144,6 +144,24 @@ def summarize(path: str | os.PathLike) -> list[dict]:
             row["note"] = r["outcome"]
         rows.append(row)
     return rows
+
+
+def _sweep_runs(table: Path) -> list[dict]:
+    """The ``runs`` of a sweep table, each with the keys ``summarize`` reads; ValueError names the file and what it
+    lacks (a damaged table, or one that is not warpsph's)."""
+    try:
+        runs = json.loads(table.read_text()).get("runs")
+    except (ValueError, AttributeError) as e:
+        raise ValueError(f"{str(table)!r} is not a sweep table (a JSON object with a list 'runs'): {e}") from None
+    if not isinstance(runs, list):
+        raise ValueError(f"{str(table)!r} has no list 'runs' of the sweep's runs: not a sweep table of warpsph's")
+    need = ("folder", "options", "status", "outcome")
+    for k, r in enumerate(runs):
+        missing = [key for key in need if not isinstance(r, dict) or key not in r]
+        if missing:
+            raise ValueError(f"{str(table)!r}: run {k + 1} lacks {', '.join(map(repr, missing))} "
+                             f"(each run needs {', '.join(need)})")
+    return runs
 
 
 def _fmt(v, *, full: bool = False) -> str:

@@ -370,7 +370,8 @@ class VTKHDFRun:
             Snapshot fields, or None (walls in every frame, or none written).
 
     ``run.frame(k)`` (or iterating over ``run``) gives frame k as a :class:`warpsph.Snapshot` in id
-    order, walls included, so :mod:`warpsph.analysis` takes it as it takes a live run's snapshot.
+    order, walls included, so :mod:`warpsph.analysis` takes it as it takes a live run's snapshot;
+    ``run.frames(ks)`` gives several from one opening of the file.
     Positions and the point arrays are stored in float32: lengths come back to about 1e-7 of the
     domain size. Frames are read one at a time from the file.
     """
@@ -387,22 +388,32 @@ class VTKHDFRun:
         return len(self.times)
 
     def __iter__(self):
-        return (self.frame(k) for k in range(len(self)))
+        return self.frames()
 
     def frame(self, k: int, *, walls: bool = True):
         """Frame ``k`` (negative counts from the end) as a Snapshot; ``walls=False`` leaves the wall file's
         solids out."""
-        from ..particles import Snapshot
+        return next(self.frames([k], walls=walls))
 
+    def frames(self, indices=None, *, walls: bool = True):
+        """Frames ``indices`` (default: all, in order; negative counts from the end) as Snapshots, one at a time,
+        from one opening of the file (``frame(k)`` in a loop opens it once per frame)."""
         n = len(self)
-        if not -n <= k < n:
-            raise IndexError(f"frame {k} of {str(self.path)!r}, which holds {n} frames")
-        k %= n
+        ks = range(n) if indices is None else list(indices)
+        for k in ks:
+            if not -n <= k < n:
+                raise IndexError(f"frame {k} of {str(self.path)!r}, which holds {n} frames")
         with h5py.File(self.path, "r", locking=False) as f:
             root = f["VTKHDF"]
-            st = root["Steps"]
-            part = int(st["PartOffsets"][k])
-            fields = _read_part(root, int(st["PointOffsets"][k]), int(root["NumberOfPoints"][part]))
+            for k in ks:
+                yield self._snapshot(root, k % n, walls)
+
+    def _snapshot(self, root, k: int, walls: bool):
+        from ..particles import Snapshot
+
+        st = root["Steps"]
+        part = int(st["PartOffsets"][k])
+        fields = _read_part(root, int(st["PointOffsets"][k]), int(root["NumberOfPoints"][part]))
         if walls and self.walls is not None:
             fields = {key: np.concatenate([fields[key], self.walls[key]]) for key in fields}
         order = np.argsort(fields["ids"], kind="stable")
