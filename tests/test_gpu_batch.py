@@ -165,3 +165,13 @@ def test_fetch_keeps_a_cut_json_beside(gb, tmp_path):
     assert not (data / "cut.json").exists()
     with pytest.raises(ValueError, match="--overwrite names other.json"):
         gb.fetch(tmp_path / "out.tgz", "s1", data, overwrite=["other.json"])
+
+
+def test_sigterm_while_a_run_starts_waits_until_it_can_be_stopped(gb):
+    handler = gb._Sigterm()
+    handler.starts()
+    handler(signal.SIGTERM, None)  # between the fork and the list of runs: noted, not raised
+    with pytest.raises(gb._Terminated):
+        handler.started()
+    with pytest.raises(gb._Terminated):
+        gb._Sigterm()(signal.SIGTERM, None)  # at any other time it raises at once

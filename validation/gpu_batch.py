@@ -166,8 +166,28 @@ class _Terminated(Exception):
     """The driver got SIGTERM (a call's limit): stop the runs, pack what they wrote."""
 
 
-def _on_sigterm(signum, frame):
-    raise _Terminated()
+class _Sigterm:
+    """SIGTERM handler that raises :class:`_Terminated`, except while a run is being started: then it only notes
+    the signal, and :meth:`started` raises once the new run is in the list of runs to stop (a TERM between the
+    fork and that list would leave the run going)."""
+
+    def __init__(self):
+        self.starting = False
+        self.pending = False
+
+    def __call__(self, signum, frame):
+        if self.starting:
+            self.pending = True
+            return
+        raise _Terminated()
+
+    def starts(self):
+        self.starting = True
+
+    def started(self):
+        self.starting = False
+        if self.pending:
+            raise _Terminated()
 
 
 def run_batch(jobs: list[Job], out: Path, budget_s: float, parallel: int = 1, ckpt: Path | None = None,
@@ -199,7 +219,8 @@ def run_batch(jobs: list[Job], out: Path, budget_s: float, parallel: int = 1, ck
             job.wall_s = time.monotonic() - t0 - job.start_s
             running.remove(job)
 
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    on_sigterm = _Sigterm()
+    previous = signal.signal(signal.SIGTERM, on_sigterm)
     stop_reason = "stopped by the budget"
     try:
         while pending or running:
@@ -215,12 +236,14 @@ def run_batch(jobs: list[Job], out: Path, budget_s: float, parallel: int = 1, ck
                 command = job.command
                 for key, value in subst.items():
                     command = command.replace(key, value)
+                on_sigterm.starts()
                 with open(logs / f"{job.name}.log", "w") as log:
                     job.start_s = time.monotonic() - t0
                     job.process = subprocess.Popen(command, shell=True, stdout=log, stderr=subprocess.STDOUT,
                                                    env={**os.environ, "PYTHONUNBUFFERED": "1"}, **_own_group())
                 job.status = "running"
                 running.append(job)
+                on_sigterm.started()
             time.sleep(poll_s)
     except _Terminated:
         stop_reason = "stopped: the driver got SIGTERM"
