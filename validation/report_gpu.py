@@ -791,6 +791,31 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   asymptotes, the ratio falling from 1.58 at 15 ms to 1.10 in the last sample. At 20 degrees the ratio falls with
   refinement as at 50 (1.65 -> 1.19, against the GPU pairs' 0.61-0.70 at 16.7 dx), but is still above 1 at
   160 um.""",
+    "_cpuT": """Findings (written from the tables above, as measured; this machine's CPU, session 15; reduced size, no bar).
+
+- `_cpuO`'s pair (dx = 160 um, h = 4 dx, k = 0.01) on the partially wetting 60-degree wall at 70 degrees. At h = 3 dx
+  and 200 um the dry droplet pinned there (`_cpuE`); here it slides (25.5 mm/s at the end; advancing / receding
+  68.4 / 63.2 deg).
+- The wet droplet leads from 2 ms, by up to 1.84 times at 10 ms and 1.47 times on average over 10.5-20 ms; then its
+  lead goes: 1.08 over 20-25 ms, 1.00 over 25-30 ms, 0.96 in the last sample. U_wet / U_dry = 1.03 at the end (the
+  mean over the last 20 %), 1.27 by the asymptotes (the fit is pulled up by the early lead).
+- Unlike on the 90-degree wall, the wet droplet gives liquid to the film rather than taking it up (bulk 1131 -> 968
+  particles, -14 %) and flattens (cap angle 36 -> 16 deg; dry 46 -> 48 deg).
+- The wall holds the wet lane through its film and foot: repulsion -0.49 of the drive, viscous -0.36, pairwise
+  -0.16; the dry one through its foot: pressure -0.30, viscous -0.28, repulsion -0.25. The repulsion's share on the
+  wet lane is about twice that on the 90-degree wall (-0.25 to -0.32): the more wetting film is pulled closer to the
+  wall, into the repulsion's range.""",
+    "_cpuU": """Findings (written from the tables above, as measured; this machine's CPU, session 15; reduced size, no bar).
+
+- `_cpuT` on a vertical wall (90 degrees). The dry droplet reaches its plateau (28.6 mm/s at the end; advancing /
+  receding 76.6 / 61.1 deg). The wet one leads until 19 ms (by up to 1.88 times at 11 ms; 1.31 on average over
+  10.5-20 ms) and then falls behind: 0.93 over 20-25 ms and 0.94 over 25-30 ms. U_wet / U_dry = 0.95 at the end,
+  1.16 by the asymptotes.
+- As at 70 degrees the wet bulk loses liquid to the film (1131 -> 987, -13 %) and flattens (36 -> 16 deg), and the
+  repulsion takes -0.53 of the wet lane's drive (viscous -0.37, pairwise -0.15).
+- So on the 60-degree wall at this size the film speeds the droplet for the first 20 ms and not after: the end ratio
+  is 1.03 at 70 degrees and 0.95 at 90, both still falling or flat, as on the 90-degree wall at this spacing
+  (`_cpuO`: 0.94).""",
     "_cpuL": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
 
 - `_cpuJ` run on to 60 ms (every sample up to 29.5 ms is `_cpuJ`'s bit for bit). Both droplets come to a steady
@@ -1038,7 +1063,7 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
         w("")
 
 
-WET_DRY_FINDINGS = """Findings (written from the table above, as measured; session 14).
+WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessions 14-15).
 
 - On the GPU (dx = 80 um, h = 4 dx, R = 16.7 dx) every wet droplet ends slower than its dry twin. With the wall
   repulsion (k = 0.01) a one-layer film gives 0.61-0.74, two layers 0.70, three 0.29-0.33; the three older pairs
@@ -1055,6 +1080,10 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   but above 1 at both CPU spacings. The dry droplet there barely slides at 200 um (the wall's pressure holds it).
 - The GPU pairs and the CPU pairs at 50 degrees and 133-160 um all had the wet droplet ahead first (up to 1.24-1.76 times, until
   7.5-23 ms) and behind at the end.
+- On the partially wetting 60-degree wall (dx = 160 um, h = 4 dx, k = 0.01; session 15) the wet droplet leads by up to
+  1.84-1.88 times in the first 20 ms and ends at 1.03 (70 degrees; 1.00 over the last 5 ms) and 0.95 (90 degrees),
+  about where the 90-degree wall's pair at that spacing ends (0.94); there the droplet feeds the film (its bulk
+  -13 to -14 %) instead of taking it up.
 - So every full-size pair ends with the wet droplet slower, and at both inclines the reduced-size ratio falls toward
   the full-size one as the droplet is resolved better; the bar is not met, and the CPU ratios above 1 at coarse
   spacings are not evidence for it."""
