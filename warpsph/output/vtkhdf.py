@@ -393,20 +393,24 @@ class VTKHDFRun:
     def frame(self, k: int, *, walls: bool = True):
         """Frame ``k`` (negative counts from the end) as a Snapshot; ``walls=False`` leaves the wall file's
         solids out."""
-        return next(self.frames([k], walls=walls))
+        k = self._index(k)
+        with h5py.File(self.path, "r", locking=False) as f:
+            return self._snapshot(f["VTKHDF"], k, walls)
 
     def frames(self, indices=None, *, walls: bool = True):
         """Frames ``indices`` (default: all, in order; negative counts from the end) as Snapshots, one at a time,
         from one opening of the file (``frame(k)`` in a loop opens it once per frame)."""
-        n = len(self)
-        ks = range(n) if indices is None else list(indices)
-        for k in ks:
-            if not -n <= k < n:
-                raise IndexError(f"frame {k} of {str(self.path)!r}, which holds {n} frames")
+        ks = range(len(self)) if indices is None else [self._index(k) for k in indices]
         with h5py.File(self.path, "r", locking=False) as f:
             root = f["VTKHDF"]
             for k in ks:
-                yield self._snapshot(root, k % n, walls)
+                yield self._snapshot(root, k, walls)
+
+    def _index(self, k: int) -> int:
+        n = len(self)
+        if not -n <= k < n:
+            raise IndexError(f"frame {k} of {str(self.path)!r}, which holds {n} frames")
+        return k % n
 
     def _snapshot(self, root, k: int, walls: bool):
         from ..particles import Snapshot
