@@ -816,6 +816,23 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - So on the 60-degree wall at this size the film speeds the droplet for the first 20 ms and not after: the end ratio
   is 1.03 at 70 degrees and 0.95 at 90, both still falling or flat, as on the 90-degree wall at this spacing
   (`_cpuO`: 0.94).""",
+    "_cpuV": """Findings (written from the tables above, as measured; this machine's CPU, session 15; reduced size, no bar).
+
+- `_cpuT`'s pair on a wetting wall (target 30 degrees) at 50 degrees. Both droplets spread flat (body height
+  0.62-0.66 mm; the dry one's advancing / receding 33.2 / 29.5 deg at the end).
+- The dry droplet is pinned: 6.6, 1.6, 0.6, 0.23 and 0.08 mm/s on average over 0-5, 5-10.5, 10.5-20, 20-25 and
+  25-30 ms; the wall holds it by pressure (-0.69 of its drive) and repulsion (-0.25), not by viscosity (-0.004).
+- The wet droplet creeps on: 4.4 mm/s over 10.5-20 ms, 1.9 over 20-25, 2.4 over 25-30, its last 10 samples rising
+  from 1.7 to 3.6 mm/s (its centre moves 16 um in the last 5 ms, the dry one's 3 um). The report's rule gives no
+  ratio (its exponential fit, pulled down by the start, has a negative asymptote). The wall holds it through the film
+  by pressure -0.33, repulsion -0.32, pairwise -0.26 and viscosity -0.15.
+- As on the 60-degree wall at h = 3 dx (`_cpuB`, `_cpuD`), the film keeps a droplet moving beside a pinned dry twin
+  for the 30 ms of the run; there it stopped by about 55 ms, and whether it stops here is not shown.""",
+    "_cpuW": """Findings (written from the tables above, as measured; this machine's CPU, session 15; reduced size, no bar).
+
+- `_cpuV` at 20 degrees. Both droplets pin. The dry one is at 0.28 mm/s on average over 10.5-20 ms and 0.03 over
+  25-30 ms; the wet one is at 2.9 mm/s over 10.5-20 ms, then stops (its last 10 samples fall from 1.2 to
+  -0.55 mm/s; its centre moves 3 um in the last 5 ms). No ratio.""",
     "_cpuL": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
 
 - `_cpuJ` run on to 60 ms (every sample up to 29.5 ms is `_cpuJ`'s bit for bit). Both droplets come to a steady
@@ -1083,7 +1100,9 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 - On the partially wetting 60-degree wall (dx = 160 um, h = 4 dx, k = 0.01; session 15) the wet droplet leads by up to
   1.84-1.88 times in the first 20 ms and ends at 1.03 (70 degrees; 1.00 over the last 5 ms) and 0.95 (90 degrees),
   about where the 90-degree wall's pair at that spacing ends (0.94); there the droplet feeds the film (its bulk
-  -13 to -14 %) instead of taking it up.
+  -13 to -14 %) instead of taking it up. On a wetting wall (target 30 degrees, same size) the dry droplet pins at 20
+  and 50 degrees (the wall's pressure holds it); the wet one pins too at 20 degrees and still creeps at 2-4 mm/s
+  at the end of 30 ms at 50 degrees (`_cpuV`, `_cpuW`; no ratio, as the table needs a sliding dry twin).
 - So every full-size pair ends with the wet droplet slower, and at both inclines the reduced-size ratio falls toward
   the full-size one as the droplet is resolved better; the bar is not met, and the CPU ratios above 1 at coarse
   spacings are not evidence for it."""
