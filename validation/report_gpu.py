@@ -833,6 +833,15 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - `_cpuV` at 20 degrees. Both droplets pin. The dry one is at 0.28 mm/s on average over 10.5-20 ms and 0.03 over
   25-30 ms; the wet one is at 2.9 mm/s over 10.5-20 ms, then stops (its last 10 samples fall from 1.2 to
   -0.55 mm/s; its centre moves 3 um in the last 5 ms). No ratio.""",
+    "_cpuX": """Findings (written from the tables above, as measured; this machine's CPU, session 15; reduced size, no bar).
+
+- `_cpuT` run on to 60 ms (every sample up to 30 ms is `_cpuT`'s bit for bit). The dry droplet keeps a steady slide
+  (25.3, 25.4, 25.5 and 24.8 mm/s on average over 20-30, 30-40, 40-50 and 50-60 ms); the wet one keeps slowing
+  (26.4, 19.8, 17.9, 16.1 mm/s): U_wet / U_dry over those windows 1.04, 0.78, 0.71, 0.65, and 0.66 at the end.
+- The wet bulk keeps feeding the film (1131 -> 947 particles, -16 %), and the wall repulsion takes -0.60 of the wet
+  lane's drive at the end (viscous -0.24, pairwise -0.16) against -0.26 of the dry one's.
+- So `_cpuT`'s 1.03 at 30 ms was the tail of the early lead: on the 60-degree wall at this size, too, the wet
+  droplet ends well behind its dry twin.""",
     "_cpuL": """Findings (written from the tables above, as measured; this machine's CPU, session 13; reduced size, no bar).
 
 - `_cpuJ` run on to 60 ms (every sample up to 29.5 ms is `_cpuJ`'s bit for bit). Both droplets come to a steady
@@ -1098,9 +1107,10 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 - The GPU pairs and the CPU pairs at 50 degrees and 133-160 um all had the wet droplet ahead first (up to 1.24-1.76 times, until
   7.5-23 ms) and behind at the end.
 - On the partially wetting 60-degree wall (dx = 160 um, h = 4 dx, k = 0.01; session 15) the wet droplet leads by up to
-  1.84-1.88 times in the first 20 ms and ends at 1.03 (70 degrees; 1.00 over the last 5 ms) and 0.95 (90 degrees),
-  about where the 90-degree wall's pair at that spacing ends (0.94); there the droplet feeds the film (its bulk
-  -13 to -14 %) instead of taking it up. On a wetting wall (target 30 degrees, same size) the dry droplet pins at 20
+  1.84-1.88 times in the first 20 ms and is at 1.03 (70 degrees; 1.00 over the last 5 ms) and 0.95 (90 degrees) at
+  30 ms, about where the 90-degree wall's pair at that spacing ends (0.94); run on to 60 ms, the 70-degree pair ends
+  at 0.66 (`_cpuX`: 0.78, 0.71, 0.65 over 30-40, 40-50, 50-60 ms). There the droplet feeds the film (its bulk
+  -13 to -16 %) instead of taking it up. On a wetting wall (target 30 degrees, same size) the dry droplet pins at 20
   and 50 degrees (the wall's pressure holds it); the wet one pins too at 20 degrees and still creeps at 2-4 mm/s
   at the end of 30 ms at 50 degrees (`_cpuV`, `_cpuW`; no ratio, as the table needs a sliding dry twin).
 - So every full-size pair ends with the wet droplet slower, and at both inclines the reduced-size ratio falls toward
