@@ -804,7 +804,8 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The wall holds the wet lane through its film and foot: repulsion -0.49 of the drive, viscous -0.36, pairwise
   -0.16; the dry one through its foot: pressure -0.30, viscous -0.28, repulsion -0.25. The repulsion's share on the
   wet lane is about twice that on the 90-degree wall (-0.25 to -0.32): the more wetting film is pulled closer to the
-  wall, into the repulsion's range.""",
+  wall, into the repulsion's range.
+- Run on to 60 ms (`_cpuX`), the wet droplet keeps slowing and the pair ends at 0.66.""",
     "_cpuU": """Findings (written from the tables above, as measured; this machine's CPU, session 15; reduced size, no bar).
 
 - `_cpuT` on a vertical wall (90 degrees). The dry droplet reaches its plateau (28.6 mm/s at the end; advancing /
