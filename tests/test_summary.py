@@ -105,6 +105,7 @@ def test_frames_from_one_opening_match_frame_by_frame(tmp_path):
     ('["a", "list"]', "is not a sweep table"),
     ('{"table": []}', "has no list 'runs'"),
     ('{"runs": [{"folder": "a", "options": {}}]}', "run 1 lacks 'status', 'outcome'"),
+    ('{"runs": [{"folder": "a", "options": [1], "status": 0, "outcome": ""}]}', "run 1's 'options' is not an object"),
 ])
 def test_a_sweep_table_that_is_not_warpsphs_is_an_error_naming_it(tmp_path, text, message):
     (tmp_path / "sweep.json").write_text(text)

@@ -161,6 +161,8 @@ def _sweep_runs(table: Path) -> list[dict]:
         if missing:
             raise ValueError(f"{str(table)!r}: run {k + 1} lacks {', '.join(map(repr, missing))} "
                              f"(each run needs {', '.join(need)})")
+        if not isinstance(r["options"], dict):
+            raise ValueError(f"{str(table)!r}: run {k + 1}'s 'options' is not an object of option names and values")
     return runs
 
 
