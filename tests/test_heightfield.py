@@ -59,6 +59,23 @@ def test_rms_and_slope_of_a_sinusoid():
     assert s.max_slope == pytest.approx(A * kx * math.sin(kx * DX) / (kx * DX), rel=1e-6)
 
 
+def test_area_ratio_of_a_plane_and_a_sinusoid():
+    # An inclined plane: r = 1 / cos(angle) exactly (its differences are exact).
+    assert hf.inclined_plane(11, 5, DX, angle=30.0).area_ratio == pytest.approx(1.0 / math.cos(math.radians(30.0)), rel=1e-12)
+    assert hf.flat(6, 4, DX).area_ratio == 1.0
+    # z = A sin(k x) with A k = 1: r = <sqrt(1 + (a cos(k x))^2)> with the grid's slope amplitude
+    # a = A k sin(k dx) / (k dx), against a quadrature of the same integral on 2^16 points per wavelength
+    # (about 1.21 for a = 1: the elliptic integral (2 / pi) sqrt(2) E(1/2)).
+    lam = 32 * DX
+    kx = 2 * math.pi / lam
+    s = hf.sinusoid(N, 8, DX, amplitude=1.0 / kx, wavelength=lam)
+    a = math.sin(kx * DX) / (kx * DX)
+    phase = np.linspace(0.0, 2 * math.pi, 2**16, endpoint=False)
+    expected = float(np.mean(np.sqrt(1.0 + (a * np.cos(phase)) ** 2)))
+    assert s.area_ratio == pytest.approx(expected, rel=1e-9)
+    assert 1.19 < expected < 1.22
+
+
 # -- generators ----------------------------------------------------------------------------------
 
 

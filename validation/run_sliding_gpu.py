@@ -114,9 +114,10 @@ def build(dx: float, h_over_dx: float, volumes, inclinations, prewetted=(), visc
     return scene, lanes, centres, {"s_ff": s_ff, "s_fs": s_fs, "length": dom.size[0], "lane_width": lane_w}
 
 
-def force_groups(snap, lanes: int, dx: float, wall_z: float, layer_counts) -> np.ndarray:
+def force_groups(snap, lanes: int, dx: float, wall_z, layer_counts) -> np.ndarray:
     """The groups of ``Simulation.pair_forces_by_group`` for the lane records: 0 the wall (every solid), 1 the bulk of
-    each lane (its particles more than (layers + 1.5) dx above the wall plane, as in ``lane_record``), 2 the rest of
+    each lane (its particles more than (layers + 1.5) dx above the wall plane ``wall_z`` [m], or above the wall surface
+    under each particle where ``wall_z`` is an array over the particles; as in ``lane_record``), 2 the rest of
     each lane (its film and the droplet's foot). The lanes' liquids start more than h apart (films 4 h, droplets 6 h),
     so a lane's particles feel only their own lane's (tests/test_validation_lanes.py checks the balance); three groups
     keep the output at 3 x 4 vectors a particle however many lanes there are."""
@@ -146,13 +147,14 @@ def lane_forces(forces: np.ndarray, group: np.ndarray, types: np.ndarray, k: int
 
 
 def lane_record(snap, params, k, dx, wall_z, layers=0):
-    """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane. On a prewetted lane
+    """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane ``wall_z`` [m] (or, an
+    array over the particles, above the wall surface under each: a rough wall, ``run_rough_gpu.py``). On a prewetted lane
     also the film far from the droplet (``film_count``, its mean x velocity ``u_film``; ``footprint_half_length``: the
     99.5th percentile of the bulk's |x - x_c| in the band that selects it; film_count None where the band holds
     no bulk)."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
-    z = x[sel, 2] - wall_z
+    z = x[sel, 2] - (wall_z[sel] if np.ndim(wall_z) else wall_z)
     cut = (layers + 1.5) * dx  # the bulk cut above the wall plane
     bulk = z > cut
     v = np.asarray(snap.velocities)[sel]
@@ -198,7 +200,7 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     return out
 
 
-def command_line(argv) -> str:
+def command_line(argv, script: str = "validation/run_sliding_gpu.py") -> str:
     """The run's command line as recorded, without ``--out`` (a path of the machine that ran it)."""
     args, skip = [], False
     for x in argv:
@@ -209,7 +211,7 @@ def command_line(argv) -> str:
             skip = True
             continue
         args.append(x)
-    return shlex.join(["validation/run_sliding_gpu.py", *args])
+    return shlex.join([script, *args])
 
 
 def main(argv=None) -> int:

@@ -226,6 +226,17 @@ class Heightfield:
         return float(np.sqrt(np.mean(gx * gx + gy * gy)))
 
     @property
+    def area_ratio(self) -> float:
+        """Wenzel's roughness ratio r = <sqrt(1 + |grad z|^2)>: true over projected area (dimensionless, >= 1).
+
+        Wenzel's law cos(theta_w) = r cos(theta_Y) gives the apparent contact angle of a liquid that fills
+        the roughness; r is taken on this grid (central differences, :meth:`slope`), so features finer
+        than the grid are not in it.
+        """
+        gx, gy = self.slope()
+        return float(np.mean(np.sqrt(1.0 + gx * gx + gy * gy)))
+
+    @property
     def max_slope(self) -> float:
         """Largest |grad z| on the grid (dimensionless)."""
         gx, gy = self.slope()
