@@ -102,13 +102,27 @@ def test_far_film_undetermined_without_bulk_in_the_band(lanes_module, prewetted_
     assert rec["film_count"] is None and math.isnan(rec["u_film"])
 
 
-def test_dry_lane_has_no_film_fields(lanes_module, prewetted_scene):
+def test_dry_lane_counts_its_trailing_film_not_a_film(lanes_module, prewetted_scene):
+    """A dry lane has no film fields; what it leaves in the contact layer far behind the droplet is its trailing film
+    (test 4): none on the built lane, and exactly the particles put there by hand, on the lane's middle and more
+    than the footprint plus 2 h behind the droplet (liquid in the contact layer beside the footprint is not)."""
     params, x, types, wall_z = prewetted_scene
     v = np.zeros_like(x)
     v[types == 0, 0] = 0.25
     rec = lanes_module.lane_record(snapshot(x, types, v), params, 0, DX, wall_z, layers=0)
-    assert "film_count" not in rec
+    assert "film_count" not in rec and rec["trail_count"] == 0 and math.isnan(rec["u_trail"])
     assert rec["u_bulk"] == pytest.approx(0.25) and rec["bulk_count"] == int((types == 0).sum()) - rec["layer_count"]
+    drop = x[types == 0]
+    xc, yc = drop[:, 0].mean(), drop[:, 1].mean()
+    foot = rec["footprint_half_length"]
+    behind = xc - foot - 2.0 * params.h - DX * np.arange(1, 6)
+    near = np.array([xc - foot + DX, xc - foot])  # within the footprint plus 2 h: part of the droplet's foot
+    trail = np.stack([np.concatenate([behind, near]), np.full(7, yc), np.full(7, wall_z + 0.5 * DX)], axis=1)
+    x2 = np.concatenate([x, trail])
+    t2 = np.concatenate([types, np.zeros(7, dtype=types.dtype)])
+    v2 = np.concatenate([v, np.full((7, 3), 0.01)])
+    rec = lanes_module.lane_record(snapshot(x2, t2, v2), params, 0, DX, wall_z, layers=0)
+    assert rec["trail_count"] == 5 and rec["u_trail"] == pytest.approx(0.01)
 
 
 def test_lane_length_option(lanes_module):

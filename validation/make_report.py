@@ -199,6 +199,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     G.wet_dry_overview(body.append, slis)
     gpu_slis = [x for x in slis if not x.reduced]  # reduced-size CPU runs are shown in their sections only, in no bar
     osc = G.oscillation_section(body.append, c4)
+    rough_lanes = [G.rough_lanes_section(body.append, tag, d) for tag, d in G.rough_lanes_runs()]
     rough = G.rough_section(body.append)
     films = G.films_section(body.append)
     nusselt = G.film_nusselt_section(body.append)
@@ -382,7 +383,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     cpu_pairs = pair_list(True)
     w("| 5. prewetted vs dry walls | GPU: " + (pair_list(False) or "not run")
       + (f"; CPU at reduced size (no bar): {cpu_pairs}" if cpu_pairs else "") + " |")
-    w(f"| 6. rough vs smooth walls | {rough} |")
+    w("| 6. rough vs smooth walls | " + "; ".join(rough_lanes + [f"session 1's run: {rough}"]) + " |")
     w(f"| sec. 8 (b) l = 2 oscillation of a free droplet | GPU, h/dx = 4: {osc} |")
     w("")
     w("## Full-size runs on the GPU")

@@ -1384,9 +1384,10 @@ def rough_section(w) -> str:
     if "final" not in d:
         return "run incomplete"
     t = np.array([e["time"] for e in d["samples"]])
-    w(f"### Rough vs smooth walls (test 6; {d['device']}, reduced size)")
+    w(f"### Rough vs smooth walls (test 6; {d['device']}, reduced size; session 1)")
     w("")
-    w(f"`validation/run_rough.py`: one lane per RMS amplitude of a self-affine wall (H = {d['hurst']}, the same patch scaled), "
+    w(f"The first session's run, kept as measured (`validation/run_rough.py` of commit f3a9e3b, since "
+      f"replaced by `run_rough_gpu.py`, above): one lane per RMS amplitude of a self-affine wall (H = {d['hurst']}, the same patch scaled), "
       f"{d['volume_ul']:g} uL water droplets ({d['counts'][0]} particles, h = {d['h_over_dx']:g} dx, dx = {d['dx'] * 1e6:.0f} um) on "
       f"a {d['inclination_deg']:g} deg incline, target angle 90 deg, {t[-1] * 1e3:.1f} ms after the relaxation ({d['wall_s']:.0f} s).")
     w("")
@@ -1422,6 +1423,108 @@ def rough_section(w) -> str:
     w("")
     return (f"{d['device']}, reduced size ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms), transient only: " + "; ".join(parts)
             + " (rough-lane droplets moved up the slope, see below)")
+
+
+ROUGH_FINDINGS: dict[str, str] = {}
+"""Findings per rough-lane ensemble (keyed by the file's tag), written from its table when it was measured."""
+
+
+def rough_lanes_runs() -> list[tuple[str, dict]]:
+    """(tag, record) of every validation/data/rough_gpu{tag}.json (``run_rough_gpu.py``), full-size runs first."""
+    runs = [(p.stem[len("rough_gpu"):], json.loads(p.read_text())) for p in sorted(DATA.glob("rough_gpu*.json"))]
+    return sorted(runs, key=lambda r: (r[1]["device"].startswith("cpu"), r[0]))
+
+
+def rough_lanes_section(w, tag: str, d: dict) -> str:
+    """Test 6 from one rough-lane ensemble (``run_rough_gpu.py``): per lane its patch (RMS, slope, Wenzel's r and the
+    Wenzel angle of the wall's target), the bulk's speed at the end (the mean over the last 20 %, as for the sliding
+    lanes) against the smooth lane of its inclination, the distance its centre of mass moved, the apparent advancing
+    and receding angles against the lane's mean plane, and the wall's forces term by term. Returns a status line."""
+    plt = _plt()
+    t = np.array([e["time"] for e in d["samples"]])
+    cpu = d["device"].startswith("cpu")
+    finals = d.get("final_angles") or [{}] * len(d["lanes"])
+    w(f"### Rough vs smooth walls (test 6): rough_gpu{tag}.json ({d['device']}{', reduced size, no bar' if cpu else ''})")
+    w("")
+    if t.size < 15:  # terminal_velocity's windows need 3 samples each
+        w(f"Only {t.size} samples ({t[-1] * 1e3 if t.size else 0:.1f} ms): the run stopped before a speed can be read.")
+        w("")
+        return f"rough_gpu{tag}.json: stopped after {t.size} samples"
+    w(f"`{d['command']}`: one lane per (inclination, RMS amplitude, seed), {d['volume_ul']:g} uL droplets of mu = "
+      f"{d['viscosity']:g} Pa s on a wall of target angle {d['target_contact_angle']:g} deg (dx = {d['dx'] * 1e6:.0f} um, "
+      f"h = {d['h_over_dx']:g} dx, {d['lanes'][0]['count']} particles a droplet), self-affine patches (H = {d['hurst']:g}, "
+      f"spectrum flat above {d['rolloff_footprint_radii']:g} footprint radius, {d['footprint_radius'] * 1e3:.2f} mm, "
+      f"cut off below {d['cutoff_um']:g} um); lanes of one seed carry the same patch scaled. {t[-1] * 1e3:.1f} ms after "
+      f"the relaxation" + (f" ({d['wall_s']:.0f} s, {d['particles']} particles)." if "wall_s" in d else "."))
+    w("")
+    w("| alpha [deg] | RMS [um] | RMS [dx] | seed | RMS slope | Wenzel r | Wenzel angle [deg] | U(end) [m/s] | "
+      "U / U_smooth | U_inf [m/s] | plateau | distance [mm] | contact layer (end) | adv. / rec. vs mean plane [deg] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    fig, ax = plt.subplots(figsize=(5.8, 4.0))
+    rows = []
+    smooth = {}
+    for k, lane in enumerate(d["lanes"]):
+        rec = [e["lanes"][k] for e in d["samples"]]
+        u = np.array([e["u_bulk"] for e in rec])
+        pl = analysis.terminal_velocity(t, u)
+        com = np.unwrap(np.array([e["com_x"] for e in rec]), period=d["length"])
+        rows.append(dict(lane=lane, pl=pl, dist=float(com[-1] - com[0]), layer=rec[-1]["layer_count"], fa=finals[k],
+                         forces=lane_force_fractions(d, k, t)))
+        if lane["rms_um"] == 0.0:
+            smooth[lane["inclination_deg"]] = pl.value
+        ax.plot(t * 1e3, u * 1e3, label=f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um"
+                + (f" (seed {lane['seed']})" if lane["seed"] is not None else ""))
+    parts = []
+    for r in rows:
+        lane, pl, fa = r["lane"], r["pl"], r["fa"]
+        us = smooth.get(lane["inclination_deg"], math.nan)
+        r["ratio"] = _ratio(pl.value, us)
+        ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
+        w(f"| {lane['inclination_deg']:g} | {lane['rms_um']:g} | {lane['rms_dx']:.2g} | {_or_dash_seed(lane['seed'])} | "
+          f"{lane['rms_slope']:.3f} | {lane['area_ratio']:.4f} | {lane['wenzel_angle']:.1f} | {pl.value:.4g} | "
+          f"{_or_dash(r['ratio'], '{:.3f}')} | {pl.asymptote:.4g} | {'yes' if pl.reached else 'no'} | {r['dist'] * 1e3:.2f} | "
+          f"{r['layer']} | {ang} |")
+        if lane["rms_um"] > 0.0:
+            parts.append(f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um (seed {lane['seed']}): "
+                         f"U/U_smooth = {_or_dash(r['ratio'], '{:.2f}')}")
+    w("")
+    _rough_force_table(w, rows)
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("t after the relaxation [ms]")
+    ax.set_ylabel("droplet bulk velocity along the slope U [mm/s]")
+    ax.set_title("Rough vs smooth walls (one lane each, one run)")
+    ax.legend(fontsize=6)
+    save_figure(fig, f"rough_lanes{tag}.png")
+    w(f"![rough lanes](rough_lanes{tag}.png)")
+    w("")
+    if tag in ROUGH_FINDINGS:
+        w(ROUGH_FINDINGS[tag])
+        w("")
+    return (f"{d['device']}{', reduced size' if cpu else ''} ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms, "
+            f"rough_gpu{tag}.json): " + "; ".join(parts))
+
+
+def _or_dash_seed(seed) -> str:
+    return "-" if seed is None else str(seed)
+
+
+def _rough_force_table(w, rows: list[dict]) -> None:
+    """The wall's forces along the lane on each rough-lane droplet (bulk and contact layer together) at the end of the
+    run, term by term, in units of the lane's drive."""
+    have = [r for r in rows if r["forces"] is not None]
+    if not have:
+        return
+    w("The wall's force along the lane on each droplet (bulk and contact layer together) at the end of the run (mean over "
+      "its last 20 %), in units of its drive N m g sin(alpha); in a steady slide, or pinned, it adds up to -1.")
+    w("")
+    w("| alpha [deg] | RMS [um] | seed | pressure | viscous | pairwise | repulsion | in all |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for r in have:
+        f, lane = r["forces"], r["lane"]
+        v = f["fx_wall_bulk"] + f["fx_wall_rest"]
+        w(f"| {lane['inclination_deg']:g} | {lane['rms_um']:g} | {_or_dash_seed(lane['seed'])} | "
+          + " | ".join(f"{x:+.3f}" for x in v) + f" | {v.sum():+.3f} |")
+    w("")
 
 
 def film_nusselt_section(w) -> str:

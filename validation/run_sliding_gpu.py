@@ -148,9 +148,10 @@ def lane_forces(forces: np.ndarray, group: np.ndarray, types: np.ndarray, k: int
 
 def lane_record(snap, params, k, dx, wall_z, layers=0):
     """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane ``wall_z`` [m] (or, an
-    array over the particles, above the wall surface under each: a rough wall, ``run_rough_gpu.py``). On a prewetted lane
-    also the film far from the droplet (``film_count``, its mean x velocity ``u_film``; ``footprint_half_length``: the
-    99.5th percentile of the bulk's |x - x_c| in the band that selects it; film_count None where the band holds
+    array over the particles, above the wall surface under each: a rough wall, ``run_rough_gpu.py``). Also the liquid in
+    the contact layer far from the droplet: on a prewetted lane the film (``film_count``, its mean x velocity ``u_film``),
+    on a dry lane the trailing film the droplet left (``trail_count``, ``u_trail``; test 4); ``footprint_half_length``:
+    the 99.5th percentile of the bulk's |x - x_c| in the band that selects them; the count None where the band holds
     no bulk)."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
@@ -180,8 +181,9 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         hc = top - cut
         a2 = (6.0 * bulk.sum() / params.number_density0 / (math.pi * hc) - hc * hc) / 3.0 if hc > 0 else math.nan
         out.update(bulk_height=top, body_cap_angle=math.degrees(2.0 * math.atan2(hc, math.sqrt(a2))) if a2 > 0 else math.nan)
-    if layers and bulk.any():
-        # the film away from the droplet: lane particles below the bulk cut, inside a band along the lane's middle
+    if bulk.any():
+        # the film away from the droplet (on a dry lane: the trailing film it left): lane particles below the bulk
+        # cut, inside a band along the lane's middle
         # that keeps 4 h from the lane's sides (the film ends 2 h from them, and its edges may bead up into rims that
         # reach above the cut all along the lane), and more than 2 h ahead of or behind the bulk in that band
         # (the footprint's half length: the 99.5th percentile of the bulk's |x - x_c| there, so that a few
@@ -191,12 +193,13 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         y = x[sel, 1] - params.domain.lower[1]
         band = np.abs(y - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
         foot = float(np.quantile(np.abs(dxp[bulk & band]), 0.995)) if (bulk & band).any() else math.nan
+        name = "film" if layers else "trail"
         if math.isfinite(foot):
             far = ~bulk & band & (np.abs(dxp) > foot + 2.0 * params.h)
-            out.update(film_count=int(far.sum()), u_film=float(v[far, 0].mean()) if far.any() else math.nan,
-                       footprint_half_length=foot)
+            out.update({f"{name}_count": int(far.sum()), f"u_{name}": float(v[far, 0].mean()) if far.any() else math.nan,
+                        "footprint_half_length": foot})
         else:  # no bulk in the band: the test cannot run
-            out.update(film_count=None, u_film=math.nan, footprint_half_length=math.nan)
+            out.update({f"{name}_count": None, f"u_{name}": math.nan, "footprint_half_length": math.nan})
     return out
 
 
