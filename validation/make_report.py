@@ -372,7 +372,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     ens = [x for x in gpu_slis if x.r2]
     w("| 3. sliding droplets, Podgorski collapse | " + (f"GPU ensembles ({'; '.join(f'{x.label}: {x.volumes} volumes x {x.angles} inclinations' for x in ens)}), "
       "30 ms each |" if ens else "not run |"))
-    w(f"| 4. trailing films | {films} |")
+    trails = "; ".join(f"{x.label}: " + ", ".join(x.trails) for x in gpu_slis if x.trails)
+    w(f"| 4. trailing films | " + (f"GPU dry lanes: {trails}; " if trails else "") + f"session 1's run: {films} |")
     w(f"| 4. (film flow) uniform films against Nusselt | {nusselt} |")
 
     def pair_list(reduced):

@@ -313,6 +313,7 @@ class SlidingSummary:
     reduced: bool = False  # a reduced-size CPU run: shown, but enters no bar
     tag: str = ""  # the file's: sliding_gpu{tag}.json
     k_fit: tuple[float, float, float] | None = None  # force balance of every pinned droplet: k and its 1-sigma range
+    trails: list[str] = field(default_factory=list)  # per dry lane with a trailing-film record (test 4): one line each
     run: dict | None = None  # what the wet-dry overview compares between files: device, dx, h/dx, lane length, ...
 
 
@@ -374,6 +375,7 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     if not pairs_only:
         _critical_droplets(w, s, dry, d["density"], sigma)
     _wet_dry(w, s, rows, dry, t)
+    _trailing_films(w, s, dry, d)
     s.run = {"device": d["device"], "dx": d["dx"], "h_over_dx": d["h_over_dx"], "lane_length": d["length"],
              "t_end": float(t[-1]), "wall_repulsion": (d.get("options") or {}).get("wall_repulsion", 0.0)}
     if pairs_only:
@@ -462,6 +464,12 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         ax.plot(t * 1e3, u, label=f"{lane['volume_ul']:g} uL, {lane['inclination_deg']:g} deg"
                 + (f" film {film_layers(lane)}" if lane["prewetted"] else ""))
         rows[-1]["forces"] = lane_force_fractions(d, k, t)
+        # the trailing film (dry lanes, recorded since session 16: run_sliding_gpu.lane_record's trail_count)
+        trail = [e.get("trail_count") for e in rec]
+        rows[-1]["trail"] = None if all(x is None for x in trail) else np.array([math.nan if x is None else x for x in trail], float)
+        rows[-1]["u_trail"] = np.array([e.get("u_trail", math.nan) for e in rec], float)
+        com = np.unwrap(np.array([e["com_x"] for e in rec]), period=d["length"])
+        rows[-1]["distance"] = float(com[-1] - com[0])  # the bulk's centre of mass, over the recorded samples
         rows[-1]["in_wall"] = np.array([e.get("in_wall_count", 0) for e in rec])
     w("")
     seeped = [r for r in rows if r["in_wall"].any()]
@@ -526,6 +534,36 @@ def _force_table(w, rows: list[dict]) -> None:
           f"{f['fx_wall_bulk'].sum():+.3f} | {terms(f['fx_wall_bulk'])} | {f['fx_rest_bulk'].sum():+.3f} | "
           f"{f['fx_wall_rest'].sum():+.3f} | {terms(f['fx_wall_rest'])} | "
           f"{f['fx_wall_bulk'].sum() + f['fx_wall_rest'].sum():+.3f} |")
+    w("")
+
+
+def _trailing_films(w, s: SlidingSummary, dry: list[dict], d: dict) -> None:
+    """Test 4 on the dry lanes that record it: the liquid a droplet left in the contact layer more than its footprint
+    plus 2 h from its bulk (``trail_count``, within the lane's middle band), at the end of the run, as a mass and per
+    distance its bulk's centre moved."""
+    have = [r for r in dry if r["trail"] is not None]
+    if not have:
+        return
+    w("")
+    w("Trailing films (test 4): the lane's liquid left in the contact layer (below the bulk cut) more than the droplet's "
+      "footprint plus 2 h from it, in the lane's middle band (`run_sliding_gpu.lane_record`), at the end of the run.")
+    w("")
+    w("| V [uL] | alpha [deg] | U(end) [m/s] | distance [mm] | trail particles (end) | most | trail mass [ug] | per distance [mg/m] | "
+      "trail speed / U(end) |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for r in have:
+        lane = r["lane"]
+        m = lane.get("particle_mass", d["density"] * d["dx"] ** 3)
+        n_end = r["trail"][-1]
+        mass = n_end * m if math.isfinite(n_end) else math.nan
+        moved = r["distance"] > 2.0 * d["dx"]
+        per = mass / r["distance"] if moved else math.nan
+        ratio = _ratio(r["u_trail"][-1], r["u_end"])
+        w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {r['u_end']:.4g} | {r['distance'] * 1e3:.2f} | "
+          f"{_or_dash(n_end, '{:.0f}')} | {_or_dash(float(np.nanmax(r['trail'])), '{:.0f}')} | {_or_dash(mass * 1e9, '{:.3g}')} | "
+          f"{_or_dash(per * 1e6, '{:.3g}') if moved else '- (moved < 2 dx)'} | {_or_dash(ratio, '{:.2f}')} |")
+        s.trails.append(f"{lane['volume_ul']:g} uL at {lane['inclination_deg']:g} deg: {_or_dash(n_end, '{:.0f}')} trail "
+                        f"particles after {r['distance'] * 1e3:.2f} mm")
     w("")
 
 
@@ -1458,8 +1496,9 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
       f"the relaxation" + (f" ({d['wall_s']:.0f} s, {d['particles']} particles)." if "wall_s" in d else "."))
     w("")
     w("| alpha [deg] | RMS [um] | RMS [dx] | seed | RMS slope | Wenzel r | Wenzel angle [deg] | U(end) [m/s] | "
-      "U / U_smooth | U_inf [m/s] | plateau | distance [mm] | contact layer (end) | adv. / rec. vs mean plane [deg] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+      "U / U_smooth | U_inf [m/s] | plateau | distance [mm] | contact layer (end) | trailing film (end) | "
+      "adv. / rec. vs mean plane [deg] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, ax = plt.subplots(figsize=(5.8, 4.0))
     rows = []
     smooth = {}
@@ -1469,6 +1508,7 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
         pl = analysis.terminal_velocity(t, u)
         com = np.unwrap(np.array([e["com_x"] for e in rec]), period=d["length"])
         rows.append(dict(lane=lane, pl=pl, dist=float(com[-1] - com[0]), layer=rec[-1]["layer_count"], fa=finals[k],
+                         trail=rec[-1].get("trail_count"),
                          forces=lane_force_fractions(d, k, t)))
         if lane["rms_um"] == 0.0:
             smooth[lane["inclination_deg"]] = pl.value
@@ -1483,7 +1523,7 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
         w(f"| {lane['inclination_deg']:g} | {lane['rms_um']:g} | {lane['rms_dx']:.2g} | {_or_dash_seed(lane['seed'])} | "
           f"{lane['rms_slope']:.3f} | {lane['area_ratio']:.4f} | {lane['wenzel_angle']:.1f} | {pl.value:.4g} | "
           f"{_or_dash(r['ratio'], '{:.3f}')} | {pl.asymptote:.4g} | {'yes' if pl.reached else 'no'} | {r['dist'] * 1e3:.2f} | "
-          f"{r['layer']} | {ang} |")
+          f"{r['layer']} | {'-' if r['trail'] is None else r['trail']} | {ang} |")
         if lane["rms_um"] > 0.0:
             parts.append(f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um (seed {lane['seed']}): "
                          f"U/U_smooth = {_or_dash(r['ratio'], '{:.2f}')}")
