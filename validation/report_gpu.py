@@ -1517,7 +1517,7 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
     parts = []
     for r in rows:
         lane, pl, fa = r["lane"], r["pl"], r["fa"]
-        us = smooth.get(lane["inclination_deg"], math.nan)
+        us = smooth.get(lane["inclination_deg"], math.nan) if lane["inclination_deg"] > 0.0 else math.nan  # 0: no drive
         r["ratio"] = _ratio(pl.value, us)
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['inclination_deg']:g} | {lane['rms_um']:g} | {lane['rms_dx']:.2g} | {_or_dash_seed(lane['seed'])} | "
