@@ -1495,10 +1495,14 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
       f"cut off below {d['cutoff_um']:g} um); lanes of one seed carry the same patch scaled. {t[-1] * 1e3:.1f} ms after "
       f"the relaxation" + (f" ({d['wall_s']:.0f} s, {d['particles']} particles)." if "wall_s" in d else "."))
     w("")
+    w("U(end) is the bulk's mean speed over the last 20 % of the run (as for the sliding lanes); U(2nd half) its centre "
+      "of mass's distance over the run's second half divided by that time, the steadier measure where a droplet "
+      "sticks and slips. Each ratio is to the smooth lane of the same inclination.")
+    w("")
     w("| alpha [deg] | RMS [um] | RMS [dx] | seed | RMS slope | Wenzel r | Wenzel angle [deg] | U(end) [m/s] | "
-      "U / U_smooth | U_inf [m/s] | plateau | distance [mm] | contact layer (end) | trailing film (end) | "
-      "adv. / rec. vs mean plane [deg] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+      "U(end) / smooth | U(2nd half) [m/s] | U(2nd half) / smooth | plateau | distance [mm] | contact layer (end) | "
+      "trailing film (end) | adv. / rec. vs mean plane [deg] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, ax = plt.subplots(figsize=(5.8, 4.0))
     rows = []
     smooth = {}
@@ -1507,26 +1511,30 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
         u = np.array([e["u_bulk"] for e in rec])
         pl = analysis.terminal_velocity(t, u)
         com = np.unwrap(np.array([e["com_x"] for e in rec]), period=d["length"])
-        rows.append(dict(lane=lane, pl=pl, dist=float(com[-1] - com[0]), layer=rec[-1]["layer_count"], fa=finals[k],
+        half = int(np.searchsorted(t, 0.5 * (t[0] + t[-1])))
+        u_half = float((com[-1] - com[half]) / (t[-1] - t[half]))
+        rows.append(dict(lane=lane, pl=pl, dist=float(com[-1] - com[0]), u_half=u_half, layer=rec[-1]["layer_count"], fa=finals[k],
                          trail=rec[-1].get("trail_count"),
                          forces=lane_force_fractions(d, k, t)))
         if lane["rms_um"] == 0.0:
-            smooth[lane["inclination_deg"]] = pl.value
+            smooth[lane["inclination_deg"]] = (pl.value, u_half)
         ax.plot(t * 1e3, u * 1e3, label=f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um"
                 + (f" (seed {lane['seed']})" if lane["seed"] is not None else ""))
     parts = []
     for r in rows:
         lane, pl, fa = r["lane"], r["pl"], r["fa"]
-        us = smooth.get(lane["inclination_deg"], math.nan) if lane["inclination_deg"] > 0.0 else math.nan  # 0: no drive
-        r["ratio"] = _ratio(pl.value, us)
+        us, uh = smooth.get(lane["inclination_deg"], (math.nan, math.nan)) if lane["inclination_deg"] > 0.0 else (math.nan, math.nan)  # 0: no drive
+        r["ratio"], r["ratio_half"] = _ratio(pl.value, us), _ratio(r["u_half"], uh)
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['inclination_deg']:g} | {lane['rms_um']:g} | {lane['rms_dx']:.2g} | {_or_dash_seed(lane['seed'])} | "
           f"{lane['rms_slope']:.3f} | {lane['area_ratio']:.4f} | {lane['wenzel_angle']:.1f} | {pl.value:.4g} | "
-          f"{_or_dash(r['ratio'], '{:.3f}')} | {pl.asymptote:.4g} | {'yes' if pl.reached else 'no'} | {r['dist'] * 1e3:.2f} | "
+          f"{_or_dash(r['ratio'], '{:.3f}')} | {r['u_half']:.4g} | {_or_dash(r['ratio_half'], '{:.3f}')} | "
+          f"{'yes' if pl.reached else 'no'} | {r['dist'] * 1e3:.2f} | "
           f"{r['layer']} | {'-' if r['trail'] is None else r['trail']} | {ang} |")
         if lane["rms_um"] > 0.0:
             parts.append(f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um (seed {lane['seed']}): "
-                         f"U/U_smooth = {_or_dash(r['ratio'], '{:.2f}')}")
+                         f"U/U_smooth = {_or_dash(r['ratio_half'], '{:.2f}')} over the second half, "
+                         f"{_or_dash(r['ratio'], '{:.2f}')} at the end")
     w("")
     _rough_force_table(w, rows)
     ax.axhline(0.0, color="0.6", lw=0.8)
