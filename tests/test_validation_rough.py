@@ -47,7 +47,7 @@ def test_wenzel_angle(rough):
 
 
 def test_lanes_of_one_seed_carry_the_same_patch_scaled(rough):
-    lanes = [(50.0, 0.0, None), (50.0, 4e-5, 0), (50.0, 8e-5, 0), (70.0, 8e-5, 1)]
+    lanes = [(50.0, 0.0, None, 60.0), (50.0, 4e-5, 0, 60.0), (50.0, 8e-5, 0, 40.0), (70.0, 8e-5, 1, 60.0)]
     wall, patches = rough.lane_surfaces(8e-3, 4e-3, 1e-4, lanes, hurst=0.75, rolloff=2e-3, cutoff=4e-4)
     assert patches[0].rms == 0.0 and patches[0].area_ratio == 1.0
     assert [p.rms for p in patches[1:]] == pytest.approx([4e-5, 8e-5, 8e-5], rel=1e-12)
@@ -88,7 +88,7 @@ def test_lane_record_on_a_rough_wall_measures_from_the_surface_under_each_partic
     # A film that follows the rough surface half a spacing above it: measured from the surface under each particle it
     # is all contact layer and none of it is in the wall; against the lane's mean plane, part of it would be "bulk"
     # (over the asperities) and part "in the wall" (over the hollows).
-    scene, patches, extra = rough.build(DX, 3.0, 5.0, [(50.0, 0.0, None), (50.0, 1.5 * DX, 0)], rolloff_radii=1.0,
+    scene, patches, extra = rough.build(DX, 3.0, 5.0, [(50.0, 0.0, None, 60.0), (50.0, 1.5 * DX, 0, 60.0)], rolloff_radii=1.0,
                                         cutoff=4 * DX)
     params = scene.params
     x = np.asarray(scene.particles.positions, dtype=np.float64)
@@ -115,10 +115,24 @@ def test_lane_record_on_a_rough_wall_measures_from_the_surface_under_each_partic
     assert np.ptp(smooth) == 0.0
 
 
+def test_start_angles_set_each_droplet_and_the_lane_fits_the_flattest(rough):
+    # a droplet started at 40 deg is wider and flatter than one at 80; the lanes are sized for the widest
+    scene, _, extra = rough.build(DX, 3.0, 5.0, [(0.0, 0.0, None, 40.0), (0.0, 0.0, None, 80.0)])
+    x = np.asarray(scene.particles.positions)
+    types = np.asarray(scene.particles.types)
+    span = [np.ptp(x[types == k, 1]) for k in range(2)]
+    tall = [np.ptp(x[types == k, 2]) for k in range(2)]
+    assert span[0] > span[1] and tall[0] < tall[1]
+    assert extra["lane_width"] >= 2.0 * extra["footprint_radius"]
+    assert extra["footprint_radius"] == pytest.approx(rough.cap_radius(5e-9, 40.0) * math.sin(math.radians(40.0)))
+
+
 def test_bad_lanes_are_errors_naming_them(rough):
     with pytest.raises(ValueError, match="cutoff"):
-        rough.build(DX, 3.0, 5.0, [(50.0, 1e-4, 0)], cutoff=DX)
+        rough.build(DX, 3.0, 5.0, [(50.0, 1e-4, 0, 60.0)], cutoff=DX)
     with pytest.raises(ValueError, match="RMS"):
-        rough.build(DX, 3.0, 5.0, [(50.0, -1e-4, 0)])
+        rough.build(DX, 3.0, 5.0, [(50.0, -1e-4, 0, 60.0)])
     with pytest.raises(ValueError, match="inclination"):
-        rough.build(DX, 3.0, 5.0, [(95.0, 1e-4, 0)])
+        rough.build(DX, 3.0, 5.0, [(95.0, 1e-4, 0, 60.0)])
+    with pytest.raises(ValueError, match="start angle"):
+        rough.build(DX, 3.0, 5.0, [(0.0, 1e-4, 0, 0.0)])

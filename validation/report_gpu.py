@@ -1499,10 +1499,10 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
       "of mass's distance over the run's second half divided by that time, the steadier measure where a droplet "
       "sticks and slips. Each ratio is to the smooth lane of the same inclination.")
     w("")
-    w("| alpha [deg] | RMS [um] | RMS [dx] | seed | RMS slope | Wenzel r | Wenzel angle [deg] | U(end) [m/s] | "
+    w("| alpha [deg] | RMS [um] | RMS [dx] | seed | start [deg] | RMS slope | Wenzel r | Wenzel angle [deg] | U(end) [m/s] | "
       "U(end) / smooth | U(2nd half) [m/s] | U(2nd half) / smooth | plateau | distance [mm] | contact layer (end) | "
-      "trailing film (end) | adv. / rec. vs mean plane [deg] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+      "trailing film (end) | adv. / rec. vs mean plane [deg] | cap fit vs mean plane [deg] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, ax = plt.subplots(figsize=(5.8, 4.0))
     rows = []
     smooth = {}
@@ -1526,11 +1526,13 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
         us, uh = smooth.get(lane["inclination_deg"], (math.nan, math.nan)) if lane["inclination_deg"] > 0.0 else (math.nan, math.nan)  # 0: no drive
         r["ratio"], r["ratio_half"] = _ratio(pl.value, us), _ratio(r["u_half"], uh)
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
+        cap = f"{fa['cap_angle']:.1f} +- {fa['cap_angle_error']:.1f}" if "cap_angle" in fa else "-"
         w(f"| {lane['inclination_deg']:g} | {lane['rms_um']:g} | {lane['rms_dx']:.2g} | {_or_dash_seed(lane['seed'])} | "
+          f"{lane.get('start_angle', d['target_contact_angle']):g} | "
           f"{lane['rms_slope']:.3f} | {lane['area_ratio']:.4f} | {lane['wenzel_angle']:.1f} | {pl.value:.4g} | "
           f"{_or_dash(r['ratio'], '{:.3f}')} | {r['u_half']:.4g} | {_or_dash(r['ratio_half'], '{:.3f}')} | "
           f"{'yes' if pl.reached else 'no'} | {r['dist'] * 1e3:.2f} | "
-          f"{r['layer']} | {'-' if r['trail'] is None else r['trail']} | {ang} |")
+          f"{r['layer']} | {'-' if r['trail'] is None else r['trail']} | {ang} | {cap} |")
         if lane["rms_um"] > 0.0:
             parts.append(f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um (seed {lane['seed']}): "
                          f"U/U_smooth = {_or_dash(r['ratio_half'], '{:.2f}')} over the second half, "

@@ -48,7 +48,7 @@ VISCOSITY = 0.02  # [Pa s]
 
 def lane_surfaces(length: float, lane_width: float, dx: float, lanes, hurst: float, rolloff: float,
                   cutoff: float) -> tuple[heightfield.Heightfield, list[heightfield.Heightfield]]:
-    """The wall: one patch per lane (``lanes``: (inclination, RMS [m], seed) each), stacked along y into one periodic
+    """The wall: one patch per lane (``lanes``: (inclination, RMS [m], seed, ...) each), stacked along y into one periodic
     heightfield on a grid of about dx / 2. A seed's patch is one unit-RMS self-affine surface, scaled per lane.
     Returns (the wall, each lane's patch)."""
     gx = 2 * int(round(length / dx))
@@ -56,7 +56,7 @@ def lane_surfaces(length: float, lane_width: float, dx: float, lanes, hurst: flo
     spacing = (length / gx, lane_width / gy)
     units = {}
     patches = []
-    for _, rms, seed in lanes:
+    for _, rms, seed, *_ in lanes:
         if rms > 0.0 and seed not in units:
             units[seed] = heightfield.self_affine(gx, gy, spacing, rms=1.0, hurst=hurst, rolloff_length=rolloff,
                                                   cutoff_length=cutoff, seed=seed)
@@ -103,21 +103,28 @@ class ColumnSurface:
 def build(dx: float, h_over_dx: float, volume: float, lanes, viscosity: float = VISCOSITY,
           contact_angle: float = CONTACT_ANGLE, lane_length: float = 4.0, hurst: float = 0.75,
           rolloff_radii: float = 1.0, cutoff: float = CUTOFF_UM * 1e-6, **options):
-    """The lane scene: one droplet of ``volume`` [uL] per lane (``lanes``: (inclination [deg], RMS [m], seed)) on its
-    patch of a wall of target ``contact_angle`` [deg]; lanes ``lane_length`` footprint radii plus 6 h long (periodic);
+    """The lane scene: one droplet of ``volume`` [uL] per lane (``lanes``: (inclination [deg], RMS [m], seed, start
+    angle [deg]): a cap of that angle) on its patch of a wall of target ``contact_angle`` [deg]; lanes ``lane_length``
+    footprint radii (of the flattest start) plus 6 h long (periodic);
     the patches' spectra roll off at ``rolloff_radii`` footprint radii and end at wavelength ``cutoff`` [m].
     Returns (scene, the lanes' patches, extra record fields)."""
     if not (math.isfinite(lane_length) and lane_length >= 4.0):
         raise ValueError(f"lane_length = {lane_length!r}; a lane must be at least 4 footprint radii long")
-    for a, rms, _ in lanes:
-        if not (0.0 <= a <= 90.0 and math.isfinite(rms) and rms >= 0.0):
-            raise ValueError(f"lane (inclination {a!r} deg, RMS {rms!r} m): need an inclination in 0-90 deg and RMS >= 0")
+    for a, rms, _, start in lanes:
+        if not (0.0 <= a <= 90.0 and math.isfinite(rms) and rms >= 0.0 and 0.0 < start <= 180.0):
+            raise ValueError(f"lane (inclination {a!r} deg, RMS {rms!r} m, start {start!r} deg): need an inclination in "
+                             f"0-90 deg, RMS >= 0 and a start angle in (0, 180] deg")
     h = h_over_dx * dx
+
+    def footprint(theta):
+        R = cap_radius(volume * 1e-9, theta)
+        return R * math.sin(math.radians(theta)) if theta < 90.0 else R
+
     R = cap_radius(volume * 1e-9, contact_angle)
-    foot = R * math.sin(math.radians(contact_angle)) if contact_angle < 90.0 else R
+    foot = max(footprint(start) for *_, start in lanes)
     width = 2.0 * foot + 6.0 * h
     length = lane_length * foot + 6.0 * h
-    height = R * (1.0 - math.cos(math.radians(contact_angle)))
+    height = max(cap_radius(volume * 1e-9, start) * (1.0 - math.cos(math.radians(start))) for *_, start in lanes)
     n = len(lanes)
     probe = lattice_domain(dx, (0.0, 0.0, 0.0), (length, width * n, 1.0), periodic=(True, True, False))
     lane_w = probe.size[1] / n
@@ -129,11 +136,11 @@ def build(dx: float, h_over_dx: float, volume: float, lanes, viscosity: float = 
     dom = lattice_domain(dx, (0.0, 0.0, surface.min - depth - 2.0 * dx),
                          (probe.size[0], probe.size[1], surface.max + height + max(R, 10.0 * h)), periodic=(True, True, False))
     base = base.replace(domain=dom)
-    params = lane_parameters(base, [a for a, _, _ in lanes], viscosity)
+    params = lane_parameters(base, [lane[0] for lane in lanes], viscosity)
     b = SceneBuilder(params)
     b.add_wall(surface, solid=n, depth=depth)
     for k in range(n):
-        b.add_droplet(x=foot + 3.0 * h, y=(k + 0.5) * lane_w, volume_ul=volume, contact_angle=contact_angle, fluid=k)
+        b.add_droplet(x=foot + 3.0 * h, y=(k + 0.5) * lane_w, volume_ul=volume, contact_angle=lanes[k][3], fluid=k)
     scene = b.build("rough_lanes", t_end=1.0)
     return scene, patches, {"s_ff": base.interaction[0][0], "s_fs": base.interaction[0][1], "length": dom.size[0],
                             "lane_width": lane_w, "footprint_radius": foot}
@@ -162,13 +169,17 @@ def main(argv=None) -> int:
     ap.add_argument("--viscosity", type=float, default=VISCOSITY, help="liquid viscosity [Pa s]")
     ap.add_argument("--contact-angle", type=float, default=CONTACT_ANGLE,
                     help="target (first-guess) contact angle of the wall and the droplets' start [deg]")
+    ap.add_argument("--start-angles", type=float, nargs="+", default=None, metavar="DEG",
+                    help="initial cap angles, one lane each (default: the target): starts from both sides bracket "
+                         "the apparent angle that the roughness pins")
     ap.add_argument("--wall-repulsion", type=float, default=None, metavar="K",
                     help="Parameters.wall_repulsion k (default: the scene builders' 0.01; 0 turns it off)")
     ap.add_argument("--lane-length", type=float, default=4.0, help="lane length in footprint radii, plus 6 h")
     ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
-    lanes = [(al, rms * 1e-6, seed) for al in a.inclinations for rms in a.rms for seed in (a.seeds if rms > 0 else [None])]
+    lanes = [(al, rms * 1e-6, seed, start) for al in a.inclinations for rms in a.rms
+             for seed in (a.seeds if rms > 0 else [None]) for start in (a.start_angles or [a.contact_angle])]
     wp.config.quiet = True
     wp.init()
     t0 = time.time()
@@ -193,10 +204,11 @@ def main(argv=None) -> int:
         "volume_ul": a.volume, "hurst": a.hurst, "rolloff_footprint_radii": a.rolloff, "cutoff_um": a.cutoff,
         "relax_steps": params.relax_steps, "particles": sim.particle_count,
         "lanes": [{"volume_ul": a.volume, "inclination_deg": al, "rms_um": rms * 1e6, "rms_dx": rms / a.dx, "seed": seed,
+                   "start_angle": start,
                    "rms_m": patches[k].rms, "rms_slope": patches[k].rms_slope, "area_ratio": patches[k].area_ratio,
                    "wenzel_angle": wenzel_angle(a.contact_angle, patches[k].area_ratio),
                    "count": int((np.asarray(scene.particles.types) == k).sum()), "particle_mass": params.type_mass(k)}
-                  for k, (al, rms, seed) in enumerate(lanes)],
+                  for k, (al, rms, seed, start) in enumerate(lanes)],
         **extra, "force_terms": list(FORCE_TERMS), "samples": [],
     }
     sim.run(steps=params.relax_steps)
@@ -221,9 +233,15 @@ def main(argv=None) -> int:
         rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
         write_json(path, rec)
     final = []
+    surface_particles = analysis.free_surface_mask(snap, params)
     for k in range(n):
         sel = np.asarray(snap.types) == k
         entry = {}
+        try:  # the apparent static angle against the lane's mean plane (a spherical cap fitted to the free surface)
+            cap = analysis.contact_angle_cap_fit(snap, params, wall=planes[k], surface=surface_particles, mask=sel)
+            entry.update(cap_angle=float(cap.theta), cap_angle_error=float(cap.error))
+        except ValueError as e:
+            entry["cap_error"] = str(e)
         try:
             geo = analysis.droplet_geometry(snap, params, mask=sel, wall=planes[k])
             entry.update(contact_length=geo.contact_length, contact_width=geo.contact_width, height=geo.height)
@@ -236,7 +254,7 @@ def main(argv=None) -> int:
     rec["final_angles"] = final
     write_json(path, rec)
     last = rec["samples"][-1]["lanes"]
-    for k, (al, rms, seed) in enumerate(lanes):
+    for k, (al, rms, seed, start) in enumerate(lanes):
         print(f"lane {k}: {a.volume:g} uL at {al:g} deg, RMS {rms * 1e6:g} um (seed {seed}, r = {rec['lanes'][k]['area_ratio']:.3f}): "
               f"u_bulk {last[k]['u_bulk']:.4g} m/s, angles {final[k]}", flush=True)
     print(f"wrote {path} ({time.time() - t0:.0f} s, {rec['steps_per_s']:.0f} steps/s)")
