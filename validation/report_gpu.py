@@ -1463,7 +1463,40 @@ def rough_section(w) -> str:
             + " (rough-lane droplets moved up the slope, see below)")
 
 
-ROUGH_FINDINGS: dict[str, str] = {}
+ROUGH_FINDINGS: dict[str, str] = {"_cpuA": """Findings (written from the table above, as measured; this machine's CPU, session 16; reduced size, no bar).
+
+- Roughness slows the 10 uL droplet at 70 deg on the 60-degree wall, and from RMS 80 um (0.5 dx here, RMS slope 0.33)
+  it all but stops it. Over the run's second half the smooth-wall droplet moved 0.32 mm (21.4 mm/s); on RMS 40, 80
+  and 160 um it moved 0.209, 0.022 and -0.005 mm: U / U_smooth = 0.67, 0.07 and -0.01.
+- The rough-lane droplets first speed up like the smooth one or faster (peaks of 29, 33 and 52 mm/s at 3-7 ms against
+  its 28.5: they start on the highest asperities under them and settle into the roughness), then are caught: on RMS
+  80 um the speed falls to 0 by 15.5 ms and then sticks and slips between -2 and +7 mm/s; on RMS 160 um the droplet
+  stops at 10 ms, swings back (-13 mm/s at 12.5 ms) and creeps at -4 to +1 mm/s over the second half. On RMS 40 um
+  it slows (9-24 mm/s in the second half) without stopping.
+- What holds them: the wall's pressure pushes the droplet down the slope with 0.5, 2.1 and 7.8 times the drive (RMS 40,
+  80, 160 um; on the smooth wall it resists with -0.32) and its pairwise attraction pulls it back with -1.1, -3.4 and
+  -8.8 times the drive; viscous friction falls to 0 as the droplet stops. The liquid presses on the asperities' flanks
+  and clings to them, and the difference of two forces several times the weight is what pins it.
+- The apparent angles against the lane's mean plane open with the amplitude: advancing / receding 63.5 / 57.9 deg on
+  the smooth wall (cos(rec) - cos(adv) = 0.085), 79.5 / 43.9 deg on RMS 160 um (0.54), the hysteresis that a pinned
+  droplet on a rough wall should show. Wenzel's r of these patches is 1.01-1.19 (Wenzel angle 59.5-53.5 deg): the
+  droplets are held by the pinning, not by a shift of the equilibrium angle.
+- The same smooth droplet in `_cpuB` moved at 23.6 mm/s over the second half, 10 % faster than here: that is the
+  scatter between two runs of the same lane (other lanes, other summation order), so ratios within 0.1 of 1 are not
+  resolved.""",
+    "_cpuB": """Findings (written from the table above, as measured; this machine's CPU, session 16; reduced size, no bar).
+
+- `_cpuA` on another patch (seed 1). On RMS 80 and 160 um the droplets stop by 15-19 ms and stick and slip after it
+  (between -2 and +5 mm/s); on RMS 40 um the droplet slows steadily from 33 mm/s at 3.5 ms and stops at 23.5 ms.
+  Over the second half they moved 0.059, 0.039 and 0.025 mm (RMS 40, 80, 160 um) against 0.353 mm on the smooth wall:
+  U / U_smooth = 0.15, 0.09 and 0.08.
+- Between the two patches the ratio at RMS 40 um differs by a factor of four (0.67 and 0.15): in 30 ms a droplet
+  moves less than a footprint radius (0.1-0.5 mm against 2.15 mm), so each lane samples one place of its patch, and
+  whether it is caught depends on what lies under it. A speed on a rough wall needs longer lanes and runs, or more
+  seeds, than these; the full-size runs (`rough70`, `rough0` in `validation/gpu_queue.txt`) carry two seeds.
+- Here too the wall's pressure pushes down the slope (+1.2, +3.5, +1.5 drives) and the pairwise attraction holds
+  (-2.2, -4.3, -2.1); the hysteresis at the end is small (|cos(rec) - cos(adv)| <= 0.08): these droplets stopped where
+  the pinning balanced them, not at the largest hysteresis the wall can hold."""}
 """Findings per rough-lane ensemble (keyed by the file's tag), written from its table when it was measured."""
 
 
