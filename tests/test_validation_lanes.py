@@ -105,7 +105,7 @@ def test_far_film_undetermined_without_bulk_in_the_band(lanes_module, prewetted_
 def test_dry_lane_counts_its_trailing_film_not_a_film(lanes_module, prewetted_scene):
     """A dry lane has no film fields; what it leaves in the contact layer far behind the droplet is its trailing film
     (test 4): none on the built lane, and exactly the particles put there by hand, on the lane's middle and more
-    than the footprint plus 2 h behind the droplet (liquid in the contact layer beside the footprint is not)."""
+    than the footprint plus 2 h behind the droplet (liquid in the contact layer closer behind it is the droplet's foot)."""
     params, x, types, wall_z = prewetted_scene
     v = np.zeros_like(x)
     v[types == 0, 0] = 0.25

@@ -113,18 +113,32 @@ def test_lane_record_on_a_rough_wall_measures_from_the_surface_under_each_partic
     # the smooth lane's surface is its plane: the same record either way
     smooth = cs.height[(cols_y >= y0) & (cols_y < y0 + lane_w)]
     assert np.ptp(smooth) == 0.0
+    drop = np.concatenate([wall, x[types == 0]])
+    t0 = np.concatenate([np.full(len(wall), 2), np.zeros(int((types == 0).sum()), dtype=int)])
+    snap0 = snapshot(drop, t0)
+    assert rough.lane_record(snap0, params, 0, DX, cs.under(drop)) == rough.lane_record(snap0, params, 0, DX, float(smooth[0, 0]))
 
 
-def test_start_angles_set_each_droplet_and_the_lane_fits_the_flattest(rough):
-    # a droplet started at 40 deg is wider and flatter than one at 80; the lanes are sized for the widest
+def test_start_angles_set_each_droplet_and_size_angle_gives_runs_the_same_patches(rough):
+    # a droplet started at 40 deg is wider and flatter than one at 80; the lanes are sized for the flattest
     scene, _, extra = rough.build(DX, 3.0, 5.0, [(0.0, 0.0, None, 40.0), (0.0, 0.0, None, 80.0)])
     x = np.asarray(scene.particles.positions)
     types = np.asarray(scene.particles.types)
     span = [np.ptp(x[types == k, 1]) for k in range(2)]
     tall = [np.ptp(x[types == k, 2]) for k in range(2)]
     assert span[0] > span[1] and tall[0] < tall[1]
-    assert extra["lane_width"] >= 2.0 * extra["footprint_radius"]
-    assert extra["footprint_radius"] == pytest.approx(rough.cap_radius(5e-9, 40.0) * math.sin(math.radians(40.0)))
+    foot40 = rough.cap_radius(5e-9, 40.0) * math.sin(math.radians(40.0))
+    assert extra["footprint_radius"] == pytest.approx(foot40) and extra["size_angle"] == 40.0
+    # the roll-off follows the target angle (60 deg), not the sizing
+    assert extra["rolloff_m"] == pytest.approx(rough.cap_radius(5e-9, 60.0) * math.sin(math.radians(60.0)))
+    # a run of 80-degree starts sized for 40 degrees carries the 40-degree run's patches; sized for itself it does not
+    lane = [(0.0, 1.5 * DX, 0, 80.0)]
+    _, alike, e80 = rough.build(DX, 3.0, 5.0, lane, size_angle=40.0)
+    _, ref, _ = rough.build(DX, 3.0, 5.0, [(0.0, 1.5 * DX, 0, 40.0)])
+    _, own, _ = rough.build(DX, 3.0, 5.0, lane)
+    assert e80["footprint_radius"] == pytest.approx(foot40)
+    np.testing.assert_array_equal(alike[0].values, ref[0].values)
+    assert own[0].shape != ref[0].shape
 
 
 def test_bad_lanes_are_errors_naming_them(rough):
@@ -134,5 +148,7 @@ def test_bad_lanes_are_errors_naming_them(rough):
         rough.build(DX, 3.0, 5.0, [(50.0, -1e-4, 0, 60.0)])
     with pytest.raises(ValueError, match="inclination"):
         rough.build(DX, 3.0, 5.0, [(95.0, 1e-4, 0, 60.0)])
+    with pytest.raises(ValueError, match="size_angle"):
+        rough.build(DX, 3.0, 5.0, [(0.0, 1e-4, 0, 60.0)], size_angle=0.0)
     with pytest.raises(ValueError, match="start angle"):
         rough.build(DX, 3.0, 5.0, [(0.0, 1e-4, 0, 0.0)])

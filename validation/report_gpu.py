@@ -1506,31 +1506,40 @@ def rough_lanes_runs() -> list[tuple[str, dict]]:
     return sorted(runs, key=lambda r: (r[1]["device"].startswith("cpu"), r[0]))
 
 
-def rough_lanes_section(w, tag: str, d: dict) -> str:
+def rough_lanes_section(w, tag: str, d: dict) -> tuple[bool, str]:
     """Test 6 from one rough-lane ensemble (``run_rough_gpu.py``): per lane its patch (RMS, slope, Wenzel's r and the
     Wenzel angle of the wall's target), the bulk's speed at the end (the mean over the last 20 %, as for the sliding
-    lanes) against the smooth lane of its inclination, the distance its centre of mass moved, the apparent advancing
-    and receding angles against the lane's mean plane, and the wall's forces term by term. Returns a status line."""
+    lanes) and over the run's second half against the smooth lane of the same inclination and start, the distance its
+    centre of mass moved, the apparent angles against the lane's mean plane, and the wall's forces term by term.
+    Returns (a reduced-size CPU run, a status line: speed ratios on inclined lanes, apparent angles beside Wenzel's on
+    horizontal ones)."""
     plt = _plt()
     t = np.array([e["time"] for e in d["samples"]])
     cpu = d["device"].startswith("cpu")
+    done = "final_angles" in d  # written after every sample: a file without them is a run stopped before its end
     finals = d.get("final_angles") or [{}] * len(d["lanes"])
     w(f"### Rough vs smooth walls (test 6): rough_gpu{tag}.json ({d['device']}{', reduced size, no bar' if cpu else ''})")
     w("")
     if t.size < 15:  # terminal_velocity's windows need 3 samples each
         w(f"Only {t.size} samples ({t[-1] * 1e3 if t.size else 0:.1f} ms): the run stopped before a speed can be read.")
         w("")
-        return f"rough_gpu{tag}.json: stopped after {t.size} samples"
-    w(f"`{d['command']}`: one lane per (inclination, RMS amplitude, seed), {d['volume_ul']:g} uL droplets of mu = "
-      f"{d['viscosity']:g} Pa s on a wall of target angle {d['target_contact_angle']:g} deg (dx = {d['dx'] * 1e6:.0f} um, "
+        return cpu, f"rough_gpu{tag}.json: stopped after {t.size} samples"
+    rolloff = d.get("rolloff_m", d["footprint_radius"])  # files before session 16's --size-angle: the same length
+    w(f"`{d['command']}`: one lane per (inclination, RMS amplitude, seed, start angle), {d['volume_ul']:g} uL droplets of "
+      f"mu = {d['viscosity']:g} Pa s on a wall of target angle {d['target_contact_angle']:g} deg (dx = {d['dx'] * 1e6:.0f} um, "
       f"h = {d['h_over_dx']:g} dx, {d['lanes'][0]['count']} particles a droplet), self-affine patches (H = {d['hurst']:g}, "
-      f"spectrum flat above {d['rolloff_footprint_radii']:g} footprint radius, {d['footprint_radius'] * 1e3:.2f} mm, "
-      f"cut off below {d['cutoff_um']:g} um); lanes of one seed carry the same patch scaled. {t[-1] * 1e3:.1f} ms after "
+      f"spectrum flat above {rolloff * 1e3:.2f} mm, {d['rolloff_footprint_radii']:g} footprint radius at the target angle, "
+      f"cut off below {d['cutoff_um']:g} um; Wenzel's r is the continuous patch's, not that of the lattice staircase the "
+      f"particles see); lanes of one seed carry the same patch scaled. {t[-1] * 1e3:.1f} ms after "
       f"the relaxation" + (f" ({d['wall_s']:.0f} s, {d['particles']} particles)." if "wall_s" in d else "."))
     w("")
+    if not done:
+        w(f"This run stopped at {t[-1] * 1e3:.1f} ms of {d['t_end'] * 1e3:.0f} ms (no final angles): its table is shown "
+          "as far as it got.")
+        w("")
     w("U(end) is the bulk's mean speed over the last 20 % of the run (as for the sliding lanes); U(2nd half) its centre "
       "of mass's distance over the run's second half divided by that time, the steadier measure where a droplet "
-      "sticks and slips. Each ratio is to the smooth lane of the same inclination.")
+      "sticks and slips. Each ratio is to the smooth lane of the same inclination and start angle (none at 0 deg).")
     w("")
     w("| alpha [deg] | RMS [um] | RMS [dx] | seed | start [deg] | RMS slope | Wenzel r | Wenzel angle [deg] | U(end) [m/s] | "
       "U(end) / smooth | U(2nd half) [m/s] | U(2nd half) / smooth | plateau | distance [mm] | contact layer (end) | "
@@ -1539,36 +1548,46 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
     fig, ax = plt.subplots(figsize=(5.8, 4.0))
     rows = []
     smooth = {}
+
+    def key(lane):
+        return lane["inclination_deg"], lane.get("start_angle", d["target_contact_angle"])
+
     for k, lane in enumerate(d["lanes"]):
         rec = [e["lanes"][k] for e in d["samples"]]
         u = np.array([e["u_bulk"] for e in rec])
         pl = analysis.terminal_velocity(t, u)
-        com = np.unwrap(np.array([e["com_x"] for e in rec]), period=d["length"])
-        half = int(np.searchsorted(t, 0.5 * (t[0] + t[-1])))
-        u_half = float((com[-1] - com[half]) / (t[-1] - t[half]))
-        rows.append(dict(lane=lane, pl=pl, dist=float(com[-1] - com[0]), u_half=u_half, layer=rec[-1]["layer_count"], fa=finals[k],
-                         trail=rec[-1].get("trail_count"),
+        x = np.array([e["com_x"] for e in rec])
+        ok = np.isfinite(x)  # a sample without bulk has no centre: left out of the distance
+        com = np.unwrap(x[ok], period=d["length"])
+        tk = t[ok]
+        half = int(np.searchsorted(tk, 0.5 * (t[0] + t[-1])))
+        u_half = float((com[-1] - com[half]) / (tk[-1] - tk[half])) if half < tk.size - 1 else math.nan
+        rows.append(dict(lane=lane, pl=pl, dist=float(com[-1] - com[0]) if com.size else math.nan, u_half=u_half,
+                         layer=rec[-1]["layer_count"], fa=finals[k], trail=rec[-1].get("trail_count"),
                          forces=lane_force_fractions(d, k, t)))
         if lane["rms_um"] == 0.0:
-            smooth[lane["inclination_deg"]] = (pl.value, u_half)
+            smooth[key(lane)] = (pl.value, u_half)
         ax.plot(t * 1e3, u * 1e3, label=f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um"
-                + (f" (seed {lane['seed']})" if lane["seed"] is not None else ""))
+                + (f" (seed {lane['seed']})" if lane["seed"] is not None else "")
+                + (f", start {lane['start_angle']:g} deg" if "start_angle" in lane else ""))
     parts = []
     for r in rows:
         lane, pl, fa = r["lane"], r["pl"], r["fa"]
-        us, uh = smooth.get(lane["inclination_deg"], (math.nan, math.nan)) if lane["inclination_deg"] > 0.0 else (math.nan, math.nan)  # 0: no drive
+        us, uh = smooth.get(key(lane), (math.nan, math.nan)) if lane["inclination_deg"] > 0.0 else (math.nan, math.nan)
         r["ratio"], r["ratio_half"] = _ratio(pl.value, us), _ratio(r["u_half"], uh)
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         cap = f"{fa['cap_angle']:.1f} +- {fa['cap_angle_error']:.1f}" if "cap_angle" in fa else "-"
+        start = lane.get("start_angle", d["target_contact_angle"])
         w(f"| {lane['inclination_deg']:g} | {lane['rms_um']:g} | {lane['rms_dx']:.2g} | {_or_dash_seed(lane['seed'])} | "
-          f"{lane.get('start_angle', d['target_contact_angle']):g} | "
-          f"{lane['rms_slope']:.3f} | {lane['area_ratio']:.4f} | {lane['wenzel_angle']:.1f} | {pl.value:.4g} | "
-          f"{_or_dash(r['ratio'], '{:.3f}')} | {r['u_half']:.4g} | {_or_dash(r['ratio_half'], '{:.3f}')} | "
-          f"{'yes' if pl.reached else 'no'} | {r['dist'] * 1e3:.2f} | "
+          f"{start:g} | {lane['rms_slope']:.3f} | {lane['area_ratio']:.4f} | {lane['wenzel_angle']:.1f} | {pl.value:.4g} | "
+          f"{_or_dash(r['ratio'], '{:.3f}')} | {_or_dash(r['u_half'], '{:.4g}')} | {_or_dash(r['ratio_half'], '{:.3f}')} | "
+          f"{'yes' if pl.reached else 'no'} | {_or_dash(r['dist'] * 1e3, '{:.2f}')} | "
           f"{r['layer']} | {'-' if r['trail'] is None else r['trail']} | {ang} | {cap} |")
-        if lane["rms_um"] > 0.0:
-            parts.append(f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um (seed {lane['seed']}): "
-                         f"U/U_smooth = {_or_dash(r['ratio_half'], '{:.2f}')} over the second half, "
+        what = f"{lane['inclination_deg']:g} deg, RMS {lane['rms_um']:g} um (seed {_or_dash_seed(lane['seed'])}, start {start:g} deg)"
+        if lane["inclination_deg"] == 0.0:  # no drive: what the lane measures is the apparent angle
+            parts.append(f"{what}: cap fit {cap} deg (Wenzel {lane['wenzel_angle']:.1f})")
+        elif lane["rms_um"] > 0.0:
+            parts.append(f"{what}: U/U_smooth = {_or_dash(r['ratio_half'], '{:.2f}')} over the second half, "
                          f"{_or_dash(r['ratio'], '{:.2f}')} at the end")
     w("")
     _rough_force_table(w, rows)
@@ -1583,8 +1602,8 @@ def rough_lanes_section(w, tag: str, d: dict) -> str:
     if tag in ROUGH_FINDINGS:
         w(ROUGH_FINDINGS[tag])
         w("")
-    return (f"{d['device']}{', reduced size' if cpu else ''} ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms, "
-            f"rough_gpu{tag}.json): " + "; ".join(parts))
+    return cpu, (f"{d['device']} ({d['volume_ul']:g} uL, {t[-1] * 1e3:.0f} ms, rough_gpu{tag}.json"
+                 + ("" if done else f", stopped before its {d['t_end'] * 1e3:.0f} ms") + "): " + "; ".join(parts))
 
 
 def _or_dash_seed(seed) -> str:

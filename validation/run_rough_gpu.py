@@ -2,22 +2,29 @@
 
     python validation/run_rough_gpu.py --device cuda --out validation/data
 
-One lane per (inclination, RMS amplitude [um], seed), as in ``run_sliding_gpu.py``: a strip of one periodic wall along y
+One lane per (inclination, RMS amplitude [um], seed, start angle), as in ``run_sliding_gpu.py``: a strip of one periodic wall along y
 with its own liquid, whose gravity is rotated by the lane's inclination, so that the lanes are independent
 experiments on one device. Each lane's strip of the wall is a self-affine patch (``heightfield.self_affine``: Hurst
 exponent ``--hurst``, power spectrum |k|^(-2(1+H)) between the roll-off wavelength and the cut-off, rescaled to the
 lane's RMS amplitude); lanes of one seed carry the same patch scaled, so that only the amplitude differs between
-them, and RMS 0 is the smooth wall, the lanes' reference. The roll-off (``--rolloff``, in footprint radii of the
-droplet; the spectrum is flat above it) keeps wavelengths longer than the droplet from tilting the lane: a rough
-patch then holds asperities and hollows under the droplet, not a slope that adds to the inclination.
+them, and RMS 0 is the smooth wall, the lanes' reference. The roll-off (``--rolloff``, in footprint radii of a
+droplet at the target angle; the spectrum is flat above it) keeps wavelengths longer than the droplet from tilting
+the lane: a rough patch then holds asperities and hollows under the droplet, not a slope that adds to the
+inclination. The lanes are sized for the flattest of the target, the start angles and ``--size-angle``; the patch
+of a seed depends on the lane's size, so two runs carry the same patches only where their lanes are sized alike
+(``--size-angle`` makes them so). Each droplet starts perched as ``SceneBuilder.add_droplet`` places it on a rough
+wall, its lowest layer one level above the highest wall particle under its footprint: the hollows under it start
+empty (a Cassie-like start), and the droplet settles into them once the relaxation ends.
 
 Recorded every ``--sample`` seconds per lane, as in ``run_sliding_gpu.py`` but with heights measured from the wall
-surface under each particle (the top wall particle of its lattice column plus dx / 2, the flat lanes' wall plane):
+surface under each particle (the top wall particle of its lattice column plus dx / 2: on the smooth lane its wall
+plane, which lies within dx / 2 of z = 0 as the lattice falls):
 the bulk's mean x velocity (particles more than 1.5 dx above the surface), its centre of mass, the contact layer's
 count and the wall's forces term by term. At the end: the advancing and receding angles in the symmetry plane,
 against the mean plane of the lane's surface (apparent angles). Per lane, Wenzel's roughness ratio r of its patch
 (``Heightfield.area_ratio``) and the Wenzel angle acos(r cos theta) of the smooth wall's target angle theta, for
-the report to set beside the apparent angles. The liquid is 20x as viscous as water (as the ``_mu20`` sliding
+the report to set beside the apparent angles (r of the continuous patch, not of the lattice staircase the
+particles see). The liquid is 20x as viscous as water (as the ``_mu20`` sliding
 runs) and the wall's target angle 60 deg (on a 90-degree wall Wenzel's law predicts no change).
 Written to ``rough_gpu{--tag}.json`` under ``--out`` after every sample.
 """
@@ -102,11 +109,12 @@ class ColumnSurface:
 
 def build(dx: float, h_over_dx: float, volume: float, lanes, viscosity: float = VISCOSITY,
           contact_angle: float = CONTACT_ANGLE, lane_length: float = 4.0, hurst: float = 0.75,
-          rolloff_radii: float = 1.0, cutoff: float = CUTOFF_UM * 1e-6, **options):
+          rolloff_radii: float = 1.0, cutoff: float = CUTOFF_UM * 1e-6, size_angle: float | None = None, **options):
     """The lane scene: one droplet of ``volume`` [uL] per lane (``lanes``: (inclination [deg], RMS [m], seed, start
-    angle [deg]): a cap of that angle) on its patch of a wall of target ``contact_angle`` [deg]; lanes ``lane_length``
-    footprint radii (of the flattest start) plus 6 h long (periodic);
-    the patches' spectra roll off at ``rolloff_radii`` footprint radii and end at wavelength ``cutoff`` [m].
+    angle [deg]): a cap of that angle) on its patch of a wall of target ``contact_angle`` [deg]; lanes 2 footprint
+    radii plus 6 h wide and ``lane_length`` footprint radii plus 6 h long (periodic), for the footprint of a cap at the
+    flattest of the target, the starts and ``size_angle`` [deg]; the patches' spectra roll off at ``rolloff_radii``
+    footprint radii of a cap at the target angle and end at wavelength ``cutoff`` [m].
     Returns (scene, the lanes' patches, extra record fields)."""
     if not (math.isfinite(lane_length) and lane_length >= 4.0):
         raise ValueError(f"lane_length = {lane_length!r}; a lane must be at least 4 footprint radii long")
@@ -114,6 +122,8 @@ def build(dx: float, h_over_dx: float, volume: float, lanes, viscosity: float = 
         if not (0.0 <= a <= 90.0 and math.isfinite(rms) and rms >= 0.0 and 0.0 < start <= 180.0):
             raise ValueError(f"lane (inclination {a!r} deg, RMS {rms!r} m, start {start!r} deg): need an inclination in "
                              f"0-90 deg, RMS >= 0 and a start angle in (0, 180] deg")
+    if size_angle is not None and not 0.0 < size_angle <= 180.0:
+        raise ValueError(f"size_angle = {size_angle!r} deg; it must be in (0, 180]")
     h = h_over_dx * dx
 
     def footprint(theta):
@@ -121,7 +131,9 @@ def build(dx: float, h_over_dx: float, volume: float, lanes, viscosity: float = 
         return R * math.sin(math.radians(theta)) if theta < 90.0 else R
 
     R = cap_radius(volume * 1e-9, contact_angle)
-    foot = max(footprint(start) for *_, start in lanes)
+    sizing = min([contact_angle, *(start for *_, start in lanes)] + ([] if size_angle is None else [size_angle]))
+    foot = footprint(sizing)
+    rolloff = rolloff_radii * footprint(contact_angle)
     width = 2.0 * foot + 6.0 * h
     length = lane_length * foot + 6.0 * h
     height = max(cap_radius(volume * 1e-9, start) * (1.0 - math.cos(math.radians(start))) for *_, start in lanes)
@@ -130,7 +142,7 @@ def build(dx: float, h_over_dx: float, volume: float, lanes, viscosity: float = 
     lane_w = probe.size[1] / n
     if not (math.isfinite(cutoff) and cutoff >= 2.0 * dx):
         raise ValueError(f"cutoff = {cutoff!r} m; the shortest wavelength must be at least 2 dx = {2 * dx!r} m (the lattice)")
-    surface, patches = lane_surfaces(probe.size[0], lane_w, dx, lanes, hurst, rolloff_radii * foot, cutoff)
+    surface, patches = lane_surfaces(probe.size[0], lane_w, dx, lanes, hurst, rolloff, cutoff)
     base = water_parameters(dx, h_over_dx=h_over_dx, contact_angles=contact_angle, gravity=9.81, domain=probe, **options)
     depth = wall_depth(base)
     dom = lattice_domain(dx, (0.0, 0.0, surface.min - depth - 2.0 * dx),
@@ -143,7 +155,7 @@ def build(dx: float, h_over_dx: float, volume: float, lanes, viscosity: float = 
         b.add_droplet(x=foot + 3.0 * h, y=(k + 0.5) * lane_w, volume_ul=volume, contact_angle=lanes[k][3], fluid=k)
     scene = b.build("rough_lanes", t_end=1.0)
     return scene, patches, {"s_ff": base.interaction[0][0], "s_fs": base.interaction[0][1], "length": dom.size[0],
-                            "lane_width": lane_w, "footprint_radius": foot}
+                            "lane_width": lane_w, "footprint_radius": foot, "size_angle": sizing, "rolloff_m": rolloff}
 
 
 def wenzel_angle(theta: float, r: float) -> float:
@@ -175,9 +187,14 @@ def main(argv=None) -> int:
     ap.add_argument("--wall-repulsion", type=float, default=None, metavar="K",
                     help="Parameters.wall_repulsion k (default: the scene builders' 0.01; 0 turns it off)")
     ap.add_argument("--lane-length", type=float, default=4.0, help="lane length in footprint radii, plus 6 h")
+    ap.add_argument("--size-angle", type=float, default=None, metavar="DEG",
+                    help="size the lanes for a cap of this angle if it is flatter than the target and the starts "
+                         "(runs sized alike carry the same patches)")
     ap.add_argument("--tag", default="", help="suffix of the output file name")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
+    if not (a.t_end > 0.0 and a.sample > 0.0):
+        raise SystemExit(f"run_rough_gpu: --t-end {a.t_end!r} and --sample {a.sample!r} must be > 0 s")
     lanes = [(al, rms * 1e-6, seed, start) for al in a.inclinations for rms in a.rms
              for seed in (a.seeds if rms > 0 else [None]) for start in (a.start_angles or [a.contact_angle])]
     wp.config.quiet = True
@@ -185,7 +202,7 @@ def main(argv=None) -> int:
     t0 = time.time()
     try:
         scene, patches, extra = build(a.dx, a.h_over_dx, a.volume, lanes, a.viscosity, a.contact_angle, a.lane_length,
-                                      a.hurst, a.rolloff, a.cutoff * 1e-6,
+                                      a.hurst, a.rolloff, a.cutoff * 1e-6, a.size_angle,
                                       **({} if a.wall_repulsion is None else {"wall_repulsion": a.wall_repulsion}))
     except ValueError as e:
         raise SystemExit(f"run_rough_gpu: {e}") from None
