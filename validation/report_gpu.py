@@ -1496,7 +1496,32 @@ ROUGH_FINDINGS: dict[str, str] = {"_cpuA": """Findings (written from the table a
   seeds, than these; the full-size runs (`rough70`, `rough0` in `validation/gpu_queue.txt`) carry two seeds.
 - Here too the wall's pressure pushes down the slope (+1.2, +3.5, +1.5 drives) and the pairwise attraction holds
   (-2.2, -4.3, -2.1); the hysteresis at the end is small (|cos(rec) - cos(adv)| <= 0.08): these droplets stopped where
-  the pinning balanced them, not at the largest hysteresis the wall can hold."""}
+  the pinning balanced them, not at the largest hysteresis the wall can hold.""",
+    "_cpuC": """Findings (written from the table above, as measured; this machine's CPU, session 16; reduced size, no bar).
+
+- Droplets started flat (40 deg) on a horizontal wall, on seed 0's patches sized for a 40-degree cap (so they are
+  `_cpuD`'s patches, not `_cpuA`'s). On the smooth wall the droplet stays where it started (cap fit 40.8 deg after
+  20 ms): a wetting droplet started spread does not retract without an anneal, as in the calibration. On the rough
+  patches it ends steeper: 43.3, 50.9 and 48.4 deg on RMS 40, 80 and 160 um. The comparison with `_cpuD` is in its
+  findings.""",
+    "_cpuD": """Findings (written from the tables above and `_cpuC`'s, as measured; this machine's CPU, session 16; reduced size, no
+bar).
+
+- The same patches as `_cpuC`, droplets started steep (80 deg). The apparent angles (cap fit against the lane's mean
+  plane) after 20 ms, from the 40- and 80-degree starts: smooth wall 40.8 and 64.6 deg (24 deg apart), RMS 40 um 43.3
+  and 59.0 (16 apart), RMS 80 um 50.9 and 54.3 (3.4 apart), RMS 160 um 48.4 and 49.9 (1.5 apart). On the smooth wall
+  the two starts bracket the angle and pin there; the rougher the wall, the closer the two starts end, at about
+  50 deg on RMS 80-160 um.
+- Wenzel's law with these patches' r (1.045 and 1.164) moves an angle of the smooth wall's bracket, 40.8-64.6 deg, to
+  37.7-63.4 and 28.2-60.0 deg: the rough-wall angles lie inside, and the law cannot be tested more sharply here,
+  since the smooth wall's own angle is not established (its starts stay 24 deg apart; the annealed calibration
+  settles such starts, at water's viscosity and R = 16 dx).
+- With no drive, every rough-lane droplet moved along the lane while it settled: its centre of mass by -0.10 to
+  -0.32 mm, at up to 62 mm/s (RMS 160 um, 80-degree start), then stopped; the smooth-lane droplets moved 0.00 and
+  -0.05 mm. The patch pushes a droplet sideways toward a place it favours with forces of the order of the drive at
+  70 deg, where the smooth droplet slid at 21-24 mm/s (`_cpuA`, `_cpuB`). That the droplets on rough walls unpin
+  from their start and meet near one angle goes with that motion; it is the reading these runs suggest, not a
+  measurement of what frees them."""}
 """Findings per rough-lane ensemble (keyed by the file's tag), written from its table when it was measured."""
 
 
