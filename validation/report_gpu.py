@@ -1517,7 +1517,8 @@ bar).
   since the smooth wall's own angle is not established (its starts stay 24 deg apart; the annealed calibration
   settles such starts, at water's viscosity and R = 16 dx).
 - With no drive, every rough-lane droplet moved along the lane while it settled: its centre of mass by -0.10 to
-  -0.32 mm, at up to 62 mm/s (RMS 160 um, 80-degree start), then stopped; the smooth-lane droplets moved 0.00 and
+  -0.32 mm, at up to 62 mm/s (RMS 160 um, 80-degree start), then stopped (all but one: RMS 80 um from the 40-degree
+  start still crept at -4 mm/s over the second half); the smooth-lane droplets moved 0.00 and
   -0.05 mm. The patch pushes a droplet sideways toward a place it favours with forces of the order of the drive at
   70 deg, where the smooth droplet slid at 21-24 mm/s (`_cpuA`, `_cpuB`). That the droplets on rough walls unpin
   from their start and meet near one angle goes with that motion; it is the reading these runs suggest, not a
