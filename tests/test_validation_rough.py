@@ -88,6 +88,7 @@ def test_lane_record_on_a_rough_wall_measures_from_the_surface_under_each_partic
     # A film that follows the rough surface half a spacing above it: measured from the surface under each particle it
     # is all contact layer and none of it is in the wall; against the lane's mean plane, part of it would be "bulk"
     # (over the asperities) and part "in the wall" (over the hollows).
+    lane_record = sys.modules["run_sliding_gpu"].lane_record  # the sibling script run_rough_gpu imports
     scene, patches, extra = rough.build(DX, 3.0, 5.0, [(50.0, 0.0, None, 60.0), (50.0, 1.5 * DX, 0, 60.0)], rolloff_radii=1.0,
                                         cutoff=4 * DX)
     params = scene.params
@@ -105,10 +106,10 @@ def test_lane_record_on_a_rough_wall_measures_from_the_surface_under_each_partic
     pos = np.concatenate([wall, film])
     tp = np.concatenate([np.full(len(wall), 2), np.full(len(film), 1)])
     snap = snapshot(pos, tp)
-    rec = rough.lane_record(snap, params, 1, DX, cs.under(pos))
+    rec = lane_record(snap, params, 1, DX, cs.under(pos))
     assert rec["bulk_count"] == 0 and rec["layer_count"] == len(film) and rec["in_wall_count"] == 0
     plane = cs.mean_in(y0 + lane_w, y0 + 2 * lane_w)
-    flat = rough.lane_record(snap, params, 1, DX, plane)
+    flat = lane_record(snap, params, 1, DX, plane)
     assert flat["bulk_count"] > 0 and flat["in_wall_count"] > 0
     # the smooth lane's surface is its plane: the same record either way
     smooth = cs.height[(cols_y >= y0) & (cols_y < y0 + lane_w)]
@@ -116,7 +117,7 @@ def test_lane_record_on_a_rough_wall_measures_from_the_surface_under_each_partic
     drop = np.concatenate([wall, x[types == 0]])
     t0 = np.concatenate([np.full(len(wall), 2), np.zeros(int((types == 0).sum()), dtype=int)])
     snap0 = snapshot(drop, t0)
-    assert rough.lane_record(snap0, params, 0, DX, cs.under(drop)) == rough.lane_record(snap0, params, 0, DX, float(smooth[0, 0]))
+    assert lane_record(snap0, params, 0, DX, cs.under(drop)) == lane_record(snap0, params, 0, DX, float(smooth[0, 0]))
 
 
 def test_start_angles_set_each_droplet_and_size_angle_gives_runs_the_same_patches(rough):

@@ -44,7 +44,8 @@ from warpsph import Simulation, analysis, heightfield
 from warpsph.runner import write_json
 from warpsph.scene import SceneBuilder, cap_radius, lattice_domain, wall_depth, water_parameters
 
-from run_sliding_gpu import FORCE_TERMS, command_line, force_groups, lane_forces, lane_parameters, lane_record  # noqa: E402
+from run_sliding_gpu import (  # noqa: E402 (a sibling script)
+    FORCE_TERMS, check_run_length, command_line, droplet_angles, ensemble_arguments, lane_parameters, sample_lanes)
 
 RMS_UM = [0.0, 40.0, 80.0, 160.0]  # [um]: 0.5-2 dx at the full size (dx = 80 um), 0.25-1 dx at 160 um
 CUTOFF_UM = 640.0  # [um]: 8 dx at the full size, 4 dx at 160 um: both resolutions carry the same spectrum
@@ -166,11 +167,7 @@ def wenzel_angle(theta: float, r: float) -> float:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
                                  allow_abbrev=False)
-    ap.add_argument("--device", default="cuda")
-    ap.add_argument("--dx", type=float, default=8.0e-5)
-    ap.add_argument("--h-over-dx", type=float, default=4.0)
-    ap.add_argument("--t-end", type=float, default=0.030, help="physical time [s] after the relaxation")
-    ap.add_argument("--sample", type=float, default=5.0e-4, help="sampling interval [s]")
+    ensemble_arguments(ap, VISCOSITY, CONTACT_ANGLE, "lane length in footprint radii, plus 6 h")
     ap.add_argument("--volume", type=float, default=10.0, help="droplet volume [uL]")
     ap.add_argument("--inclinations", type=float, nargs="+", default=INCLINATIONS, help="[deg]")
     ap.add_argument("--rms", type=float, nargs="+", default=RMS_UM, help="RMS amplitudes [um] (0: the smooth wall)")
@@ -178,23 +175,14 @@ def main(argv=None) -> int:
     ap.add_argument("--hurst", type=float, default=0.75)
     ap.add_argument("--rolloff", type=float, default=1.0, help="roll-off wavelength [footprint radii]")
     ap.add_argument("--cutoff", type=float, default=CUTOFF_UM, help="shortest wavelength [um]")
-    ap.add_argument("--viscosity", type=float, default=VISCOSITY, help="liquid viscosity [Pa s]")
-    ap.add_argument("--contact-angle", type=float, default=CONTACT_ANGLE,
-                    help="target (first-guess) contact angle of the wall and the droplets' start [deg]")
     ap.add_argument("--start-angles", type=float, nargs="+", default=None, metavar="DEG",
                     help="initial cap angles, one lane each (default: the target): starts from both sides bracket "
                          "the apparent angle that the roughness pins")
-    ap.add_argument("--wall-repulsion", type=float, default=None, metavar="K",
-                    help="Parameters.wall_repulsion k (default: the scene builders' 0.01; 0 turns it off)")
-    ap.add_argument("--lane-length", type=float, default=4.0, help="lane length in footprint radii, plus 6 h")
     ap.add_argument("--size-angle", type=float, default=None, metavar="DEG",
                     help="size the lanes for a cap of this angle if it is flatter than the target and the starts "
                          "(runs sized alike carry the same patches)")
-    ap.add_argument("--tag", default="", help="suffix of the output file name")
-    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
-    if not (a.t_end > 0.0 and a.sample > 0.0):
-        raise SystemExit(f"run_rough_gpu: --t-end {a.t_end!r} and --sample {a.sample!r} must be > 0 s")
+    check_run_length(a, "run_rough_gpu")
     lanes = [(al, rms * 1e-6, seed, start) for al in a.inclinations for rms in a.rms
              for seed in (a.seeds if rms > 0 else [None]) for start in (a.start_angles or [a.contact_angle])]
     wp.config.quiet = True
@@ -236,19 +224,7 @@ def main(argv=None) -> int:
     planes = [surface.mean_in(params.domain.lower[1] + k * lane_w, params.domain.lower[1] + (k + 1) * lane_w)
               for k in range(n)]
     rec["mean_plane_z"] = planes
-    t_start = time.time()
-    while sim.time < a.t_end - 1e-12:
-        sim.run(t_end=min(a.t_end, sim.time + a.sample))
-        snap = sim.snapshot()
-        under = surface.under(snap.positions)
-        group = force_groups(snap, n, a.dx, under, [0] * n)
-        forces = sim.pair_forces_by_group(group)
-        rec["samples"].append({"time": snap.time, "step": snap.step,
-                               "lanes": [{**lane_record(snap, params, k, a.dx, under),
-                                          **lane_forces(forces, group, snap.types, k)} for k in range(n)]})
-        rec["wall_s"] = round(time.time() - t0, 1)
-        rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
-        write_json(path, rec)
+    snap = sample_lanes(sim, rec, path, a.dx, [0] * n, a.t_end, a.sample, t0, lambda s: surface.under(s.positions))
     final = []
     surface_particles = analysis.free_surface_mask(snap, params)
     for k in range(n):
@@ -259,14 +235,7 @@ def main(argv=None) -> int:
             entry.update(cap_angle=float(cap.theta), cap_angle_error=float(cap.error))
         except ValueError as e:
             entry["cap_error"] = str(e)
-        try:
-            geo = analysis.droplet_geometry(snap, params, mask=sel, wall=planes[k])
-            entry.update(contact_length=geo.contact_length, contact_width=geo.contact_width, height=geo.height)
-            d = analysis.advancing_receding_angles(snap, params, mask=sel, wall=planes[k])
-            entry.update(advancing=float(d.advancing), receding=float(d.receding),
-                         advancing_error=float(d.advancing_error), receding_error=float(d.receding_error))
-        except ValueError as e:
-            entry["error"] = str(e)
+        entry.update(droplet_angles(snap, params, sel, planes[k]))
         final.append(entry)
     rec["final_angles"] = final
     write_json(path, rec)

@@ -217,32 +217,84 @@ def command_line(argv, script: str = "validation/run_sliding_gpu.py") -> str:
     return shlex.join([script, *args])
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
-                                 allow_abbrev=False)
+def ensemble_arguments(ap: argparse.ArgumentParser, viscosity: float, contact_angle: float, lane_length_help: str) -> None:
+    """The options every lane ensemble (this script, ``run_rough_gpu.py``) takes: device, resolution, run length and
+    sampling, liquid and wall, wall repulsion, lane length, output."""
     ap.add_argument("--device", default="cuda")
     ap.add_argument("--dx", type=float, default=8.0e-5)
     ap.add_argument("--h-over-dx", type=float, default=4.0)
     ap.add_argument("--t-end", type=float, default=0.030, help="physical time [s] after the relaxation")
     ap.add_argument("--sample", type=float, default=5.0e-4, help="sampling interval [s]")
+    ap.add_argument("--viscosity", type=float, default=viscosity, help="liquid viscosity [Pa s]")
+    ap.add_argument("--contact-angle", type=float, default=contact_angle,
+                    help="target (first-guess) contact angle of the wall and the droplets' start [deg]")
+    ap.add_argument("--wall-repulsion", type=float, default=None, metavar="K",
+                    help="strength k of the short-range fluid-solid repulsion (Parameters.wall_repulsion; default: the "
+                         "scene builders' 0.01; 0 turns it off)")
+    ap.add_argument("--lane-length", type=float, default=4.0, help=lane_length_help)
+    ap.add_argument("--tag", default="", help="suffix of the output file name")
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
+
+
+def check_run_length(a: argparse.Namespace, script: str) -> None:
+    """--t-end and --sample must be > 0 (else no sample is taken): a clear exit before the run is built."""
+    if not (a.t_end > 0.0 and a.sample > 0.0):
+        raise SystemExit(f"{script}: --t-end {a.t_end!r} and --sample {a.sample!r} must be > 0 s")
+
+
+def sample_lanes(sim: Simulation, rec: dict, path: Path, dx: float, layer_counts, t_end: float, sample: float,
+                 t0: float, wall):
+    """Run from the end of the relaxation to ``t_end`` [s], appending every ``sample`` seconds each lane's record
+    (``lane_record`` and ``lane_forces``) to ``rec["samples"]`` and writing ``rec`` to ``path``. ``wall``: the wall
+    plane [m], or a callable snapshot -> the wall surface's height under each particle [m] (a rough wall). Returns
+    the last snapshot."""
+    params = sim.params
+    lanes = len(layer_counts)
+    t_start = time.time()
+    snap = None
+    while sim.time < t_end - 1e-12:
+        sim.run(t_end=min(t_end, sim.time + sample))
+        snap = sim.snapshot()
+        wall_z = wall(snap) if callable(wall) else wall
+        group = force_groups(snap, lanes, dx, wall_z, layer_counts)
+        forces = sim.pair_forces_by_group(group)
+        rec["samples"].append({"time": snap.time, "step": snap.step,
+                               "lanes": [{**lane_record(snap, params, k, dx, wall_z, layer_counts[k]),
+                                          **lane_forces(forces, group, snap.types, k)} for k in range(lanes)]})
+        rec["wall_s"] = round(time.time() - t0, 1)
+        rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
+        write_json(path, rec)
+    return snap
+
+
+def droplet_angles(snap, params, sel: np.ndarray, wall: float) -> dict:
+    """A lane's droplet at the end: contact length and width, height, and the advancing and receding angles in the
+    symmetry plane against the wall plane ``wall`` [m]; ``error`` names what could not be measured."""
+    entry = {}
+    try:
+        geo = analysis.droplet_geometry(snap, params, mask=sel, wall=wall)
+        entry.update(contact_length=geo.contact_length, contact_width=geo.contact_width, height=geo.height)
+        d = analysis.advancing_receding_angles(snap, params, mask=sel, wall=wall)
+        entry.update(advancing=float(d.advancing), receding=float(d.receding),
+                     advancing_error=float(d.advancing_error), receding_error=float(d.receding_error))
+    except ValueError as e:
+        entry["error"] = str(e)
+    return entry
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 allow_abbrev=False)
+    ensemble_arguments(ap, VISCOSITY, CONTACT_ANGLE, "lane length in footprint radii of the largest droplet, plus 6 h "
+                       "(default 4; longer lanes leave room for the far-film test of prewetted lanes)")
     ap.add_argument("--volumes", type=float, nargs="+", default=VOLUMES_UL)
     ap.add_argument("--inclinations", type=float, nargs="+", default=INCLINATIONS)
     ap.add_argument("--prewetted", type=prewetted_lane, nargs="+", default=[prewetted_lane(s) for s in PREWETTED],
                     metavar="V:ALPHA:LAYERS", help="prewetted lanes: volume [uL], inclination [deg], film layers")
     ap.add_argument("--no-prewetted", action="store_true")
-    ap.add_argument("--viscosity", type=float, default=VISCOSITY, help="liquid viscosity [Pa s]")
-    ap.add_argument("--contact-angle", type=float, default=CONTACT_ANGLE,
-                    help="target (first-guess) contact angle of the wall and the droplets' start [deg]")
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
-    ap.add_argument("--wall-repulsion", type=float, default=None, metavar="K",
-                    help="strength k of the short-range fluid-solid repulsion (Parameters.wall_repulsion; default: the "
-                         "scene builders' 0.01; 0 turns it off)")
-    ap.add_argument("--lane-length", type=float, default=4.0,
-                    help="lane length in footprint radii of the largest droplet, plus 6 h (default 4; longer lanes leave "
-                         "room for the far-film test of prewetted lanes)")
-    ap.add_argument("--tag", default="", help="suffix of the output file name")
-    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "data"))
     a = ap.parse_args(argv)
+    check_run_length(a, "run_sliding_gpu")
     wp.config.quiet = True
     wp.init()
     t0 = time.time()
@@ -275,34 +327,10 @@ def main(argv=None) -> int:
     snap = sim.snapshot()
     wall_z = float(np.asarray(snap.positions)[np.asarray(snap.types) == len(lanes), 2].max()) + 0.5 * a.dx
     rec["wall_plane_z"] = wall_z
-    t_start = time.time()
-    while sim.time < a.t_end - 1e-12:
-        sim.run(t_end=min(a.t_end, sim.time + a.sample))
-        snap = sim.snapshot()
-        group = force_groups(snap, len(lanes), a.dx, wall_z, [x[2] for x in lanes])
-        forces = sim.pair_forces_by_group(group)
-        rec["samples"].append({"time": snap.time, "step": snap.step,
-                               "lanes": [{**lane_record(snap, params, k, a.dx, wall_z, lanes[k][2]),
-                                          **lane_forces(forces, group, snap.types, k)} for k in range(len(lanes))]})
-        rec["wall_s"] = round(time.time() - t0, 1)
-        rec["steps_per_s"] = (snap.step - params.relax_steps) / max(time.time() - t_start, 1e-9)
-        write_json(path, rec)
-    final = []
-    for k in range(len(lanes)):
-        sel = np.asarray(snap.types) == k
-        entry = {}
-        if rec["lanes"][k]["prewetted"]:  # the film is part of the lane's liquid: no droplet contact line
-            final.append(entry)
-            continue
-        try:
-            geo = analysis.droplet_geometry(snap, params, mask=sel, wall=wall_z)
-            entry.update(contact_length=geo.contact_length, contact_width=geo.contact_width, height=geo.height)
-            d = analysis.advancing_receding_angles(snap, params, mask=sel, wall=wall_z)
-            entry.update(advancing=float(d.advancing), receding=float(d.receding),
-                         advancing_error=float(d.advancing_error), receding_error=float(d.receding_error))
-        except ValueError as e:
-            entry["error"] = str(e)
-        final.append(entry)
+    snap = sample_lanes(sim, rec, path, a.dx, [x[2] for x in lanes], a.t_end, a.sample, t0, wall_z)
+    # prewetted lanes: the film is part of the lane's liquid, so there is no droplet contact line
+    final = [{} if rec["lanes"][k]["prewetted"] else droplet_angles(snap, params, np.asarray(snap.types) == k, wall_z)
+             for k in range(len(lanes))]
     rec["final_angles"] = final
     write_json(path, rec)
     last = rec["samples"][-1]["lanes"]
