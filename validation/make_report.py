@@ -188,6 +188,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     ses = G.sessile_section(body.append, runs) if runs else G.SessileSummary()
     G.seepage_section(body.append)
     G.anneal_section(body.append)
+    G.ringing_section(body.append)
     thermal = G.thermal_laplace_section(body.append)
     c4 = lap.mean(4.0)
     sigma = G.WATER_SIGMA * c4 / G.FIRST_GUESS_C if math.isfinite(c4) else G.WATER_SIGMA

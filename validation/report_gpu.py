@@ -202,6 +202,30 @@ class SessileSummary:
         return d, spread, common
 
 
+SIGMA_RING = 0.21
+"""N/m: sigma of the water parameters at u0 = 0.02 c, h/dx = 4 (the Laplace fit, 0.212 +- 0.0085), for the swing period
+the sessile section quotes."""
+WINDOW_SWING_DEG = 3.0
+"""deg: a sessile droplet whose cap-fit samples in the window span more than this was still moving when measured."""
+
+
+def window_swings(t: CalibrationTable) -> list[tuple[float, float, float, float] | None]:
+    """Per angle point of ``t``: (first, highest, lowest, last) cap-fit sample of its window [deg], read from the
+    settling traces (the entries after the relaxation and settling); ``None`` where the window has fewer than two
+    samples with a number (lifted-off droplets give none)."""
+    tr = t.meta.get("sessile_traces") or []
+    sch = t.meta.get("sessile_schedule") or {}
+    if not tr or "relax_steps" not in sch:
+        return [None] * len(t.angles)
+    settle_end = sch["relax_steps"] + sch.get("settle_steps", 0)
+    win = [e["theta_deg"] for e in tr if e["step"] > settle_end]
+    out = []
+    for k in range(len(t.angles)):
+        v = [x[k] for x in win if x[k] is not None and math.isfinite(x[k])]
+        out.append((v[0], max(v), min(v), v[-1]) if len(v) >= 2 else None)
+    return out
+
+
 def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) -> SessileSummary:
     plt = _plt()
     summary = SessileSummary()
@@ -291,6 +315,27 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
         w("")
         w("![traces](contact_angle_traces_gpu.png)")
         w("")
+        moving = [(label, hdx, t.angles[k], sw) for label, hdx, t in panels for k, sw in enumerate(window_swings(t))
+                  if sw is not None and sw[1] - sw[2] > WINDOW_SWING_DEG]
+        if moving:
+            ring = sorted({(t.meta.get("sessile_fluid", {}).get("viscosity", math.nan), a.equivalent_radius)
+                           for _, _, t in panels for a in t.angles})
+            ring = [(mu, R) for mu, R in ring if any(m[2].equivalent_radius == R for m in moving)]
+            w(f"Droplets whose cap-fit samples in the window span more than {WINDOW_SWING_DEG:g} deg (first, highest, lowest,")
+            w("last sample): the angle was still swinging when it was measured, so the window mean is a point on the swing,")
+            w("not the static angle. The l = 2 shape mode of a droplet of radius R decays over rho R^2 / (5 mu) ("
+              + "; ".join(f"{1e3 * 1000.0 * R**2 / (5.0 * mu):.0f} ms at mu = {mu:g} Pa s, R = {R * 1e3:.2f} mm"
+                          for mu, R in ring if mu > 0)
+              + "); a free droplet of that R swings with the period 2 pi sqrt(rho R^3 / (8 sigma)) ("
+              + ", ".join(f"{1e3 * 2.0 * math.pi * math.sqrt(1000.0 * R**3 / (8.0 * SIGMA_RING)):.1f} ms"
+                          for R in sorted({R for _, R in ring}))
+              + f" at sigma = {SIGMA_RING:g} N/m, the Laplace fit at h/dx = 4), longer than the window of the annealed")
+            w("runs (6 ms). See \"Ringing after the anneal\" below.")
+            w("")
+            for label, hdx, a, (first, hi, lo, last) in moving:
+                w(f"- {label}, h/dx = {hdx:g}, ratio {a.ratio:g} from {a.initial_angle:.0f} deg: {first:.1f}, {hi:.1f}, "
+                  f"{lo:.1f}, {last:.1f} deg")
+            w("")
     return summary
 
 
@@ -2244,6 +2289,96 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   machine. A CPU
   table of three radii (24,000 particles) took 2650-3180 s on this project's 2-core CPU box, two runs at a
   time."""
+
+
+def swing_period(t: np.ndarray, theta: np.ndarray, skip: float = 2e-3, smooth: int = 3) -> tuple[float, int]:
+    """Period [s] of a ringing angle trace and the number of crossings it rests on: theta (a running mean over
+    ``smooth`` points) crosses its mean over t >= t[0] + ``skip`` [s] n times, and the period is twice the mean time
+    between crossings (nan with fewer than 3 crossings)."""
+    keep = t >= t[0] + skip
+    t, y = t[keep], theta[keep]
+    if len(y) > smooth:
+        y = np.convolve(y, np.ones(smooth) / smooth, mode="valid")
+        t = t[smooth // 2:smooth // 2 + len(y)]
+    y = y - y.mean()
+    i = np.nonzero(np.sign(y[1:]) * np.sign(y[:-1]) < 0)[0]
+    if len(i) < 3:
+        return math.nan, int(len(i))
+    tc = t[i] - y[i] * (t[i + 1] - t[i]) / (y[i + 1] - y[i])  # linear interpolation of each crossing
+    return float(2.0 * (tc[-1] - tc[0]) / (len(tc) - 1)), int(len(tc))
+
+
+RINGING_FINDINGS: dict[str, str] = {}
+"""Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
+
+
+def ringing_section(w) -> None:
+    """Sessile droplets traced through a long settling after the anneal (validation/run_sessile_ringing.py)."""
+    paths = sorted(DATA.glob("sessile_ringing*.json"))
+    if not paths:
+        return
+    plt = _plt()
+    w("### Ringing after the anneal (`validation/run_sessile_ringing.py`)")
+    w("")
+    w("The annealed calibration runs measure 6 ms after the anneal, over a 6 ms window. These runs use the same")
+    w("schedule (300 damped steps, the Langevin anneal, then undamped settling at the stated viscosity, g = 0) but")
+    w("trace 2 atan(H/a) densely through a long settling and cap-fit over a longer window, to see whether the angle is")
+    w("still swinging when the calibration measures it. Swing: highest minus lowest 2 atan(H/a) over the last half of")
+    w("the settling; period: from the crossings of that trace's mean after the first 2 ms (`swing_period`).")
+    w("")
+    w("| file | device | dx [um] | h/dx | R [dx] | s_fs/s_ff | start [deg] | anneal [ms] at u0/c | settle + window [ms] | "
+      "2 atan(H/a) at 6 ms and 12 ms [deg] | last half of settling: mean, swing [deg] | period [ms] (crossings) | "
+      "window cap fit [deg] | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    from warpsph.scene import water_parameters
+
+    from warpsph.params import FluidType
+
+    found = []
+    fig, axes = plt.subplots(1, len(paths), figsize=(5.6 * len(paths), 4.2), squeeze=False)
+    for path, ax in zip(paths, axes.flat):
+        d = json.loads(path.read_text())
+        tag = path.stem[len("sessile_ringing"):]
+        sch = d["schedule"]
+        dt = water_parameters(d["dx_m"], h_over_dx=d["h_over_dx"], gravity=0.0,
+                              fluid=FluidType("water", viscosity=d["viscosity"])).nominal_dt()
+        tr = d["trace"]
+        settle_end = sch["relax_steps"] + sch["settle_steps"]
+        settle = [e for e in tr if e["step"] <= settle_end]
+        t = np.array([e["time_s"] for e in settle])
+        th = np.array([e["theta_deg"] for e in settle], dtype=float)
+        for k, pt in enumerate(d["points"]):
+            y = th[:, k]
+            half = t >= 0.5 * t[-1]
+            at = [f"{np.interp(x, t, y):.1f}" if t[0] <= x <= t[-1] else "-" for x in (6e-3, 12e-3)]
+            per, n = swing_period(t, y)
+            w(f"| {path.name} | {d['device'].split(' (')[0]} | {d['dx_m'] * 1e6:.0f} | {d['h_over_dx']:g} | {d['radius_dx']:g} | "
+              f"{d['ratio']:g} | {pt['initial_angle']:.1f} | {sch['anneal_steps'] * dt * 1e3:.0f} at {d['anneal_mach']:g} | "
+              f"{sch['settle_steps'] * dt * 1e3:.0f} + {sch['measure_steps'] * dt * 1e3:.0f} | {at[0]} / {at[1]} | "
+              f"{np.nanmean(y[half]):.1f}, {np.nanmax(y[half]) - np.nanmin(y[half]):.1f} | "
+              + (f"{per * 1e3:.1f} ({n})" if math.isfinite(per) else f"- ({n})")
+              + f" | {pt['theta']:.1f} +- {pt['theta_error']:.1f} | {d['wall_s']:.0f} |")
+            ax.plot(t * 1e3, y, lw=1, label=f"start {pt['initial_angle']:.0f} deg")
+        win = [e for e in tr if e["step"] > settle_end]
+        if win:
+            tw = np.array([e["time_s"] for e in win]) * 1e3
+            for k in range(len(d["points"])):
+                ax.plot(tw, [e["theta_deg"][k] for e in win], "k.", ms=4, label="window cap fits" if k == 0 else None)
+        ax.set_xlabel("t after the anneal [ms]")
+        ax.set_ylabel("2 atan(H/a); window: cap fit [degrees]")
+        ax.set_title(f"{path.name}: ratio {d['ratio']:g}, h/dx {d['h_over_dx']:g}, R {d['radius_dx']:g} dx, "
+                     f"dx {d['dx_m'] * 1e6:.0f} um", fontsize=8)
+        ax.legend(fontsize=7)
+        if tag in RINGING_FINDINGS:
+            found.append(f"- {path.name}: {RINGING_FINDINGS[tag]}")
+    w("")
+    for line in found:
+        w(line)
+    if found:
+        w("")
+    save_figure(fig, "sessile_ringing.png")
+    w("![ringing](sessile_ringing.png)")
+    w("")
 
 
 def anneal_section(w) -> None:

@@ -12,7 +12,8 @@ guess is 0 degrees), in one run per h/dx (``calibration.measure_contact_angles``
 R = 4 h. Static states do not depend on the viscosity, so the runs use 50 times water's
 (0.05 Pa s, Ohnesorge ~0.1): the contact angle's ringing then decays within a few of its
 periods instead of hundreds. 300 damped steps, then 30 ms of physical time to settle (traced
-every 3 ms with 2 atan(H/a)), then a 6 ms window with 4 cap-fit samples.
+every 3 ms with 2 atan(H/a)), then a 6 ms window with 4 cap-fit samples (``--settle-ms``,
+``--trace-ms``, ``--window-ms``, ``--window-samples``).
 
 ``--anneal-ms T --anneal-mach M`` (both parts) appends a Langevin anneal of T ms to the relaxation
 (``Parameters.anneal_steps``): noise of RMS speed M c per component, its temperature falling
@@ -56,18 +57,20 @@ WINDOW_TIME = 0.006  # [s]
 TRACE_TIME = 0.003  # [s]
 
 
-def _water(h_over_dx: float, viscosity: float):
-    return water_parameters(1e-4, h_over_dx=h_over_dx, gravity=0.0, fluid=FluidType("water", viscosity=viscosity))
+def _water(h_over_dx: float, viscosity: float, dx: float = 1e-4):
+    return water_parameters(dx, h_over_dx=h_over_dx, gravity=0.0, fluid=FluidType("water", viscosity=viscosity))
 
 
-def sessile_schedule(h_over_dx: float, viscosity: float = SETTLE_VISCOSITY, settle_time: float = SETTLE_TIME) -> RelaxationSchedule:
-    """Steps for ``settle_time`` / WINDOW_TIME at the adaptive dt's sound limit (the binding one)."""
-    dt = _water(h_over_dx, viscosity).nominal_dt()
-    trace = round(TRACE_TIME / dt)
+def sessile_schedule(h_over_dx: float, viscosity: float = SETTLE_VISCOSITY, settle_time: float = SETTLE_TIME, *,
+                     window_time: float = WINDOW_TIME, samples: int = 4, trace_time: float = TRACE_TIME,
+                     dx: float = 1e-4) -> RelaxationSchedule:
+    """Steps for ``settle_time`` (a whole number of ``trace_time``) and ``window_time`` [s] at the
+    adaptive dt's sound limit (the binding one), lattice spacing ``dx`` [m]."""
+    dt = _water(h_over_dx, viscosity, dx).nominal_dt()
+    trace = max(1, round(trace_time / dt))
     return RelaxationSchedule(relax_steps=300, relax_damping=0.02, ramp_steps=200,
-                              settle_steps=trace * max(round(settle_time / TRACE_TIME), 1),
-                              measure_steps=round(WINDOW_TIME / dt), samples=4, trace_every=trace)
-
+                              settle_steps=trace * max(round(settle_time / trace_time), 1),
+                              measure_steps=max(samples, round(window_time / dt)), samples=samples, trace_every=trace)
 
 
 LAPLACE_SCHEDULE = RelaxationSchedule(relax_steps=1500, relax_damping=0.02, ramp_steps=200, measure_steps=600, samples=6)
@@ -111,6 +114,12 @@ def main(argv=None) -> int:
     ap.add_argument("--quench-steps", type=int, default=0,
                     help="damped relaxation steps after the anneal (Parameters.quench_steps): they damp out the sound it leaves")
     ap.add_argument("--settle-ms", type=float, default=SETTLE_TIME * 1e3, help="sessile settling after the relaxation [ms]")
+    ap.add_argument("--window-ms", type=float, default=WINDOW_TIME * 1e3,
+                    help="sessile window after the settling [ms]: at water's viscosity make it at least one period of "
+                         "the droplet's shape oscillation (about 10 ms at R = 16 dx; validation/REPORT.md)")
+    ap.add_argument("--window-samples", type=int, default=4, help="sessile cap-fit samples over the window")
+    ap.add_argument("--trace-ms", type=float, default=TRACE_TIME * 1e3,
+                    help="sessile settling traced every this many ms (2 atan(H/a)); the settling is a whole number of them")
     ap.add_argument("--laplace-window-steps", type=int, default=LAPLACE_SCHEDULE.measure_steps,
                     help="steps of the Laplace window after the relaxation (6 samples)")
     ap.add_argument("--droplet-radius-dx", type=float, default=None,
@@ -141,7 +150,8 @@ def main(argv=None) -> int:
             t = calibrate(h_over_dx=hdx, radii=radii, schedule=sch, device=a.device, progress=print,
                           anneal_laplace=a.anneal_ms > 0.0, **options)
         else:
-            sch = sessile_schedule(hdx, a.viscosity, a.settle_ms * 1e-3).with_anneal(
+            sch = sessile_schedule(hdx, a.viscosity, a.settle_ms * 1e-3, window_time=a.window_ms * 1e-3,
+                                   samples=a.window_samples, trace_time=a.trace_ms * 1e-3).with_anneal(
                 _water(hdx, a.viscosity), a.anneal_ms * 1e-3, a.anneal_mach, a.quench_steps)
             fluid = FluidType("water", viscosity=a.viscosity)
             ckpt = None

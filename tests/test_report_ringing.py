@@ -1,0 +1,78 @@
+"""The sessile window checks of the report (validation/report_gpu.py) and the sessile schedule of the calibration
+runs (validation/run_calibration_gpu.py): the period of a ringing angle trace, the swing of the window's samples,
+and the step counts a schedule's times give."""
+
+from __future__ import annotations
+
+import importlib
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from warpsph.calibration import AnglePoint, CalibrationTable
+
+VALIDATION = Path(__file__).resolve().parents[1] / "validation"
+
+
+@pytest.fixture(scope="module")
+def mods():
+    sys.path.insert(0, str(VALIDATION))
+    try:
+        yield importlib.import_module("report_gpu"), importlib.import_module("run_calibration_gpu")
+    finally:
+        sys.path.remove(str(VALIDATION))
+
+
+@pytest.mark.parametrize("period", [4e-3, 9.8e-3])
+def test_swing_period_of_a_damped_ringing_trace(mods, period):
+    report, _ = mods
+    rng = np.random.default_rng(1)
+    t = np.arange(0.0, 0.05, 5e-4)
+    theta = 130.0 + 12.0 * np.exp(-t / 0.5) * np.cos(2 * math.pi * t / period + 0.3) + rng.normal(0.0, 0.3, len(t))
+    got, n = report.swing_period(t, theta)
+    assert n >= 6
+    assert got == pytest.approx(period, rel=0.05)
+
+
+def test_swing_period_of_a_settled_trace_is_undetermined(mods):
+    report, _ = mods
+    t = np.arange(0.0, 0.02, 5e-4)
+    got, n = report.swing_period(t, 120.0 + 10.0 * (1.0 - np.exp(-t / 2e-3)))  # a monotone approach crosses its mean once
+    assert math.isnan(got) and n < 3
+
+
+def point(ratio, start):
+    return AnglePoint(ratio=ratio, theta=0.0, theta_error=0.0, theta_height_radius=0.0, initial_angle=start,
+                      equivalent_radius=1.6e-3, count=100, dx=1e-4, lowest_height=0.0, detached=0)
+
+
+def test_window_swings_read_the_window_samples_only(mods):
+    report, _ = mods
+    t = CalibrationTable(h_over_dx=4.0, options={}, angles=[point(0.3, 84.0), point(0.3, 144.0), point(0.2, 97.0)])
+    t.meta = {"sessile_schedule": {"relax_steps": 100, "settle_steps": 50},
+              "sessile_traces": [{"step": 150, "theta_deg": [100.0, 120.0, 150.0]},  # the settling's end: not the window
+                                 {"step": 160, "theta_deg": [130.0, 121.0, None]},
+                                 {"step": 170, "theta_deg": [136.0, 122.5, None]},
+                                 {"step": 180, "theta_deg": [133.0, 122.0, 180.0]}]}
+    sw = report.window_swings(t)
+    assert sw[0] == (130.0, 136.0, 130.0, 133.0)
+    assert sw[1] == (121.0, 122.5, 121.0, 122.0)
+    assert sw[2] is None  # one sample with a number (the others lifted off)
+    assert sw[0][1] - sw[0][2] > report.WINDOW_SWING_DEG > sw[1][1] - sw[1][2]
+
+
+def test_sessile_schedule_steps(mods):
+    _, cal = mods
+    dt = cal._water(4.0, 1e-3).nominal_dt()
+    s = cal.sessile_schedule(4.0, 1e-3, 0.040, window_time=0.012, samples=12, trace_time=5e-4)
+    trace = round(5e-4 / dt)
+    assert s.trace_every == trace and s.settle_steps == 80 * trace
+    assert s.measure_steps == round(0.012 / dt) and s.samples == 12
+    # the defaults are the schedule of the committed anneal56 tables (settle and window of 6 ms, traced every 3 ms)
+    d = cal.sessile_schedule(4.0, 1e-3, 0.006)
+    assert (d.settle_steps, d.measure_steps, d.samples, d.trace_every) == (3538, 3538, 4, 1769)
+    # a coarser lattice: a larger dt, so fewer steps for the same times
+    assert cal.sessile_schedule(4.0, 1e-3, 0.006, dx=2e-4).settle_steps < d.settle_steps
