@@ -134,7 +134,7 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
 
 
 SESSILE_TAGS = ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56", "_water_anneal56lo", "_water_anneal112lo",
-                "_water_anneal56lo_R24")
+                "_water_anneal56lo_R24", "_water_anneal56_long")
 """File tags (calibration_gpu_hdx{H}{tag}.json) of the GPU sessile runs, in the report's order."""
 
 
@@ -168,6 +168,13 @@ def sessile_radius_dx(t: CalibrationTable) -> float:
     return float(t.meta.get("sessile_sessile_equivalent_radius_dx", 16.0))
 
 
+def settle_window_ms(t: CalibrationTable, hdx: float) -> tuple[float, float]:
+    """(settling, window) of a sessile table's schedule [ms]."""
+    sch = t.meta.get("sessile_schedule", {})
+    dt = _sessile_water(t, hdx).nominal_dt()
+    return sch.get("settle_steps", 0) * dt * 1e3, sch.get("measure_steps", 0) * dt * 1e3
+
+
 def run_key(t: CalibrationTable, hdx: float) -> tuple:
     """(viscosity, h/dx[, what else sets the run apart]) of a sessile table."""
     mu = t.meta.get("sessile_fluid", {}).get("viscosity", math.nan)
@@ -178,6 +185,9 @@ def run_key(t: CalibrationTable, hdx: float) -> tuple:
         parts.append(anneal_label(t, hdx))
     if anneal_of(t, hdx) and sessile_radius_dx(t) != 16.0:  # the annealed protocol's droplets are R = 16 dx unless said
         parts.append(f"R = {sessile_radius_dx(t):g} dx")
+    settle, window = settle_window_ms(t, hdx)
+    if anneal_of(t, hdx) and (round(settle) != 6 or round(window) != 6):  # and settle 6 ms, then a 6 ms window
+        parts.append(f"settled {settle:.0f} ms, window {window:.0f} ms")
     return (mu, hdx, ", ".join(parts)) if parts else (mu, hdx)
 
 
