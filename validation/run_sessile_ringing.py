@@ -3,9 +3,10 @@
 The anneal56 calibration runs (``run_calibration_gpu.py --viscosity 0.001 --anneal-ms 56``) settle 6 ms and
 average the cap fit over a 6 ms window. At water's viscosity the shape oscillation of a 1.6 mm droplet
 (free l = 2 period 2 pi sqrt(rho R^3 / (8 sigma)) ~ 10 ms at sigma = 0.21 N/m) decays only over
-rho R^2 / (5 mu) ~ 0.5 s, so that window is shorter than one swing. This script (the calibration's schedule,
-``run_calibration_gpu.sessile_schedule``, at any dx) traces 2 atan(H/a) every ``--trace-ms`` through ``--settle-ms`` of settling and cap-fits ``--samples`` times over a
-``--window-ms`` window, so that the swing, its period and the mean over whole periods can be read off.
+rho R^2 / (5 mu) ~ 0.5 s, so that window is shorter than one swing. This script (the calibration's
+schedule, ``run_calibration_gpu.sessile_schedule``, at any dx) traces 2 atan(H/a) every ``--trace-ms``
+through ``--settle-ms`` of settling and cap-fits ``--samples`` times over a ``--window-ms`` window, so
+that the swing, its period and the mean over whole periods can be read off.
 
     python validation/run_sessile_ringing.py --device cpu --dx 2e-4 --radius-dx 8 --ratio 0.3 \
         --starts 83.6 143.6 --out validation/data --tag _cpuA
