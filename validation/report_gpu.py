@@ -2318,7 +2318,19 @@ def swing_period(t: np.ndarray, theta: np.ndarray, skip: float = 2e-3, smooth: i
     return float(2.0 * (tc[-1] - tc[0]) / (len(tc) - 1)), int(len(tc))
 
 
-RINGING_FINDINGS: dict[str, str] = {}
+RINGING_FINDINGS: dict[str, str] = {
+    "_cpuA": "this machine's CPU, session 17, reduced size, no bar (R = 8 dx at dx = 200 um, the GPU droplets' 1.6 mm), ratio 0.3. The anneal left both starts "
+             "at the same angle (108.7 and 105.0 deg 0.5 ms after it): at this size it erased the start. From there both "
+             "swung up together, past the angle they settle about: peaks of 129.6 / 134.7 deg at 10-11.5 ms, troughs of "
+             "116.7 / 111.3 at 21-21.5 ms, peaks of 123.9 / 126.1 at 30-31 ms, so a period of about 20 ms and a swing that "
+             "shrinks 2-4-fold in each. The window (41-51 ms) gives 123.0 +- 0.6 and 122.5 +- 2.0 deg, the starts 0.5 deg apart. "
+             "A window at 6-12 ms, as in the GPU tables, would have caught the first peak, 7-12 deg above that.",
+    "_cpuB": "the same at ratio 0.25. Both starts left the anneal at 113 deg, peaked at 145.6 / 146.8 deg at 11-11.5 ms, "
+             "fell to 120.1 / 119.6 at 23-24 ms and rose to 138.8 / 139.6 at 32 ms (period 21.5-22 ms by the crossings). "
+             "The mean over the last 20 ms of settling is 130.9 / 130.4 deg. The 10 ms window (half a period, from a peak "
+             "to the next trough) gives 128.1 +- 2.1 and 127.8 +- 2.2 deg, 0.3 deg apart: the starts agree, but a window "
+             "of half a period is biased by the phase it covers.",
+}
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
 
@@ -2474,7 +2486,11 @@ def anneal_section(w) -> None:
     w("between h/dx = 4 and 5), and ratio 0.2 left the wall in every GPU run (lowest particle 0.55-0.97 dx above it).")
     w("So the resolution bar holds over 24-88 deg where the angle is established and over 24-133 deg on the means of the")
     w("starts, not up to 150 deg. On the non-wetting side the spread start ends *above* the steep one (ratio 0.3 at")
-    w("h/dx = 4: 135 against 123 deg), the opposite of pinning. What is measured is")
+    w("h/dx = 4: 135 against 123 deg), the opposite of pinning: at water's viscosity the droplets still swing when")
+    w("measured, and the 6 ms window at 6-12 ms after the anneal sits on the first upswing (\"Ringing after the anneal\"")
+    w("below: at reduced size the swing's period is about 20 ms, its first peak 7-12 deg above the angle it settles")
+    w("about), so the ratio-0.3 and 0.25 entries of these tables are points on a swing, and the spread start, which")
+    w("swings from further below, is caught higher. What is measured is")
     w("therefore the angle of a droplet shaken and slowly frozen with the stated protocol (noise speed u0, temperature")
     w("falling linearly over the stated time), recorded with each table's schedule; it is not a zero-temperature equilibrium.")
     w("")
