@@ -134,7 +134,7 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
 
 
 SESSILE_TAGS = ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56", "_water_anneal56lo", "_water_anneal112lo",
-                "_water_anneal56lo_R24", "_water_anneal56_long")
+                "_water_anneal56lo_R24", "_mu20_anneal56_long")
 """File tags (calibration_gpu_hdx{H}{tag}.json) of the GPU sessile runs, in the report's order."""
 
 
@@ -2330,6 +2330,15 @@ RINGING_FINDINGS: dict[str, str] = {
              "The mean over the last 20 ms of settling is 130.9 / 130.4 deg. The 10 ms window (half a period, from a peak "
              "to the next trough) gives 128.1 +- 2.1 and 127.8 +- 2.2 deg, 0.3 deg apart: the starts agree, but a window "
              "of half a period is biased by the phase it covers.",
+    "_cpuC": "as _cpuA (ratio 0.3) at 20 mPa s. Both starts left the anneal at 109-110 deg, peaked at 124.7 / 127.9 deg "
+             "at 9-10.5 ms and stayed within 1.5 deg of their window means from 11.5 and 15 ms on. The window (41-51 ms) gives "
+             "122.6 +- 0.1 and 122.8 +- 0.2 deg: the starts 0.2 deg apart, and 1.6-1.8 deg above water's mean over the "
+             "last 20 ms of settling (121.0 deg, _cpuA), within 0.4 deg of water's window.",
+    "_cpuD": "as _cpuB (ratio 0.25) at 20 mPa s. Peaks of 143.5 / 143.4 deg at 10-11.5 ms, troughs of 129.0 / 128.8 "
+             "at 18.5-20.5 ms, and within 1.5 deg of their window means from 32 ms on. The window gives 132.3 +- 0.4 and 132.1 "
+             "+- 0.4 deg, 0.2 deg apart, 1.2-1.9 deg above water's mean over the last 20 ms of settling (130.9 / 130.4 "
+             "deg, _cpuB). So the viscosity changes the swing but not, to 2 deg, the angle it swings about, and at 20 "
+             "mPa s 40 ms of settling measure that angle to a few tenths of a degree.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
@@ -2346,18 +2355,23 @@ def ringing_section(w) -> None:
     w("schedule (300 damped steps, the Langevin anneal, then undamped settling at the stated viscosity, g = 0) but")
     w("trace 2 atan(H/a) densely through a long settling and cap-fit over a longer window, to see whether the angle is")
     w("still swinging when the calibration measures it. Swing: highest minus lowest 2 atan(H/a) over the last half of")
-    w("the settling; period: from the crossings of that trace's mean after the first 2 ms (`swing_period`).")
+    w("the settling; period: from the crossings of that trace's mean after the first 2 ms (`swing_period`), where the")
+    w(f"swing exceeds {WINDOW_SWING_DEG:g} deg.")
     w("")
-    w("| file | device | dx [um] | h/dx | R [dx] | s_fs/s_ff | start [deg] | anneal [ms] at u0/c | settle + window [ms] | "
+    w("| file | device | dx [um] | h/dx | R [dx] | mu [Pa s] | s_fs/s_ff | start [deg] | anneal [ms] at u0/c | settle + window [ms] | "
       "2 atan(H/a) at 6 ms and 12 ms [deg] | last half of settling: mean, swing [deg] | period [ms] (crossings) | "
       "window cap fit [deg] | wall [s] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    from warpsph.params import FluidType
     from warpsph.scene import water_parameters
 
-    from warpsph.params import FluidType
 
     found = []
-    fig, axes = plt.subplots(1, len(paths), figsize=(5.6 * len(paths), 4.2), squeeze=False)
+    ncol = min(2, len(paths))
+    nrow = -(-len(paths) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(6.4 * ncol, 4.4 * nrow), squeeze=False)
+    for ax in axes.flat[len(paths):]:
+        ax.set_visible(False)
     for path, ax in zip(paths, axes.flat):
         d = json.loads(path.read_text())
         tag = path.stem[len("sessile_ringing"):]
@@ -2374,11 +2388,13 @@ def ringing_section(w) -> None:
             half = t >= 0.5 * t[-1]
             at = [f"{np.interp(x, t, y):.1f}" if t[0] <= x <= t[-1] else "-" for x in (6e-3, 12e-3)]
             per, n = swing_period(t, y)
+            swing = np.nanmax(y[half]) - np.nanmin(y[half])
             w(f"| {path.name} | {d['device'].split(' (')[0]} | {d['dx_m'] * 1e6:.0f} | {d['h_over_dx']:g} | {d['radius_dx']:g} | "
-              f"{d['ratio']:g} | {pt['initial_angle']:.1f} | {sch['anneal_steps'] * dt * 1e3:.0f} at {d['anneal_mach']:g} | "
-              f"{sch['settle_steps'] * dt * 1e3:.0f} + {sch['measure_steps'] * dt * 1e3:.0f} | {at[0]} / {at[1]} | "
-              f"{np.nanmean(y[half]):.1f}, {np.nanmax(y[half]) - np.nanmin(y[half]):.1f} | "
-              + (f"{per * 1e3:.1f} ({n})" if math.isfinite(per) else f"- ({n})")
+              f"{d['viscosity']:g} | {d['ratio']:g} | {pt['initial_angle']:.1f} | {sch['anneal_steps'] * dt * 1e3:.0f} at "
+              f"{d['anneal_mach']:g} | {sch['settle_steps'] * dt * 1e3:.0f} + {sch['measure_steps'] * dt * 1e3:.0f} | "
+              f"{at[0]} / {at[1]} | {np.nanmean(y[half]):.1f}, {swing:.1f} | "
+              + ("- (no swing above the noise)" if swing <= WINDOW_SWING_DEG
+                 else f"{per * 1e3:.1f} ({n})" if math.isfinite(per) else f"- ({n})")
               + f" | {pt['theta']:.1f} +- {pt['theta_error']:.1f} | {d['wall_s']:.0f} |")
             ax.plot(t * 1e3, y, lw=1, label=f"start {pt['initial_angle']:.0f} deg")
         win = [e for e in tr if e["step"] > settle_end]
@@ -2388,8 +2404,8 @@ def ringing_section(w) -> None:
                 ax.plot(tw, [e["theta_deg"][k] for e in win], "k.", ms=4, label="window cap fits" if k == 0 else None)
         ax.set_xlabel("t after the anneal [ms]")
         ax.set_ylabel("2 atan(H/a); window: cap fit [degrees]")
-        ax.set_title(f"{path.name}: ratio {d['ratio']:g}, h/dx {d['h_over_dx']:g}, R {d['radius_dx']:g} dx, "
-                     f"dx {d['dx_m'] * 1e6:.0f} um", fontsize=8)
+        ax.set_title(f"{path.name}: ratio {d['ratio']:g}, mu {d['viscosity']:g} Pa s, h/dx {d['h_over_dx']:g}, "
+                     f"R {d['radius_dx']:g} dx, dx {d['dx_m'] * 1e6:.0f} um", fontsize=8)
         ax.legend(fontsize=7)
         if tag in RINGING_FINDINGS:
             found.append(f"- {path.name}: {RINGING_FINDINGS[tag]}")
