@@ -298,16 +298,18 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         t, m = lab.split("annealed ")[1].split(" ms at u0 = ")
         return -float(m.split(" c")[0]), float(t)
 
-    annealed = sorted({k[2] for k in ses.pairs if len(k) > 2 and "annealed" in k[2] and k[0] == mu_w
-                       and (mu_w, 4.0, k[2]) in ses.pairs and (mu_w, 5.0, k[2]) in ses.pairs}, key=protocol)
+    annealed = sorted({(k[0], k[2]) for k in ses.pairs if len(k) > 2 and "annealed" in k[2]
+                       and (k[0], 4.0, k[2]) in ses.pairs and (k[0], 5.0, k[2]) in ses.pairs},
+                      key=lambda m_an: (m_an[0] != mu_w, m_an[0], protocol(m_an[1])))
     lines = [
         convergence_line("water's viscosity, 30 ms of settling", (mu_w, 4.0), (mu_w, 5.0),
                          "the wetting ratios have no single angle (a spread start stays spread) and h/dx = 5 ran for 0.3 "
                          "and 0.5 only"),
     ]
-    for an in annealed:
+    for mu, an in annealed:
         slow = -protocol(an)[0] < 0.1
-        lines.append(convergence_line(f"water's viscosity, {an}", (mu_w, 4.0, an), (mu_w, 5.0, an),
+        fluid = "water's viscosity" if mu == mu_w else f"mu = {mu:g} Pa s"
+        lines.append(convergence_line(f"{fluid}, {an}", (mu, 4.0, an), (mu, 5.0, an),
                                       ("" if ", R = " in an else "R = 16 dx at both h/dx; ") + (
                                           "non-wetting ratios only (the gentler noise for the ratios that leave the wall "
                                           "at 0.13 c)" if slow else

@@ -134,7 +134,7 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
 
 
 SESSILE_TAGS = ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56", "_water_anneal56lo", "_water_anneal112lo",
-                "_water_anneal56lo_R24", "_mu20_anneal56_long")
+                "_water_anneal56lo_R24", "_mu20_anneal56_long", "_mu20_anneal56lo_R24")
 """File tags (calibration_gpu_hdx{H}{tag}.json) of the GPU sessile runs, in the report's order."""
 
 
