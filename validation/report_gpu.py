@@ -2339,6 +2339,15 @@ RINGING_FINDINGS: dict[str, str] = {
              "+- 0.4 deg, 0.2 deg apart, 1.2-1.9 deg above water's mean over the last 20 ms of settling (130.9 / 130.4 "
              "deg, _cpuB). So the viscosity changes the swing but not, to 2 deg, the angle it swings about, and at 20 "
              "mPa s 40 ms of settling measure that angle to a few tenths of a degree.",
+    "_cpuE": "ratio 0.2 at 20 mPa s, the ratio whose droplets left the wall in every GPU run (water's viscosity). Here "
+             "both starts stayed on it (lowest particle 0.6-0.7 dx above the wall throughout). They left the anneal at "
+             "120-121 deg, swung up to 156.7 / 157.1 deg at 12.5 ms, down to 136 deg at 24 ms and up to 146-149 at 33 "
+             "ms: at this ratio the swing is not yet dead after 40 ms. The window gives 141.3 +- 1.1 and 140.3 +- 1.3 deg, "
+             "1.0 deg apart (means over the last 20 ms of settling 141.5 / 142.5).",
+    "_cpuF": "ratio 0.15 at 20 mPa s. Both starts bounced on the wall: 2 atan(H/a) reached 175-176 deg by 6.5 ms, the "
+             "droplets left the contact layer at about 12-18 ms (no angle; lowest particle up to 1.4 dx above the "
+             "wall), came back and went on bouncing at 160-176 deg. The window's 170.7 +- 9.9 and 170.1 +- 10.3 deg are "
+             "no established angle: at this ratio the wall's attraction barely holds the droplet.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
