@@ -2319,8 +2319,8 @@ def swing_period(t: np.ndarray, theta: np.ndarray, skip: float = 2e-3, smooth: i
 
 
 RINGING_FINDINGS: dict[str, str] = {
-    "_cpuA": "this machine's CPU, session 17, reduced size, no bar (R = 8 dx at dx = 200 um, the GPU droplets' 1.6 mm), ratio 0.3. The anneal left both starts "
-             "at the same angle (108.7 and 105.0 deg 0.5 ms after it): at this size it erased the start. From there both "
+    "_cpuA": "this machine's CPU, session 17, reduced size, no bar (R = 8 dx at dx = 200 um, the GPU droplets' "
+             "1.6 mm), ratio 0.3. The anneal left both starts at the same angle (108.7 and 105.0 deg 0.5 ms after it): at this size it erased the start. From there both "
              "swung up together, past the angle they settle about: peaks of 129.6 / 134.7 deg at 10-11.5 ms, troughs of "
              "116.7 / 111.3 at 21-21.5 ms, peaks of 123.9 / 126.1 at 30-31 ms, so a period of about 20 ms and a swing that "
              "shrinks 2-4-fold in each. The window (41-51 ms) gives 123.0 +- 0.6 and 122.5 +- 2.0 deg, the starts 0.5 deg apart. "
@@ -2340,13 +2340,17 @@ RINGING_FINDINGS: dict[str, str] = {
              "deg, _cpuB). So the viscosity changes the swing but not, to 2 deg, the angle it swings about, and at 20 "
              "mPa s 40 ms of settling measure that angle to a few tenths of a degree.",
     "_cpuE": "ratio 0.2 at 20 mPa s, the ratio whose droplets left the wall in every GPU run (water's viscosity). Here "
-             "both starts stayed on it (lowest particle 0.6-0.7 dx above the wall throughout). They left the anneal at "
-             "120-121 deg, swung up to 156.7 / 157.1 deg at 12.5 ms, down to 136 deg at 24 ms and up to 146-149 at 33 "
-             "ms: at this ratio the swing is not yet dead after 40 ms. The window gives 141.3 +- 1.1 and 140.3 +- 1.3 deg, "
-             "1.0 deg apart (means over the last 20 ms of settling 141.5 / 142.5).",
+             "neither start lost its contact layer (2 atan(H/a) had a value at every trace point), but the lowest "
+             "particle rose from 0.4 dx after the anneal to 0.62-0.68 dx in the window (0.32-0.41 dx at ratios 0.25-0.3), "
+             "above the 0.5 dx by which the calibration calls a droplet lifted off (`AnglePoint.LIFT_OFF`; the GPU's "
+             "ratio-0.2 droplets: 0.55-0.97 dx). So these droplets hover on the wall rather than sit on it, and their "
+             "angle is no contact angle by that rule. They left the anneal at 120-121 deg, swung up to 156.7 / 157.1 deg at "
+             "12.5 ms, down to 136 deg at 24 ms and up to 146-149 at 33 ms: at this ratio the swing is not yet dead after 40 "
+             "ms. The window gives 141.3 +- 1.1 and 140.3 +- 1.3 deg, 1.0 deg apart (means over the last 20 ms of settling "
+             "141.5 / 142.5).",
     "_cpuF": "ratio 0.15 at 20 mPa s. Both starts bounced on the wall: 2 atan(H/a) reached 175-176 deg by 6.5 ms, the "
              "droplets left the contact layer at about 12-18 ms (no angle; lowest particle up to 1.4 dx above the "
-             "wall), came back and went on bouncing at 160-176 deg. The window's 170.7 +- 9.9 and 170.1 +- 10.3 deg are "
+             "wall), came back and went on bouncing at 160-176 deg (lowest particle 0.95-0.98 dx in the window). The window's 170.7 +- 9.9 and 170.1 +- 10.3 deg are "
              "no established angle: at this ratio the wall's attraction barely holds the droplet.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
