@@ -76,3 +76,12 @@ def test_sessile_schedule_steps(mods):
     assert (d.settle_steps, d.measure_steps, d.samples, d.trace_every) == (3538, 3538, 4, 1769)
     # a coarser lattice: a larger dt, so fewer steps for the same times
     assert cal.sessile_schedule(4.0, 1e-3, 0.006, dx=2e-4).settle_steps < d.settle_steps
+
+
+@pytest.mark.parametrize("bad", [["--trace-ms", "0"], ["--window-ms", "-1"], ["--settle-ms", "nan"], ["--window-samples", "0"]])
+def test_sessile_schedule_options_refuse_bad_input(mods, bad, capsys):
+    _, cal = mods
+    with pytest.raises(SystemExit) as e:
+        cal.main(["--part", "sessile", "--device", "cpu", *bad])
+    assert e.value.code == 2
+    assert bad[0] in capsys.readouterr().err

@@ -116,7 +116,7 @@ def main(argv=None) -> int:
     ap.add_argument("--settle-ms", type=float, default=SETTLE_TIME * 1e3, help="sessile settling after the relaxation [ms]")
     ap.add_argument("--window-ms", type=float, default=WINDOW_TIME * 1e3,
                     help="sessile window after the settling [ms]: at water's viscosity make it at least one period of "
-                         "the droplet's shape oscillation (about 10 ms at R = 16 dx; validation/REPORT.md)")
+                         "the droplet's swing (about 20 ms for R = 1.6 mm at reduced size on the CPU; validation/REPORT.md)")
     ap.add_argument("--window-samples", type=int, default=4, help="sessile cap-fit samples over the window")
     ap.add_argument("--trace-ms", type=float, default=TRACE_TIME * 1e3,
                     help="sessile settling traced every this many ms (2 atan(H/a)); the settling is a whole number of them")
@@ -133,6 +133,12 @@ def main(argv=None) -> int:
                          "continue from it when it exists; removed once the table is written")
     ap.add_argument("--checkpoint-every", type=int, default=2000, help="steps between sessile checkpoints")
     a = ap.parse_args(argv)
+    for name in ("settle_ms", "window_ms", "trace_ms"):
+        v = getattr(a, name)
+        if not (v > 0.0 and v < float("inf")):
+            ap.error(f"--{name.replace('_', '-')} {v!r}: it must be a finite number of ms > 0")
+    if a.window_samples < 1:
+        ap.error(f"--window-samples {a.window_samples!r}: take at least one cap-fit sample")
     options = {"clamp_negative_pressure": True} if a.clamp else {}
     if a.wall_repulsion is not None:
         options["wall_repulsion"] = a.wall_repulsion

@@ -51,8 +51,12 @@ def main(argv=None) -> int:
     ap.add_argument("--tag", default="")
     ap.add_argument("--out", type=Path, default=Path("validation/data"))
     a = ap.parse_args(argv)
-    if a.dx <= 0 or a.radius_dx <= 0 or a.settle_ms <= 0 or a.window_ms <= 0 or a.trace_ms <= 0:
-        ap.error("--dx, --radius-dx, --settle-ms, --window-ms and --trace-ms must be > 0")
+    for name in ("dx", "radius_dx", "settle_ms", "window_ms", "trace_ms"):
+        v = getattr(a, name)
+        if not (0.0 < v < float("inf")):
+            ap.error(f"--{name.replace('_', '-')} {v!r}: it must be a finite number > 0")
+    if a.samples < 1:
+        ap.error(f"--samples {a.samples!r}: take at least one cap-fit sample")
     out = a.out / f"sessile_ringing{a.tag}.json"
     a.out.mkdir(parents=True, exist_ok=True)
     sch = sessile_schedule(a.h_over_dx, a.viscosity, a.settle_ms * 1e-3, window_time=a.window_ms * 1e-3, samples=a.samples,
