@@ -30,6 +30,7 @@ from warpsph.calibration import measure_contact_angles
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from run_calibration_gpu import _water, sessile_schedule  # noqa: E402
+from run_sliding_gpu import command_line  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -71,7 +72,7 @@ def main(argv=None) -> int:
                                  fluid=FluidType("water", viscosity=a.viscosity), wall_repulsion=a.wall_repulsion)
     dev = wp.get_device(a.device)
     rec = {
-        "command": "python validation/run_sessile_ringing.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+        "command": command_line(sys.argv[1:] if argv is None else argv, "validation/run_sessile_ringing.py"),
         "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
         "dx_m": a.dx, "h_over_dx": a.h_over_dx, "radius_dx": a.radius_dx, "ratio": a.ratio,
         "viscosity": a.viscosity, "wall_repulsion": a.wall_repulsion,
