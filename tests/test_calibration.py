@@ -17,10 +17,14 @@ from warpsph.calibration import (
     measure_contact_angles,
     measure_laplace,
     measure_laplace_batch,
+    START_SPREAD_TOL,
+    UnsettledAngleWarning,
+    ratio_bracket_for_angle,
     ratio_for_angle,
     reduced_surface_tension,
     s_ff_for_sigma,
     s_fs_for_angle,
+    start_spread,
 )
 from warpsph.scene import first_guess_contact_angle, water_parameters
 
@@ -96,6 +100,46 @@ def test_non_monotone_angles_are_pooled():
     # 100 and 104 violate theta decreasing in ratio; pooled to 102 at both, the tie maps to ratio 0.4
     assert ratio_for_angle(t, 102.0) == pytest.approx(0.4, abs=1e-12)
     assert ratio_for_angle(t, 81.0) == pytest.approx(0.4 + 0.3 * 21.0 / 42.0, abs=1e-12)
+
+
+def _two_start_table(spread_at_05: float) -> CalibrationTable:
+    """Starts 30 degrees below and above each ratio's angle: ending 1 degree apart except at ratio 0.5."""
+    t = _table()
+    base = {0.3: 120.0, 0.5: 100.0, 0.7: 80.0, 0.9: 60.0}
+    t.angles = []
+    for r, th in base.items():
+        d = spread_at_05 if r == 0.5 else 1.0
+        t.angles += [dataclasses.replace(_angle_point(r, th - d / 2), initial_angle=th - 30.0),
+                     dataclasses.replace(_angle_point(r, th + d / 2), initial_angle=th + 30.0)]
+    return t
+
+
+def test_ratio_for_angle_warns_where_the_starts_ended_apart():
+    t = _two_start_table(12.0)
+    assert start_spread(t) == pytest.approx({0.3: 1.0, 0.5: 12.0, 0.7: 1.0, 0.9: 1.0})
+    # between 0.7 and 0.9 both ratios are established: the mean curve, no warning
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert ratio_for_angle(t, 70.0) == pytest.approx(0.8, abs=1e-12)
+        # low starts 79.5 and 59.5 at 0.7 and 0.9, high 80.5 and 60.5
+        assert ratio_bracket_for_angle(t, 70.0) == pytest.approx((0.795, 0.805), abs=1e-12)
+    # between 0.3 and 0.5: the mean of 0.5 (100) is no established angle; the answer is still the mean
+    # curve's, and the warning names the ratio, its spread and the starts' bracket
+    with pytest.warns(UnsettledAngleWarning, match=r"0\.5 \(starts 12\.0 degrees apart\).*0\.375-0\.445"):
+        assert ratio_for_angle(t, 110.0) == pytest.approx(0.4, abs=1e-12)
+    # low starts: 119.5 at 0.3, 94 at 0.5 -> 110 at 0.3 + 0.2 * 9.5 / 25.5; high starts: 120.5, 106 -> 0.3 + 0.2 * 10.5 / 14.5
+    lo, hi = ratio_bracket_for_angle(t, 110.0)
+    assert lo == pytest.approx(0.3 + 0.2 * 9.5 / 25.5, abs=1e-12)
+    assert hi == pytest.approx(0.3 + 0.2 * 10.5 / 14.5, abs=1e-12)
+    # s_fs_for_angle goes through ratio_for_angle, so it warns too
+    with pytest.warns(UnsettledAngleWarning):
+        s_fs_for_angle(t, 95.0, 1e-6)
+    # a spread at the tolerance is accepted
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ratio_for_angle(_two_start_table(START_SPREAD_TOL), 110.0)
 
 
 def test_s_ff_for_sigma_inverts_and_transfers_across_dx():

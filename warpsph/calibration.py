@@ -28,6 +28,7 @@ import datetime
 import json
 import math
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -63,6 +64,10 @@ __all__ = [
     "check_column_length",
     "s_ff_for_sigma",
     "ratio_for_angle",
+    "ratio_bracket_for_angle",
+    "start_spread",
+    "START_SPREAD_TOL",
+    "UnsettledAngleWarning",
     "s_fs_for_angle",
     "angle_for_ratio",
     "plot_tables",
@@ -1191,14 +1196,71 @@ def angle_for_ratio(table: CalibrationTable, ratio: float) -> float:
     return float(np.interp(ratio, r, t))
 
 
+#: two starts of one ratio whose window angles lie farther apart than this [degrees] hold no
+#: established static angle (issue 5's convergence tolerance)
+START_SPREAD_TOL = 5.0
+
+
+class UnsettledAngleWarning(UserWarning):
+    """An inverse map used a ratio whose droplets, started from both sides, ended apart."""
+
+
+def start_spread(table: CalibrationTable) -> dict[float, float]:
+    """Per ratio with a contact angle: highest minus lowest window angle over its starts
+    [degrees] (0 for a ratio measured from one start). Ratios where a droplet left the wall
+    are left out, as in :func:`ratio_for_angle`."""
+    out: dict[float, float] = {}
+    for r, pts in _angles_by_ratio(table).items():
+        th = [a.theta for a in pts]
+        out[r] = max(th) - min(th)
+    return out
+
+
+def ratio_bracket_for_angle(table: CalibrationTable, theta: float) -> tuple[float, float]:
+    """The s_fs / s_ff that give ``theta`` [degrees] by the low starts alone and by the high
+    starts alone, as (smaller, larger).
+
+    Each ratio's droplet started below its static angle (lowest ``initial_angle``) gives one
+    curve theta_low(ratio), the one started above it (highest) another; each is made monotone
+    and inverted like :func:`ratio_for_angle`. Where the starts agree the two ratios agree;
+    where they ended apart (a frozen or still-swinging droplet) the interval is the range of
+    ratios the measurement leaves open. ValueError where ``theta`` is outside either curve.
+    """
+    groups = _angles_by_ratio(table)
+    r = np.array(sorted(groups))
+    out = []
+    for pick in (min, max):
+        t = np.array([pick(groups[v], key=lambda a: a.initial_angle).theta for v in r])
+        out.append(_inverse(_pool_decreasing(t), r, float(theta), "theta [degrees]", f"theta = {theta!r} degrees"))
+    return (min(out), max(out))
+
+
 def ratio_for_angle(table: CalibrationTable, theta: float) -> float:
     """s_fs / s_ff that gives static contact angle ``theta`` [degrees] (inverse interpolation).
 
-    The measured theta(ratio) is made monotone (non-increasing, pooled adjacent violators)
-    first; ValueError outside the measured angle range.
+    The measured theta(ratio), the mean of each ratio's starts, is made monotone
+    (non-increasing, pooled adjacent violators) first; ValueError outside the measured angle
+    range. Warns (:class:`UnsettledAngleWarning`) where a ratio next to the answer had starts
+    more than ``START_SPREAD_TOL`` degrees apart: its mean is no established static angle, and
+    :func:`ratio_bracket_for_angle` gives the ratios the two starts alone would give.
     """
     r, t = _angle_curve(table)
-    return float(_inverse(t, r, float(theta), "theta [degrees]", f"theta = {theta!r} degrees"))
+    x = float(_inverse(t, r, float(theta), "theta [degrees]", f"theta = {theta!r} degrees"))
+    spread = start_spread(table)
+    near = sorted({float(r[r <= x + 1e-12].max()), float(r[r >= x - 1e-12].min())})
+    wide = [v for v in near if spread.get(v, 0.0) > START_SPREAD_TOL]
+    if wide:
+        try:
+            lo, hi = ratio_bracket_for_angle(table, theta)
+            by_start = f"; by the low and the high starts alone the ratio is {lo:.3g}-{hi:.3g}"
+        except ValueError:
+            by_start = "; one of the starts' curves does not reach this angle"
+        warnings.warn(
+            f"theta = {theta:g} degrees maps to s_fs/s_ff = {x:.3g} next to ratio(s) "
+            + ", ".join(f"{v:g} (starts {spread[v]:.1f} degrees apart)" for v in wide)
+            + f", more than {START_SPREAD_TOL:g} degrees: no established static angle there{by_start}",
+            UnsettledAngleWarning, stacklevel=2)
+    return x
 
 
 def s_fs_for_angle(table: CalibrationTable, theta: float, s_ff: float, *, params: Parameters | None = None) -> float:
@@ -1208,19 +1270,28 @@ def s_fs_for_angle(table: CalibrationTable, theta: float, s_ff: float, *, params
     return ratio_for_angle(table, theta) * float(s_ff)
 
 
-def _angle_curve(table: CalibrationTable) -> tuple[np.ndarray, np.ndarray]:
+def _angles_by_ratio(table: CalibrationTable) -> dict[float, list[AnglePoint]]:
+    """The points with a contact angle, by ratio (rounded to 12 digits). A ratio where a droplet
+    left the wall has no contact angle (the report drops it too: its other start alone would bias
+    it)."""
     if len(table.angles) < 2:
         raise ValueError("the calibration table has fewer than 2 contact-angle points; run warpsph calibrate with --ratios")
-    # a ratio where a droplet left the wall has no contact angle (the report drops it too: its other
-    # start alone would bias it); several starts of one ratio: their mean
     gone = {round(a.ratio, 12) for a in table.angles if a.lifted_off}
-    pts = [(a.ratio, a.theta) for a in table.angles if math.isfinite(a.theta) and round(a.ratio, 12) not in gone]
-    r = np.unique(np.round([p[0] for p in pts], 12))
-    t = np.array([np.mean([th for q, th in pts if abs(q - v) <= 1e-12]) for v in r])
-    if len(r) < 2:
+    groups: dict[float, list[AnglePoint]] = {}
+    for a in table.angles:
+        if math.isfinite(a.theta) and round(a.ratio, 12) not in gone:
+            groups.setdefault(float(round(a.ratio, 12)), []).append(a)
+    if len(groups) < 2:
         raise ValueError("the calibration table has fewer than 2 distinct ratios with a contact angle")
-    t = _pool_decreasing(t)
-    return r, t
+    return groups
+
+
+def _angle_curve(table: CalibrationTable) -> tuple[np.ndarray, np.ndarray]:
+    """Ratios and the monotone mean angle of each ratio's starts."""
+    groups = _angles_by_ratio(table)
+    r = np.array(sorted(groups))
+    t = np.array([np.mean([a.theta for a in groups[v]]) for v in r])
+    return r, _pool_decreasing(t)
 
 
 def _pool_decreasing(y: np.ndarray) -> np.ndarray:
