@@ -535,3 +535,22 @@ def test_calibrate_anneal_is_given_in_ms_per_h_over_dx(tmp_path, monkeypatch, ca
         assert e.value.code == 2
         assert bad[-2] in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
+
+
+def test_calibrate_names_the_ratios_whose_starts_ended_apart(tmp_path, monkeypatch, capsys):
+    """After each table, ``warpsph calibrate`` names the ratios without an established angle (starts more than
+    START_SPREAD_TOL apart): here the committed GPU table at h/dx 4, whose ratio 0.3 starts ended 11.8 deg apart."""
+    from pathlib import Path
+
+    import warpsph.calibration as cal
+
+    table = cal.CalibrationTable.load(Path(__file__).resolve().parents[1] / "validation" / "data"
+                                      / "calibration_gpu_hdx4_water_anneal56.json")
+    monkeypatch.setattr(cal, "calibrate", lambda **kw: table)
+    monkeypatch.setattr(cal, "plot_tables", lambda tables, path: path)
+    assert cli.main(["calibrate", "--quick", "--h-over-dx", "4", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "starts more than 5 degrees apart" in out
+    assert "s_fs/s_ff 0.3 (11.8 degrees)" in out
+    assert "0.5 (" not in out  # 2.9 degrees apart: established
+    assert (tmp_path / "calibration_hdx4.json").exists()

@@ -98,6 +98,20 @@ def _floats(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"{text!r}: give comma-separated numbers, e.g. 0.1,0.5,0.9") from None
 
 
+def _report_start_spread(table) -> None:
+    """Name the ratios whose starts ended farther apart than ``START_SPREAD_TOL`` (no established angle)."""
+    from .calibration import START_SPREAD_TOL, start_spread
+
+    try:
+        spread = start_spread(table)
+    except ValueError:
+        return  # fewer than 2 ratios with an angle: nothing to compare
+    wide = {r: d for r, d in spread.items() if d > START_SPREAD_TOL}
+    if wide:
+        print(f"  starts more than {START_SPREAD_TOL:g} degrees apart (no established static angle; ratio_for_angle "
+              "warns there): " + ", ".join(f"s_fs/s_ff {r:g} ({d:.1f} degrees)" for r, d in sorted(wide.items())))
+
+
 def _calibrate(args: argparse.Namespace) -> int:
     import warp as wp
 
@@ -146,6 +160,7 @@ def _calibrate(args: argparse.Namespace) -> int:
                           start_offsets=offsets, device=args.device, progress=print, **lap_noise, **extra)
             path = t.save(out / f"calibration_hdx{h:g}.json")
             print(f"wrote {path}  (C = {t.sigma_coefficient:.4g} +- {t.sigma_coefficient_scatter:.2g})")
+            _report_start_spread(t)
             tables.append(t)
     except ValueError as e:
         print(f"warpsph calibrate: error: {e}", file=sys.stderr)
