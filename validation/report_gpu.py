@@ -2352,6 +2352,13 @@ RINGING_FINDINGS: dict[str, str] = {
              "droplets left the contact layer at about 12-18 ms (no angle; lowest particle up to 1.4 dx above the "
              "wall), came back and went on bouncing at 160-176 deg (lowest particle 0.95-0.98 dx in the window). The window's 170.7 +- 9.9 and 170.1 +- 10.3 deg are "
              "no established angle: at this ratio the wall's attraction barely holds the droplet.",
+    "_cpuG": "as _cpuC (ratio 0.3, 20 mPa s) at h/dx 5 (same dx and R = 8 dx, so h is 1.25 times as long; session 18). "
+             "The swing was larger and lasted longer than at h/dx 4: peaks of 133.9 / 131.0 deg at 8.5-10 ms, troughs of "
+             "118.6 / 120.6 at 18.5-23.5 ms, within 1.5 deg of the window means from 26 and 38 ms on (11 and 14.5 at h/dx 4). "
+             "The window (41-50 ms) gives 122.2 +- 0.8 and 122.3 +- 0.2 deg: the starts 0.1 deg apart and 0.3-0.6 deg "
+             "below _cpuC's 122.6 / 122.8. So at this size, under the 20 mPa s protocol, h/dx 4 and 5 agree at ratio 0.3 "
+             "to well within the bar's 5 deg (the water tables' GPU entries at this ratio differ by up to 4.4 deg, "
+             "each measured mid-swing). Lowest particle in the window 0.36 / 0.24 dx: on the wall.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
