@@ -2359,6 +2359,14 @@ RINGING_FINDINGS: dict[str, str] = {
              "below _cpuC's 122.6 / 122.8. So at this size, under the 20 mPa s protocol, h/dx 4 and 5 agree at ratio 0.3 "
              "to well within the bar's 5 deg (the water tables' GPU entries at this ratio differ by up to 4.4 deg, "
              "each measured mid-swing). Lowest particle in the window 0.36 / 0.24 dx: on the wall.",
+    "_cpuH": "as _cpuD (ratio 0.25, 20 mPa s) at h/dx 5. Again a larger swing than at h/dx 4: peaks of 154.5 / 156.0 "
+             "deg at 11.6 ms, troughs of 130.0 / 127.1 at 20.5-22.5 ms, up again to 139.8-140.1 at 34-35 ms, and still "
+             "moving in the window (its cap fits span 134.0-136.9 and 132.3-134.9 deg). The window gives 134.9 +- 0.9 and "
+             "133.2 +- 0.9 deg: the starts 1.7 deg apart, 1.0-2.8 deg above _cpuD's 132.3 / 132.1. From 30 ms on the lowest "
+             "particle moved between 0.39 and 0.52 dx, with window means of 0.46 / 0.50 dx: on the edge of the lift-off "
+             "rule (`AnglePoint.LIFT_OFF` = 0.5 dx; the second start's 0.497 dx is just inside it). So at this size the "
+             "h/dx 4-5 difference at ratio 0.25 is within the bar's 5 deg, but the h/dx 5 droplet barely sits on the wall "
+             "and 40 ms of settling did not bring it to rest.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
