@@ -234,7 +234,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
             apart = [q for q, (a, b) in sorted(pr.items()) if abs(b - a) >= BAR_DTHETA]
             theta_spans.append((hdx, min(pr), max(pr), min(m), max(m)))
             rows.append(f"h/dx {hdx:g}: ratios {min(pr):g}-{max(pr):g}, {min(m):.0f}-{max(m):.0f} deg"
-                        + (f" (starts >= 5 deg apart at {', '.join(f'{q:g}' for q in apart)})" if apart else ""))
+                        + (f" (starts >= 5 deg apart at {', '.join(f'{q:g}' for q in apart)}: `ratio_for_angle` warns next to it)" if apart else ""))
         theta_txt = (f"theta(ratio) tables (mu = {best[0]:g} Pa s, {best[1]}, mean of the two starts; `warpsph.calibration.ratio_for_angle`): "
                      + "; ".join(rows) + "; below ratio 0.3 no GPU ratio both stays on the wall and converges between h/dx (see the rows below)")
     therm = ("; Laplace at constant temperature: " + "; ".join(g.summary() for g in thermal.groups)) if thermal.groups else ""
