@@ -2367,6 +2367,11 @@ RINGING_FINDINGS: dict[str, str] = {
              "rule (`AnglePoint.LIFT_OFF` = 0.5 dx; the second start's 0.497 dx is just inside it). So at this size the "
              "h/dx 4-5 difference at ratio 0.25 is within the bar's 5 deg, but the h/dx 5 droplet barely sits on the wall "
              "and 40 ms of settling did not bring it to rest.",
+    "_cpuJ": "ratio 0.4 at 20 mPa s, h/dx 4 (the gap between 88 and 122 deg of the water tables). Hardly any swing: "
+             "2 atan(H/a) left the anneal at 96.6 / 100.3 deg, peaked at 104.3 / 104.2 at 8-8.5 ms and stayed within 1.3 "
+             "deg over the last half of the settling (means 102.4 / 102.6 over its last 20 ms). The window gives cap fits "
+             "of 105.0 +- 0.1 and 105.3 +- 0.0 deg (2 atan(H/a) 102.8 / 102.6): the starts 0.3 deg apart. Lowest particle "
+             "0.34 dx.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
