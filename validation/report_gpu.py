@@ -2372,6 +2372,12 @@ RINGING_FINDINGS: dict[str, str] = {
              "deg over the last half of the settling (means 102.4 / 102.6 over its last 20 ms). The window gives cap fits "
              "of 105.0 +- 0.1 and 105.3 +- 0.0 deg (2 atan(H/a) 102.8 / 102.6): the starts 0.3 deg apart. Lowest particle "
              "0.34 dx.",
+    "_cpuI": "as _cpuJ (ratio 0.4) at h/dx 5. 2 atan(H/a) peaked at 103.9 deg at 8 ms (low start) and 103.3 at 19 ms "
+             "(high start), then held at different heights: means of 98.7 and 102.0 deg over the last 20 ms of settling, "
+             "3.3 deg apart. The window's cap fits are closer: 104.6 +- 0.2 and 103.5 +- 0.2 deg (2 atan(H/a) 99.2 / "
+             "102.2), 1.1 deg apart and 0.4-1.8 deg below _cpuJ's 105.0 / 105.3. The low start's cap fit lies 5.4 deg "
+             "above its 2 atan(H/a): a flatter top than a spherical cap at this resolution (R = 1.6 h). Lowest particle "
+             "0.21 / 0.24 dx.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
