@@ -2376,7 +2376,8 @@ RINGING_FINDINGS: dict[str, str] = {
              "(high start), then held at different heights: means of 98.7 and 102.0 deg over the last 20 ms of settling, "
              "3.3 deg apart. The window's cap fits are closer: 104.6 +- 0.2 and 103.5 +- 0.2 deg (2 atan(H/a) 99.2 / "
              "102.2), 1.1 deg apart and 0.4-1.8 deg below _cpuJ's 105.0 / 105.3. The low start's cap fit lies 5.4 deg "
-             "above its 2 atan(H/a): a flatter top than a spherical cap at this resolution (R = 1.6 h). Lowest particle "
+             "above its 2 atan(H/a): its height is lower, for its contact radius, than that of the cap the surface "
+             "particles fit (a shape off the spherical cap at R = 1.6 h). Lowest particle "
              "0.21 / 0.24 dx.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
