@@ -66,6 +66,7 @@ __all__ = [
     "ratio_for_angle",
     "ratio_bracket_for_angle",
     "start_spread",
+    "unsettled_ratios",
     "START_SPREAD_TOL",
     "UnsettledAngleWarning",
     "s_fs_for_angle",
@@ -1216,6 +1217,12 @@ def start_spread(table: CalibrationTable) -> dict[float, float]:
     return out
 
 
+def unsettled_ratios(table: CalibrationTable) -> dict[float, float]:
+    """The ratios of :func:`start_spread` whose starts ended more than ``START_SPREAD_TOL``
+    degrees apart, with that spread [degrees]: no established static angle there."""
+    return {r: d for r, d in start_spread(table).items() if d > START_SPREAD_TOL}
+
+
 def ratio_bracket_for_angle(table: CalibrationTable, theta: float) -> tuple[float, float]:
     """The s_fs / s_ff that give ``theta`` [degrees] by the low starts alone and by the high
     starts alone, as (smaller, larger).
@@ -1246,9 +1253,9 @@ def ratio_for_angle(table: CalibrationTable, theta: float) -> float:
     """
     r, t = _angle_curve(table)
     x = float(_inverse(t, r, float(theta), "theta [degrees]", f"theta = {theta!r} degrees"))
-    spread = start_spread(table)
+    spread = unsettled_ratios(table)
     near = sorted({float(r[r <= x + 1e-12].max()), float(r[r >= x - 1e-12].min())})
-    wide = [v for v in near if spread.get(v, 0.0) > START_SPREAD_TOL]
+    wide = [v for v in near if v in spread]
     if wide:
         try:
             lo, hi = ratio_bracket_for_angle(table, theta)

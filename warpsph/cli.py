@@ -100,13 +100,12 @@ def _floats(text: str) -> list[float]:
 
 def _report_start_spread(table) -> None:
     """Name the ratios whose starts ended farther apart than ``START_SPREAD_TOL`` (no established angle)."""
-    from .calibration import START_SPREAD_TOL, start_spread
+    from .calibration import START_SPREAD_TOL, unsettled_ratios
 
     try:
-        spread = start_spread(table)
+        wide = unsettled_ratios(table)
     except ValueError:
         return  # fewer than 2 ratios with an angle: nothing to compare
-    wide = {r: d for r, d in spread.items() if d > START_SPREAD_TOL}
     if wide:
         print(f"  starts more than {START_SPREAD_TOL:g} degrees apart (no established static angle; ratio_for_angle "
               "warns there): " + ", ".join(f"s_fs/s_ff {r:g} ({d:.1f} degrees)" for r, d in sorted(wide.items())))
