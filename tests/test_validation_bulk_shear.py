@@ -29,10 +29,22 @@ def test_kolmogorov_flow_without_pairwise_forces(bulk_module, tmp_path):
 
 
 @pytest.mark.parametrize("bad", [["--stress", "0"], ["--stress", "nan"], ["--length", "2"], ["--viscosity", "-1"],
-                                 ["--samples", "4"]])
+                                 ["--samples", "4"], ["--anneal-ms", "-1"], ["--anneal-mach", "0"],
+                                 ["--quench-steps", "100"]])
 def test_bad_options_are_refused_before_any_run(bulk_module, bad, tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         bulk_module.main([*bad, "--out", str(tmp_path)])
     assert e.value.code == 2
     assert bad[0] in capsys.readouterr().err
     assert not any(tmp_path.iterdir())
+
+
+def test_lattice_order_tells_the_lattice_from_a_liquid(bulk_module):
+    """1 on the lattice, wherever the lattice sits; about N^-1/2 for the same points scattered."""
+    dx = 1e-4
+    g = np.stack(np.meshgrid(*(np.arange(10) * dx,) * 3, indexing="ij"), axis=-1).reshape(-1, 3)
+    assert bulk_module.lattice_order(g, dx) == pytest.approx(1.0, abs=1e-9)
+    assert bulk_module.lattice_order(g + np.array([0.37, 0.11, 0.8]) * dx, dx) == pytest.approx(1.0, abs=1e-9)
+    rng = np.random.default_rng(0)
+    scattered = g + rng.uniform(0.0, dx, g.shape)
+    assert bulk_module.lattice_order(scattered, dx) < 3.0 / np.sqrt(len(g))

@@ -16,6 +16,12 @@ the halves, is tau = rho f L / 4. ``--stress`` gives tau [Pa] (one run each), fr
 start-up's slowest mode decays with L^2 / (4 pi^2 nu); each run lasts ``--time-constants`` of those. U is the
 mean of the two halves' mean speeds (the lower's minus the upper's, halved) over the last quarter of the samples;
 ``--no-pairwise`` (s_ff = 0) is the control. Written to validation/data/bulk_shear_{device}_hdx{h/dx}{tag}.json.
+
+The box starts on the lattice, which the pairwise liquid holds like a crystal. ``--anneal-ms T --anneal-mach M``
+appends a Langevin anneal of T ms (noise M c per component, its temperature falling linearly to 0,
+``Parameters.anneal_steps``) and ``--quench-steps`` damped steps to the relaxation, before the force acts: does the
+yield stress outlive the lattice? Each run records the lattice order (:func:`lattice_order`) when the relaxation
+ends and when the run ends.
 """
 
 from __future__ import annotations
@@ -54,6 +60,14 @@ def kolmogorov_mean(force: float, length: float, nu: float) -> float:
     return force * length * length / (48.0 * nu)
 
 
+def lattice_order(positions: np.ndarray, dx: float) -> float:
+    """Order of the particles on the start lattice: the mean over the three axes of |<exp(2 pi i x_a / dx)>|,
+    the lattice's structure factor at its first reciprocal vector, normalised (1 on the lattice wherever it has
+    moved as a whole, about N^-1/2 for a liquid without order)."""
+    phase = np.exp(2j * math.pi * np.asarray(positions, dtype=float) / dx)
+    return float(np.abs(phase.mean(axis=0)).mean())
+
+
 def build(dx: float, h_over_dx: float, viscosity: float, force: float, length_h: float, cell_h: float,
           pairwise: bool = True):
     """The periodic box: lower half liquid "lower" under +``force`` [m/s^2] along x, upper half "upper" under
@@ -82,11 +96,16 @@ def run_one(stress: float, a, dev) -> dict:
     force = 4.0 * stress / (DENSITY * length)
     scene = build(a.dx, a.h_over_dx, a.viscosity, force, a.length, a.cell, not a.no_pairwise)
     params = scene.params
+    if a.anneal_ms > 0.0:
+        steps = int(round(a.anneal_ms * 1e-3 / params.nominal_dt()))
+        params = params.replace(relax_steps=params.relax_steps + steps + a.quench_steps, anneal_steps=steps,
+                                anneal_speed=a.anneal_mach * params.sound_speed, quench_steps=a.quench_steps)
     sim = Simulation(params, scene.particles, device=dev)
     types = np.asarray(scene.particles.types)
     lower, upper = types == 0, types == 1
     t_end = a.time_constants * length * length / (4.0 * math.pi ** 2 * nu)
     sim.run(steps=params.relax_steps)
+    order_start = lattice_order(sim.snapshot().positions, a.dx)
     times, speeds, profiles = [], [], []
     nbins = int(round(length / a.dx))
     while sim.time < t_end - 1e-12:
@@ -107,7 +126,9 @@ def run_one(stress: float, a, dev) -> dict:
             "steps": int(snap.step), "times": times, "u_mean": speeds, "u_final": u, "u_newtonian": expected,
             "ratio": u / expected, "drift": drift,
             "profile": [float(np.nanmean(c)) for c in zip(*profiles[half:])], "profile_newtonian": newton.tolist(),
-            "profile_z": zc.tolist(), "wall_s": round(time.time() - t0, 1)}
+            "profile_z": zc.tolist(), "relax_steps": params.relax_steps, "anneal_steps": params.anneal_steps,
+            "anneal_speed": params.anneal_speed, "quench_steps": params.quench_steps, "order_start": order_start,
+            "order_end": lattice_order(snap.positions, a.dx), "wall_s": round(time.time() - t0, 1)}
 
 
 def main(argv=None) -> int:
@@ -124,6 +145,9 @@ def main(argv=None) -> int:
     ap.add_argument("--time-constants", type=float, default=5.0, help="run length in L^2 / (4 pi^2 nu)")
     ap.add_argument("--samples", type=int, default=80)
     ap.add_argument("--no-pairwise", action="store_true", help="control: s_ff = 0")
+    ap.add_argument("--anneal-ms", type=float, default=0.0, help="Langevin anneal appended to the relaxation [ms]")
+    ap.add_argument("--anneal-mach", type=float, default=0.13, help="RMS noise speed at the anneal's start / c")
+    ap.add_argument("--quench-steps", type=int, default=0, help="damped relaxation steps after the anneal")
     ap.add_argument("--tag", default="")
     ap.add_argument("--overwrite", action="store_true", help="replace an existing output file")
     ap.add_argument("--out", default=str(HERE / "data"))
@@ -133,6 +157,9 @@ def main(argv=None) -> int:
         ap.error(f"--stress {a.stress}: every stress must be a finite number of Pa > 0")
     if a.cell < 3.0 or a.length < 3.0:
         ap.error(f"--cell {a.cell:g} / --length {a.length:g}: a periodic axis must be at least 3 h long")
+    if not (a.anneal_ms >= 0.0 and a.anneal_mach > 0.0 and a.quench_steps >= 0) or (a.quench_steps and not a.anneal_ms):
+        ap.error(f"--anneal-ms {a.anneal_ms:g} --anneal-mach {a.anneal_mach:g} --quench-steps {a.quench_steps}: the anneal "
+                 "lasts >= 0 ms at a Mach number > 0, and a quench (>= 0 steps) needs an anneal")
     if a.samples < 8:
         ap.error(f"--samples {a.samples}: take at least 8 samples")
     wp.config.quiet = True
@@ -144,13 +171,14 @@ def main(argv=None) -> int:
     rec = {"command": command_line(sys.argv[1:] if argv is None else argv, "validation/run_bulk_shear.py"),
            "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
            "viscosity": a.viscosity, "density": DENSITY, "pairwise": not a.no_pairwise, "cell_h": a.cell,
-           "length_h": a.length, "time_constants": a.time_constants, "samples": a.samples, "runs": []}
+           "length_h": a.length, "time_constants": a.time_constants, "samples": a.samples, "anneal_ms": a.anneal_ms,
+           "anneal_mach": a.anneal_mach, "quench_steps": a.quench_steps, "runs": []}
     for s in a.stress:
         r = run_one(s, a, dev)
         rec["runs"].append(r)
         path.write_text(json.dumps(rec, indent=1) + "\n")
         print(f"tau = {s:g} Pa: U = {r['u_final']:.4g} m/s, Newtonian {r['u_newtonian']:.4g} m/s, ratio {r['ratio']:.3f}, "
-              f"drift {r['drift']:+.3f}, {r['steps']} steps, {r['wall_s']:.0f} s", flush=True)
+              f"drift {r['drift']:+.3f}, order {r['order_start']:.3f} -> {r['order_end']:.3f}, {r['steps']} steps, {r['wall_s']:.0f} s", flush=True)
     print(f"wrote {path}")
     return 0
 
