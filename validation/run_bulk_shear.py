@@ -21,12 +21,15 @@ The box starts on the lattice, which the pairwise liquid holds like a crystal. `
 appends a Langevin anneal of T ms (noise M c per component, its temperature falling linearly to 0,
 ``Parameters.anneal_steps``) and ``--quench-steps`` damped steps to the relaxation, before the force acts: does the
 yield stress outlive the lattice? Each run records the lattice order (:func:`lattice_order`) when the relaxation
-ends and when the run ends.
+ends and when the run ends. The anneal's random walk mixes the halves, so after it each particle is driven by the
+half it is in (its type set again from z); ``mixed_end`` is the fraction of the lower half's particles found in the
+upper half at the end.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -68,6 +71,13 @@ def lattice_order(positions: np.ndarray, dx: float) -> float:
     return float(np.abs(phase.mean(axis=0)).mean())
 
 
+def mixed_fraction(positions: np.ndarray, lower: np.ndarray, length: float) -> float:
+    """Fraction of the particles driven as the lower half (``lower``, a mask) that are now in the upper half
+    (z mod L >= L/2): 0 while the halves hold their planes, 1/2 when the two liquids have mixed."""
+    z = np.asarray(positions)[:, 2] % length
+    return float(np.mean(z[lower] >= 0.5 * length))
+
+
 def build(dx: float, h_over_dx: float, viscosity: float, force: float, length_h: float, cell_h: float,
           pairwise: bool = True):
     """The periodic box: lower half liquid "lower" under +``force`` [m/s^2] along x, upper half "upper" under
@@ -102,10 +112,16 @@ def run_one(stress: float, a, dev) -> dict:
                                 anneal_speed=a.anneal_mach * params.sound_speed, quench_steps=a.quench_steps)
     sim = Simulation(params, scene.particles, device=dev)
     types = np.asarray(scene.particles.types)
-    lower, upper = types == 0, types == 1
     t_end = a.time_constants * length * length / (4.0 * math.pi ** 2 * nu)
     sim.run(steps=params.relax_steps)
-    order_start = lattice_order(sim.snapshot().positions, a.dx)
+    snap = sim.snapshot()
+    if params.anneal_steps:
+        # the anneal's random walk mixed the two halves' particles: drive them by where they are now
+        upper_now = (np.asarray(snap.positions)[:, 2] % length) >= 0.5 * length
+        sim.restore(dataclasses.replace(snap, types=np.where(upper_now, 1, 0).astype(np.int32), accelerations=None))
+        types = np.asarray(sim.snapshot().types)
+    lower, upper = types == 0, types == 1
+    order_start = lattice_order(snap.positions, a.dx)
     times, speeds, profiles = [], [], []
     nbins = int(round(length / a.dx))
     while sim.time < t_end - 1e-12:
@@ -128,7 +144,8 @@ def run_one(stress: float, a, dev) -> dict:
             "profile": [float(np.nanmean(c)) for c in zip(*profiles[half:])], "profile_newtonian": newton.tolist(),
             "profile_z": zc.tolist(), "relax_steps": params.relax_steps, "anneal_steps": params.anneal_steps,
             "anneal_speed": params.anneal_speed, "quench_steps": params.quench_steps, "order_start": order_start,
-            "order_end": lattice_order(snap.positions, a.dx), "wall_s": round(time.time() - t0, 1)}
+            "order_end": lattice_order(snap.positions, a.dx), "mixed_end": mixed_fraction(snap.positions, lower, length),
+            "wall_s": round(time.time() - t0, 1)}
 
 
 def main(argv=None) -> int:
