@@ -15,8 +15,9 @@ import numpy as np
 
 from warpsph import analysis
 from warpsph.calibration import CalibrationTable, reduced_surface_tension
-from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle
+from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle, water_parameters
 
+from run_bulk_shear import pair_cohesion_scale  # noqa: E402 (a sibling script)
 from run_film_nusselt import film_speed  # noqa: E402 (a sibling script)
 
 HERE = Path(__file__).resolve().parent
@@ -1209,12 +1210,13 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 - So every full-size pair ends with the wet droplet slower, and at both inclines the reduced-size ratio falls toward
   the full-size one as the droplet is resolved better; the bar is not met, and the CPU ratios above 1 at coarse
   spacings are not evidence for it.
-- Session 19 (CPU, no bar): the liquid of these films holds a shear stress in the bulk, with no wall or free
-  surface (the bulk shear section: between 4 and 17 Pa at h/dx = 4 and dx = 100 um; the GPU pairs ran h/dx = 4 at
-  80 um), and a film of 8 layers at h/dx = 4 and 1 g moves at 0.12 of Nusselt. The driving stress of a 10 uL
-  droplet's weight along the wall over its footprint is 8.4 Pa at 50 degrees on the 90-degree wall (a hemisphere
-  of R = 1.68 mm). Whether the film's
-  yield stress is what slows the wet droplets has not been measured."""
+- Sessions 19-20 (CPU, no bar): the liquid of these films holds a shear stress in the bulk, with no wall or free
+  surface (the bulk shear section): between 8 and 17 Pa at h/dx = 4 and dx = 100 um, a fixed share of the pair-force
+  pressure, so that it grows as 1 / dx. A film of 8 layers at h/dx = 4 and 1 g moves at 0.12 of Nusselt. The driving
+  stress of a 10 uL droplet's weight along the wall over its footprint is 8.4 Pa at 50 degrees on the 90-degree wall
+  (a hemisphere of R = 1.68 mm). At that stress and at the GPU pairs' resolution (h/dx = 4, dx = 80 um) the bulk
+  sticks and slips: two slips in 9.3 ms, at rest between them. Whether the yield stress is what slows the wet
+  droplets has not been measured."""
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
 
@@ -1809,6 +1811,32 @@ def film_nusselt_section(w) -> str:
     return "; ".join(status)
 
 
+def _bulk_start(d: dict) -> str:
+    """The start of a bulk shear run: "lattice", or its anneal."""
+    if not d.get("anneal_ms"):
+        return "lattice"
+    return f"anneal {d['anneal_ms']:g} ms at {d['anneal_mach']:g} c, quench {d['quench_steps']}"
+
+
+def _bulk_key(d: dict):
+    return (d["h_over_dx"], not d["pairwise"], d["dx"], d.get("anneal_ms", 0.0))
+
+
+def _bulk_cohesion(d: dict, r: dict) -> float:
+    """|P_pf| [Pa] of a bulk shear run: as recorded, or (runs before session 20) from the liquid's parameters."""
+    if "pair_cohesion_scale" in r:
+        return r["pair_cohesion_scale"]
+    return pair_cohesion_scale(water_parameters(d["dx"], h_over_dx=d["h_over_dx"], contact_angles=90.0, gravity=0.0))
+
+
+def _bulk_label(d: dict) -> str:
+    """h/dx, and what sets the run apart: its dx where not 100 um, no pairwise forces, an anneal."""
+    extra = [f"dx = {d['dx'] * 1e6:.0f} um"] if abs(d["dx"] - 1e-4) > 1e-9 else []
+    extra += [] if d["pairwise"] else ["no pairwise forces"]
+    extra += [_bulk_start(d)] if d.get("anneal_ms") else []
+    return f"h/dx {d['h_over_dx']:g}" + (f" ({', '.join(extra)})" if extra else "")
+
+
 def bulk_shear_section(w) -> str:
     """Kolmogorov shear of the bulk liquid in a fully periodic box (validation/run_bulk_shear.py); returns a status
     line."""
@@ -1820,44 +1848,52 @@ def bulk_shear_section(w) -> str:
     w(f"### Shear of the bulk liquid, no wall and no free surface (`validation/run_bulk_shear.py`, {d0['device']})")
     w("")
     w(f"A box periodic on every axis, {d0['cell_h']:g} h x {d0['cell_h']:g} h across and L = {d0['length_h']:g} h along z, "
-      f"filled on the lattice (dx = {d0['dx'] * 1e6:.0f} um, mu = {d0['viscosity']:g} Pa s); its lower half is driven "
+      f"filled on the lattice (dx = {d0['dx'] * 1e6:.0f} um unless the table says otherwise, mu = {d0['viscosity']:g} Pa s); its lower half is driven "
       "by a body force +f along x, its upper half by -f (two fluid types with equal s_ff among and between them). A "
       "Newtonian liquid settles to u(z) = f z (L/2 - z) / (2 nu) in the lower half (antisymmetric above), whose mean "
       "over a half is U_N = f L^2 / (48 nu) and whose largest shear stress, where the halves meet, is tau = rho f L / 4. "
       "Each run lasts its time constants of L^2 / (4 pi^2 nu) after the damped relaxation (80 samples). U: the halves' "
       "mean speeds (lower minus upper, halved) over the last quarter; largest: the largest sampled |U| over U_N; drift "
-      "as for the films.")
+      "as for the films. tau / P_pf: tau as a share of the pairwise forces' cohesive pressure |P_pf| = 0.299 s_ff "
+      "n0^2 h^4 (model.md sec. 3; 5130 Pa at h/dx 3 and dx 100 um, falling as 1 / h at the first-guess s_ff). Start: the lattice, or a Langevin anneal of the given length at the given noise speed / c "
+      "with its quench steps, before the force acts. Order: the lattice order (`run_bulk_shear.lattice_order`, 1 on "
+      "the lattice, about N^-1/2 without order) when the relaxation ends and when the run ends; - where the run did "
+      "not record it.")
     w("")
-    w("| h/dx | pairwise | tau [Pa] | f [m/s^2] | L [mm] | particles | steps | U [m/s] | U_N [m/s] | U / U_N | largest | drift | wall [s] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    status = []
-    for d in sorted(files, key=lambda d: (d["h_over_dx"], not d["pairwise"])):
-        for r in d["runs"]:
-            peak = max(abs(u) for u in r["u_mean"]) / r["u_newtonian"]
-            w(f"| {d['h_over_dx']:g} | {'yes' if d['pairwise'] else 'no (control)'} | {r['stress']:g} | {r['force']:.4g} | "
-              f"{r['length'] * 1e3:.2f} | {r['particles']} | {r['steps']} | {r['u_final']:.4g} | {r['u_newtonian']:.4g} | "
-              f"{r['ratio']:.3f} | {peak:.2f} | {r['drift']:+.3f} | {r['wall_s']:.0f} |")
-            status.append(f"h/dx {d['h_over_dx']:g}{'' if d['pairwise'] else ' (no pairwise forces)'}, tau = {r['stress']:g} Pa: "
-                          f"U / U_N = {r['ratio']:.2f}")
+    w("| h/dx | dx [um] | pairwise | start | tau [Pa] | tau / P_pf [%] | f [m/s^2] | L [mm] | particles | steps | U [m/s] "
+      "| U_N [m/s] | U / U_N | largest | drift | order | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    status = {}
+    runs = sorted(((d, r) for d in files for r in d["runs"]), key=lambda dr: (_bulk_key(dr[0]), dr[1]["stress"]))
+    for d, r in runs:
+        peak = max(abs(u) for u in r["u_mean"]) / r["u_newtonian"]
+        order = f"{r['order_start']:.2f} -> {r['order_end']:.2f}" if "order_start" in r else "-"
+        share = f"{100.0 * r['stress'] / _bulk_cohesion(d, r):.2f}" if d["pairwise"] else "-"
+        w(f"| {d['h_over_dx']:g} | {d['dx'] * 1e6:.0f} | {'yes' if d['pairwise'] else 'no (control)'} | {_bulk_start(d)} | "
+          f"{r['stress']:g} | {share} | {r['force']:.4g} | {r['length'] * 1e3:.2f} | {r['particles']} | {r['steps']} | "
+          f"{r['u_final']:.4g} | {r['u_newtonian']:.4g} | {r['ratio']:.3f} | {peak:.2f} | {r['drift']:+.3f} | {order} | "
+          f"{r['wall_s']:.0f} |")
+        status.setdefault(_bulk_label(d), []).append(r)
     w("")
     w("Profiles over the lower half (mean x velocity per lattice bin over the second half of the samples, bins of dx "
       "from the plane z = 0 up to L/2, as a fraction of the Newtonian profile's largest speed; the upper half is the "
       "mirror image):")
     w("")
-    for d in sorted(files, key=lambda d: (d["h_over_dx"], not d["pairwise"])):
-        for r in d["runs"]:
-            half = len(r["profile"]) // 2
-            top = max(r["profile_newtonian"])
-            w(f"- h/dx {d['h_over_dx']:g}{'' if d['pairwise'] else ' (no pairwise forces)'}, tau = {r['stress']:g} Pa: "
-              + ", ".join(f"{u / top:.2f}" for u in r["profile"][:half]) + "; Newtonian "
-              + ", ".join(f"{u / top:.2f}" for u in r["profile_newtonian"][:half]) + ".")
+    for d, r in runs:
+        half = len(r["profile"]) // 2
+        top = max(r["profile_newtonian"])
+        w(f"- {_bulk_label(d)}, tau = {r['stress']:g} Pa: "
+          + ", ".join(f"{u / top:.2f}" for u in r["profile"][:half]) + "; Newtonian "
+          + ", ".join(f"{u / top:.2f}" for u in r["profile_newtonian"][:half]) + ".")
     w("")
     w(BULK_SHEAR_FINDINGS)
     w("")
-    return "; ".join(status)
+    return "U / U_N " + "; ".join(
+        f"{label}: " + ", ".join(f"{r['ratio']:.2f} at {r['stress']:g} Pa" for r in sorted(runs, key=lambda r: r["stress"]))
+        for label, runs in status.items())
 
 
-BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; this machine's CPU, session 19, one run per point).
+BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; this machine's CPU, sessions 19 and 20, one run per point).
 
 - The control flows: without the pairwise forces the halves reach 1.009 of f L^2 / (48 nu) at 4 Pa, and every bin
   of the profile lies within 0.02 of the Newtonian one (the test suite runs the same control at 1 Pa s). So the
@@ -1871,17 +1907,42 @@ BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; t
   bins. In a Bingham liquid the plug is where |tau| = rho f |L/4 - z| is below the yield stress: its edges give
   about 67 Pa (133 Pa run) and 89 Pa (267 Pa run), and 67 Pa itself arrested. So tau_y is about 70-90 Pa at h/dx = 3, 1.3-1.7 % of
   the pair-force pressure |P_pf| = 0.299 s_ff n0^2 h^4 = 5130 Pa.
-- At h/dx = 4 (L = 6 h) the bulk rang about zero at 4 Pa (largest swing 0.20 of U_N, end 0.029) and at 17 Pa slid as
-  two plugs at 0.36 of U_N (every bin at 0.25-0.26 of the Newtonian largest speed) with all the shear inside the one spacing at each plane: a shear
+- The yield stress is a fixed share of |P_pf|, so at a fixed h/dx it grows as 1 / dx (session 20; |P_pf| is 10,270,
+  5130 and 2570 Pa at dx = 50, 100 and 200 um, h/dx = 3, as the first-guess s_ff keeps sigma). At the same share the
+  three spacings flow alike: at 1.3 % of |P_pf| U / U_N = -0.002, 0.015 and 0.161 (50, 100, 200 um; at 200 um the
+  whole half slid as one plug on a shear band at each plane), at 2.6 % 0.696, 0.745 and 0.793, at 5.2 % 0.946,
+  0.964 and 0.981, and at 2.6 % the plug starts in the third bin from the plane at all three. The plug edges give
+  1.3-1.5 % of |P_pf| at each spacing (133-156 Pa at 50 um, 33-39 Pa at 200 um). The small trend (a finer spacing
+  flows a little less at the same share) is one run per point. A droplet's driving stress does not change with dx,
+  so refining dx at a fixed h/dx raises the yield stress against it.
+- It is no relic of the start lattice (session 20). A box melted by a Langevin anneal (2 ms at 0.13 c, then 500
+  damped steps; lattice order 0.02, that of no order, against 1.00 on the lattice) and then driven, each particle by
+  the half it sits in after the anneal (at most 4 % of either half crossed the planes by the end), stood at 17 and
+  33 Pa (0.006, 0.014), crept at 67 Pa as a plug at 0.10 of the top speed on shear bands at the planes (0.129, where
+  the lattice stood at 0.015), and flowed at 133 and 267 Pa at 0.698 and 0.890, still rising (+0.109, +0.082). The
+  disordered liquid yields between 33 and 67 Pa (0.6-1.3 % of |P_pf|), a little below the lattice. A first set of
+  annealed runs drove each particle by its type before the anneal, while the anneal had mixed the halves; those
+  runs measured a smeared forcing and were discarded.
+- At h/dx = 4 (L = 6 h, |P_pf| = 3850 Pa) the bulk rang about zero at 4 Pa (largest swing 0.20 of U_N, end 0.029),
+  and at 8 Pa it slipped once (out to 0.47 of U_N in the third quarter of the run, the lattice order falling from
+  1.00 to 0.60) and stopped (end -0.004). At 17 Pa it slid as two plugs at 0.36 of U_N (every bin at 0.25-0.26 of the Newtonian largest speed) with all the shear inside the one spacing at each plane: a shear
   band where the stress is largest (that plane is also where the two driven types meet; at 133-267 Pa at h/dx = 3
-  the profile runs through it as Newtonian's does). So 4 Pa < tau_y < 17 Pa at h/dx = 4, a quarter or less of h/dx
-  = 3's. At h/dx = 5 (L = 4 h) the bulk rang about zero at 4 Pa (largest swing 0.32, end -0.028, a damped
-  oscillation of about 5 ms period).
+  the profile runs through it as Newtonian's does). So 8 Pa < tau_y < 17 Pa at h/dx = 4 (0.21-0.44 % of |P_pf|).
+  At dx = 80 um, the spacing of the GPU sliding runs (|P_pf| = 4810 Pa), the bulk sticks and slips. At 8.4 Pa (0.17 %
+  of |P_pf|; the mean driving stress of the 10 uL droplet at 50 degrees in the prewetted section) it slipped twice in
+  9.3 ms, out to 0.21 and 0.56 of U_N, and stood between and at the end (last sample -0.06 of U_N; the 0.320 in the
+  table is the mean over the second slip), with its shear bands about 4 spacings inside each half. At 21 Pa (0.44 %)
+  it slipped and then moved on at 0.41-0.66 of U_N (0.603, +0.100), the profile in steps (0.23, 0.38-0.39, 0.50 of
+  the top speed) rather than Newtonian.
+  At h/dx = 5 (L = 4 h, |P_pf| = 3080 Pa) the bulk rang about zero at 4 Pa (largest swing 0.32, end -0.028, a damped
+  oscillation of about 5 ms period), slid as two plugs on shear bands at the planes at 8 Pa (0.322 of U_N, every bin
+  at 0.25-0.28 of the top speed, the speed swinging between 0.24 and 0.59 of U_N) and flowed at 17 Pa at 0.844 with
+  a plug at 0.71-0.72 over the middle 6 bins, whose edges give 8.5-10 Pa (0.28-0.33 % of |P_pf|).
 - The films on the wall give way at smaller stresses than the bulk: at h/dx = 3 a film flowed at 67 Pa (0.56-0.63
   of Nusselt) where the bulk stood, and at h/dx = 5 a film at 1 g (4.2 Pa at the wall) slid at 0.21 of Nusselt as a
   plug on its first layer where the bulk at 4 Pa stood. The model liquid is an elastic solid below its yield stress,
-  and the yield stress falls steeply with h/dx: the model behaves as a Newtonian liquid only where the driving
-  stresses are well above tau_y, and these runs do not show that any h/dx removes it."""
+  about 1.3 % of |P_pf| at h/dx = 3 and 0.2-0.4 % at h/dx = 4 and 5: the model behaves as a Newtonian liquid only
+  where the driving stresses are well above tau_y, and these runs do not show that any h/dx removes it."""
 
 
 def _film_variant(d: dict, d0: dict) -> str:

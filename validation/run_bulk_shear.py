@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 import warp as wp
 
-from warpsph import Simulation
+from warpsph import Simulation, analysis
 from warpsph.params import FluidType
 from warpsph.scene import SceneBuilder, lattice_domain, water_parameters
 
@@ -76,6 +76,12 @@ def mixed_fraction(positions: np.ndarray, lower: np.ndarray, length: float) -> f
     (z mod L >= L/2): 0 while the halves hold their planes, 1/2 when the two liquids have mixed."""
     z = np.asarray(positions)[:, 2] % length
     return float(np.mean(z[lower] >= 0.5 * length))
+
+
+def pair_cohesion_scale(params) -> float:
+    """|P_pf| = |C| s_ff n0^2 h^4 [Pa] (model.md sec. 3), the pairwise forces' cohesive pressure of the liquid: the
+    stress scale the yield stress is read against."""
+    return abs(analysis.pair_virial_constant(params)) * params.interaction[0][0] * params.number_density0 ** 2 * params.h ** 4
 
 
 def build(dx: float, h_over_dx: float, viscosity: float, force: float, length_h: float, cell_h: float,
@@ -142,7 +148,7 @@ def run_one(stress: float, a, dev) -> dict:
             "steps": int(snap.step), "times": times, "u_mean": speeds, "u_final": u, "u_newtonian": expected,
             "ratio": u / expected, "drift": drift,
             "profile": [float(np.nanmean(c)) for c in zip(*profiles[half:])], "profile_newtonian": newton.tolist(),
-            "profile_z": zc.tolist(), "relax_steps": params.relax_steps, "anneal_steps": params.anneal_steps,
+            "profile_z": zc.tolist(), "pair_cohesion_scale": pair_cohesion_scale(params), "relax_steps": params.relax_steps, "anneal_steps": params.anneal_steps,
             "anneal_speed": params.anneal_speed, "quench_steps": params.quench_steps, "order_start": order_start,
             "order_end": lattice_order(snap.positions, a.dx), "mixed_end": mixed_fraction(snap.positions, lower, length),
             "wall_s": round(time.time() - t0, 1)}
