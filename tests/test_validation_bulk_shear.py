@@ -48,3 +48,16 @@ def test_lattice_order_tells_the_lattice_from_a_liquid(bulk_module):
     rng = np.random.default_rng(0)
     scattered = g + rng.uniform(0.0, dx, g.shape)
     assert bulk_module.lattice_order(scattered, dx) < 3.0 / np.sqrt(len(g))
+
+
+def test_anneal_melts_the_lattice_and_each_half_is_driven_where_it_sits(bulk_module, tmp_path):
+    """An anneal of 0.5 ms at 0.13 c (mu = 50 mPa s) leaves no lattice order (measured 0.013; 1 on the lattice) and
+    mixes the halves (measured: 16 % of the lower half's particles then sit in the upper half). Driven by their
+    types from the build, the halves would be smeared; the run sets each particle's type again from where it sits,
+    so at the end (60 steps later) almost none of the lower half's particles is in the upper half."""
+    assert bulk_module.main(["--stress", "133", "--samples", "8", "--time-constants", "0.02", "--anneal-ms", "0.5",
+                             "--quench-steps", "100", "--out", str(tmp_path)]) == 0
+    r = json.loads((tmp_path / "bulk_shear_cpu_hdx3.json").read_text())["runs"][0]
+    assert r["anneal_steps"] > 0 and r["quench_steps"] == 100
+    assert r["order_start"] < 0.1
+    assert r["mixed_end"] < 0.03

@@ -81,7 +81,8 @@ def mixed_fraction(positions: np.ndarray, lower: np.ndarray, length: float) -> f
 def pair_cohesion_scale(params) -> float:
     """|P_pf| = |C| s_ff n0^2 h^4 [Pa] (model.md sec. 3), the pairwise forces' cohesive pressure of the liquid: the
     stress scale the yield stress is read against."""
-    return abs(analysis.pair_virial_constant(params)) * params.interaction[0][0] * params.number_density0 ** 2 * params.h ** 4
+    s_ff = params.interaction[0][0]
+    return abs(analysis.pair_virial_constant(params)) * s_ff * params.number_density0 ** 2 * params.h ** 4
 
 
 def build(dx: float, h_over_dx: float, viscosity: float, force: float, length_h: float, cell_h: float,
@@ -113,7 +114,7 @@ def run_one(stress: float, a, dev) -> dict:
     scene = build(a.dx, a.h_over_dx, a.viscosity, force, a.length, a.cell, not a.no_pairwise)
     params = scene.params
     if a.anneal_ms > 0.0:
-        steps = int(round(a.anneal_ms * 1e-3 / params.nominal_dt()))
+        steps = max(1, int(round(a.anneal_ms * 1e-3 / params.nominal_dt())))
         params = params.replace(relax_steps=params.relax_steps + steps + a.quench_steps, anneal_steps=steps,
                                 anneal_speed=a.anneal_mach * params.sound_speed, quench_steps=a.quench_steps)
     sim = Simulation(params, scene.particles, device=dev)
@@ -148,9 +149,11 @@ def run_one(stress: float, a, dev) -> dict:
             "steps": int(snap.step), "times": times, "u_mean": speeds, "u_final": u, "u_newtonian": expected,
             "ratio": u / expected, "drift": drift,
             "profile": [float(np.nanmean(c)) for c in zip(*profiles[half:])], "profile_newtonian": newton.tolist(),
-            "profile_z": zc.tolist(), "pair_cohesion_scale": pair_cohesion_scale(params), "relax_steps": params.relax_steps, "anneal_steps": params.anneal_steps,
-            "anneal_speed": params.anneal_speed, "quench_steps": params.quench_steps, "order_start": order_start,
-            "order_end": lattice_order(snap.positions, a.dx), "mixed_end": mixed_fraction(snap.positions, lower, length),
+            "profile_z": zc.tolist(), "pair_cohesion_scale": pair_cohesion_scale(params),
+            "relax_steps": params.relax_steps, "anneal_steps": params.anneal_steps, "anneal_speed": params.anneal_speed,
+            "quench_steps": params.quench_steps, "order_start": order_start,
+            "order_end": lattice_order(snap.positions, a.dx),
+            "mixed_end": mixed_fraction(snap.positions, lower, length),
             "wall_s": round(time.time() - t0, 1)}
 
 
@@ -201,7 +204,8 @@ def main(argv=None) -> int:
         rec["runs"].append(r)
         path.write_text(json.dumps(rec, indent=1) + "\n")
         print(f"tau = {s:g} Pa: U = {r['u_final']:.4g} m/s, Newtonian {r['u_newtonian']:.4g} m/s, ratio {r['ratio']:.3f}, "
-              f"drift {r['drift']:+.3f}, order {r['order_start']:.3f} -> {r['order_end']:.3f}, {r['steps']} steps, {r['wall_s']:.0f} s", flush=True)
+              f"drift {r['drift']:+.3f}, order {r['order_start']:.3f} -> {r['order_end']:.3f}, {r['steps']} steps, "
+              f"{r['wall_s']:.0f} s", flush=True)
     print(f"wrote {path}")
     return 0
 
