@@ -1819,7 +1819,7 @@ def _bulk_start(d: dict) -> str:
 
 
 def _bulk_key(d: dict):
-    return (d["h_over_dx"], not d["pairwise"], d["dx"], d.get("anneal_ms", 0.0))
+    return (d["h_over_dx"], not d["pairwise"], d["dx"], -d["viscosity"], d.get("anneal_ms", 0.0))
 
 
 def _bulk_cohesion(d: dict, r: dict) -> float:
@@ -1830,8 +1830,10 @@ def _bulk_cohesion(d: dict, r: dict) -> float:
 
 
 def _bulk_label(d: dict) -> str:
-    """h/dx, and what sets the run apart: its dx where not 100 um, no pairwise forces, an anneal."""
+    """h/dx, and what sets the run apart: its dx where not 100 um, mu where not 50 mPa s, no pairwise forces, an
+    anneal."""
     extra = [f"dx = {d['dx'] * 1e6:.0f} um"] if abs(d["dx"] - 1e-4) > 1e-9 else []
+    extra += [f"mu = {d['viscosity'] * 1e3:g} mPa s"] if abs(d["viscosity"] - 0.05) > 1e-9 else []
     extra += [] if d["pairwise"] else ["no pairwise forces"]
     extra += [_bulk_start(d)] if d.get("anneal_ms") else []
     return f"h/dx {d['h_over_dx']:g}" + (f" ({', '.join(extra)})" if extra else "")
@@ -1848,7 +1850,7 @@ def bulk_shear_section(w) -> str:
     w(f"### Shear of the bulk liquid, no wall and no free surface (`validation/run_bulk_shear.py`, {d0['device']})")
     w("")
     w(f"A box periodic on every axis, {d0['cell_h']:g} h x {d0['cell_h']:g} h across and L = {d0['length_h']:g} h along z, "
-      f"filled on the lattice (dx = {d0['dx'] * 1e6:.0f} um unless the table says otherwise, mu = {d0['viscosity']:g} Pa s); its lower half is driven "
+      f"filled on the lattice (dx and mu as the table gives them); its lower half is driven "
       "by a body force +f along x, its upper half by -f (two fluid types with equal s_ff among and between them). A "
       "Newtonian liquid settles to u(z) = f z (L/2 - z) / (2 nu) in the lower half (antisymmetric above), whose mean "
       "over a half is U_N = f L^2 / (48 nu) and whose largest shear stress, where the halves meet, is tau = rho f L / 4. "
@@ -1860,16 +1862,17 @@ def bulk_shear_section(w) -> str:
       "the lattice, about N^-1/2 without order) when the relaxation ends and when the run ends; - where the run did "
       "not record it.")
     w("")
-    w("| h/dx | dx [um] | pairwise | start | tau [Pa] | tau / P_pf [%] | f [m/s^2] | L [mm] | particles | steps | U [m/s] "
+    w("| h/dx | dx [um] | mu [mPa s] | pairwise | start | tau [Pa] | tau / P_pf [%] | f [m/s^2] | L [mm] | particles | steps | U [m/s] "
       "| U_N [m/s] | U / U_N | largest | drift | order | wall [s] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     status = {}
     runs = sorted(((d, r) for d in files for r in d["runs"]), key=lambda dr: (_bulk_key(dr[0]), dr[1]["stress"]))
     for d, r in runs:
         peak = max(abs(u) for u in r["u_mean"]) / r["u_newtonian"]
         order = f"{r['order_start']:.2f} -> {r['order_end']:.2f}" if "order_start" in r else "-"
         share = f"{100.0 * r['stress'] / _bulk_cohesion(d, r):.2f}" if d["pairwise"] else "-"
-        w(f"| {d['h_over_dx']:g} | {d['dx'] * 1e6:.0f} | {'yes' if d['pairwise'] else 'no (control)'} | {_bulk_start(d)} | "
+        w(f"| {d['h_over_dx']:g} | {d['dx'] * 1e6:.0f} | {d['viscosity'] * 1e3:g} | {'yes' if d['pairwise'] else 'no (control)'} | "
+          f"{_bulk_start(d)} | "
           f"{r['stress']:g} | {share} | {r['force']:.4g} | {r['length'] * 1e3:.2f} | {r['particles']} | {r['steps']} | "
           f"{r['u_final']:.4g} | {r['u_newtonian']:.4g} | {r['ratio']:.3f} | {peak:.2f} | {r['drift']:+.3f} | {order} | "
           f"{r['wall_s']:.0f} |")
@@ -1923,6 +1926,13 @@ BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; t
   disordered liquid yields between 33 and 67 Pa (0.6-1.3 % of |P_pf|), a little below the lattice. A first set of
   annealed runs drove each particle by its type before the anneal, while the anneal had mixed the halves; those
   runs measured a smeared forcing and were discarded.
+- Whether a shear band opens at the planes near the threshold depends on the viscosity (session 20; h/dx = 3, dx =
+  100 um, lattice). At 20 mPa s, the GPU runs' viscosity, the halves slid at 67 Pa as two plugs on a band at each
+  plane (every bin at 0.17 of the top speed, U / U_N = 0.251, steady over the last three quarters of the run), where at 50 mPa s
+  they stood (0.015). At 133 Pa they flowed at 0.865 (0.745 at 50 mPa s), the plug from the third bin (edge 2-2.5 dx
+  from the plane: 78-89 Pa; at 50 mPa s 2.5-3 dx, 67-78 Pa). So the plug edges give the same tau_y at both
+  viscosities, while near 1.3 % of |P_pf| the bulk may stand or slide on a band (as at 200 um); a Bingham liquid's
+  threshold would not depend on the viscosity.
 - At h/dx = 4 (L = 6 h, |P_pf| = 3850 Pa) the bulk rang about zero at 4 Pa (largest swing 0.20 of U_N, end 0.029),
   and at 8 Pa it slipped once (out to 0.47 of U_N in the third quarter of the run, the lattice order falling from
   1.00 to 0.60) and stopped (end -0.004). At 17 Pa it slid as two plugs at 0.36 of U_N (every bin at 0.25-0.26 of the Newtonian largest speed) with all the shear inside the one spacing at each plane: a shear
