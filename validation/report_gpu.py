@@ -1211,11 +1211,12 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   the full-size one as the droplet is resolved better; the bar is not met, and the CPU ratios above 1 at coarse
   spacings are not evidence for it.
 - Sessions 19-20 (CPU, no bar): the liquid of these films holds a shear stress in the bulk, with no wall or free
-  surface (the bulk shear section): between 8 and 17 Pa at h/dx = 4 and dx = 100 um, a fixed share of the pair-force
-  pressure, so that it grows as 1 / dx. A film of 8 layers at h/dx = 4 and 1 g moves at 0.12 of Nusselt. The driving
+  surface (the bulk shear section): at h/dx = 4 and dx = 100 um it sticks and slips at 8 Pa and slides at 17 Pa
+  (at h/dx = 3 the yield stress is a fixed share of the pair-force pressure, so that it grows as 1 / dx). A film of 8 layers at h/dx = 4 and 1 g moves at 0.12 of Nusselt. The driving
   stress of a 10 uL droplet's weight along the wall over its footprint is 8.4 Pa at 50 degrees on the 90-degree wall
   (a hemisphere of R = 1.68 mm). At that stress and at the GPU pairs' resolution (h/dx = 4, dx = 80 um) the bulk
-  sticks and slips: two slips in 9.3 ms, at rest between them. Whether the yield stress is what slows the wet
+  sticks and slips: after the start-up swing it rang about zero and slipped once, out to 0.58 of the Newtonian
+  speed, in 9.3 ms. Whether the yield stress is what slows the wet
   droplets has not been measured."""
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
@@ -1910,18 +1911,19 @@ BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; t
   bins. In a Bingham liquid the plug is where |tau| = rho f |L/4 - z| is below the yield stress: its edges give
   about 67 Pa (133 Pa run) and 89 Pa (267 Pa run), and 67 Pa itself arrested. So tau_y is about 70-90 Pa at h/dx = 3, 1.3-1.7 % of
   the pair-force pressure |P_pf| = 0.299 s_ff n0^2 h^4 = 5130 Pa.
-- The yield stress is a fixed share of |P_pf|, so at a fixed h/dx it grows as 1 / dx (session 20; |P_pf| is 10,270,
-  5130 and 2570 Pa at dx = 50, 100 and 200 um, h/dx = 3, as the first-guess s_ff keeps sigma). At the same share the
-  three spacings flow alike: at 1.3 % of |P_pf| U / U_N = -0.002, 0.015 and 0.161 (50, 100, 200 um; at 200 um the
-  whole half slid as one plug on a shear band at each plane), at 2.6 % 0.696, 0.745 and 0.793, at 5.2 % 0.946,
-  0.964 and 0.981, and at 2.6 % the plug starts in the third bin from the plane at all three. The plug edges give
-  1.3-1.5 % of |P_pf| at each spacing (133-156 Pa at 50 um, 33-39 Pa at 200 um). The small trend (a finer spacing
-  flows a little less at the same share) is one run per point. A droplet's driving stress does not change with dx,
-  so refining dx at a fixed h/dx raises the yield stress against it.
+- At h/dx = 3 the yield stress is a fixed share of |P_pf|, so at a fixed h/dx it grows as 1 / dx (session 20;
+  |P_pf| is 10,260, 5130 and 2570 Pa at dx = 50, 100 and 200 um, h/dx = 3, as the first-guess s_ff keeps sigma). At
+  2.6 and 5.2 % of |P_pf| the three spacings flow alike (U / U_N = 0.696, 0.745 and 0.793 at 2.6 %, 0.946, 0.964
+  and 0.981 at 5.2 %, for 50, 100 and 200 um). At 1.3 % the 50 and 100 um boxes stood (-0.002, 0.015) while the
+  200 um box slid as one plug on a shear band at each plane (0.161). The plug edges give 1.3-1.7 % of |P_pf| at
+  each spacing (the 2.6 % runs 1.3-1.5 %, the 5.2 % runs, plugs over the middle 4 bins, 1.7 %). The small trend (a
+  finer spacing flows a little less at the same share) is one run per point. A droplet's driving stress does not
+  change with dx, so refining dx at a fixed h/dx raises the yield stress against it.
 - It is no relic of the start lattice (session 20). A box melted by a Langevin anneal (2 ms at 0.13 c, then 500
   damped steps; lattice order 0.02, that of no order, against 1.00 on the lattice) and then driven, each particle by
-  the half it sits in after the anneal (at most 4 % of either half crossed the planes by the end), stood at 17 and
-  33 Pa (0.006, 0.014), crept at 67 Pa as a plug at 0.10 of the top speed on shear bands at the planes (0.129, where
+  the half it sits in after the anneal (at most 4.3 % of the lower half's particles were in the upper half at the
+  end), stood at 17 and 33 Pa (0.006, 0.014), crept at 67 Pa as a plug at 0.10 of the top speed, sheared over about
+  two spacings at each plane (0.129, where
   the lattice stood at 0.015), and flowed at 133 and 267 Pa at 0.698 and 0.890, still rising (+0.109, +0.082). The
   disordered liquid yields between 33 and 67 Pa (0.6-1.3 % of |P_pf|), a little below the lattice. A first set of
   annealed runs drove each particle by its type before the anneal, while the anneal had mixed the halves; those
@@ -1930,28 +1932,31 @@ BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; t
   100 um, lattice). At 20 mPa s, the GPU runs' viscosity, the halves slid at 67 Pa as two plugs on a band at each
   plane (every bin at 0.17 of the top speed, U / U_N = 0.251, steady over the last three quarters of the run), where at 50 mPa s
   they stood (0.015). At 133 Pa they flowed at 0.865 (0.745 at 50 mPa s), the plug from the third bin (edge 2-2.5 dx
-  from the plane: 78-89 Pa; at 50 mPa s 2.5-3 dx, 67-78 Pa). So the plug edges give the same tau_y at both
-  viscosities, while near 1.3 % of |P_pf| the bulk may stand or slide on a band (as at 200 um); a Bingham liquid's
-  threshold would not depend on the viscosity.
-- At h/dx = 4 (L = 6 h, |P_pf| = 3850 Pa) the bulk rang about zero at 4 Pa (largest swing 0.20 of U_N, end 0.029),
+  from the plane: 78-89 Pa; at 50 mPa s 2.5-3 dx, 67-78 Pa). So the plug edges lie within about half a spacing of
+  each other (67-89 Pa), while near 1.3 % of |P_pf| the bulk may stand or slide on a band (as at 200 um); a Bingham
+  liquid's threshold would not depend on the viscosity. One run per viscosity and stress.
+- At h/dx = 4 (L = 6 h, |P_pf| = 3850 Pa) the bulk rang about zero at 4 Pa (largest swing 0.20 of U_N, end 0.029,
+  rising again to 0.18 in the last samples: the ringing is not shown to die out),
   and at 8 Pa it slipped once (out to 0.47 of U_N in the third quarter of the run, the lattice order falling from
   1.00 to 0.60) and stopped (end -0.004). At 17 Pa it slid as two plugs at 0.36 of U_N (every bin at 0.25-0.26 of the Newtonian largest speed) with all the shear inside the one spacing at each plane: a shear
   band where the stress is largest (that plane is also where the two driven types meet; at 133-267 Pa at h/dx = 3
-  the profile runs through it as Newtonian's does). So 8 Pa < tau_y < 17 Pa at h/dx = 4 (0.21-0.44 % of |P_pf|).
-  At dx = 80 um, the spacing of the GPU sliding runs (|P_pf| = 4810 Pa), the bulk sticks and slips. At 8.4 Pa (0.17 %
-  of |P_pf|; the mean driving stress of the 10 uL droplet at 50 degrees in the prewetted section) it slipped twice in
-  9.3 ms, out to 0.21 and 0.56 of U_N, and stood between and at the end (last sample -0.06 of U_N; the 0.320 in the
-  table is the mean over the second slip), with its shear bands about 4 spacings inside each half. At 21 Pa (0.44 %)
-  it slipped and then moved on at 0.41-0.66 of U_N (0.603, +0.100), the profile in steps (0.23, 0.38-0.39, 0.50 of
-  the top speed) rather than Newtonian.
+  the profile runs through it as Newtonian's does). So at h/dx = 4 and dx = 100 um the bulk sticks and slips at 8 Pa
+  (0.21 % of |P_pf|) and slides at 17 Pa (0.44 %). At dx = 80 um, the spacing of the GPU sliding runs (|P_pf| = 4810
+  Pa), it does the same. At 8.4 Pa (0.17 % of |P_pf|; the mean driving stress of the 10 uL droplet at 50 degrees in
+  the prewetted section), after the start-up swing (0.22 of U_N) it rang about zero (-0.15 to +0.10), slipped once
+  out to 0.58 of U_N at 7.4 ms and was coming back through zero when the run ended at 9.3 ms (last sample -0.06; the
+  0.320 in the table is the mean over that slip), sheared at the planes and about 4 spacings inside each half. At 21
+  Pa (0.44 %) it slipped and then moved on at 0.38-0.70 of U_N (0.603, +0.100), the profile in steps (0.23,
+  0.38-0.39, 0.50 of the top speed) rather than Newtonian. The 1 / dx scaling was measured at h/dx = 3 only.
   At h/dx = 5 (L = 4 h, |P_pf| = 3080 Pa) the bulk rang about zero at 4 Pa (largest swing 0.32, end -0.028, a damped
   oscillation of about 5 ms period), slid as two plugs on shear bands at the planes at 8 Pa (0.322 of U_N, every bin
-  at 0.25-0.28 of the top speed, the speed swinging between 0.24 and 0.59 of U_N) and flowed at 17 Pa at 0.844 with
+  at 0.25-0.28 of the top speed, the speed between 0.24 and 0.59 of U_N with one slip to the top of that range) and
+  flowed at 17 Pa at 0.844 with
   a plug at 0.71-0.72 over the middle 6 bins, whose edges give 8.5-10 Pa (0.28-0.33 % of |P_pf|).
 - The films on the wall give way at smaller stresses than the bulk: at h/dx = 3 a film flowed at 67 Pa (0.56-0.63
   of Nusselt) where the bulk stood, and at h/dx = 5 a film at 1 g (4.2 Pa at the wall) slid at 0.21 of Nusselt as a
   plug on its first layer where the bulk at 4 Pa stood. The model liquid is an elastic solid below its yield stress,
-  about 1.3 % of |P_pf| at h/dx = 3 and 0.2-0.4 % at h/dx = 4 and 5: the model behaves as a Newtonian liquid only
+  1.3-1.7 % of |P_pf| at h/dx = 3 and 0.2-0.4 % at h/dx = 4 and 5: the model behaves as a Newtonian liquid only
   where the driving stresses are well above tau_y, and these runs do not show that any h/dx removes it."""
 
 
