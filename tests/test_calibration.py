@@ -527,6 +527,14 @@ def test_with_anneal_appends_the_anneal_and_its_quench():
         RelaxationSchedule(quench_steps=-1)
 
 
+def test_parameters_with_anneal_append_it_to_the_relaxation():
+    p = water_parameters(1e-4, h_over_dx=3.0, gravity=0.0)
+    q = p.with_anneal(1000, 2.0, 500)
+    assert (q.relax_steps, q.anneal_steps, q.anneal_speed, q.quench_steps) == (p.relax_steps + 1500, 1000, 2.0, 500)
+    with pytest.raises(ValueError, match="quench_steps"):
+        p.with_anneal(0, 2.0, 500)  # a quench needs an anneal (Parameters' own check)
+
+
 def test_merged_constant_temperature_tables_give_s_ff_for_sigma():
     """The measured constant-temperature Laplace tables of s_ff x 0.5, 1 and 2 (h/dx = 3, u0 = 0.02 c,
     validation/data) merge into one sigma(s_ff) table: sigma is proportional to s_ff within 10 % (C of

@@ -115,8 +115,7 @@ def run_one(stress: float, a, dev) -> dict:
     params = scene.params
     if a.anneal_ms > 0.0:
         steps = max(1, int(round(a.anneal_ms * 1e-3 / params.nominal_dt())))
-        params = params.replace(relax_steps=params.relax_steps + steps + a.quench_steps, anneal_steps=steps,
-                                anneal_speed=a.anneal_mach * params.sound_speed, quench_steps=a.quench_steps)
+        params = params.with_anneal(steps, a.anneal_mach * params.sound_speed, a.quench_steps)
     sim = Simulation(params, scene.particles, device=dev)
     types = np.asarray(scene.particles.types)
     t_end = a.time_constants * length * length / (4.0 * math.pi ** 2 * nu)

@@ -74,8 +74,7 @@ def build(layers: int, dx: float, h_over_dx: float, inclination: float, contact_
         params = params.replace(wall_repulsion=wall_repulsion)
     if anneal is not None:
         mach, steps = anneal
-        params = params.replace(relax_steps=params.relax_steps + steps + 500, anneal_steps=steps, quench_steps=500,
-                                anneal_speed=mach * params.sound_speed)
+        params = params.with_anneal(steps, mach * params.sound_speed, 500)
     if not pairwise:
         params = params.replace(interaction=tuple(tuple(0.0 for _ in row) for row in params.interaction))
     b = SceneBuilder(params)

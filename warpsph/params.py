@@ -552,3 +552,10 @@ class Parameters:
     def replace(self, **changes) -> "Parameters":
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
+
+    def with_anneal(self, steps: int, speed: float, quench_steps: int = 0) -> "Parameters":
+        """A copy whose relaxation ends with ``steps`` anneal steps of noise ``speed`` [m/s] (u_0 of
+        :attr:`anneal_speed`) and then ``quench_steps`` damped steps, appended to its relaxation
+        (relax_steps grows by steps + quench_steps)."""
+        return self.replace(relax_steps=self.relax_steps + steps + quench_steps, anneal_steps=steps,
+                            anneal_speed=speed, quench_steps=quench_steps)
