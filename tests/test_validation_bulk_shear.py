@@ -30,7 +30,8 @@ def test_kolmogorov_flow_without_pairwise_forces(bulk_module, tmp_path):
 
 @pytest.mark.parametrize("bad", [["--stress", "0"], ["--stress", "nan"], ["--length", "2"], ["--viscosity", "-1"],
                                  ["--samples", "4"], ["--anneal-ms", "-1"], ["--anneal-mach", "0"],
-                                 ["--quench-steps", "100"]])
+                                 ["--quench-steps", "100"], ["--anneal-seed", "3"],
+                                 ["--anneal-ms", "1", "--anneal-seed", "-1"]])
 def test_bad_options_are_refused_before_any_run(bulk_module, bad, tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         bulk_module.main([*bad, "--out", str(tmp_path)])

@@ -20,8 +20,8 @@ mean of the two halves' mean speeds (the lower's minus the upper's, halved) over
 The box starts on the lattice, which the pairwise liquid holds like a crystal. ``--anneal-ms T --anneal-mach M``
 appends a Langevin anneal of T ms (noise M c per component, its temperature falling linearly to 0,
 ``Parameters.anneal_steps``) and ``--quench-steps`` damped steps to the relaxation, before the force acts: does the
-yield stress outlive the lattice? Each run records the lattice order (:func:`lattice_order`) when the relaxation
-ends and when the run ends. The anneal's random walk mixes the halves, so after it each particle is driven by the
+yield stress outlive the lattice? ``--anneal-seed`` draws another noise, for repeats of one run near a threshold.
+Each run records the lattice order (:func:`lattice_order`) when the relaxation ends and when the run ends. The anneal's random walk mixes the halves, so after it each particle is driven by the
 half it is in (its type set again from z); ``mixed_end`` is the fraction of the lower half's particles found in the
 upper half at the end.
 """
@@ -115,7 +115,8 @@ def run_one(stress: float, a, dev) -> dict:
     params = scene.params
     if a.anneal_ms > 0.0:
         steps = max(1, int(round(a.anneal_ms * 1e-3 / params.nominal_dt())))
-        params = params.with_anneal(steps, a.anneal_mach * params.sound_speed, a.quench_steps)
+        params = params.with_anneal(steps, a.anneal_mach * params.sound_speed, a.quench_steps).replace(
+            anneal_seed=a.anneal_seed)
     sim = Simulation(params, scene.particles, device=dev)
     types = np.asarray(scene.particles.types)
     t_end = a.time_constants * length * length / (4.0 * math.pi ** 2 * nu)
@@ -173,6 +174,7 @@ def main(argv=None) -> int:
     ap.add_argument("--anneal-ms", type=float, default=0.0, help="Langevin anneal appended to the relaxation [ms]")
     ap.add_argument("--anneal-mach", type=float, default=0.13, help="RMS noise speed at the anneal's start / c")
     ap.add_argument("--quench-steps", type=int, default=0, help="damped relaxation steps after the anneal")
+    ap.add_argument("--anneal-seed", type=int, default=0, help="seed of the anneal's noise (repeats near a threshold)")
     ap.add_argument("--tag", default="")
     ap.add_argument("--overwrite", action="store_true", help="replace an existing output file")
     ap.add_argument("--out", default=str(HERE / "data"))
@@ -185,6 +187,8 @@ def main(argv=None) -> int:
     if not (a.anneal_ms >= 0.0 and a.anneal_mach > 0.0 and a.quench_steps >= 0) or (a.quench_steps and not a.anneal_ms):
         ap.error(f"--anneal-ms {a.anneal_ms:g} --anneal-mach {a.anneal_mach:g} --quench-steps {a.quench_steps}: the anneal "
                  "lasts >= 0 ms at a Mach number > 0, and a quench (>= 0 steps) needs an anneal")
+    if a.anneal_seed < 0 or (a.anneal_seed and not a.anneal_ms):
+        ap.error(f"--anneal-seed {a.anneal_seed}: a seed is >= 0 and only acts with --anneal-ms")
     if a.samples < 8:
         ap.error(f"--samples {a.samples}: take at least 8 samples")
     wp.config.quiet = True
@@ -197,7 +201,7 @@ def main(argv=None) -> int:
            "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""), "dx": a.dx, "h_over_dx": a.h_over_dx,
            "viscosity": a.viscosity, "density": DENSITY, "pairwise": not a.no_pairwise, "cell_h": a.cell,
            "length_h": a.length, "time_constants": a.time_constants, "samples": a.samples, "anneal_ms": a.anneal_ms,
-           "anneal_mach": a.anneal_mach, "quench_steps": a.quench_steps, "runs": []}
+           "anneal_mach": a.anneal_mach, "quench_steps": a.quench_steps, "anneal_seed": a.anneal_seed, "runs": []}
     for s in a.stress:
         r = run_one(s, a, dev)
         rec["runs"].append(r)
