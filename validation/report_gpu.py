@@ -1813,14 +1813,15 @@ def film_nusselt_section(w) -> str:
 
 
 def _bulk_start(d: dict) -> str:
-    """The start of a bulk shear run: "lattice", or its anneal."""
+    """The start of a bulk shear run: "lattice", or its anneal (and its noise's seed where not 0)."""
     if not d.get("anneal_ms"):
         return "lattice"
-    return f"anneal {d['anneal_ms']:g} ms at {d['anneal_mach']:g} c, quench {d['quench_steps']}"
+    seed = f", seed {d['anneal_seed']}" if d.get("anneal_seed") else ""
+    return f"anneal {d['anneal_ms']:g} ms at {d['anneal_mach']:g} c, quench {d['quench_steps']}{seed}"
 
 
 def _bulk_key(d: dict):
-    return (d["h_over_dx"], not d["pairwise"], d["dx"], -d["viscosity"], d.get("anneal_ms", 0.0))
+    return (d["h_over_dx"], not d["pairwise"], d["dx"], -d["viscosity"], d.get("anneal_ms", 0.0), d.get("anneal_seed", 0))
 
 
 def _bulk_cohesion(d: dict, r: dict) -> float:
@@ -1897,7 +1898,8 @@ def bulk_shear_section(w) -> str:
         for label, runs in status.items())
 
 
-BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; this machine's CPU, sessions 19 and 20, one run per point).
+BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; this machine's CPU, sessions 19-21, one run per point
+unless said otherwise).
 
 - The control flows: without the pairwise forces the halves reach 1.009 of f L^2 / (48 nu) at 4 Pa, and every bin
   of the profile lies within 0.02 of the Newtonian one (the test suite runs the same control at 1 Pa s). So the
@@ -1925,7 +1927,10 @@ BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; t
   end), stood at 17 and 33 Pa (0.006, 0.014), crept at 67 Pa as a plug at 0.10 of the top speed, sheared over about
   two spacings at each plane (0.129, where
   the lattice stood at 0.015), and flowed at 133 and 267 Pa at 0.698 and 0.890, still rising (+0.109, +0.082). The
-  disordered liquid yields between 33 and 67 Pa (0.6-1.3 % of |P_pf|), a little below the lattice. A first set of
+  disordered liquid yields between 33 and 67 Pa (0.6-1.3 % of |P_pf|), a little below the lattice. Repeated with
+  two other seeds of the anneal's noise (session 21), the outcome held at both stresses: at 33 Pa 0.019 and 0.015
+  (0.014 with the first seed), at 67 Pa a creeping plug at 0.148 and 0.132 (0.129), every bin of the three profiles within
+  0.03 of the top speed of one another. A first set of
   annealed runs drove each particle by its type before the anneal, while the anneal had mixed the halves; those
   runs measured a smeared forcing and were discarded.
 - Whether a shear band opens at the planes near the threshold depends on the viscosity (session 20; h/dx = 3, dx =
@@ -1947,7 +1952,17 @@ BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; t
   out to 0.58 of U_N at 7.4 ms and was coming back through zero when the run ended at 9.3 ms (last sample -0.06; the
   0.320 in the table is the mean over that slip), sheared at the planes and about 4 spacings inside each half. At 21
   Pa (0.44 %) it slipped and then moved on at 0.38-0.70 of U_N (0.603, +0.100), the profile in steps (0.23,
-  0.38-0.39, 0.50 of the top speed) rather than Newtonian. The 1 / dx scaling was measured at h/dx = 3 only.
+  0.38-0.39, 0.50 of the top speed) rather than Newtonian.
+- At h/dx = 4 the threshold also sits near a fixed share of |P_pf| (session 21; dx = 50, 80, 100 and 200 um, |P_pf|
+  = 7700, 4810, 3850 and 1920 Pa). At 0.44 % of |P_pf| (34, 21, 17 and 8.5 Pa) every spacing moved: at 200 and 100
+  um as two rigid plugs on the planes (0.371 and 0.363 of U_N, every bin at 0.25 of the top speed, steady), at 80
+  and 50 um with a stepped profile (0.603 and 0.497; 0.18-0.39 of the top speed at 50 um), still rising (+0.100,
+  +0.173). At about 0.2 % (16, 8.4, 8 and 4 Pa) the outcome differs between spacings: the 200 um box slid as one
+  plug (0.331, still rising: +0.065), the 100 um box slipped once and stopped (-0.004), the 80 um box slipped once
+  (0.320 over the slip, last sample -0.06), and the 50 um box, after its start-up swing (to 0.26), rang about zero
+  and was slipping when its run ended (0.139; last sample 0.40). So at h/dx = 4 the threshold lies near 0.2 % of |P_pf| at each
+  spacing, about 4 Pa at 200 um and 16 Pa at 50 um: as at h/dx = 3, it grows about as 1 / dx. Five time constants
+  are 58 ms at 200 um and 3.6 ms at 50 um; one run per point.
   At h/dx = 5 (L = 4 h, |P_pf| = 3080 Pa) the bulk rang about zero at 4 Pa (largest swing 0.32, end -0.028, a damped
   oscillation of about 5 ms period), slid as two plugs on shear bands at the planes at 8 Pa (0.322 of U_N, every bin
   at 0.25-0.28 of the top speed, the speed between 0.24 and 0.59 of U_N with one slip to the top of that range) and
