@@ -1210,9 +1210,10 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 - So every full-size pair ends with the wet droplet slower, and at both inclines the reduced-size ratio falls toward
   the full-size one as the droplet is resolved better; the bar is not met, and the CPU ratios above 1 at coarse
   spacings are not evidence for it.
-- Sessions 19-20 (CPU, no bar): the liquid of these films holds a shear stress in the bulk, with no wall or free
+- Sessions 19-21 (CPU, no bar): the liquid of these films holds a shear stress in the bulk, with no wall or free
   surface (the bulk shear section): at h/dx = 4 and dx = 100 um it sticks and slips at 8 Pa and slides at 17 Pa
-  (at h/dx = 3 the yield stress is a fixed share of the pair-force pressure, so that it grows as 1 / dx). A film of 8 layers at h/dx = 4 and 1 g moves at 0.12 of Nusselt. The driving
+  (at h/dx = 3, and within a wider spread at h/dx = 4, the yield stress is a fixed share of the pair-force
+  pressure, so that it grows as 1 / dx). A film of 8 layers at h/dx = 4 and 1 g moves at 0.12 of Nusselt. The driving
   stress of a 10 uL droplet's weight along the wall over its footprint is 8.4 Pa at 50 degrees on the 90-degree wall
   (a hemisphere of R = 1.68 mm). At that stress and at the GPU pairs' resolution (h/dx = 4, dx = 80 um) the bulk
   sticks and slips: after the start-up swing it rang about zero and slipped once, out to 0.58 of the Newtonian
@@ -1957,12 +1958,13 @@ unless said otherwise).
   = 7700, 4810, 3850 and 1920 Pa). At 0.44 % of |P_pf| (34, 21, 17 and 8.5 Pa) every spacing moved: at 200 and 100
   um as two rigid plugs on the planes (0.371 and 0.363 of U_N, every bin at 0.25 of the top speed, steady), at 80
   and 50 um with a stepped profile (0.603 and 0.497; 0.18-0.39 of the top speed at 50 um), still rising (+0.100,
-  +0.173). At about 0.2 % (16, 8.4, 8 and 4 Pa) the outcome differs between spacings: the 200 um box slid as one
-  plug (0.331, still rising: +0.065), the 100 um box slipped once and stopped (-0.004), the 80 um box slipped once
-  (0.320 over the slip, last sample -0.06), and the 50 um box, after its start-up swing (to 0.26), rang about zero
-  and was slipping when its run ended (0.139; last sample 0.40). So at h/dx = 4 the threshold lies near 0.2 % of |P_pf| at each
-  spacing, about 4 Pa at 200 um and 16 Pa at 50 um: as at h/dx = 3, it grows about as 1 / dx. Five time constants
-  are 58 ms at 200 um and 3.6 ms at 50 um; one run per point.
+  +0.173). At about 0.2 % (16, 8.4, 8 and 4 Pa) the outcome differs between spacings: the 200 um box slid as two
+  plugs (every bin at 0.19-0.21 of the top speed; 0.331, still rising: +0.065), the 100 um box slipped once and
+  stopped (-0.004), the 80 um box slipped once (0.320 over the slip, last sample -0.06), and the 50 um box, after
+  its start-up swing (to 0.26), rang about zero and was slipping when its run ended (0.139; last sample 0.40). So at
+  h/dx = 4 every spacing moves at 0.44 % of |P_pf| and they part near 0.2 % (the 200 um box below it): within that
+  spread the threshold is a fixed share of |P_pf| and grows about as 1 / dx, as at h/dx = 3 (at most 8.5 Pa at 200
+  um, 34 Pa at 50 um). Five time constants are 58 ms at 200 um and 3.6 ms at 50 um; one run per point.
   At h/dx = 5 (L = 4 h, |P_pf| = 3080 Pa) the bulk rang about zero at 4 Pa (largest swing 0.32, end -0.028, a damped
   oscillation of about 5 ms period), slid as two plugs on shear bands at the planes at 8 Pa (0.322 of U_N, every bin
   at 0.25-0.28 of the top speed, the speed between 0.24 and 0.59 of U_N with one slip to the top of that range) and
