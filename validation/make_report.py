@@ -202,7 +202,9 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     G.wet_dry_overview(body.append, slis)
     gpu_slis = [x for x in slis if not x.reduced]  # reduced-size CPU runs are shown in their sections only, in no bar
     osc = G.oscillation_section(body.append, c4)
-    rough_lanes = [G.rough_lanes_section(body.append, tag, d) for tag, d in G.rough_lanes_runs()]
+    rough_runs = G.rough_lanes_runs()
+    rough_lanes = [G.rough_lanes_section(body.append, tag, d) for tag, d in rough_runs]
+    rough_seeds = G.rough_seed_summary(body.append, rough_runs)
     rough = G.rough_section(body.append)
     films = G.films_section(body.append)
     nusselt = G.film_nusselt_section(body.append)
@@ -395,7 +397,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     rough_gpu = "; ".join(x for reduced, x in rough_lanes if not reduced)
     rough_cpu = "; ".join(x for reduced, x in rough_lanes if reduced)
     w("| 6. rough vs smooth walls | GPU: " + (rough_gpu or "not run") + (f"; CPU at reduced size: {rough_cpu}" if rough_cpu else "")
-      + f"; session 1's run: {rough} |")
+      + (f"; across patches: {rough_seeds}" if rough_seeds else "") + f"; session 1's run: {rough} |")
     w(f"| sec. 8 (b) l = 2 oscillation of a free droplet | GPU, h/dx = 4: {osc} |")
     w("")
     w("## Full-size runs on the GPU")

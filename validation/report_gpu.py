@@ -1589,11 +1589,81 @@ bar).
   measurement of what frees them."""}
 """Findings per rough-lane ensemble (keyed by the file's tag), written from its table when it was measured."""
 
+ROUGH_SEED_FINDINGS = """Findings (written from the table above, as measured; this machine's CPU, session 16; reduced size, no bar).
+
+- Over two patches the spread at RMS 40 um is as large as the mean (0.67 and 0.15); at 80 and 160 um both patches
+  all but stop the droplet (0.07 and 0.09; -0.01 and 0.08)."""
+
 
 def rough_lanes_runs() -> list[tuple[str, dict]]:
     """(tag, record) of every validation/data/rough_gpu{tag}.json (``run_rough_gpu.py``), full-size runs first."""
     runs = [(p.stem[len("rough_gpu"):], json.loads(p.read_text())) for p in sorted(DATA.glob("rough_gpu*.json"))]
     return sorted(runs, key=lambda r: (r[1]["device"].startswith("cpu"), r[0]))
+
+
+def rough_lane_travel(d: dict, k: int) -> tuple[float, float]:
+    """(distance [m], U(2nd half) [m/s]) of lane k of a rough-lane ensemble: how far its centre of mass moved along
+    the lane over the run, and over the run's second half divided by that time (nan without two samples there)."""
+    t = np.array([e["time"] for e in d["samples"]])
+    x = np.array([e["lanes"][k]["com_x"] for e in d["samples"]])
+    ok = np.isfinite(x)  # a sample without bulk has no centre: left out of the distance
+    com = np.unwrap(x[ok], period=d["length"])
+    tk = t[ok]
+    half = int(np.searchsorted(tk, 0.5 * (t[0] + t[-1])))
+    u_half = float((com[-1] - com[half]) / (tk[-1] - tk[half])) if half < tk.size - 1 else math.nan
+    return (float(com[-1] - com[0]) if com.size else math.nan), u_half
+
+
+def _rough_setup(d: dict, lane: dict) -> tuple:
+    """What a rough lane's speed ratio depends on besides its patch: device kind, spacing, droplet, wall, drive, run."""
+    return (d["device"].startswith("cpu"), d["dx"], d["h_over_dx"], d["volume_ul"], d["viscosity"], d["target_contact_angle"],
+            round(d["t_end"], 6), lane["inclination_deg"], lane.get("start_angle", d["target_contact_angle"]))
+
+
+def rough_seed_summary(w, runs: list[tuple[str, dict]]) -> str:
+    """U(2nd half) / smooth of inclined rough lanes across patches (seeds) of one set-up (:func:`_rough_setup`), each
+    ratio to the smooth lane of its own ensemble: per RMS amplitude the ratio of every seed, their mean and sample
+    standard deviation. Set-ups with one seed are left out. Returns a status line ("" when none has two seeds)."""
+    groups: dict[tuple, dict[float, dict]] = {}
+    for tag, d in runs:
+        if len(d["samples"]) < 15:
+            continue
+        smooth = {}
+        for k, lane in enumerate(d["lanes"]):
+            if lane["rms_um"] == 0.0 and lane["inclination_deg"] > 0.0:
+                smooth[_rough_setup(d, lane)] = rough_lane_travel(d, k)[1]
+        for k, lane in enumerate(d["lanes"]):
+            key = _rough_setup(d, lane)
+            if lane["rms_um"] > 0.0 and key in smooth:
+                ratio = _ratio(rough_lane_travel(d, k)[1], smooth[key])
+                groups.setdefault(key, {}).setdefault(lane["rms_um"], {})[lane["seed"]] = (ratio, tag)
+    groups = {k: v for k, v in groups.items() if max(len(x) for x in v.values()) > 1}
+    if not groups:
+        return ""
+    w("### Rough vs smooth walls across patches (test 6)")
+    w("")
+    w("The inclined rough lanes above, gathered by set-up over their patches (seeds): U(2nd half) / smooth, each to the "
+      "smooth lane of its own run, with the mean and the sample standard deviation over the seeds.")
+    w("")
+    w("| device | dx [um] | h/dx | V [uL] | target [deg] | alpha [deg] | start [deg] | RMS [um] | U(2nd half) / smooth by seed "
+      "| mean | SD | seeds |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    parts = []
+    for key, by_rms in sorted(groups.items()):
+        cpu, dx, hdx, vol, _mu, target, _t_end, alpha, start = key
+        means = []
+        for rms, by_seed in sorted(by_rms.items()):
+            r = np.array([v[0] for _, v in sorted(by_seed.items())])
+            sd = float(np.std(r, ddof=1)) if r.size > 1 else math.nan
+            each = ", ".join(f"{v[0]:.2f} ({seed}, `{v[1]}`)" for seed, v in sorted(by_seed.items()))
+            w(f"| {'CPU' if cpu else 'GPU'} | {dx * 1e6:.0f} | {hdx:g} | {vol:g} | {target:g} | {alpha:g} | {start:g} | {rms:g} | "
+              f"{each} | {float(np.mean(r)):.2f} | {_or_dash(sd, '{:.2f}')} | {r.size} |")
+            means.append(f"RMS {rms:g} um {float(np.mean(r)):.2f} +- {_or_dash(sd, '{:.2f}')} ({r.size} seeds)")
+        parts.append(f"{'CPU' if cpu else 'GPU'}, {vol:g} uL at {alpha:g} deg: " + ", ".join(means))
+    w("")
+    w(ROUGH_SEED_FINDINGS)
+    w("")
+    return "; ".join(parts)
 
 
 def rough_lanes_section(w, tag: str, d: dict) -> tuple[bool, str]:
@@ -1646,13 +1716,8 @@ def rough_lanes_section(w, tag: str, d: dict) -> tuple[bool, str]:
         rec = [e["lanes"][k] for e in d["samples"]]
         u = np.array([e["u_bulk"] for e in rec])
         pl = analysis.terminal_velocity(t, u)
-        x = np.array([e["com_x"] for e in rec])
-        ok = np.isfinite(x)  # a sample without bulk has no centre: left out of the distance
-        com = np.unwrap(x[ok], period=d["length"])
-        tk = t[ok]
-        half = int(np.searchsorted(tk, 0.5 * (t[0] + t[-1])))
-        u_half = float((com[-1] - com[half]) / (tk[-1] - tk[half])) if half < tk.size - 1 else math.nan
-        rows.append(dict(lane=lane, pl=pl, dist=float(com[-1] - com[0]) if com.size else math.nan, u_half=u_half,
+        dist, u_half = rough_lane_travel(d, k)
+        rows.append(dict(lane=lane, pl=pl, dist=dist, u_half=u_half,
                          layer=rec[-1]["layer_count"], fa=finals[k], trail=rec[-1].get("trail_count"),
                          forces=lane_force_fractions(d, k, t)))
         if lane["rms_um"] == 0.0:
