@@ -1586,13 +1586,37 @@ bar).
   -0.05 mm. The patch pushes a droplet sideways toward a place it favours with forces of the order of the drive at
   70 deg, where the smooth droplet slid at 21-24 mm/s (`_cpuA`, `_cpuB`). That the droplets on rough walls unpin
   from their start and meet near one angle goes with that motion; it is the reading these runs suggest, not a
-  measurement of what frees them."""}
+  measurement of what frees them.""",
+    "_cpuE": """Findings (written from the table above, as measured; this machine's CPU, session 21; reduced size, no bar).
+
+- `_cpuA` on a third patch (seed 2). On RMS 40 um the droplet kept up with the smooth one (1.09 over the second half,
+  1.00 at the end; 16.7-33.0 mm/s over the second half against 22.8-27.9); on RMS 80 um it peaked at 14.8 mm/s at 5.5
+  ms, stopped by 10 ms and stayed (-2.2 to +0.6 mm/s); on RMS 160 um it slowed but never stopped (1.8-18.0 mm/s over
+  the second half, 0.33). On this patch the larger amplitude holds the droplet less than the middle one.
+- As on seeds 0 and 1, the wall's pressure pushes down the slope (+2.0, +2.9, +6.8 drives) and the pairwise
+  attraction holds (-2.1, -3.7, -6.9).""",
+    "_cpuF": """Findings (written from the table above, as measured; this machine's CPU, session 21; reduced size, no bar).
+
+- `_cpuA` on a fourth patch (seed 3). Every rough-lane droplet first outran the smooth one (peaks of 40.9, 45.3 and
+  56.5 mm/s at 5-8 ms, against its 28.8 at 19.5 ms) and then stopped (below 1 mm/s from 15.5, 16.5 and 25.6 ms): U /
+  U_smooth = 0.00, 0.03 and 0.09 over the second half.
+- Here the two large terms hold with the opposite signs: the wall's pressure resists (-2.4, -3.8, -7.7 drives) and the
+  pairwise attraction pulls down the slope (+1.6, +3.3, +7.6), their sum again near -1. Which of the two holds a
+  pinned droplet depends on where it sits on its patch."""}
 """Findings per rough-lane ensemble (keyed by the file's tag), written from its table when it was measured."""
 
-ROUGH_SEED_FINDINGS = """Findings (written from the table above, as measured; this machine's CPU, session 16; reduced size, no bar).
+ROUGH_SEED_FINDINGS = """Findings (written from the table above, as measured; this machine's CPU, sessions 16 and 21; reduced size, no
+bar).
 
-- Over two patches the spread at RMS 40 um is as large as the mean (0.67 and 0.15); at 80 and 160 um both patches
-  all but stop the droplet (0.07 and 0.09; -0.01 and 0.08)."""
+- Over four patches, RMS 80 um (0.5 dx, RMS slope 0.29-0.33) all but stopped the droplet on every one (-0.02 to
+  0.09, mean 0.04 +- 0.05). RMS 40 um (0.25 dx) gave anything from a stop to the smooth wall's speed (0.00-1.09, mean
+  0.48 +- 0.50), and RMS 160 um (1 dx) a stop or a slow creep (-0.01 to 0.33, mean 0.12 +- 0.15). The means are not
+  monotone in the amplitude, but 160 um lies within one standard deviation of 80 um.
+- The smooth lane of the four runs moved at 21.4-24.4 mm/s over the second half (13 % apart), so the ratios of the
+  rough lanes are far outside that scatter except where they are near 1.
+- At this size a droplet moves less than a footprint radius in 30 ms, so each lane samples one place of its patch;
+  four seeds give the spread of what a patch does, not a speed on a rough wall. The full-size runs (`rough70`,
+  `rough0` in `validation/gpu_queue.txt`) have not run."""
 
 
 def rough_lanes_runs() -> list[tuple[str, dict]]:
