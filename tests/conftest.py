@@ -50,3 +50,17 @@ def load_validation_script(name: str):
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
+
+
+@pytest.fixture(scope="module")
+def report():
+    """validation/report_gpu.py as a module, imported with validation/ on the path for its sibling scripts."""
+    import importlib
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
+    try:
+        yield importlib.import_module("report_gpu")
+    finally:
+        sys.path.pop(0)

@@ -14,15 +14,6 @@ import pytest
 RHO, SIGMA = 1000.0, 0.07  # kg/m^3, N/m
 
 
-@pytest.fixture(scope="module")
-def report():
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
-    try:
-        yield importlib.import_module("report_gpu")
-    finally:
-        sys.path.pop(0)
-
-
 def lane(volume, inclination, u_end, adv=62.0, rec=55.0, err=0.5, width=3.0e-3):
     bo = RHO * 9.81 * (volume * 1e-9) ** (2 / 3) * math.sin(math.radians(inclination)) / SIGMA
     return {"lane": {"volume_ul": volume, "inclination_deg": inclination}, "u_end": u_end, "bo": bo,

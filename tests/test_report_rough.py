@@ -3,22 +3,10 @@ second half, as a ratio to the smooth lane of its own run, gathered by set-up ov
 
 from __future__ import annotations
 
-import importlib
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
-
-
-@pytest.fixture(scope="module")
-def report():
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
-    try:
-        yield importlib.import_module("report_gpu")
-    finally:
-        sys.path.pop(0)
 
 
 def ensemble(seed, speeds, length=0.01, t_end=0.03, samples=31):
