@@ -1212,8 +1212,8 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   spacings are not evidence for it.
 - Sessions 19-21 (CPU, no bar): the liquid of these films holds a shear stress in the bulk, with no wall or free
   surface (the bulk shear section): at h/dx = 4 and dx = 100 um it sticks and slips at 8 Pa and slides at 17 Pa
-  (at h/dx = 3, and within a wider spread at h/dx = 4, the yield stress is a fixed share of the pair-force
-  pressure, so that it grows as 1 / dx). A film of 8 layers at h/dx = 4 and 1 g moves at 0.12 of Nusselt. The driving
+  (at h/dx = 3 the yield stress is a fixed share of the pair-force pressure, so that it grows as 1 / dx; at h/dx = 4
+  and dx = 50-200 um it lies below 0.44 % of that pressure). A film of 8 layers at h/dx = 4 and 1 g moves at 0.12 of Nusselt. The driving
   stress of a 10 uL droplet's weight along the wall over its footprint is 8.4 Pa at 50 degrees on the 90-degree wall
   (a hemisphere of R = 1.68 mm). At that stress and at the GPU pairs' resolution (h/dx = 4, dx = 80 um) the bulk
   sticks and slips: after the start-up swing it rang about zero and slipped once, out to 0.58 of the Newtonian
@@ -1591,18 +1591,21 @@ bar).
 
 - `_cpuA` on a third patch (seed 2). On RMS 40 um the droplet kept up with the smooth one (1.09 over the second half,
   1.00 at the end; 16.7-33.0 mm/s over the second half against 22.8-27.9); on RMS 80 um it peaked at 14.8 mm/s at 5.5
-  ms, stopped by 10 ms and stayed (-2.2 to +0.6 mm/s); on RMS 160 um it slowed but never stopped (1.8-18.0 mm/s over
-  the second half, 0.33). On this patch the larger amplitude holds the droplet less than the middle one.
+  ms, stopped by 10 ms and stayed (-2.8 to +0.6 mm/s after it); on RMS 160 um it first swung up the slope (to -24.1
+  mm/s at 7 ms), then slid down it without stopping over the second half (1.8-18.0 mm/s, 0.33). On this patch the
+  larger amplitude holds the droplet less than the middle one.
 - As on seeds 0 and 1, the wall's pressure pushes down the slope (+2.0, +2.9, +6.8 drives) and the pairwise
   attraction holds (-2.1, -3.7, -6.9).""",
     "_cpuF": """Findings (written from the table above, as measured; this machine's CPU, session 21; reduced size, no bar).
 
 - `_cpuA` on a fourth patch (seed 3). Every rough-lane droplet first outran the smooth one (peaks of 40.9, 45.3 and
-  56.5 mm/s at 5-8 ms, against its 28.8 at 19.5 ms) and then stopped (below 1 mm/s from 15.5, 16.5 and 25.6 ms): U /
-  U_smooth = 0.00, 0.03 and 0.09 over the second half.
+  56.5 mm/s at 5-8 ms, against its 28.8 at 19.5 ms) and then stopped: on RMS 80 and 160 um within 1 mm/s of zero
+  from 16.5 and 25.6 ms, on RMS 40 um after swinging back up the slope (-3.6 mm/s at 18 ms) within 1 mm/s from 27.1
+  ms. U / U_smooth = 0.00, 0.03 and 0.09 over the second half.
 - Here the two large terms hold with the opposite signs: the wall's pressure resists (-2.4, -3.8, -7.7 drives) and the
-  pairwise attraction pulls down the slope (+1.6, +3.3, +7.6), their sum again near -1. Which of the two holds a
-  pinned droplet depends on where it sits on its patch."""}
+  pairwise attraction pulls down the slope (+1.6, +3.3, +7.6); with the viscous and repulsion terms the wall's force
+  again adds up to -1.00 to -1.03 drives. The three lanes carry one patch scaled, so this is one patch on which the
+  two terms swap roles against seeds 0-2; why they do was not measured."""}
 """Findings per rough-lane ensemble (keyed by the file's tag), written from its table when it was measured."""
 
 ROUGH_SEED_FINDINGS = """Findings (written from the table above, as measured; this machine's CPU, sessions 16 and 21; reduced size, no
@@ -1610,10 +1613,11 @@ bar).
 
 - Over four patches, RMS 80 um (0.5 dx, RMS slope 0.29-0.33) all but stopped the droplet on every one (-0.02 to
   0.09, mean 0.04 +- 0.05). RMS 40 um (0.25 dx) gave anything from a stop to the smooth wall's speed (0.00-1.09, mean
-  0.48 +- 0.50), and RMS 160 um (1 dx) a stop or a slow creep (-0.01 to 0.33, mean 0.12 +- 0.15). The means are not
-  monotone in the amplitude, but 160 um lies within one standard deviation of 80 um.
-- The smooth lane of the four runs moved at 21.4-24.4 mm/s over the second half (13 % apart), so the ratios of the
-  rough lanes are far outside that scatter except where they are near 1.
+  0.48 +- 0.50), and RMS 160 um (1 dx) a stop, a creep or a slide at a third of the smooth speed (-0.01 to 0.33,
+  mean 0.12 +- 0.15). The means are not monotone in the amplitude, but the difference between 160 and 80 um (0.08)
+  is within the 160 um seeds' standard deviation (0.15).
+- The smooth lane of the four runs moved at 21.4-24.4 mm/s over the second half (the fastest 14 % above the
+  slowest), so the rough lanes' ratios lie far outside that scatter except where they are near 1.
 - At this size a droplet moves less than a footprint radius in 30 ms, so each lane samples one place of its patch;
   four seeds give the spread of what a patch does, not a speed on a rough wall. The full-size runs (`rough70`,
   `rough0` in `validation/gpu_queue.txt`) have not run."""
@@ -2043,17 +2047,20 @@ unless said otherwise).
   0.320 in the table is the mean over that slip), sheared at the planes and about 4 spacings inside each half. At 21
   Pa (0.44 %) it slipped and then moved on at 0.38-0.70 of U_N (0.603, +0.100), the profile in steps (0.23,
   0.38-0.39, 0.50 of the top speed) rather than Newtonian.
-- At h/dx = 4 the threshold also sits near a fixed share of |P_pf| (session 21; dx = 50, 80, 100 and 200 um, |P_pf|
-  = 7700, 4810, 3850 and 1920 Pa). At 0.44 % of |P_pf| (34, 21, 17 and 8.5 Pa) every spacing moved: at 200 and 100
-  um as two rigid plugs on the planes (0.371 and 0.363 of U_N, every bin at 0.25 of the top speed, steady), at 80
-  and 50 um with a stepped profile (0.603 and 0.497; 0.18-0.39 of the top speed at 50 um), still rising (+0.100,
-  +0.173). At about 0.2 % (16, 8.4, 8 and 4 Pa) the outcome differs between spacings: the 200 um box slid as two
-  plugs (every bin at 0.19-0.21 of the top speed; 0.331, still rising: +0.065), the 100 um box slipped once and
-  stopped (-0.004), the 80 um box slipped once (0.320 over the slip, last sample -0.06), and the 50 um box, after
-  its start-up swing (to 0.26), rang about zero and was slipping when its run ended (0.139; last sample 0.40). So at
-  h/dx = 4 every spacing moves at 0.44 % of |P_pf| and they part near 0.2 % (the 200 um box below it): within that
-  spread the threshold is a fixed share of |P_pf| and grows about as 1 / dx, as at h/dx = 3 (at most 8.5 Pa at 200
-  um, 34 Pa at 50 um). Five time constants are 58 ms at 200 um and 3.6 ms at 50 um; one run per point.
+- At h/dx = 4 the spacings behave alike at 0.44 % of |P_pf| and part at 0.21 % (session 21; dx = 50, 80, 100 and
+  200 um, |P_pf| = 7700, 4810, 3850 and 1920 Pa). At 0.44 % (34, 21, 17 and 8.5 Pa) every spacing moved: at 200 and
+  100 um as two rigid plugs on the planes (0.371 and 0.363 of U_N, every bin at 0.25-0.26 of the top speed, steady),
+  at 80 and 50 um with a stepped profile (0.603 and 0.497; 0.18-0.39 of the top speed at 50 um), the last quarter
+  above the third (+0.100, +0.173) but falling over the last samples (0.69 to 0.47, 0.60 to 0.52). At 0.21 % (0.17 %
+  at 80 um; 4, 8, 8.4 and 16 Pa at 200, 100, 80 and 50 um) they differ: the 200 um box slid as two plugs (every bin
+  at 0.19-0.21 of the top speed; 0.331, cycling between about 0.21 and 0.44 of U_N with a period of about 10 ms from
+  30 ms on), the 100 um box slipped once and stopped (-0.004), the 80 um box slipped once (0.320 over the slip, last
+  sample -0.06), and the 50 um box, after its start-up swing (to 0.27), rang about zero and was slipping when its
+  run ended (0.139; last sample 0.40). So at h/dx = 4 the yield stress lies below 0.44 % of |P_pf| at every
+  spacing, and these runs bound it from above only: at most 4 Pa at 200 um, 17 Pa at 100 um, 21 Pa at 80 um and 34
+  Pa at 50 um. At 0.21 % only the coarsest box slid, so its share of |P_pf| is lower at 200 um than at 50-100 um: a
+  fixed share, as at h/dx = 3, is not shown at h/dx = 4. Five time constants are 58 ms at 200 um and 3.6 ms at 50
+  um; one run per point.
   At h/dx = 5 (L = 4 h, |P_pf| = 3080 Pa) the bulk rang about zero at 4 Pa (largest swing 0.32, end -0.028, a damped
   oscillation of about 5 ms period), slid as two plugs on shear bands at the planes at 8 Pa (0.322 of U_N, every bin
   at 0.25-0.28 of the top speed, the speed between 0.24 and 0.59 of U_N with one slip to the top of that range) and
@@ -2062,7 +2069,7 @@ unless said otherwise).
 - The films on the wall give way at smaller stresses than the bulk: at h/dx = 3 a film flowed at 67 Pa (0.56-0.63
   of Nusselt) where the bulk stood, and at h/dx = 5 a film at 1 g (4.2 Pa at the wall) slid at 0.21 of Nusselt as a
   plug on its first layer where the bulk at 4 Pa stood. The model liquid is an elastic solid below its yield stress,
-  1.3-1.7 % of |P_pf| at h/dx = 3 and 0.2-0.4 % at h/dx = 4 and 5: the model behaves as a Newtonian liquid only
+  1.3-1.7 % of |P_pf| at h/dx = 3 and below about 0.4 % at h/dx = 4 and 5: the model behaves as a Newtonian liquid only
   where the driving stresses are well above tau_y, and these runs do not show that any h/dx removes it."""
 
 
