@@ -21,9 +21,9 @@ The box starts on the lattice, which the pairwise liquid holds like a crystal. `
 appends a Langevin anneal of T ms (noise M c per component, its temperature falling linearly to 0,
 ``Parameters.anneal_steps``) and ``--quench-steps`` damped steps to the relaxation, before the force acts: does the
 yield stress outlive the lattice? ``--anneal-seed`` draws another noise, for repeats of one run near a threshold.
-Each run records the lattice order (:func:`lattice_order`) when the relaxation ends and when the run ends. The anneal's random walk mixes the halves, so after it each particle is driven by the
-half it is in (its type set again from z); ``mixed_end`` is the fraction of the lower half's particles found in the
-upper half at the end.
+Each run records the lattice order (:func:`lattice_order`) when the relaxation ends and when the run ends. The
+anneal's random walk mixes the halves, so after it each particle is driven by the half it is in (its type set again
+from z); ``mixed_end`` is the fraction of the lower half's particles found in the upper half at the end.
 """
 
 from __future__ import annotations
