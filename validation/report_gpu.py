@@ -1623,6 +1623,10 @@ bar).
   `rough0` in `validation/gpu_queue.txt`) have not run."""
 
 
+ROUGH_MIN_SAMPLES = 15
+"""Fewest samples a rough-lane run needs for a speed: terminal_velocity's windows need 3 samples each."""
+
+
 def rough_lanes_runs() -> list[tuple[str, dict]]:
     """(tag, record) of every validation/data/rough_gpu{tag}.json (``run_rough_gpu.py``), full-size runs first."""
     runs = [(p.stem[len("rough_gpu"):], json.loads(p.read_text())) for p in sorted(DATA.glob("rough_gpu*.json"))]
@@ -1654,7 +1658,7 @@ def rough_seed_summary(w, runs: list[tuple[str, dict]]) -> str:
     standard deviation. Set-ups with one seed are left out. Returns a status line ("" when none has two seeds)."""
     groups: dict[tuple, dict[float, dict]] = {}
     for tag, d in runs:
-        if len(d["samples"]) < 15:
+        if len(d["samples"]) < ROUGH_MIN_SAMPLES:
             continue
         smooth = {}
         for k, lane in enumerate(d["lanes"]):
@@ -1708,7 +1712,7 @@ def rough_lanes_section(w, tag: str, d: dict) -> tuple[bool, str]:
     finals = d.get("final_angles") or [{}] * len(d["lanes"])
     w(f"### Rough vs smooth walls (test 6): rough_gpu{tag}.json ({d['device']}{', reduced size, no bar' if cpu else ''})")
     w("")
-    if t.size < 15:  # terminal_velocity's windows need 3 samples each
+    if t.size < ROUGH_MIN_SAMPLES:
         w(f"Only {t.size} samples ({t[-1] * 1e3 if t.size else 0:.1f} ms): the run stopped before a speed can be read.")
         w("")
         return cpu, f"rough_gpu{tag}.json: stopped after {t.size} samples"
