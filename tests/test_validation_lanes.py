@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from conftest import load_validation_script
 
+from warpsph import analysis
 from warpsph.particles import Snapshot
 
 DX = 2.0e-4  # m: a coarse lane (about 10^4 particles) so that the scene builds in a second
@@ -200,3 +201,37 @@ def test_liquid_below_the_wall_plane_is_counted(lanes_module, prewetted_scene):
     x[sunk, 2] = wall_z - 0.5 * DX  # into the top wall layer's row
     rec = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, k, DX, wall_z, layers=1)
     assert rec["in_wall_count"] == 3
+
+
+def test_body_profile_and_foot_speed(lanes_module, prewetted_scene):
+    """u_profile: on the dry lane, a body whose speed is its height above the wall (u = z / 1 s) has in each of the
+    height slices between the cut and its top the mean height of the particles there, rising from slice to slice; a
+    rigid plug has one speed in every slice. u_foot: the contact layer under the footprint, set to 0.3 m/s, while the
+    contact layer farther along the lane (0.9 m/s) stays out of it."""
+    params, x, types, wall_z = prewetted_scene
+    sel = types == 0
+    z = x[:, 2] - wall_z
+    cut = 1.5 * DX
+    bulk = sel & (z > cut)
+    v = np.zeros_like(x)
+    v[bulk, 0] = z[bulk]
+    v[sel & ~bulk, 0] = 0.9
+    length = params.domain.size[0]
+    com_x = analysis.centre_of_mass(snapshot(x, types, v), params, mask=bulk)[0]
+    dxp = (x[:, 0] - com_x + 0.5 * length) % length - 0.5 * length
+    foot = lanes_module.lane_record(snapshot(x, types, v), params, 0, DX, wall_z, layers=0)["footprint_half_length"]
+    v[sel & ~bulk & (np.abs(dxp) <= foot), 0] = 0.3
+    rec = lanes_module.lane_record(snapshot(x, types, v), params, 0, DX, wall_z, layers=0)
+    prof = rec["u_profile"]
+    assert len(prof) == lanes_module.PROFILE_SLICES
+    assert all(b > a for a, b in zip(prof, prof[1:]))
+    top = rec["bulk_height"]
+    edges = np.linspace(cut, top, lanes_module.PROFILE_SLICES + 1)
+    zb = z[bulk]
+    for j, u in enumerate(prof):
+        inside = (zb >= edges[j]) & (zb < edges[j + 1]) if j < len(prof) - 1 else zb >= edges[j]
+        assert u == pytest.approx(zb[inside].mean(), rel=1e-9)
+    assert rec["u_foot"] == pytest.approx(0.3)
+    v[bulk, 0] = 0.7
+    plug = lanes_module.lane_record(snapshot(x, types, v), params, 0, DX, wall_z, layers=0)["u_profile"]
+    assert plug == pytest.approx([0.7] * lanes_module.PROFILE_SLICES)

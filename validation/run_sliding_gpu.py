@@ -146,13 +146,31 @@ def lane_forces(forces: np.ndarray, group: np.ndarray, types: np.ndarray, k: int
             "fx_wall_rest": forces[rest, 0, :, 0].sum(axis=0).tolist()}
 
 
+PROFILE_SLICES = 5  # height slices of the droplet body in u_profile
+
+
+def height_profile(z: np.ndarray, u: np.ndarray, bottom: float, top: float, slices: int = PROFILE_SLICES) -> list:
+    """Mean of ``u`` [m/s] over the particles in each of ``slices`` equal slices of height ``z`` [m] from ``bottom``
+    to ``top`` (the lowest slice first; NaN where a slice holds none; z at or beyond the ends counts in the end
+    slices). A body sliding as one rigid plug has the same speed in every slice; a Newtonian film on a no-slip
+    wall, u ~ 2 z H - z^2, has slice means rising from the wall up, top over mean 1.48 with 5 slices from z = 0 to H."""
+    if not top > bottom:
+        return [math.nan] * slices
+    i = np.clip(((z - bottom) / (top - bottom) * slices).astype(int), 0, slices - 1)
+    n = np.bincount(i, minlength=slices)
+    s = np.bincount(i, weights=u, minlength=slices)
+    return [float(s[j] / n[j]) if n[j] else math.nan for j in range(slices)]
+
+
 def lane_record(snap, params, k, dx, wall_z, layers=0):
     """Lane k's droplet: bulk = its particles more than (layers + 1.5) dx above the wall plane ``wall_z`` [m] (or, an
     array over the particles, above the wall surface under each: a rough wall, ``run_rough_gpu.py``). Also the liquid in
     the contact layer far from the droplet: on a prewetted lane the film (``film_count``, its mean x velocity ``u_film``),
     on a dry lane the trailing film the droplet left (``trail_count``, ``u_trail``; test 4); ``footprint_half_length``:
     the 99.5th percentile of the bulk's |x - x_c| in the band that selects them; the count None where the band holds
-    no bulk)."""
+    no bulk). The body's flow: ``u_profile``, its mean x velocity in ``PROFILE_SLICES`` height slices from the cut
+    to its top (``height_profile``), and ``u_foot``, that of the contact layer under its footprint (below the cut:
+    the film it rides on, or on a dry lane its own first layers)."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - (wall_z[sel] if np.ndim(wall_z) else wall_z)
@@ -180,7 +198,8 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         top = float(np.quantile(z[bulk], 0.995) + 0.5 * dx)
         hc = top - cut
         a2 = (6.0 * bulk.sum() / params.number_density0 / (math.pi * hc) - hc * hc) / 3.0 if hc > 0 else math.nan
-        out.update(bulk_height=top, body_cap_angle=math.degrees(2.0 * math.atan2(hc, math.sqrt(a2))) if a2 > 0 else math.nan)
+        out.update(bulk_height=top, body_cap_angle=math.degrees(2.0 * math.atan2(hc, math.sqrt(a2))) if a2 > 0 else math.nan,
+                   u_profile=height_profile(z[bulk], v[bulk, 0], cut, top))
     if bulk.any():
         # the film away from the droplet (on a dry lane: the trailing film it left): lane particles below the bulk
         # cut, inside a band along the lane's middle
@@ -196,10 +215,14 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         name = "film" if layers else "trail"
         if math.isfinite(foot):
             far = ~bulk & band & (np.abs(dxp) > foot + 2.0 * params.h)
+            # the contact layer under the droplet (below the cut, within the footprint): on a prewetted lane the film
+            # the droplet rides on, on a dry lane the droplet's own first layers
+            under = ~bulk & band & (np.abs(dxp) <= foot)
             out.update({f"{name}_count": int(far.sum()), f"u_{name}": float(v[far, 0].mean()) if far.any() else math.nan,
-                        "footprint_half_length": foot})
+                        "footprint_half_length": foot, "u_foot": float(v[under, 0].mean()) if under.any() else math.nan})
         else:  # no bulk in the band: the test cannot run
-            out.update({f"{name}_count": None, f"u_{name}": math.nan, "footprint_half_length": math.nan})
+            out.update({f"{name}_count": None, f"u_{name}": math.nan, "footprint_half_length": math.nan,
+                        "u_foot": math.nan})
     return out
 
 
