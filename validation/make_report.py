@@ -200,6 +200,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         if twin:
             x.label += f" (sliding_gpu{x.tag}.json)"
     G.wet_dry_overview(body.append, slis)
+    G.body_flow_section(body.append)
     gpu_slis = [x for x in slis if not x.reduced]  # reduced-size CPU runs are shown in their sections only, in no bar
     osc = G.oscillation_section(body.append, c4)
     rough_runs = G.rough_lanes_runs()

@@ -1222,6 +1222,71 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
 
+def body_flow(d: dict, k: int) -> dict | None:
+    """Lane k's body flow over the second half of its run (samples with t >= t_end / 2), from the records of
+    ``run_sliding_gpu.lane_record``: U, the mean of u_bulk [m/s]; ``slices``, the mean of each height slice's speed
+    over U (the lowest slice first); ``foot``, the contact layer under the footprint over U; ``shear``, top slice
+    minus bottom slice over U (0 for a rigid plug). None where the run holds no profile or U is not above
+    ``PINNED_SPEED`` (a pinned body has no speed to divide by)."""
+    t = np.array([s["time"] for s in d["samples"]])
+    recs = [s["lanes"][k] for s, ti in zip(d["samples"], t) if ti >= 0.5 * d["t_end"] - 1e-12]
+    if not recs or any("u_profile" not in r for r in recs):
+        return None
+    u = float(np.nanmean([r["u_bulk"] for r in recs]))
+    if not u > PINNED_SPEED:
+        return None
+    with np.errstate(invalid="ignore"):
+        slices = np.nanmean(np.array([r["u_profile"] for r in recs], dtype=float), axis=0) / u
+        foot = float(np.nanmean([r.get("u_foot", math.nan) for r in recs])) / u
+    return {"u": u, "slices": [float(x) for x in slices], "foot": foot, "shear": float(slices[-1] - slices[0]),
+            "samples": len(recs)}
+
+
+def body_flow_section(w) -> list[dict]:
+    """The droplet bodies' flow, lane by lane, in every sliding ensemble that records it (``body_flow``): does a
+    droplet slide as one plug on its contact layer, or shear from the wall up as a Newtonian droplet would? Returns
+    the rows (file, lane, flow)."""
+    rows = []
+    for tag in sliding_runs():
+        d = json.loads((DATA / f"sliding_gpu{tag}.json").read_text())
+        for k, lane in enumerate(d["lanes"]):
+            f = body_flow(d, k)
+            if f is not None:
+                rows.append({"file": f"sliding_gpu{tag}.json", "run": d, "lane": lane, **f})
+    if not rows:
+        return rows
+    n = len(rows[0]["slices"])
+    w("### Droplet bodies: plug or shear?")
+    w("")
+    w(f"Over the second half of each run: the body (the lane's liquid above the bulk cut, as in the lane table) in {n} "
+      "equal height slices from the cut to its top, each slice's mean x speed over the body's U; the contact layer "
+      "under the footprint (below the cut: the film a wet droplet rides on, a dry droplet's own first layers) over U; "
+      "shear = top slice minus bottom slice, over U. A rigid plug has 1 in every slice and shear 0; a Newtonian film "
+      "on a no-slip wall (u ~ 2 z H - z^2) has slice means 0.28, 0.76, 1.12, 1.36 and 1.48 of its mean over 5 slices "
+      "from the wall (shear 1.2), and a droplet's body starts 1.5 dx above the wall or its film, so it shears less. "
+      "Pinned lanes (U at most 1 mm/s) are left out.")
+    w("")
+    w("| file | device | dx [um] | h / dx | V [uL] | alpha [deg] | film [layers] | U [mm/s] | slices / U (wall up) | "
+      "contact layer / U | shear |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for r in rows:
+        d = r["run"]
+        device = "CPU" if d["device"].startswith("cpu") else d["device"].split("(")[-1].rstrip(")")
+        w(f"| {r['file']} | {device} | {d['dx'] * 1e6:.0f} | {d['h_over_dx']:g} | {r['lane']['volume_ul']:g} | "
+          f"{r['lane']['inclination_deg']:g} | {r['lane'].get('film_layers', 0)} | {r['u'] * 1e3:.2f} | "
+          + ", ".join(_or_dash(x, "{:.2f}") for x in r["slices"])
+          + f" | {_or_dash(r['foot'], '{:.2f}')} | {_or_dash(r['shear'], '{:.2f}')} |")
+    w("")
+    if BODY_FLOW_FINDINGS:
+        w(BODY_FLOW_FINDINGS)
+        w("")
+    return rows
+
+
+BODY_FLOW_FINDINGS = ""
+"""Findings on the body-flow table (``body_flow_section``), written from it as measured."""
+
+
 def _ratio(a: float, b: float) -> float:
     return a / b if b != 0.0 and math.isfinite(b) else math.nan
 

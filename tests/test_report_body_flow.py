@@ -1,0 +1,42 @@
+"""The report's body-flow table (validation/report_gpu.py): each sliding lane's height-slice speeds and contact-layer
+speed over the run's second half, as shares of the body's mean speed there."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+
+def ensemble(profiles, u_bulk, u_foot, t_end=0.02, samples=21):
+    """A sliding record of one lane whose samples carry ``profiles(t)`` (a list of slice speeds), ``u_bulk(t)`` and
+    ``u_foot(t)`` [m/s]."""
+    t = np.linspace(0.0, t_end, samples)
+    recs = [{"time": float(ti), "lanes": [{"u_bulk": u_bulk(ti), "u_profile": profiles(ti), "u_foot": u_foot(ti)}]}
+            for ti in t]
+    return {"t_end": t_end, "samples": recs,
+            "lanes": [{"volume_ul": 10.0, "inclination_deg": 50.0, "prewetted": False, "film_layers": 0}]}
+
+
+def test_second_half_shares_of_the_body_speed(report):
+    """The first half (a start-up at 10x the speed) is left out; over the second half U = 0.01 m/s, the slices
+    0.5-1.5 U (one slice empty in one sample: its mean is over the others), the contact layer 0.2 U."""
+    late = lambda t: t >= 0.01 - 1e-12  # noqa: E731
+    prof = lambda t: ([0.1, 0.2, 0.3] if not late(t) else [0.005, math.nan if t == 0.02 else 0.01, 0.015])  # noqa: E731
+    d = ensemble(prof, lambda t: 0.1 if not late(t) else 0.01, lambda t: 0.5 if not late(t) else 0.002)
+    f = report.body_flow(d, 0)
+    assert f["samples"] == 11
+    assert f["u"] == pytest.approx(0.01)
+    assert f["slices"] == pytest.approx([0.5, 1.0, 1.5])
+    assert f["foot"] == pytest.approx(0.2)
+    assert f["shear"] == pytest.approx(1.0)
+
+
+def test_pinned_and_unrecorded_lanes_have_no_flow(report):
+    plug = lambda t: [1e-4] * 5  # noqa: E731
+    assert report.body_flow(ensemble(plug, lambda t: 1e-4, lambda t: 1e-4), 0) is None  # pinned: no speed to divide by
+    d = ensemble(plug, lambda t: 0.01, lambda t: 0.01)
+    for s in d["samples"]:
+        del s["lanes"][0]["u_profile"]  # a run from before the profile was recorded
+    assert report.body_flow(d, 0) is None
