@@ -1223,14 +1223,16 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 
 
 def body_flow(d: dict, k: int) -> dict | None:
-    """Lane k's body flow over the second half of its run (samples with t >= t_end / 2), from the records of
-    ``run_sliding_gpu.lane_record``: U, the mean of u_bulk [m/s]; ``slices``, the mean of each height slice's speed
+    """Lane k's body flow over the second half of its run (samples at or after half the last sample's time), from
+    the records of ``run_sliding_gpu.lane_record``: U, the mean of u_bulk [m/s]; ``slices``, the mean of each height slice's speed
     over U (the lowest slice first); ``foot``, the contact layer under the footprint over U; ``shear``, top slice
     minus bottom slice over U (0 for a rigid plug). None where the run holds no profile or U is not above
     ``PINNED_SPEED`` (a pinned body has no speed to divide by)."""
     t = np.array([s["time"] for s in d["samples"]])
-    recs = [s["lanes"][k] for s, ti in zip(d["samples"], t) if ti >= 0.5 * d["t_end"] - 1e-12]
-    if not recs or any("u_profile" not in r for r in recs):
+    if not t.size:
+        return None
+    recs = [s["lanes"][k] for s, ti in zip(d["samples"], t) if ti >= 0.5 * t[-1] - 1e-12]
+    if any("u_profile" not in r for r in recs):
         return None
     u = float(np.nanmean([r["u_bulk"] for r in recs]))
     if not u > PINNED_SPEED:

@@ -198,8 +198,8 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         top = float(np.quantile(z[bulk], 0.995) + 0.5 * dx)
         hc = top - cut
         a2 = (6.0 * bulk.sum() / params.number_density0 / (math.pi * hc) - hc * hc) / 3.0 if hc > 0 else math.nan
-        out.update(bulk_height=top, body_cap_angle=math.degrees(2.0 * math.atan2(hc, math.sqrt(a2))) if a2 > 0 else math.nan,
-                   u_profile=height_profile(z[bulk], v[bulk, 0], cut, top))
+        angle = math.degrees(2.0 * math.atan2(hc, math.sqrt(a2))) if a2 > 0 else math.nan
+        out.update(bulk_height=top, body_cap_angle=angle, u_profile=height_profile(z[bulk], v[bulk, 0], cut, top))
     if bulk.any():
         # the film away from the droplet (on a dry lane: the trailing film it left): lane particles below the bulk
         # cut, inside a band along the lane's middle
@@ -219,7 +219,8 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
             # the droplet rides on, on a dry lane the droplet's own first layers
             under = ~bulk & band & (np.abs(dxp) <= foot)
             out.update({f"{name}_count": int(far.sum()), f"u_{name}": float(v[far, 0].mean()) if far.any() else math.nan,
-                        "footprint_half_length": foot, "u_foot": float(v[under, 0].mean()) if under.any() else math.nan})
+                        "footprint_half_length": foot,
+                        "u_foot": float(v[under, 0].mean()) if under.any() else math.nan})
         else:  # no bulk in the band: the test cannot run
             out.update({f"{name}_count": None, f"u_{name}": math.nan, "footprint_half_length": math.nan,
                         "u_foot": math.nan})
