@@ -2063,7 +2063,7 @@ def bulk_shear_section(w) -> str:
         for label, runs in status.items())
 
 
-BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; this machine's CPU, sessions 19-21, one run per point
+BULK_SHEAR_FINDINGS = """Findings (written from the tables above, as measured; this machine's CPU, sessions 19-22, one run per point
 unless said otherwise).
 
 - The control flows: without the pairwise forces the halves reach 1.009 of f L^2 / (48 nu) at 4 Pa, and every bin
@@ -2128,15 +2128,23 @@ unless said otherwise).
   30 ms on), the 100 um box slipped once and stopped (-0.004), the 80 um box slipped once (0.320 over the slip, last
   sample -0.06), and the 50 um box, after its start-up swing (to 0.27), rang about zero and was slipping when its
   run ended (0.139; last sample 0.40). So at h/dx = 4 the yield stress lies below 0.44 % of |P_pf| at every
-  spacing, and these runs bound it from above only: at most 4 Pa at 200 um, 17 Pa at 100 um, 21 Pa at 80 um and 34
-  Pa at 50 um. At 0.21 % only the coarsest box slid, so its share of |P_pf| is lower at 200 um than at 50-100 um: a
-  fixed share, as at h/dx = 3, is not shown at h/dx = 4. Five time constants are 58 ms at 200 um and 3.6 ms at 50
+  spacing: at most 4 Pa at 200 um, 17 Pa at 100 um, 21 Pa at 80 um and 34 Pa at 50 um. At 200 um it is also
+  bounded from below (session 22): at 2 Pa (0.10 %) the box rang about zero (between -0.12 and +0.22 of U_N, 0.018
+  over the last quarter, every bin within 0.02 of the Newtonian top speed) and did not slide, so tau_y is 2-4 Pa
+  there (0.10-0.21 %), while the 100 um box stood at 0.21 % (tau_y 8-17 Pa, 0.21-0.44 %): the two brackets do not
+  overlap, so a fixed share, as at h/dx = 3, is not shown at h/dx = 4. Five time constants are 58 ms at 200 um and 3.6 ms at 50
   um; one run per point.
   At h/dx = 5 (L = 4 h, |P_pf| = 3080 Pa) the bulk rang about zero at 4 Pa (largest swing 0.32, end -0.028, a damped
   oscillation of about 5 ms period), slid as two plugs on shear bands at the planes at 8 Pa (0.322 of U_N, every bin
   at 0.25-0.28 of the top speed, the speed between 0.24 and 0.59 of U_N with one slip to the top of that range) and
   flowed at 17 Pa at 0.844 with
-  a plug at 0.71-0.72 over the middle 6 bins, whose edges give 8.5-10 Pa (0.28-0.33 % of |P_pf|).
+  a plug at 0.71-0.72 over the middle 6 bins, whose edges give 8.5-10 Pa (0.28-0.33 % of |P_pf|). At dx = 200 um
+  (session 22; |P_pf| = 1540 Pa) the same shares gave the same outcomes: at 2 Pa (0.13 %, the share of the 100 um
+  box's 4 Pa) a damped ring (largest swing 0.24, end 0.012, every bin within 0.01 of the top speed), at 4 Pa (0.26
+  %, that of its 8 Pa) two plugs on shear bands at the planes (0.381 of U_N, every bin at 0.26 of the top speed,
+  between 0.23 and 0.50 of U_N after the start-up). So at h/dx = 5 tau_y lies at 0.13-0.26 % of |P_pf| at both
+  spacings (4-8 Pa at 100 um, 2-4 Pa at 200 um): consistent with a fixed share, as at h/dx = 3, over these two
+  spacings.
 - The films on the wall give way at smaller stresses than the bulk: at h/dx = 3 a film flowed at 67 Pa (0.56-0.63
   of Nusselt) where the bulk stood, and at h/dx = 5 a film at 1 g (4.2 Pa at the wall) slid at 0.21 of Nusselt as a
   plug on its first layer where the bulk at 4 Pa stood. The model liquid is an elastic solid below its yield stress,
