@@ -13,9 +13,9 @@ def ensemble(profiles, u_bulk, u_foot, t_end=0.02, samples=21):
     """A sliding record of one lane whose samples carry ``profiles(t)`` (a list of slice speeds), ``u_bulk(t)`` and
     ``u_foot(t)`` [m/s]."""
     t = np.linspace(0.0, t_end, samples)
-    recs = [{"time": float(ti), "lanes": [{"u_bulk": u_bulk(ti), "u_profile": profiles(ti), "u_foot": u_foot(ti)}]}
-            for ti in t]
-    return {"t_end": t_end, "samples": recs,
+    recs = [{"time": float(ti), "lanes": [{"u_bulk": u_bulk(ti), "u_profile": profiles(ti), "u_foot": u_foot(ti),
+                                           "bulk_height": 1.3e-3}]} for ti in t]
+    return {"t_end": t_end, "samples": recs, "dx": 2.0e-4, "viscosity": 0.02,
             "lanes": [{"volume_ul": 10.0, "inclination_deg": 50.0, "prewetted": False, "film_layers": 0}]}
 
 
@@ -31,6 +31,9 @@ def test_second_half_shares_of_the_body_speed(report):
     assert f["slices"] == pytest.approx([0.5, 1.0, 1.5])
     assert f["foot"] == pytest.approx(0.2)
     assert f["shear"] == pytest.approx(1.0)
+    # the body spans 1.3 mm - 1.5 dx = 1.0 mm; the outer slices' centres lie 2/3 of it apart with 3 slices
+    assert f["rate"] == pytest.approx(1.0 * 0.01 / (2.0 / 3.0 * 1.0e-3))
+    assert f["viscous_stress"] == pytest.approx(0.02 * f["rate"])
 
 
 def test_pinned_and_unrecorded_lanes_have_no_flow(report):

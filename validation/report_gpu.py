@@ -1226,7 +1226,9 @@ def body_flow(d: dict, k: int) -> dict | None:
     """Lane k's body flow over the second half of its run (samples at or after half the last sample's time), from
     the records of ``run_sliding_gpu.lane_record``: U, the mean of u_bulk [m/s]; ``slices``, the mean of each height slice's speed
     over U (the lowest slice first); ``foot``, the contact layer under the footprint over U; ``shear``, top slice
-    minus bottom slice over U (0 for a rigid plug). None where the run holds no profile or U is not above
+    minus bottom slice over U (0 for a rigid plug); ``rate`` [1/s], that difference over the distance between the
+    two slices' centres, and ``viscous_stress`` = mu rate [Pa], the shear stress a Newtonian liquid would carry at
+    that rate. None where the run holds no profile or U is not above
     ``PINNED_SPEED`` (a pinned body has no speed to divide by)."""
     t = np.array([s["time"] for s in d["samples"]])
     if not t.size:
@@ -1240,8 +1242,13 @@ def body_flow(d: dict, k: int) -> dict | None:
     with np.errstate(invalid="ignore"):
         slices = np.nanmean(np.array([r["u_profile"] for r in recs], dtype=float), axis=0) / u
         foot = float(np.nanmean([r.get("u_foot", math.nan) for r in recs])) / u
-    return {"u": u, "slices": [float(x) for x in slices], "foot": foot, "shear": float(slices[-1] - slices[0]),
-            "samples": len(recs)}
+    # the mean shear rate across the body: the top and bottom slices' centres lie 4/5 of the span apart
+    # (``PROFILE_SLICES`` = 5) between the cut, (layers + 1.5) dx above the wall, and the body's top
+    span = float(np.nanmean([r["bulk_height"] for r in recs])) - (d["lanes"][k].get("film_layers", 0) + 1.5) * d["dx"]
+    shear = float(slices[-1] - slices[0])
+    rate = shear * u / ((1.0 - 1.0 / slices.size) * span) if span > 0 else math.nan
+    return {"u": u, "slices": [float(x) for x in slices], "foot": foot, "shear": shear, "rate": rate,
+            "viscous_stress": d["viscosity"] * rate, "samples": len(recs)}
 
 
 def body_flow_section(w) -> list[dict]:
@@ -1263,21 +1270,23 @@ def body_flow_section(w) -> list[dict]:
     w(f"Over the second half of each run: the body (the lane's liquid above the bulk cut, as in the lane table) in {n} "
       "equal height slices from the cut to its top, each slice's mean x speed over the body's U; the contact layer "
       "under the footprint (below the cut: the film a wet droplet rides on, a dry droplet's own first layers) over U; "
-      "shear = top slice minus bottom slice, over U. A rigid plug has 1 in every slice and shear 0; a Newtonian film "
+      "shear = top slice minus bottom slice, over U; its rate is that difference over the distance between the two "
+      "slices' centres, and mu times it the shear stress that rate carries in a Newtonian liquid. A rigid plug has 1 in every slice and shear 0; a Newtonian film "
       "on a no-slip wall (u ~ 2 z H - z^2) has slice means 0.28, 0.76, 1.12, 1.36 and 1.48 of its mean over 5 slices "
       "from the wall (shear 1.2), and a droplet's body starts 1.5 dx above the wall or its film, so it shears less. "
       "Pinned lanes (U at most 1 mm/s) are left out.")
     w("")
     w("| file | device | dx [um] | h / dx | V [uL] | alpha [deg] | film [layers] | U [mm/s] | slices / U (wall up) | "
-      "contact layer / U | shear |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+      "contact layer / U | shear | rate [1/s] | mu rate [Pa] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         d = r["run"]
         device = "CPU" if d["device"].startswith("cpu") else d["device"].split("(")[-1].rstrip(")")
         w(f"| {r['file']} | {device} | {d['dx'] * 1e6:.0f} | {d['h_over_dx']:g} | {r['lane']['volume_ul']:g} | "
           f"{r['lane']['inclination_deg']:g} | {r['lane'].get('film_layers', 0)} | {r['u'] * 1e3:.2f} | "
           + ", ".join(_or_dash(x, "{:.2f}") for x in r["slices"])
-          + f" | {_or_dash(r['foot'], '{:.2f}')} | {_or_dash(r['shear'], '{:.2f}')} |")
+          + f" | {_or_dash(r['foot'], '{:.2f}')} | {_or_dash(r['shear'], '{:.2f}')} | {_or_dash(r['rate'], '{:.2g}')} | "
+          f"{_or_dash(r['viscous_stress'], '{:.2g}')} |")
     w("")
     if BODY_FLOW_FINDINGS:
         w(BODY_FLOW_FINDINGS)
