@@ -172,9 +172,27 @@ def test_glance_counts_a_bit_for_bit_rerun_once_and_needs_every_pair_above_one(m
     b.wet_dry = [pair(0.70, 0.88)]
     row = glance(make_report, report, [a, b])["Prewetted / dry velocity ratio > 1"]
     assert row[0] == "not met"
-    assert "0.70-1.20 over 2 GPU pairs (1 above 1 at the end and by the asymptotes)" in row[1]
+    assert "90-degree wall: U_wet / U_dry at the end of the run 0.70-1.20 over 2 GPU pair(s) (1 above 1 at the end and " \
+           "by the asymptotes)" in row[1]
     a.wet_dry, b.wet_dry = [pair(1.20, 1.10)], [pair(1.05, 1.02, layers=2)]
     assert glance(make_report, report, [a, b])["Prewetted / dry velocity ratio > 1"][0] == "met"
+
+
+def test_glance_judges_the_prewetted_bar_wall_by_wall(make_report, report):
+    """Pairs on walls of different target angle are judged apart: the bar can hold on one wall and not another."""
+    a, c = report.SlidingSummary(label="90"), report.SlidingSummary(label="60")
+    a.wet_dry = [pair(0.70, 0.88), pair(0.94, 1.00, inclination=50.0)]
+    c.run = {"target": 60.0}
+    c.wet_dry = [pair(3.54, 12.7, inclination=40.0), pair(1.64, 1.15, inclination=60.0),
+                 dict(pair(math.inf, math.inf, inclination=60.0), volume=5.0)]
+    status, measured = glance(make_report, report, [a, c])["Prewetted / dry velocity ratio > 1"][:2]
+    assert status == "met on the 60-degree wall only"
+    assert measured.startswith("90-degree wall: U_wet / U_dry at the end of the run 0.70-0.94 over 2 GPU pair(s) (none "
+                               "above 1)")
+    assert ("60-degree wall: U_wet / U_dry at the end of the run 1.64-3.54 over 2 GPU pair(s) (2 above 1 at the end and "
+            "by the asymptotes); 1 wet droplet(s) sliding beside a pinned dry twin (> 1 without bound)") in measured
+    a.wet_dry = [pair(1.2, 1.1)]
+    assert glance(make_report, report, [a, c])["Prewetted / dry velocity ratio > 1"][0] == "met"
 
 
 def test_glance_k_is_decided_by_the_bracketed_ensembles_only(make_report, report):
@@ -182,7 +200,7 @@ def test_glance_k_is_decided_by_the_bracketed_ensembles_only(make_report, report
     inside = report.SlidingSummary(label="in", critical=["5 uL: ..."], bracketed=True, k_verge=[1.3, 1.6])
     open_ = report.SlidingSummary(label="open", critical=["5 uL: ..."], bracketed=False, k_fit=(2.1, 1.6, 3.0))
     row = glance(make_report, report, [inside, open_])[key]
-    assert row[0] == "met" and "in 1 of 2 ensembles, k there 1.30, 1.60" in row[1] and "2.10 (1.60-3.00, open)" in row[1]
+    assert row[0] == "met" and "in 1 of 2 ensembles; there 5 uL: ..., k at the verge 1.30, 1.60 (in)" in row[1] and "2.10 (1.60-3.00, open)" in row[1]
     outside = report.SlidingSummary(label="out", critical=["5 uL: ..."], bracketed=True, k_verge=[1.1, 1.5])
     assert glance(make_report, report, [inside, outside])[key][0] == "met in 1 of 2 bracketed ensembles"
     assert glance(make_report, report, [open_])[key][0] == "not met"
@@ -236,7 +254,7 @@ def test_glance_with_only_pinned_dry_twins(make_report, report):
     a = report.SlidingSummary(label="a")
     a.wet_dry = [dict(pair(math.inf, math.inf), dry_pinned=True)]
     row = glance(make_report, report, [a])["Prewetted / dry velocity ratio > 1"]
-    assert row[0] == "met" and row[1].startswith("no pair with a finite ratio; 1 wet droplet(s) sliding")
+    assert row[0] == "met" and row[1].startswith("90-degree wall: no pair with a finite ratio; 1 wet droplet(s) sliding")
 
 
 def test_wet_dry_overview_lists_each_pair_once(report):
@@ -260,10 +278,45 @@ def test_wet_dry_overview_lists_each_pair_once(report):
     report.wet_dry_overview(lines.append, [cpu, gpu, rerun, pinned])
     rows = [line for line in lines if line.startswith("| sliding_gpu")]
     assert len(rows) == 2
-    assert rows[0].startswith("| sliding_gpu_cuda:0 (NVIDIA H200)8e-05.json | NVIDIA H200 | 80 | 4 | 16.7 | 0.01 | 8.6 | 1 (80) |")
+    assert rows[0].startswith("| sliding_gpu_cuda:0 (NVIDIA H200)8e-05.json | NVIDIA H200 | 90 | 80 | 4 | 16.7 | 0.01 | 8.6 | 1 (80) |")
     assert "| 8.00 | 6.00 | 0.750 |" in rows[0]
-    assert rows[1].startswith("| sliding_gpu_cpu0.0002.json | CPU | 200 | 4 | 6.7 | 0.01 | 8.6 | 1 (200) |")
+    assert rows[1].startswith("| sliding_gpu_cpu0.0002.json | CPU | 90 | 200 | 4 | 6.7 | 0.01 | 8.6 | 1 (200) |")
     assert "| 8.00 | 9.00 | 1.125 |" in rows[1]
     empty = []
     report.wet_dry_overview(empty.append, [pinned])
     assert empty == []
+
+
+def test_glance_podgorski_leaves_out_ensembles_too_small_for_the_bar(make_report, report):
+    """An ensemble of fewer than 8 sliding runs (or 2 volumes, 4 angles) is listed, but neither meets nor fails the bar."""
+    key = "Podgorski: R^2 >= 0.95 over >= 8 runs (>= 2 volumes, >= 4 angles), positive threshold"
+    big = report.SlidingSummary(label="big", r2={"end": 0.96, "inf": 0.97}, threshold={"end": 0.03, "inf": 0.04},
+                                runs=9, volumes=2, angles=5, reached=5)
+    small = report.SlidingSummary(label="small", r2={"end": 0.87, "inf": 0.92}, threshold={"end": 0.17, "inf": 0.19},
+                                  runs=4, volumes=2, angles=3)
+    status, measured = glance(make_report, report, [big, small])[key][:2]
+    assert status == "met"
+    assert measured.startswith("big: end-of-run speeds R^2 = 0.960, asymptotes R^2 = 0.970, 5 of 9 runs at their plateau")
+    assert "too few sliding runs to decide the bar: small: 4 runs, 2 volume(s), 3 inclination(s)" in measured
+    big.r2 = {"end": 0.90, "inf": 0.91}
+    assert glance(make_report, report, [big, small])[key][0] == "not met"
+
+
+def test_glance_theta_row_lists_every_protocols_converged_span(make_report, report):
+    """The resolution bar: met only where one protocol spans 30-150 deg; otherwise each protocol's span of established
+    angles that agree between h/dx 4 and 5 is quoted, a single angle as such."""
+    key = "theta within 5 deg between h/dx = 4 and 5 over 30-150 deg"
+    conv = [("water", 4.4, 24.0, 133.0, [0.5, 0.7], "not met over 30-150 deg; met over 24-88 deg", (23.5, 88.2)),
+            ("thick", 1.6, 104.0, 132.0, [0.3, 0.4], "not met over 30-150 deg; met over 105-122 deg", (104.7, 122.1)),
+            ("short", 0.7, 88.0, 121.0, [0.5], "not met over 30-150 deg; met at 89 deg", (88.7, 89.3)),
+            ("none", 8.0, 137.0, 145.0, [], "not met: at no ratio are both starts within 5 deg at both h/dx", None)]
+    rows = make_report.glance_rows(_Thermal({}), [], conv, [], [])
+    row = next(r for r in rows if r.startswith(f"| {key} |")).split(" | ")
+    assert row[1] == "not met"
+    assert row[2] == ("over 30-150 deg under no one protocol; established, and within 5 deg between h/dx 4 and 5, over "
+                      "24-88 deg (water: ratio(s) 0.5, 0.7) and 89 deg (short: ratio(s) 0.5) and 105-122 deg (thick: "
+                      "ratio(s) 0.3, 0.4) |")
+    conv.append(("all", 2.0, 25.0, 150.0, [0.3, 1.2], "met", (25.0, 150.0)))
+    rows = make_report.glance_rows(_Thermal({}), [], conv, [], [])
+    status, measured = next(r for r in rows if r.startswith(f"| {key} |")).split(" | ")[1:3]
+    assert status == "met" and measured.startswith("met under all; established")

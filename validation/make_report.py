@@ -294,7 +294,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
                        f"two starts up to {max(diffs[q] for q in others):.1f} deg apart between h/dx")
         lifted = sorted(set(ses.lifted.get(key4, [])) | set(ses.lifted.get(key5, [])))
         lift = (f"; ratio(s) {', '.join(f'{q:g}' for q in lifted)} lifted off the wall (no contact angle)" if lifted else "")
-        conv_numbers.append((label, max(diffs.values()), lo, hi, met_starts_q, status))
+        conv_numbers.append((label, max(diffs.values()), lo, hi, met_starts_q, status,
+                             (est_lo, est_hi) if ok_est else None))
         return (f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg ({label}) | {status} | mean of the two starts "
                 f"(low / high start) [deg]: {'; '.join(parts)}; largest difference {max(diffs.values()):.1f} deg{lift}; "
                 f"{note} |")
@@ -370,7 +371,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
       ", R = 4 h (model.md: >= 8 h), starts from both sides: after plain settling they meet for non-wetting and neutral "
       "ratios at water's viscosity and stay apart for wetting ones (a spread droplet does not retract)"
       + "".join(f"; {lab}{'' if ', R = ' in lab else ' (R = 16 dx)'}: starts within 5 deg at both h/dx at ratio(s) {', '.join(f'{q:g}' for q in ok_q) or 'none'}, "
-                f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q, _ in conv_numbers
+                f"means of h/dx = 4 and 5 within {d:.1f} deg over {lo:.0f}-{hi:.0f} deg" for lab, d, lo, hi, ok_q, *_ in conv_numbers
                 if "anneal" in lab)
       + "; see below |")
     crit = [x for x in gpu_slis if x.critical]
@@ -617,14 +618,23 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
                f"{theta or 'none'}" + (f"; annealed droplets at ratio(s) {', '.join(f'{q:g}' for q in lifted)} leave the wall"
                                        if lifted else "") + " |")
     if conv_numbers:
-        best = max(conv_numbers, key=lambda c: (len(c[4]), -c[1]))
-        out.append(f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | {'met' if best[5] == 'met' else 'not met'} | "
-                   f"{best[5]} ({best[0]}) |")
+        # each protocol's span of established angles (both starts within 5 deg at both h/dx) that agree between h/dx
+        spans = sorted((c[6], c[0], c[4]) for c in conv_numbers if c[6])
+        met = [c for c in conv_numbers if c[5] == "met"]
+        out.append(f"| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | {'met' if met else 'not met'} | "
+                   + (f"met under {met[0][0]}" if met else "over 30-150 deg under no one protocol")
+                   + ("; established, and within 5 deg between h/dx 4 and 5, over " + " and ".join(
+                       (f"{lo:.0f}-{hi:.0f} deg" if round(lo) != round(hi) else f"{lo:.0f} deg") + f" ({lab}: ratio(s) {', '.join(f'{q:g}' for q in qs)})"
+                       for (lo, hi), lab, qs in spans) if spans else "; no established angle agrees between h/dx 4 and 5")
+                   + " |")
     else:
         out.append("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | - |")
-    pod = []
+    pod, small = [], []
     for x in (x for x in slis if x.r2):
-        ok = x.runs >= 8 and x.volumes >= 2 and x.angles >= 4
+        if not (x.runs >= 8 and x.volumes >= 2 and x.angles >= 4):  # an ensemble too small to decide the bar
+            small.append(f"{x.label}: {x.runs} runs, {x.volumes} volume(s), {x.angles} inclination(s)")
+            continue
+        ok = True
         kinds = list(x.r2)
         hit = [f"{'end-of-run speeds' if i == 0 else 'asymptotes'} R^2 = {x.r2[k]:.3f}" for i, k in enumerate(kinds)
                if ok and x.r2[k] >= 0.95 and x.threshold[k] > 0]
@@ -634,7 +644,8 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
         n_ok = sum(ok for ok, _ in pod)
         out.append(f"| Podgorski: R^2 >= 0.95 over >= 8 runs (>= 2 volumes, >= 4 angles), positive threshold | "
                    + ("met" if n_ok == len(pod) else f"met in {n_ok} of {len(pod)} ensembles" if n_ok else "not met")
-                   + " | " + "; ".join(t for _, t in pod) + " |")
+                   + " | " + "; ".join(t for _, t in pod)
+                   + (f"; too few sliding runs to decide the bar: {'; '.join(small)}" if small else "") + " |")
     crit = [x for x in slis if x.critical]
     if crit:
         met = [x for x in crit if x.bracketed and x.k_verge and all(1.2 <= k <= 1.8 for k in x.k_verge)]
@@ -643,23 +654,40 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
         status = ("not met" if not met else "met" if len(met) == len(brk) else f"met in {len(met)} of {len(brk)} bracketed ensembles")
         out.append(f"| Critical droplets: retention factor k in 1.2-1.8 at the verge of sliding | "
                    f"{status} | verge bracketed for every volume in {len(brk)} of {len(crit)} "
-                   "ensembles" + (", k there " + ", ".join(", ".join(f"{k:.2f}" for k in x.k_verge) for x in brk) if brk else "")
+                   "ensembles" + ("; there " + "; ".join(
+                       ", ".join(x.critical) + ", k at the verge " + ", ".join(f"{k:.2f}" if math.isfinite(k) else "undetermined"
+                                                                               for k in x.k_verge) + f" ({x.label})"
+                       for x in brk) if brk else "")
                    + ("; below the verge, the force balance of the pinned droplets gives k = " + "; ".join(fits)
                       + " (1-sigma ranges), a check, not the bar" if fits else "") + " |")
-    pairs = list({(p["volume"], p["inclination"], p["layers"], p["end"], p["asymptote"]): p
-                  for x in slis for p in x.wet_dry if math.isfinite(p["end"])}.values())
-    free = sum(1 for x in slis for p in x.wet_dry if math.isinf(p["end"]))
-    if pairs or free:
-        ends = [p["end"] for p in pairs]
-        peaks = [p["peak_ratio"] for p in pairs if math.isfinite(p["peak_ratio"])]
-        above = [p for p in pairs if p["end"] > 1.0 and p["asymptote"] > 1.0]
-        measured = ((f"U_wet / U_dry at the end of the run: {min(ends):.2f}-{max(ends):.2f} over {len(pairs)} GPU pairs"
-                     + (f" ({len(above)} above 1 at the end and by the asymptotes)" if above else " (none above 1)")
-                     + (f"; wet droplets ahead early on (largest ratio {min(peaks):.2f}-{max(peaks):.2f}), then behind"
-                        if peaks and min(peaks) > 1.0 and not above else "")) if pairs else "no pair with a finite ratio")
-        out.append("| Prewetted / dry velocity ratio > 1 | " + ("met" if len(above) == len(pairs) else "not met")
-                   + f" | {measured}" + (f"; {free} wet droplet(s) sliding beside a pinned dry twin (> 1 without bound)"
-                                         if free else "") + " |")
+    # by the wall's target angle: the film may act differently on a partially wetting wall
+    walls: dict[float, tuple[list, int]] = {}
+    for x in slis:
+        target = (x.run or {}).get("target", 90.0)
+        uniq, free = walls.get(target, ({}, 0))
+        for p in x.wet_dry:
+            if math.isfinite(p["end"]):
+                uniq[(p["volume"], p["inclination"], p["layers"], p["end"], p["asymptote"])] = p
+            free += math.isinf(p["end"])
+        walls[target] = (uniq, free)
+    walls = {k: (list(u.values()), f) for k, (u, f) in walls.items() if u or f}
+    if walls:
+        parts, verdict = [], {}
+        for target in sorted(walls, reverse=True):
+            pairs, free = walls[target]
+            ends = [p["end"] for p in pairs]
+            peaks = [p["peak_ratio"] for p in pairs if math.isfinite(p["peak_ratio"])]
+            above = [p for p in pairs if p["end"] > 1.0 and p["asymptote"] > 1.0]
+            verdict[target] = len(above) == len(pairs)
+            parts.append(f"{target:g}-degree wall: " + (
+                (f"U_wet / U_dry at the end of the run {min(ends):.2f}-{max(ends):.2f} over {len(pairs)} GPU pair(s)"
+                 + (f" ({len(above)} above 1 at the end and by the asymptotes)" if above else " (none above 1)")
+                 + (f"; wet droplets ahead early on (largest ratio {min(peaks):.2f}-{max(peaks):.2f}), then behind"
+                    if peaks and min(peaks) > 1.0 and not above else "")) if pairs else "no pair with a finite ratio")
+                + (f"; {free} wet droplet(s) sliding beside a pinned dry twin (> 1 without bound)" if free else ""))
+        status = ("met" if all(verdict.values()) else "not met" if not any(verdict.values()) else
+                  "met on the " + ", ".join(f"{t:g}" for t, v in verdict.items() if v) + "-degree wall only")
+        out.append(f"| Prewetted / dry velocity ratio > 1 | {status} | {'; '.join(parts)} |")
     out += ["| REPORT.md states every bar as met / not met with the measured number | met | this table and the next |", ""]
     return out
 

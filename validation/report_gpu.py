@@ -134,8 +134,9 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
 
 
 SESSILE_TAGS = ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56", "_water_anneal56lo", "_water_anneal112lo",
-                "_water_anneal56lo_R24", "_mu20_anneal56_long", "_mu20_anneal56lo_R24")
-"""File tags (calibration_gpu_hdx{H}{tag}.json) of the GPU sessile runs, in the report's order."""
+                "_water_anneal56lo_R24", "_mu20_anneal56_long", "_mu20_anneal56_long_wet", "_mu20_anneal56lo_R24")
+"""File tags (calibration_gpu_hdx{H}{tag}.json) of the GPU sessile runs, in the report's order. Files of one protocol
+(the same viscosity, h/dx and schedule: ``run_key``) are one table in the convergence rows, their ratios pooled."""
 
 
 def _sessile_water(t: CalibrationTable, hdx: float):
@@ -212,6 +213,29 @@ class SessileSummary:
         return d, spread, common
 
 
+SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table above, as measured; H200, session 23).
+
+- Under the protocol the reduced-size CPU runs chose (`sessile_ringing_cpuA-L`: the 56 ms anneal at 0.13 c, then
+  40 ms of settling at 20 mPa s, where the l = 2 swing decays over 26 ms, and a 10 ms window of 10 cap fits), the
+  full-size droplets (R = 16 dx) had stopped swinging: no cap-fit window of these 16 droplets spans more than 3 deg.
+- Ratio 0.3: 120.4 / 120.6 deg (low / high start) at h/dx 4 and 123.2 / 121.1 at h/dx 5; ratio 0.4: 104.2 / 107.9
+  and 104.3 / 105.1. The starts end within 0.2-3.6 deg of each other, and the means of h/dx 4 and 5 are 1.6 and 1.3
+  deg apart: both ratios meet the bar's 5 deg. Water's 56 ms tables, measured mid-swing, gave 128.7 / 133.1 deg at
+  ratio 0.3 with starts 8-12 deg apart. At reduced size (R = 8 dx) the same protocol gave 122.6 / 122.8 (h/dx 4)
+  and 122.2 / 122.3 (h/dx 5) at 0.3 and 105.0 / 105.3 at 0.4 (h/dx 4): within 2.6 deg of full size.
+- Ratio 0.25: 132.9 / 130.0 deg at h/dx 4 (lowest particle 0.40 / 0.42 dx above the wall plane) and 133.7 / 133.4
+  at h/dx 5, where the lowest particle sat at 0.46 / 0.52 dx: the high start is past the 0.5 dx by which the
+  calibration calls a droplet lifted off (`AnglePoint.LIFT_OFF`, set from droplets in contact at 0.19-0.33
+  dx), so the ratio is left out of the bar. Its means would be 2.1 deg apart. At reduced size the h/dx 5
+  droplet sat on the same edge (0.46 / 0.50 dx, `_cpuH`).
+- Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size (0.62-0.68 dx,
+  141 deg): at this ratio the wall no longer holds a contact layer.
+- So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 104-123 deg, where water's
+  protocol gave 24-88 deg; the ratios between (0.4-0.5, 88-104 deg) and the wetting ratios under this protocol are
+  not run (`sesswet4` / `sesswet5` in `validation/gpu_queue.txt`), and above about 134 deg (ratio <= 0.25) the
+  droplets leave the wall."""
+"""Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
+
 SIGMA_RING = 0.21
 """N/m: sigma of the water parameters at u0 = 0.02 c, h/dx = 4 (the Laplace fit, 0.212 +- 0.0085), for the swing period
 the sessile section quotes."""
@@ -286,7 +310,7 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
                   f"{lo.theta_height_radius:.1f} / {hi.theta_height_radius:.1f} | {lo.count} | "
                   f"{lo.detached} / {hi.detached}" + ("; lifted off, lowest particle " + " / ".join(
                       f"{p.lowest_height / p.dx:.2f} dx" for p in (lo, hi)) if off else "") + " |")
-            summary.pairs[run_key(t, hdx)] = pairs
+            summary.pairs.setdefault(run_key(t, hdx), {}).update(pairs)
             rs = sorted(pairs)
             lo_t = np.array([pairs[r][0] for r in rs])
             hi_t = np.array([pairs[r][1] for r in rs])
@@ -301,6 +325,9 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
     save_figure(fig, "contact_angle_gpu.png")
     w("![contact angles GPU](contact_angle_gpu.png)")
     w("")
+    if SESSILE_FINDINGS:
+        w(SESSILE_FINDINGS)
+        w("")
     # traces of the settling (2 atan(H/a)), one panel per run and h/dx
     panels = [(label, hdx, t) for label, tables in runs for hdx, t in sorted(tables.items()) if t.meta.get("sessile_traces")]
     if panels:
@@ -425,14 +452,15 @@ def sliding_section(w, sigma: float, tag: str = "") -> SlidingSummary | None:
     s.angles = len({r["lane"]["inclination_deg"] for r in moving})
     s.reached = sum(1 for r in moving if r["reached"])
     s.re_max = max((r["re"] for r in moving if math.isfinite(r["re"])), default=math.nan)
-    if not pairs_only and len(moving) >= 2:
+    if not pairs_only and len(moving) >= 3:  # a line through two points says nothing
         _podgorski_fit(w, s, moving, d["viscosity"], sigma, tag)
     if not pairs_only:
         _critical_droplets(w, s, dry, d["density"], sigma)
     _wet_dry(w, s, rows, dry, t)
     _trailing_films(w, s, dry, d)
     s.run = {"device": d["device"], "dx": d["dx"], "h_over_dx": d["h_over_dx"], "lane_length": d["length"],
-             "t_end": float(t[-1]), "wall_repulsion": (d.get("options") or {}).get("wall_repulsion", 0.0)}
+             "t_end": float(t[-1]), "wall_repulsion": (d.get("options") or {}).get("wall_repulsion", 0.0),
+             "target": d.get("target_contact_angle", 90.0)}
     if pairs_only:
         _pairs_summary(w, s.wet_dry)
     if tag in SLIDING_FINDINGS:
@@ -688,7 +716,69 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - Session 10 ran 33-70 degrees on an H100; its data files were lost before they were fetched (runs without
   data, above). By the call's printed tail 10 uL slid from 33 degrees (2.9 mm/s) and 5 uL stayed below
   1 mm/s up to 60 degrees and slid at 70 (4.8 mm/s); with no file these do not enter the bar. The same
-  lanes are queued as `_mu20_crit60e` in `validation/gpu_queue.txt`.""",
+  lanes ran again in session 23 as `_mu20_crit60e` (its section below).""",
+    "_mu20_crit60e": """Findings (written from the tables above, as measured; H200, session 23).
+
+- The lanes lost in session 10, run again (8 lanes, 301 s). 10 uL: pinned at 30 deg (0.32-0.61 mm/s over each 5 ms
+  window from 15 ms; fitted asymptote -0.14 mm/s), sliding from 33 deg (2.0-3.6 mm/s over the same windows, 3.58 mm/s
+  at the end), 7.5 and 9.4 mm/s at 60 and 70 deg. 5 uL: pinned at 30, 33 and 60 deg (U(end) 0.15, 0.27, 0.69 mm/s)
+  and over the sliding test's 1 mm/s at 70 (U(end) 1.30 mm/s). The 5 uL verge rests on a creep, though: over the
+  5 ms windows from 15 ms the 60-degree lane moved at 0.44-0.74 mm/s and the 70-degree one at 1.22-1.82, slowing
+  (its fitted asymptote 0.83 mm/s): a factor of 2-3 between them, where the 10 uL pair differs by 3-11 times. Session 10's printed tail
+  gave 4.8 mm/s for 5 uL at 70 deg, with the kernels of that session.
+- Critical Bo sin(alpha): 5 uL in (0.224, 0.243], 10 uL in (0.205, 0.224]. The brackets meet at 0.224, so the
+  critical value is the same for both volumes to within their 8 % width: the bar's second condition holds as far
+  as these brackets resolve it.
+- The bar's k at the verge: the steepest pinned 10 uL droplet (30 deg) has advancing / receding 69.0 +- 1.8 /
+  56.7 +- 1.2 deg, dcos = 0.19 +- 0.03, so k = rho g V sin(alpha) / (sigma w dcos) = 0.57 (about 0.48-0.69 over
+  dcos's one-sigma range) with sigma = 0.111 N/m, or 0.30 with the constant-temperature sigma of h/dx = 4 (0.212
+  N/m): below 1.2-1.8 with either. The steepest pinned 5 uL droplet (60 deg) has its receding angle above its
+  advancing one (67.0 +- 3.1 / 60.3 +- 1.5 deg): no k. The k bar is not met.
+- The force balance over the four pinned droplets gives k = 1.85 (1.33-3.01), but with chi^2 = 29.5 for 3 degrees
+  of freedom the lanes do not agree with one k: the 10 uL verge lane's dcos is about three times what that fit
+  asks.
+- Four sliding runs (2 volumes, 3 inclinations) are too few for the Podgorski bar; none reached its plateau.
+  The bodies slide as plugs (the body-flow table: slices 0.91-1.16 U, contact layer 0.78-0.89 U), and no lane
+  left a trailing film (0 particles beyond the footprint plus 2 h).""",
+    "_mu20_wet60": """Findings (written from the tables above, as measured; H200, session 23).
+
+- The dry twins repeat `_mu20_crit60e` where they overlap: 5 uL pinned at 40 and 60 deg (U(end) 0.63, 0.34 mm/s),
+  10 uL sliding at 40 and 60 deg (3.0 and 7.0 mm/s at the end; crit60e's identical 10 uL lane at 60 deg averaged
+  7.45 mm/s over 15-30 ms where this one averaged 6.89, an 8 % difference between two runs of the same lane).
+- The one-layer film frees and speeds the droplets. 10 uL: at 40 deg 10.7 mm/s at the end against 3.0 (3.54
+  times), at 60 deg 11.4 against 7.0 (1.64 times; 1.15 by the asymptotes). Both wet droplets were still
+  accelerating at 30 ms (means over 15-20, 20-25 and 25-30 ms 6.1, 7.4, 10.7 mm/s at 40 deg and 6.1, 7.0, 11.6 at
+  60, the last samples 12.5 and 14.7) while the dry ones were not (3.4, 3.4, 3.1, last 1.9; 4.9, 8.9, 6.9, last 5.6), so the end ratios are of a run still under way, and the
+  40-degree asymptote (12.7, from a 295 ms time constant) is an extrapolation. 5 uL at 60 deg: the wet droplet slides
+  at 1.46 mm/s (asymptote 1.06) beside its pinned dry twin; at 40 deg it creeps at 1.45 mm/s with an asymptote of
+  0.18 mm/s, not shown to slide.
+- The wet droplet is not the dry one on a film: it spreads over the film and feeds it. Its bulk loses 1.8-1.9 %
+  (10 uL) and 5.3-5.4 % (5 uL) of its particles, its height falls 1.13-1.14 -> 0.97 mm (10 uL) and 0.89 -> 0.70-0.71
+  mm (5 uL), and the angle of its cap on the cut plane 47-48 -> 36 deg and 46 -> 29-30 deg; the dry twins keep
+  48-51 deg. On the 90-degree wall the wet bulk instead takes film up (+5 to +27 % on the GPU).
+- The wall's forces on the wet 10 uL lanes add up to -0.91 of the drive (not in balance: accelerating). Through
+  the film and foot its pressure pushes them forward (+0.79 and +0.37 of the drive at 40 and 60 deg) against
+  viscous -0.58 / -0.42, pairwise -0.28 / -0.23 and repulsion -0.82 / -0.61; the dry lanes' wall pressure holds
+  them back (-0.31 / -0.35).
+- So at full size on the partially wetting wall the film speeds every droplet that moves and frees one that the
+  dry wall pins, at 30 ms. At reduced size on this wall (160 um, `_cpuT`, `_cpuX`) the wet lead faded after 20 ms
+  and the pair ended at 0.66 at 60 ms, so whether the full-size lead lasts is not shown: `wet60long` in
+  `validation/gpu_queue.txt` runs the 10 uL pairs to 60 ms.""",
+    "_mu20_wet_k0": """Findings (written from the tables above, as measured; H200, session 23).
+
+- `_mu20_wet_film`'s pairs (10 uL at 20 and 50 deg, one layer) without the wall repulsion. The wet droplet ends at
+  0.80 (20 deg) and 0.94 (50 deg) of its dry twin (asymptotes 0.78, 1.00), against 0.61-0.70 and 0.71-0.73 with the
+  repulsion (`_mu20_wet`, `_mu20_wet_film`), and leads only briefly (at most 1.07 and 1.10 times). The dry twins are
+  faster too without it (12.6 and 37.1 mm/s at the end against 10.3-10.4 and 32.2-32.7), the wet ones more so
+  (10.1 and 35.0 against 6.3-7.3 and 23.4). So the repulsion deepens the wet droplets' lag but does not make it: on
+  the 90-degree wall the wet droplet ends slower with it and without it.
+- Liquid sinks into the wall without the repulsion: 536 and 552 particles below the wall plane at 0.5 ms (13-14 %
+  of the 4006 film particles), 489 and 473 at the end. At reduced size (200 um, h = 4 dx, `_cpuK`) 374 of 1229 (30 %)
+  did.
+- The bulk takes film up (+7.6 and +9.3 %; dry +0.9 %), taking 0.2-0.5 % of the drive on average. The dry bodies are
+  plugs on a contact layer at 0.97 U; the wet ones shear a little at the bottom (lowest slice 0.87-0.88 U, contact
+  layer 0.74 U), the largest Newtonian stress of the body-flow table (0.14 Pa at 50 deg), still under 2 % of the
+  8.4 Pa driving stress.""",
     "_mu20_wet_film2": """Findings (written from the table above, as measured; H200, session 9).
 
 - The same four lanes as `sliding_gpu_mu20_wet_film.json`, rerun with the band-based far-film test: every lane's
@@ -729,7 +819,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The wet body flattens (height 1.07 -> 0.82 mm, cap angle 35 -> 18 deg; dry 1.10 -> 1.12 mm, 40 -> 42 deg).
 - Whether the film frees a droplet that the dry wall pins is not established by this run: the wet droplet had
   not stopped by its end, and it was stopping. The same run carried on to 60 ms (`_cpuD`) shows it stop.
-  `_mu20_wet60` in `validation/gpu_queue.txt` is the full-size run of both volumes on this wall.""",
+  `_mu20_wet60` (session 23, its section above) is the full-size run of both volumes on this wall.""",
     "_cpuD": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
 
 - `_cpuB` run on to 60 ms (every sample up to 29.6 ms is bit for bit `_cpuB`'s; its last sample stopped at 30 ms).
@@ -1157,7 +1247,7 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
                 rows.setdefault(key, (x, p))
     if not rows:
         return
-    rows = sorted(rows.values(), key=lambda xp: (xp[0].run["device"].startswith("cpu"), -xp[0].run["dx"],
+    rows = sorted(rows.values(), key=lambda xp: (xp[0].run["device"].startswith("cpu"), -xp[0].run.get("target", 90.0), -xp[0].run["dx"],
                                                   xp[0].run["h_over_dx"], xp[0].run["lane_length"], xp[1]["volume"],
                                                   xp[1]["inclination"], xp[1]["layers"]))
     w("### Prewetted vs dry: every pair side by side")
@@ -1166,14 +1256,14 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
       "R / dx is the radius of the droplet's volume as a sphere, in lattice spacings; the film is `layers` lattice layers "
       "of dx. CPU rows are reduced size and enter no bar.")
     w("")
-    w("| file | device | dx [um] | h / dx | R / dx | wall repulsion k | lane length [mm] | film [layers] ([um]) | V [uL] | "
-      "alpha [deg] | run [ms] | U_dry [mm/s] | U_wet [mm/s] | U_wet / U_dry (end) | (asymptotes) | wet bulk gain |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("| file | device | wall target [deg] | dx [um] | h / dx | R / dx | wall repulsion k | lane length [mm] | film [layers] ([um]) | "
+      "V [uL] | alpha [deg] | run [ms] | U_dry [mm/s] | U_wet [mm/s] | U_wet / U_dry (end) | (asymptotes) | wet bulk gain |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for x, p in rows:
         run = x.run
         radius = (3.0 * p["volume"] * 1e-9 / (4.0 * math.pi)) ** (1.0 / 3.0) / run["dx"]
         device = "CPU" if run["device"].startswith("cpu") else run["device"].split("(")[-1].rstrip(")")
-        w(f"| sliding_gpu{x.tag}.json | {device} | {run['dx'] * 1e6:.0f} | {run['h_over_dx']:g} | {radius:.1f} | "
+        w(f"| sliding_gpu{x.tag}.json | {device} | {run.get('target', 90.0):g} | {run['dx'] * 1e6:.0f} | {run['h_over_dx']:g} | {radius:.1f} | "
           f"{run['wall_repulsion']:g} | {run['lane_length'] * 1e3:.1f} | {p['layers']} ({p['layers'] * run['dx'] * 1e6:.0f}) | "
           f"{p['volume']:g} | {p['inclination']:g} | {run['t_end'] * 1e3:.0f} | {p['u_dry'] * 1e3:.2f} | {p['u_wet'] * 1e3:.2f} | {p['end']:.3f} | "
           f"{_or_dash(p['asymptote'], '{:.3f}')} | {p['gain']:+.0%} |")
@@ -1183,13 +1273,18 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
         w("")
 
 
-WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessions 14-15).
+WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessions 14-15, 19-23).
 
-- On the GPU (dx = 80 um, h = 4 dx, R = 16.7 dx) every wet droplet ends slower than its dry twin. With the wall
-  repulsion (k = 0.01) a one-layer film gives 0.61-0.74, two layers 0.70, three 0.29-0.33; the three older pairs
-  whose files record no options, read as k = 0, gave 0.85-0.98 (sliding_gpu.json was committed before the option
-  existed; the clamp and 20 mPa s files came with the commit that added it, so their k is not certain; the queued
-  `wetk0` run repeats a pair without it).
+- On the GPU (dx = 80 um, h = 4 dx, R = 16.7 dx) every wet droplet on the 90-degree wall ends slower than its dry
+  twin. With the wall repulsion (k = 0.01) a one-layer film gives 0.61-0.74, two layers 0.70, three 0.29-0.33;
+  without it (`_mu20_wet_k0`, session 23) one layer gives 0.80 (20 deg) and 0.94 (50 deg), and the three older
+  pairs whose files record no options, read as k = 0, gave 0.85-0.98 (sliding_gpu.json was committed before the
+  option existed; the clamp and 20 mPa s files came with the commit that added it, so their k is not certain).
+- On the partially wetting 60-degree wall at full size (`_mu20_wet60`, session 23) the film speeds the droplets:
+  10 uL ends at 3.54 (40 deg) and 1.64 (60 deg) times its dry twin's speed after 30 ms, both wet droplets still
+  accelerating, and a 5 uL droplet slides on the film (1.46 mm/s) at 60 deg where its dry twin is pinned. These wet
+  droplets spread over the film (cap angle on the cut plane 46-48 -> 29-36 deg) and feed it (bulk -1.8 to -5.4 %),
+  where on the 90-degree wall the wet bulk takes film up.
 - On the CPU, the sign follows the resolution, not the lane: at h = 4 dx and k = 0.01 the end ratio falls from
   1.18 (dx = 200 um, R = 6.7 dx) to 0.94 (160 um, 8.4 dx) and 0.90 (133 um, 10.0 dx), toward the GPU pair's 0.73 at
   16.7 dx; doubling the lane's length lowers it by 0.06 and 0.02 (1.18 -> 1.12, 0.80 -> 0.79). At h = 3 dx it is
@@ -1207,9 +1302,12 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   -13 to -16 %) instead of taking it up. On a wetting wall (target 30 degrees, same size) the dry droplet pins at 20
   and 50 degrees (the wall's pressure holds it); the wet one pins too at 20 degrees and still creeps at 2-4 mm/s
   at the end of 30 ms at 50 degrees (`_cpuV`, `_cpuW`; no ratio, as the table needs a sliding dry twin).
-- So every full-size pair ends with the wet droplet slower, and at both inclines the reduced-size ratio falls toward
-  the full-size one as the droplet is resolved better; the bar is not met, and the CPU ratios above 1 at coarse
-  spacings are not evidence for it.
+- So on the 90-degree wall every full-size pair ends with the wet droplet slower, and at both inclines the
+  reduced-size ratio falls toward the full-size one as the droplet is resolved better; there the bar is not met,
+  and the CPU ratios above 1 at coarse spacings are not evidence for it. On the 60-degree wall the full-size pairs
+  meet it at 30 ms; at reduced size on that wall (160 um, `_cpuT`, `_cpuX`) the wet lead faded after 20 ms and the
+  pair ended at 0.66 at 60 ms, so whether the full-size lead lasts is not shown (`wet60long` in
+  `validation/gpu_queue.txt` runs it to 60 ms).
 - Sessions 19-21 (CPU, no bar): the liquid of these films holds a shear stress in the bulk, with no wall or free
   surface (the bulk shear section): at h/dx = 4 and dx = 100 um it sticks and slips at 8 Pa and slides at 17 Pa
   (at h/dx = 3 the yield stress is a fixed share of the pair-force pressure, so that it grows as 1 / dx; at h/dx = 4
@@ -1218,7 +1316,10 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   (a hemisphere of R = 1.68 mm). At that stress and at the GPU pairs' resolution (h/dx = 4, dx = 80 um) the bulk
   sticks and slips: after the start-up swing it rang about zero and slipped once, out to 0.58 of the Newtonian
   speed, in 9.3 ms. Whether the yield stress is what slows the wet
-  droplets has not been measured."""
+  droplets has not been measured.
+- Session 23: wet and dry droplets alike slide as plugs on their contact layer (the body-flow table below), and the
+  dry droplet's speed falls with refinement (U ~ dx^0.78 over 200-80 um), so none of these speeds is converged in
+  dx."""
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
 
@@ -1276,13 +1377,14 @@ def body_flow_section(w) -> list[dict]:
       "from the wall (shear 1.2), and a droplet's body starts 1.5 dx above the wall or its film, so it shears less. "
       "Pinned lanes (U at most 1 mm/s) are left out.")
     w("")
-    w("| file | device | dx [um] | h / dx | V [uL] | alpha [deg] | film [layers] | U [mm/s] | slices / U (wall up) | "
-      "contact layer / U | shear | rate [1/s] | mu rate [Pa] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("| file | device | wall target [deg] | dx [um] | h / dx | V [uL] | alpha [deg] | film [layers] | U [mm/s] | "
+      "slices / U (wall up) | contact layer / U | shear | rate [1/s] | mu rate [Pa] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         d = r["run"]
         device = "CPU" if d["device"].startswith("cpu") else d["device"].split("(")[-1].rstrip(")")
-        w(f"| {r['file']} | {device} | {d['dx'] * 1e6:.0f} | {d['h_over_dx']:g} | {r['lane']['volume_ul']:g} | "
+        w(f"| {r['file']} | {device} | {d.get('target_contact_angle', 90.0):g} | {d['dx'] * 1e6:.0f} | {d['h_over_dx']:g} | "
+          f"{r['lane']['volume_ul']:g} | "
           f"{r['lane']['inclination_deg']:g} | {r['lane'].get('film_layers', 0)} | {r['u'] * 1e3:.2f} | "
           + ", ".join(_or_dash(x, "{:.2f}") for x in r["slices"])
           + f" | {_or_dash(r['foot'], '{:.2f}')} | {_or_dash(r['shear'], '{:.2f}')} | {_or_dash(r['rate'], '{:.2g}')} | "
@@ -1294,7 +1396,26 @@ def body_flow_section(w) -> list[dict]:
     return rows
 
 
-BODY_FLOW_FINDINGS = ""
+BODY_FLOW_FINDINGS = """Findings (written from the table above, as measured; CPU session 22, H200 session 23).
+
+- Every sliding body is a plug. Its slices move at 0.87-1.16 of its mean speed, and top minus bottom slice is -0.05
+  to 0.25 of it, against 1.2 for a Newtonian film on a no-slip wall; the largest shear is that of the slowest
+  body (5 uL at 70 deg on the 60-degree wall, 1.44 mm/s: 0.25).
+- The speed drops at the wall, between the body and its contact layer, which moves at 0.84-0.99 U at reduced size
+  (CPU, 160-200 um) and 0.74-0.97 U at full size (80 um), where dry droplets' own first layers move at 0.78-0.97 U
+  and wet droplets' films at 0.74-0.88 U.
+- The Newtonian stress the bodies' shear would carry is at most 0.14 Pa (wet, 10 uL at 50 deg, no wall repulsion),
+  1.7 % of the 8.4 Pa by which a 10 uL droplet's weight drives it along the 90-degree wall at 50 deg. So viscous
+  flow inside the droplet does not set its speed; the wall's forces on the contact layer do (the force tables of
+  each ensemble). Podgorski's Ca ~ Bo sin(alpha) law comes from viscous dissipation in the wedge of a no-slip
+  droplet, so a collapse on it here does not test that dissipation.
+- Wet and dry bodies are plugs alike whatever their speed ratio (1.18, 0.94 and 0.80 at the end on the CPU, `_cpuJ`,
+  `_cpuO`, `_cpuF`; 0.80-0.94 on the GPU's 90-degree wall and 1.6-3.5 on its 60-degree wall): the body's flow does not
+  tell them apart, the contact layer's speed (0.74-0.93 U wet against 0.78-0.99 U dry, both sizes) hardly does.
+- The dry plug's speed depends on the resolution: 10 uL at 50 deg on the 90-degree wall, h = 4 dx, wall repulsion
+  0.01, ends at 65.7, 58.3, 49.6 and 32.7 mm/s at dx = 200, 160, 133 and 80 um (`_cpuJ`, `_cpuO`, `_cpuP`,
+  `_mu20_wet`): U ~ dx^0.78 by a least-squares fit in log-log over the four. The sliding speeds, and the Ca of the
+  Podgorski test, are not converged in dx at the spacings run."""
 """Findings on the body-flow table (``body_flow_section``), written from it as measured."""
 
 
@@ -1603,7 +1724,25 @@ def rough_section(w) -> str:
             + " (rough-lane droplets moved up the slope, see below)")
 
 
-ROUGH_FINDINGS: dict[str, str] = {"_cpuA": """Findings (written from the table above, as measured; this machine's CPU, session 16; reduced size, no bar).
+ROUGH_FINDINGS: dict[str, str] = {"_70": """Findings (written from the tables above, as measured; H200, session 23).
+
+- At full size (dx = 80 um, h = 4 dx) every rough patch all but stopped the 10 uL droplet at 70 deg on the 60-degree
+  wall: over the second half of the 30 ms run it moved at 0.03 and 0.08 (RMS 40 um), 0.06 and 0.07 (80 um), 0.06 and
+  -0.04 (160 um) of the smooth lane's 9.6 mm/s (seeds 0 and 1), 0.04-0.22 mm in all against 0.26 mm on the smooth
+  wall. At reduced size (160 um, four seeds) RMS 40 um gave anything from a stop to the smooth speed (0.00-1.09);
+  here both seeds stop it. These are not the CPU runs' patches (a seed's patch depends on its grid, about dx / 2, and on the
+  lane's size; RMS slope 0.16-0.17 at 40 um, 0.32-0.33 at 80, 0.63-0.67 at 160), and the 80 um lattice resolves a
+  patch in twice as many steps as the 160 um one, so the two sizes do not see the same wall.
+- The smooth lane moved at 9.6 mm/s over the second half (10.5 at the end; crit60e's 10 uL lane at 70 deg: 9.4 at
+  the end), against 21.4-24.4 mm/s over the second half at 160 um: as on the 90-degree wall, the dry droplet's speed falls as the lattice is refined.
+- On every patch the wall's pressure holds the droplet back (-3.8 to -14.5 of the drive) and its pairwise
+  attraction pushes it on (+3.0 to +13.6): at reduced size the two took these roles on one patch of four. The net
+  wall force is -0.96 to -1.01 of the drive: the droplets are held, in balance.
+- The apparent angles against the mean plane stay near the smooth wall's: cap fits 55.1-60.3 deg (smooth 59.0),
+  advancing / receding 54.7-64.2 / 54.0-69.2 deg. Wenzel's angle for these patches is 53.5-59.6 deg; at RMS 160 um
+  the cap fits (58.3 and 55.1) lie 1.1-4.8 deg above it, within the smooth wall's own spread of advancing and
+  receding angles (56.4-60.5).""",
+    "_cpuA": """Findings (written from the table above, as measured; this machine's CPU, session 16; reduced size, no bar).
 
 - Roughness slows the 10 uL droplet at 70 deg on the 60-degree wall, and from RMS 80 um (0.5 dx here, RMS slope 0.33)
   it all but stops it. Over the run's second half the smooth-wall droplet moved 0.32 mm (21.4 mm/s); on RMS 40, 80
@@ -1695,8 +1834,9 @@ bar).
 - The smooth lane of the four runs moved at 21.4-24.4 mm/s over the second half (the fastest 14 % above the
   slowest), so the rough lanes' ratios lie far outside that scatter except where they are near 1.
 - At this size a droplet moves less than a footprint radius in 30 ms, so each lane samples one place of its patch;
-  four seeds give the spread of what a patch does, not a speed on a rough wall. The full-size runs (`rough70`,
-  `rough0` in `validation/gpu_queue.txt`) have not run."""
+  four seeds give the spread of what a patch does, not a speed on a rough wall. The full-size inclined run
+  (`rough_gpu_70.json`, the GPU rows above: two seeds) ran in session 23; the horizontal one (`rough0` in
+  `validation/gpu_queue.txt`) has not run."""
 
 
 ROUGH_MIN_SAMPLES = 15
