@@ -263,9 +263,10 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         a4, a5 = ses.pairs.get(key4, {}), ses.pairs.get(key5, {})
         parts = []
         for q in sorted(set(a4) | set(a5)):
-            f = lambda pr: f"{np.mean(pr):.1f} ({pr[0]:.1f} / {pr[1]:.1f})" if pr else "not run"
+            f = lambda pr, key: (f"{np.mean(pr):.1f} ({pr[0]:.1f} / {pr[1]:.1f})" if pr else
+                                 "lifted off" if q in ses.lifted.get(key, []) else "not run")
             d = f", difference {abs(np.mean(a5[q]) - np.mean(a4[q])):.1f}" if q in a4 and q in a5 else ""
-            parts.append(f"ratio {q:g}: h/dx 4 {f(a4.get(q))}, 5 {f(a5.get(q))}{d}")
+            parts.append(f"ratio {q:g}: h/dx 4 {f(a4.get(q), key4)}, 5 {f(a5.get(q), key5)}{d}")
         common = [q for q in sorted(set(a4) & set(a5))]
         if not common:
             return None

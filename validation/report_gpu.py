@@ -220,20 +220,20 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
   full-size droplets (R = 16 dx) had stopped swinging: no cap-fit window of these 16 droplets spans more than 3 deg.
 - Ratio 0.3: 120.4 / 120.6 deg (low / high start) at h/dx 4 and 123.2 / 121.1 at h/dx 5; ratio 0.4: 104.2 / 107.9
   and 104.3 / 105.1. The starts end within 0.2-3.6 deg of each other, and the means of h/dx 4 and 5 are 1.6 and 1.3
-  deg apart: both ratios meet the bar's 5 deg. Water's 56 ms tables, measured mid-swing, gave 128.7 / 133.1 deg at
-  ratio 0.3 with starts 8-12 deg apart. At reduced size (R = 8 dx) the same protocol gave 122.6 / 122.8 (h/dx 4)
+  deg apart: both ratios meet the bar's 5 deg. Water's 56 ms tables, measured mid-swing, gave means of 128.7 (h/dx 4) and 133.1
+  deg (h/dx 5) at ratio 0.3, with starts 8-12 deg apart. At reduced size (R = 8 dx) the same protocol gave 122.6 / 122.8 (h/dx 4)
   and 122.2 / 122.3 (h/dx 5) at 0.3 and 105.0 / 105.3 at 0.4 (h/dx 4): within 2.6 deg of full size.
-- Ratio 0.25: 132.9 / 130.0 deg at h/dx 4 (lowest particle 0.40 / 0.42 dx above the wall plane) and 133.7 / 133.4
+- Ratio 0.25: 132.9 / 130.0 deg at h/dx 4 (lowest particle 0.40 / 0.41 dx above the wall plane) and 133.7 / 133.4
   at h/dx 5, where the lowest particle sat at 0.46 / 0.52 dx: the high start is past the 0.5 dx by which the
   calibration calls a droplet lifted off (`AnglePoint.LIFT_OFF`, set from droplets in contact at 0.19-0.33
   dx), so the ratio is left out of the bar. Its means would be 2.1 deg apart. At reduced size the h/dx 5
   droplet sat on the same edge (0.46 / 0.50 dx, `_cpuH`).
 - Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size (0.62-0.68 dx,
   141 deg): at this ratio the wall no longer holds a contact layer.
-- So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 104-123 deg, where water's
-  protocol gave 24-88 deg; the ratios between (0.4-0.5, 88-104 deg) and the wetting ratios under this protocol are
-  not run (`sesswet4` / `sesswet5` in `validation/gpu_queue.txt`), and above about 134 deg (ratio <= 0.25) the
-  droplets leave the wall."""
+- So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 105-122 deg (means of
+  the two starts), where water's protocol gave 24-88 deg; the ratios between (0.4-0.5, 88-105 deg) and the wetting
+  ratios under this protocol are not run (`sesswet4` / `sesswet5` in `validation/gpu_queue.txt`). At ratio 0.25
+  (130-134 deg) the h/dx 5 droplets sit on the lift-off edge, and at 0.2 (140-144 deg) the droplets hover."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
 SIGMA_RING = 0.21
@@ -706,7 +706,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   (its centre of mass at 0.61 mm/s) and 10 uL at 30 degrees at 0.36-0.39 mm/s, with no decay; a slow creep
   that 30 ms cannot tell from the start of sliding. So by the test the critical Bo sin(alpha) is above 0.129
   (5 uL) and 0.205 (10 uL), where on the 90-degree wall 10 uL slid at 0.071, the lowest value tried there. The
-  verge of sliding, and with it the bar's k, is still not bracketed.
+  verge of sliding, and with it the bar's k, is still not bracketed (it is in `_mu20_crit60e`, session 23).
 - Angles 55.7-66.2 degrees; dcos = -0.069 to +0.072 with errors of 0.024-0.048 per lane. The 10 uL lanes all have
   dcos > 0 (0.030-0.072), two of them beyond two errors; the 5 uL lanes are within two errors of 0. The
   force-balance fit over these eight gives 1/k = 0.47 +- 0.13 (k = 2.12, one-sigma range 1.65-2.96; chi^2 = 9.5
@@ -719,16 +719,17 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   lanes ran again in session 23 as `_mu20_crit60e` (its section below).""",
     "_mu20_crit60e": """Findings (written from the tables above, as measured; H200, session 23).
 
-- The lanes lost in session 10, run again (8 lanes, 301 s). 10 uL: pinned at 30 deg (0.32-0.61 mm/s over each 5 ms
+- The lanes lost in session 10, run again (8 lanes, 301 s). 10 uL: pinned at 30 deg (0.32-0.59 mm/s over each 5 ms
   window from 15 ms; fitted asymptote -0.14 mm/s), sliding from 33 deg (2.0-3.6 mm/s over the same windows, 3.58 mm/s
   at the end), 7.5 and 9.4 mm/s at 60 and 70 deg. 5 uL: pinned at 30, 33 and 60 deg (U(end) 0.15, 0.27, 0.69 mm/s)
   and over the sliding test's 1 mm/s at 70 (U(end) 1.30 mm/s). The 5 uL verge rests on a creep, though: over the
   5 ms windows from 15 ms the 60-degree lane moved at 0.44-0.74 mm/s and the 70-degree one at 1.22-1.82, slowing
   (its fitted asymptote 0.83 mm/s): a factor of 2-3 between them, where the 10 uL pair differs by 3-11 times. Session 10's printed tail
   gave 4.8 mm/s for 5 uL at 70 deg, with the kernels of that session.
-- Critical Bo sin(alpha): 5 uL in (0.224, 0.243], 10 uL in (0.205, 0.224]. The brackets meet at 0.224, so the
-  critical value is the same for both volumes to within their 8 % width: the bar's second condition holds as far
-  as these brackets resolve it.
+- Critical Bo sin(alpha): 5 uL in (0.224, 0.243], 10 uL in (0.205, 0.224]. The brackets are adjacent: 10 uL
+  slides at 0.2236 (33 deg) where 5 uL is pinned at 0.2240 (60 deg), so the 5 uL value is the higher, by 0 to
+  0.038 (up to 17 %). That is consistent with the critical Bo sin(alpha) being the same for both volumes, as
+  model.md sec. 9 (test 2) asks, but these brackets do not test it more sharply than that.
 - The bar's k at the verge: the steepest pinned 10 uL droplet (30 deg) has advancing / receding 69.0 +- 1.8 /
   56.7 +- 1.2 deg, dcos = 0.19 +- 0.03, so k = rho g V sin(alpha) / (sigma w dcos) = 0.57 (about 0.48-0.69 over
   dcos's one-sigma range) with sigma = 0.111 N/m, or 0.30 with the constant-temperature sigma of h/dx = 4 (0.212
@@ -745,13 +746,16 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The dry twins repeat `_mu20_crit60e` where they overlap: 5 uL pinned at 40 and 60 deg (U(end) 0.63, 0.34 mm/s),
   10 uL sliding at 40 and 60 deg (3.0 and 7.0 mm/s at the end; crit60e's identical 10 uL lane at 60 deg averaged
   7.45 mm/s over 15-30 ms where this one averaged 6.89, an 8 % difference between two runs of the same lane).
-- The one-layer film frees and speeds the droplets. 10 uL: at 40 deg 10.7 mm/s at the end against 3.0 (3.54
+- The one-layer film speeds the droplets. 10 uL: at 40 deg 10.7 mm/s at the end against 3.0 (3.54
   times), at 60 deg 11.4 against 7.0 (1.64 times; 1.15 by the asymptotes). Both wet droplets were still
   accelerating at 30 ms (means over 15-20, 20-25 and 25-30 ms 6.1, 7.4, 10.7 mm/s at 40 deg and 6.1, 7.0, 11.6 at
   60, the last samples 12.5 and 14.7) while the dry ones were not (3.4, 3.4, 3.1, last 1.9; 4.9, 8.9, 6.9, last 5.6), so the end ratios are of a run still under way, and the
-  40-degree asymptote (12.7, from a 295 ms time constant) is an extrapolation. 5 uL at 60 deg: the wet droplet slides
-  at 1.46 mm/s (asymptote 1.06) beside its pinned dry twin; at 40 deg it creeps at 1.45 mm/s with an asymptote of
-  0.18 mm/s, not shown to slide.
+  40-degree asymptote (12.7, from a 295 ms time constant) is an extrapolation. 5 uL at 60 deg: the wet droplet passes the sliding
+  test beside its pinned dry twin (1.46 mm/s at the end, asymptote 1.06), but it is slowing (means over 15-20,
+  20-25, 25-30 ms 3.62, 1.53, 1.40 mm/s; its centre of mass at 0.95 mm/s over the last 5 ms), and its bulk loses
+  5.4 % of its particles meanwhile, so part of that speed is a change of what the bulk holds: it is not shown to
+  stay free. At 40 deg the wet 5 uL droplet moved backwards over 15-25 ms (-0.31 and -0.28 mm/s) and crept at
+  1.45 mm/s at the end, with an asymptote of 0.18 mm/s: not shown to slide.
 - The wet droplet is not the dry one on a film: it spreads over the film and feeds it. Its bulk loses 1.8-1.9 %
   (10 uL) and 5.3-5.4 % (5 uL) of its particles, its height falls 1.13-1.14 -> 0.97 mm (10 uL) and 0.89 -> 0.70-0.71
   mm (5 uL), and the angle of its cap on the cut plane 47-48 -> 36 deg and 46 -> 29-30 deg; the dry twins keep
@@ -760,15 +764,16 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   the film and foot its pressure pushes them forward (+0.79 and +0.37 of the drive at 40 and 60 deg) against
   viscous -0.58 / -0.42, pairwise -0.28 / -0.23 and repulsion -0.82 / -0.61; the dry lanes' wall pressure holds
   them back (-0.31 / -0.35).
-- So at full size on the partially wetting wall the film speeds every droplet that moves and frees one that the
-  dry wall pins, at 30 ms. At reduced size on this wall (160 um, `_cpuT`, `_cpuX`) the wet lead faded after 20 ms
+- So at full size on the partially wetting wall the film speeds both 10 uL droplets at 30 ms, and a 5 uL droplet
+  that the dry wall pins passes the sliding test on the film, slowing. At reduced size on this wall (160 um, `_cpuT`, `_cpuX`) the wet lead faded after 20 ms
   and the pair ended at 0.66 at 60 ms, so whether the full-size lead lasts is not shown: `wet60long` in
   `validation/gpu_queue.txt` runs the 10 uL pairs to 60 ms.""",
     "_mu20_wet_k0": """Findings (written from the tables above, as measured; H200, session 23).
 
 - `_mu20_wet_film`'s pairs (10 uL at 20 and 50 deg, one layer) without the wall repulsion. The wet droplet ends at
   0.80 (20 deg) and 0.94 (50 deg) of its dry twin (asymptotes 0.78, 1.00), against 0.61-0.70 and 0.71-0.73 with the
-  repulsion (`_mu20_wet`, `_mu20_wet_film`), and leads only briefly (at most 1.07 and 1.10 times). The dry twins are
+  repulsion (`_mu20_wet`, `_mu20_wet_film`). It leads by at most 1.07 times, until 4 ms, at 20 deg and by 1.10
+  times, until 24 ms, at 50 deg. The dry twins are
   faster too without it (12.6 and 37.1 mm/s at the end against 10.3-10.4 and 32.2-32.7), the wet ones more so
   (10.1 and 35.0 against 6.3-7.3 and 23.4). So the repulsion deepens the wet droplets' lag but does not make it: on
   the 90-degree wall the wet droplet ends slower with it and without it.
@@ -797,7 +802,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 
 - On the 90-degree wall the dry droplet glides with little hysteresis (advancing / receding 91.0 / 86.3 deg at
   the end). Both wet droplets are faster for the first 3-5.5 ms and slower from then on: 0.82 (one layer) and
-  0.59 (three layers) times the dry speed at 30 ms, as in the full-size GPU pairs (0.29-0.98).
+  0.59 (three layers) times the dry speed at 30 ms, as in the full-size GPU pairs on the 90-degree wall (0.29-0.98).
 - The wet bodies flatten while the dry one keeps its shape: body height 1.53 -> 1.32 mm (one layer) and
   1.53 -> 1.27 mm (three layers) against 1.58 -> 1.55 mm dry, and the angle of the cap with the body's volume and
   height falls by 26 and 20 deg (63 -> 37 and 44 -> 24) against 1 deg dry. (That angle is not a contact angle:
@@ -819,7 +824,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The wet body flattens (height 1.07 -> 0.82 mm, cap angle 35 -> 18 deg; dry 1.10 -> 1.12 mm, 40 -> 42 deg).
 - Whether the film frees a droplet that the dry wall pins is not established by this run: the wet droplet had
   not stopped by its end, and it was stopping. The same run carried on to 60 ms (`_cpuD`) shows it stop.
-  `_mu20_wet60` (session 23, its section above) is the full-size run of both volumes on this wall.""",
+  `_mu20_wet60` (session 23, its section below) is the full-size run of both volumes on this wall.""",
     "_cpuD": """Findings (written from the table above, as measured; this machine's CPU, session 12; reduced size, no bar).
 
 - `_cpuB` run on to 60 ms (every sample up to 29.6 ms is bit for bit `_cpuB`'s; its last sample stopped at 30 ms).
@@ -903,8 +908,8 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   leads its dry twin from about 5 ms on, by 1.17-1.28 times, and ends at 1.18 times its speed (77.9 against
   65.7 mm/s; 1.16 by the asymptotes), the ratio falling slowly from its 1.29 at 10 ms; neither droplet has reached a
   plateau. At h = 3 dx the same pair ended at 0.80 (`_cpuF`), and the full-size GPU pairs with one layer (dx =
-  80 um, h = 4 dx, k = 0.01) at 0.61-0.74: the ratio changes with h / dx and with dx, and no full-size run has it
-  above 1.
+  80 um, h = 4 dx, k = 0.01) at 0.61-0.74: the ratio changes with h / dx and with dx, and no full-size run on the
+  90-degree wall has it above 1.
 - The wet body hardly flattens at this h (height 1.39 -> 1.37 mm, cap angle 50 -> 38 deg; dry 1.55 -> 1.46 mm,
   69 -> 64 deg).
 - Resistance: dry, viscous -0.52, pressure -0.23, repulsion -0.18, pairwise -0.02 (in all -0.95); wet, viscous -0.64,
@@ -1034,7 +1039,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   -1.02).
 - The wet droplet stays ahead: U_wet / U_dry averages 1.22, 1.18 and 1.15 over 10.5-30, 30-45 and 45-60 ms, and is
   1.14 at the end (1.15 by the asymptotes). At this size and h = 4 dx a one-layer film speeds the droplet up, as
-  the test expects; at h = 3 dx (`_cpuF`) and at full size on the GPU it slows it.
+  the test expects; at h = 3 dx (`_cpuF`) and at full size on the GPU (90-degree wall) it slows it.
 - At the steady slide the wall resists the wet lane through viscosity (-0.69 of its drive) and the repulsion
   (-0.32), the dry lane through viscosity (-0.57), the repulsion (-0.20) and pressure (-0.22).""" }
 
@@ -1282,7 +1287,8 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   option existed; the clamp and 20 mPa s files came with the commit that added it, so their k is not certain).
 - On the partially wetting 60-degree wall at full size (`_mu20_wet60`, session 23) the film speeds the droplets:
   10 uL ends at 3.54 (40 deg) and 1.64 (60 deg) times its dry twin's speed after 30 ms, both wet droplets still
-  accelerating, and a 5 uL droplet slides on the film (1.46 mm/s) at 60 deg where its dry twin is pinned. These wet
+  accelerating, and a 5 uL droplet passes the sliding test on the film at 60 deg (1.46 mm/s at the end, slowing)
+  where its dry twin is pinned. These wet
   droplets spread over the film (cap angle on the cut plane 46-48 -> 29-36 deg) and feed it (bulk -1.8 to -5.4 %),
   where on the 90-degree wall the wet bulk takes film up.
 - On the CPU, the sign follows the resolution, not the lane: at h = 4 dx and k = 0.01 the end ratio falls from
@@ -1293,8 +1299,9 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
 - At 20 degrees (h = 4 dx, k = 0.01) the same refinement gives 1.65 (200 um) and 1.19 (160 um; the ratio still
   falling at the end of the run), against the GPU pairs' 0.61-0.70: falling with refinement, as at 50 degrees,
   but above 1 at both CPU spacings. The dry droplet there barely slides at 200 um (the wall's pressure holds it).
-- The GPU pairs and the CPU pairs at 50 degrees and 133-160 um all had the wet droplet ahead first (up to 1.24-1.76 times, until
-  7.5-23 ms) and behind at the end.
+- The GPU pairs with the wall repulsion on the 90-degree wall and the CPU pairs at 50 degrees and 133-160 um all had
+  the wet droplet ahead first (up to 1.24-1.76 times, until 7.5-23 ms) and behind at the end; without the repulsion
+  (`_mu20_wet_k0`) the lead was at most 1.07-1.10 times.
 - On the partially wetting 60-degree wall (dx = 160 um, h = 4 dx, k = 0.01; session 15) the wet droplet leads by up to
   1.84-1.88 times in the first 20 ms and is at 1.03 (70 degrees; 1.00 over the last 5 ms) and 0.95 (90 degrees) at
   30 ms, about where the 90-degree wall's pair at that spacing ends (0.94); run on to 60 ms, the 70-degree pair ends
@@ -1318,8 +1325,9 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   speed, in 9.3 ms. Whether the yield stress is what slows the wet
   droplets has not been measured.
 - Session 23: wet and dry droplets alike slide as plugs on their contact layer (the body-flow table below), and the
-  dry droplet's speed falls with refinement (U ~ dx^0.78 over 200-80 um), so none of these speeds is converged in
-  dx."""
+  dry droplet's speed falls with refinement (10 uL at 50 deg: U ~ dx^0.78 over 200-80 um; the rough runs' smooth
+  lane, 10 uL at 70 deg on the 60-degree wall, from 21-24 mm/s at 160 um to 9.6 at 80 um), so neither
+  configuration refined so far has a speed converged in dx."""
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
 
@@ -1405,9 +1413,9 @@ BODY_FLOW_FINDINGS = """Findings (written from the table above, as measured; CPU
   (CPU, 160-200 um) and 0.74-0.97 U at full size (80 um), where dry droplets' own first layers move at 0.78-0.97 U
   and wet droplets' films at 0.74-0.88 U.
 - The Newtonian stress the bodies' shear would carry is at most 0.14 Pa (wet, 10 uL at 50 deg, no wall repulsion),
-  1.7 % of the 8.4 Pa by which a 10 uL droplet's weight drives it along the 90-degree wall at 50 deg. So viscous
-  flow inside the droplet does not set its speed; the wall's forces on the contact layer do (the force tables of
-  each ensemble). Podgorski's Ca ~ Bo sin(alpha) law comes from viscous dissipation in the wedge of a no-slip
+  1.7 % of the 8.4 Pa by which a 10 uL droplet's weight drives it along the 90-degree wall at 50 deg. So the
+  shear inside the body carries under 2 % of the drive; the resistance sits at and below the contact layer (the
+  drop of 1-26 % of U to it, and the wall's terms in the force tables of each ensemble, viscous among them). Podgorski's Ca ~ Bo sin(alpha) law comes from viscous dissipation in the wedge of a no-slip
   droplet, so a collapse on it here does not test that dissipation.
 - Wet and dry bodies are plugs alike whatever their speed ratio (1.18, 0.94 and 0.80 at the end on the CPU, `_cpuJ`,
   `_cpuO`, `_cpuF`; 0.80-0.94 on the GPU's 90-degree wall and 1.6-3.5 on its 60-degree wall): the body's flow does not
@@ -1727,11 +1735,12 @@ def rough_section(w) -> str:
 ROUGH_FINDINGS: dict[str, str] = {"_70": """Findings (written from the tables above, as measured; H200, session 23).
 
 - At full size (dx = 80 um, h = 4 dx) every rough patch all but stopped the 10 uL droplet at 70 deg on the 60-degree
-  wall: over the second half of the 30 ms run it moved at 0.03 and 0.08 (RMS 40 um), 0.06 and 0.07 (80 um), 0.06 and
+  wall by the second half of the 30 ms run (in the first 15 ms the RMS 80-160 um droplets moved 0.11-0.23 mm, as far
+  as the smooth lane's 0.12 mm or farther, then stopped): over the second half it moved at 0.03 and 0.08 (RMS 40 um), 0.06 and 0.07 (80 um), 0.06 and
   -0.04 (160 um) of the smooth lane's 9.6 mm/s (seeds 0 and 1), 0.04-0.22 mm in all against 0.26 mm on the smooth
   wall. At reduced size (160 um, four seeds) RMS 40 um gave anything from a stop to the smooth speed (0.00-1.09);
   here both seeds stop it. These are not the CPU runs' patches (a seed's patch depends on its grid, about dx / 2, and on the
-  lane's size; RMS slope 0.16-0.17 at 40 um, 0.32-0.33 at 80, 0.63-0.67 at 160), and the 80 um lattice resolves a
+  lane's size; RMS slope 0.16-0.17 at 40 um, 0.32-0.33 at 80, 0.64-0.67 at 160), and the 80 um lattice resolves a
   patch in twice as many steps as the 160 um one, so the two sizes do not see the same wall.
 - The smooth lane moved at 9.6 mm/s over the second half (10.5 at the end; crit60e's 10 uL lane at 70 deg: 9.4 at
   the end), against 21.4-24.4 mm/s over the second half at 160 um: as on the 90-degree wall, the dry droplet's speed falls as the lattice is refined.
@@ -1740,8 +1749,8 @@ ROUGH_FINDINGS: dict[str, str] = {"_70": """Findings (written from the tables ab
   wall force is -0.96 to -1.01 of the drive: the droplets are held, in balance.
 - The apparent angles against the mean plane stay near the smooth wall's: cap fits 55.1-60.3 deg (smooth 59.0),
   advancing / receding 54.7-64.2 / 54.0-69.2 deg. Wenzel's angle for these patches is 53.5-59.6 deg; at RMS 160 um
-  the cap fits (58.3 and 55.1) lie 1.1-4.8 deg above it, within the smooth wall's own spread of advancing and
-  receding angles (56.4-60.5).""",
+  the cap fits (58.3 and 55.1) lie 1.1-4.8 deg above it; 58.3 lies within the smooth wall's own spread of
+  advancing and receding angles (56.4-60.5), 55.1 1.3 deg below it.""",
     "_cpuA": """Findings (written from the table above, as measured; this machine's CPU, session 16; reduced size, no bar).
 
 - Roughness slows the 10 uL droplet at 70 deg on the 60-degree wall, and from RMS 80 um (0.5 dx here, RMS slope 0.33)
@@ -1772,7 +1781,7 @@ ROUGH_FINDINGS: dict[str, str] = {"_70": """Findings (written from the tables ab
 - Between the two patches the ratio at RMS 40 um differs by a factor of four (0.67 and 0.15): in 30 ms a droplet
   moves less than a footprint radius (0.1-0.5 mm against 2.15 mm), so each lane samples one place of its patch, and
   whether it is caught depends on what lies under it. A speed on a rough wall needs longer lanes and runs, or more
-  seeds, than these; the full-size runs (`rough70`, `rough0` in `validation/gpu_queue.txt`) carry two seeds.
+  seeds, than these; the full-size runs carry two seeds (`rough_gpu_70.json`; `rough0` is queued in `validation/gpu_queue.txt`).
 - Here too the wall's pressure pushes down the slope (+1.2, +3.5, +1.5 drives) and the pairwise attraction holds
   (-2.2, -4.3, -2.1); the hysteresis at the end is small (|cos(rec) - cos(adv)| <= 0.08): these droplets stopped where
   the pinning balanced them, not at the largest hysteresis the wall can hold.""",
