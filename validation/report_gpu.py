@@ -1241,6 +1241,11 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
           + (f"; {shape}" if (shape := _shape_text(r, q)) else "") + ".")
 
 
+def card(device: str) -> str:
+    """"CPU", or the GPU's name from a run's device string ("cuda:0 (NVIDIA H200)" -> "NVIDIA H200")."""
+    return "CPU" if device.startswith("cpu") else device.split("(")[-1].rstrip(")")
+
+
 def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
     """Every prewetted pair of every ensemble (GPU and reduced-size CPU runs) in one table, with what differs between
     the runs: device, resolution (dx, h / dx, the droplet's radius in dx), wall repulsion, lane length and film."""
@@ -1267,7 +1272,7 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
     for x, p in rows:
         run = x.run
         radius = (3.0 * p["volume"] * 1e-9 / (4.0 * math.pi)) ** (1.0 / 3.0) / run["dx"]
-        device = "CPU" if run["device"].startswith("cpu") else run["device"].split("(")[-1].rstrip(")")
+        device = card(run["device"])
         w(f"| sliding_gpu{x.tag}.json | {device} | {run.get('target', 90.0):g} | {run['dx'] * 1e6:.0f} | {run['h_over_dx']:g} | {radius:.1f} | "
           f"{run['wall_repulsion']:g} | {run['lane_length'] * 1e3:.1f} | {p['layers']} ({p['layers'] * run['dx'] * 1e6:.0f}) | "
           f"{p['volume']:g} | {p['inclination']:g} | {run['t_end'] * 1e3:.0f} | {p['u_dry'] * 1e3:.2f} | {p['u_wet'] * 1e3:.2f} | {p['end']:.3f} | "
@@ -1390,7 +1395,7 @@ def body_flow_section(w) -> list[dict]:
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         d = r["run"]
-        device = "CPU" if d["device"].startswith("cpu") else d["device"].split("(")[-1].rstrip(")")
+        device = card(d["device"])
         w(f"| {r['file']} | {device} | {d.get('target_contact_angle', 90.0):g} | {d['dx'] * 1e6:.0f} | {d['h_over_dx']:g} | "
           f"{r['lane']['volume_ul']:g} | "
           f"{r['lane']['inclination_deg']:g} | {r['lane'].get('film_layers', 0)} | {r['u'] * 1e3:.2f} | "
