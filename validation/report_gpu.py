@@ -782,7 +782,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   did.
 - The bulk takes film up (+7.6 and +9.3 %; dry +0.9 %), taking 0.2-0.5 % of the drive on average. The dry bodies are
   plugs on a contact layer at 0.97 U; the wet ones shear a little at the bottom (lowest slice 0.87-0.88 U, contact
-  layer 0.74 U), the largest Newtonian stress of the body-flow table (0.14 Pa at 50 deg), still under 2 % of the
+  layer 0.74 U), the largest Newtonian stress of the body-flow table's full-size rows (0.14 Pa at 50 deg), still under 2 % of the
   8.4 Pa driving stress.""",
     "_mu20_wet_film2": """Findings (written from the table above, as measured; H200, session 9).
 
@@ -1329,7 +1329,8 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   sticks and slips: after the start-up swing it rang about zero and slipped once, out to 0.58 of the Newtonian
   speed, in 9.3 ms. Whether the yield stress is what slows the wet
   droplets has not been measured.
-- Session 23: wet and dry droplets alike slide as plugs on their contact layer (the body-flow table below), and the
+- Session 23: wet and dry droplets alike slide as plugs on their contact layer (the body-flow table below; the one
+  exception, `_cpuT`'s wet droplet at 160 um on the 60-degree wall, shears after spreading flat), and the
   dry droplet's speed falls with refinement (10 uL at 50 deg: U ~ dx^0.78 over 200-80 um; the rough runs' smooth
   lane, 10 uL at 70 deg on the 60-degree wall, from 21-24 mm/s at 160 um to 9.6 at 80 um), so neither
   configuration refined so far has a speed converged in dx."""
@@ -1409,16 +1410,18 @@ def body_flow_section(w) -> list[dict]:
     return rows
 
 
-BODY_FLOW_FINDINGS = """Findings (written from the table above, as measured; CPU session 22, H200 session 23).
+BODY_FLOW_FINDINGS = """Findings (written from the table above, as measured; CPU sessions 22-23, H200 session 23).
 
-- Every sliding body is a plug. Its slices move at 0.87-1.16 of its mean speed, and top minus bottom slice is -0.05
-  to 0.25 of it, against 1.2 for a Newtonian film on a no-slip wall; the largest shear is that of the slowest
-  body (5 uL at 70 deg on the 60-degree wall, 1.44 mm/s: 0.25).
+- Every sliding body but one is a plug. Its slices move at 0.87-1.16 of its mean speed, and top minus bottom slice
+  is -0.05 to 0.25 of it, against 1.2 for a Newtonian film on a no-slip wall; at full size the largest shear is that
+  of the slowest body (5 uL at 70 deg on the 60-degree wall, 1.44 mm/s: 0.25). The one that shears is the wet
+  droplet on the 60-degree wall at reduced size (`_cpuT`, 160 um, 70 deg), spread over its film to a body cap
+  angle of 16 deg: slices 0.94-1.28, shear 0.34, mu rate 0.61 Pa.
 - The speed drops at the wall, between the body and its contact layer, which moves at 0.84-0.99 U at reduced size
-  (CPU, 160-200 um) and 0.74-0.97 U at full size (80 um), where dry droplets' own first layers move at 0.78-0.97 U
+  (CPU, 133-200 um) and 0.74-0.97 U at full size (80 um), where dry droplets' own first layers move at 0.78-0.97 U
   and wet droplets' films at 0.74-0.88 U.
-- The Newtonian stress the bodies' shear would carry is at most 0.14 Pa (wet, 10 uL at 50 deg, no wall repulsion),
-  1.7 % of the 8.4 Pa by which a 10 uL droplet's weight drives it along the 90-degree wall at 50 deg. So the
+- At full size the Newtonian stress the bodies' shear would carry is at most 0.14 Pa (wet, 10 uL at 50 deg, no wall
+  repulsion), 1.7 % of the 8.4 Pa by which a 10 uL droplet's weight drives it along the 90-degree wall at 50 deg. So the
   shear inside the body carries under 2 % of the drive; the resistance sits at and below the contact layer (the
   drop of 1-26 % of U to it, and the wall's terms in the force tables of each ensemble, viscous among them). Podgorski's Ca ~ Bo sin(alpha) law comes from viscous dissipation in the wedge of a no-slip
   droplet, so a collapse on it here does not test that dissipation.
