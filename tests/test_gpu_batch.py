@@ -175,3 +175,25 @@ def test_sigterm_while_a_run_starts_waits_until_it_can_be_stopped(gb):
         handler.started()
     with pytest.raises(gb._Terminated):
         gb._Sigterm()(signal.SIGTERM, None)  # at any other time it raises at once
+
+
+def test_fetched_logs_carry_no_machine_paths(gb, tmp_path):
+    """The device machine's absolute paths in a log become names: the data folder, checkpoints, Warp's cache, others."""
+    work = tmp_path / "work"
+    (work / "logs").mkdir(parents=True)
+    (work / "logs" / "run.log").write_text(
+        "   Kernel cache:\n     /srv/u/.cache/warp/1.20.1\n"
+        "found /scratch/warpsph-checkpoints/a.h5: 7 window samples\n"
+        "wrote /scratch/warpsph-batch/data/sliding_gpu_x.json (302 s)\n"
+        "see /home/someone/file.txt; ratio 1/2 and <out>/b.json stay\n")
+    (work / "summary.txt").write_text("name\tstatus\nx\tfinished\t/opt/elsewhere\n")
+    gb.pack(work, tmp_path / "out.tgz")
+    data = tmp_path / "data"
+    data.mkdir()
+    gb.fetch(tmp_path / "out.tgz", "s1", data)
+    assert (data / "gpu_logs" / "s1_run.log").read_text() == (
+        "   Kernel cache:\n     <warp cache>/1.20.1\n"
+        "found <ckpt>/a.h5: 7 window samples\n"
+        "wrote <out>/sliding_gpu_x.json (302 s)\n"
+        "see <path> ratio 1/2 and <out>/b.json stay\n")
+    assert (data / "gpu_logs" / "s1_gpu.txt").read_text() == "name\tstatus\nx\tfinished\t<path>\n"

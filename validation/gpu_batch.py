@@ -25,7 +25,7 @@ carries any number of runs, also those stopped (a sliding run rewrites its JSON 
 so a stopped one keeps its speeds; its final angles come only at its end). The last lines of every
 log are printed too, so the call's printed tail keeps the numbers if its files are lost.
 
-``fetch`` unpacks such an archive here: data files into ``validation/data``, logs into
+``fetch`` unpacks such an archive here: data files into ``validation/data``, logs (``scrub``: no machine paths) into
 ``validation/data/gpu_logs/PREFIX_NAME.log`` and the summary into
 ``validation/data/gpu_logs/PREFIX_gpu.txt``. A data file is written beside, as
 ``NAME.json.PREFIX`` (which no report reads), where a file of its name with other content is
@@ -39,6 +39,7 @@ import argparse
 import io
 import json
 import os
+import re
 import shlex
 import shutil
 import signal
@@ -68,6 +69,21 @@ class Job:
     start_s: float = float("nan")
     wall_s: float = float("nan")
     process: subprocess.Popen | None = field(default=None, repr=False)
+
+
+# where the device machine's own paths sit in a log, and what the fetched copy says instead
+_MACHINE_PATHS = ((re.compile(r"\S*/warpsph-batch/data"), "<out>"),
+                  (re.compile(r"\S*/warpsph-checkpoints"), "<ckpt>"),
+                  (re.compile(r"\S*/\.cache/warp"), "<warp cache>"),
+                  (re.compile(r"(?<![\w.<>-])/(?:tmp|root|home|work|opt|usr)/\S*"), "<path>"))
+
+
+def scrub(text: str) -> str:
+    """A log as the repository keeps it: the device machine's absolute paths replaced by ``<out>`` (the runs' data
+    folder), ``<ckpt>`` (checkpoints), ``<warp cache>`` (Warp's kernel cache) or ``<path>`` (any other)."""
+    for pattern, name in _MACHINE_PATHS:
+        text = pattern.sub(name, text)
+    return text
 
 
 def _plain(name: str) -> bool:
@@ -339,9 +355,9 @@ def fetch(archive: Path, prefix: str, data_dir: Path = HERE / "data", overwrite:
                 elif dest.exists() and dest.read_bytes() != blob and parts[1] not in overwrite:
                     dest = dest.with_name(f"{dest.name}.{prefix}")
             elif parts[0] == "logs" and len(parts) == 2:
-                dest = logs / f"{prefix}_{parts[1]}"
+                dest, blob = logs / f"{prefix}_{parts[1]}", scrub(blob.decode(errors="replace")).encode()
             elif parts == ("summary.txt",):
-                dest = logs / f"{prefix}_gpu.txt"
+                dest, blob = logs / f"{prefix}_gpu.txt", scrub(blob.decode(errors="replace")).encode()
             else:
                 continue
             dest.write_bytes(blob)
