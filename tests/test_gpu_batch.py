@@ -185,7 +185,7 @@ def test_fetched_logs_carry_no_machine_paths(gb, tmp_path):
         "   Kernel cache:\n     /srv/u/.cache/warp/1.20.1\n"
         "found /scratch/warpsph-checkpoints/a.h5: 7 window samples\n"
         "wrote /scratch/warpsph-batch/data/sliding_gpu_x.json (302 s)\n"
-        "see /home/someone/file.txt; ratio 1/2 and <out>/b.json stay\n")
+        "see /opt/someone/file.txt; ratio 1/2 and <out>/b.json stay\n")
     (work / "summary.txt").write_text("name\tstatus\nx\tfinished\t/opt/elsewhere\n")
     gb.pack(work, tmp_path / "out.tgz")
     data = tmp_path / "data"

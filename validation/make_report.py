@@ -662,20 +662,16 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
                    + ("; below the verge, the force balance of the pinned droplets gives k = " + "; ".join(fits)
                       + " (1-sigma ranges), a check, not the bar" if fits else "") + " |")
     # by the wall's target angle: the film may act differently on a partially wetting wall
-    walls: dict[float, tuple[list, int]] = {}
+    walls: dict[float, list[dict]] = {}
     for x in slis:
-        target = (x.run or {}).get("target", 90.0)
-        uniq, free = walls.get(target, ({}, 0))
-        for p in x.wet_dry:
-            if math.isfinite(p["end"]):
-                uniq[(p["volume"], p["inclination"], p["layers"], p["end"], p["asymptote"])] = p
-            free += math.isinf(p["end"])
-        walls[target] = (uniq, free)
-    walls = {k: (list(u.values()), f) for k, (u, f) in walls.items() if u or f}
+        walls.setdefault((x.run or {}).get("target", 90.0), []).extend(x.wet_dry)
+    walls = {k: v for k, v in walls.items() if any(not math.isnan(p["end"]) for p in v)}
     if walls:
         parts, verdict = [], {}
         for target in sorted(walls, reverse=True):
-            pairs, free = walls[target]
+            pairs = list({(p["volume"], p["inclination"], p["layers"], p["end"], p["asymptote"]): p
+                          for p in walls[target] if math.isfinite(p["end"])}.values())
+            free = sum(math.isinf(p["end"]) for p in walls[target])
             ends = [p["end"] for p in pairs]
             peaks = [p["peak_ratio"] for p in pairs if math.isfinite(p["peak_ratio"])]
             above = [p for p in pairs if p["end"] > 1.0 and p["asymptote"] > 1.0]
