@@ -31,6 +31,7 @@ class SPHConstants:
         viscosity_eps: guard eps added to r in the Morris term [m].
         wall_repulsion: k c^2 of the fluid-solid repulsion [m^2/s^2] (0: off).
         wall_repulsion_radius: its range r0 = dx [m].
+        eos_ramp_steps: the pressure force is ramped with s over this many steps (0: not ramped).
         lower, upper: domain box [m]; box = upper - lower.
         periodic: per axis 1 if periodic.
         inv_cell: per-axis inverse hash-grid cell width [1/m] (see ``neighbours``).
@@ -55,6 +56,7 @@ class SPHConstants:
     viscosity_eps: float
     wall_repulsion: float
     wall_repulsion_radius: float
+    eos_ramp_steps: int
     lower: wp.vec3
     upper: wp.vec3
     box: wp.vec3

@@ -5,6 +5,10 @@
     P_i   = c^2 (rho_i - rho0)                              (linear, default)       [Pa]
           = c^2 rho0 / 7 [(rho_i / rho0)^7 - 1]             (Tait)
 
+With ``eos_ramp_steps`` > 0 the pressure the force pass reads (the packed P/n^2) is r_k P_i, r_k the
+s ramp 0.5 (1 - cos(pi k / ramp_steps)) of step k (1 from then on; model.md sec. 5: "the EOS ramped
+with s"); the pressure array keeps the EOS value.
+
 The density pass also packs what the force pass gathers from every neighbour into two vec4
 arrays, (x, P/n^2) (x written by the grid pass, which this pass reads too) and (v, n), so a
 neighbour costs two 16-byte loads (``memory``) instead of eight scalar ones (solids: v = 0, no slip).
@@ -13,6 +17,7 @@ neighbour costs two 16-byte loads (``memory``) instead of eight scalar ones (sol
 import warp as wp
 
 from .constants import EOS_TAIT, WALL_SUMMATION, SPHConstants
+from .forces import strength_ramp
 from .memory import load_entry, load_vec4
 from .neighbours import minimum_image
 from .quintic import quintic_w
@@ -21,7 +26,7 @@ from .quintic import quintic_w
 # H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
 wp.set_module_options({"fast_math": True, "enable_backward": False})
 
-__all__ = ["eos_pressure", "compute_density", "compute_wall_density"]
+__all__ = ["eos_pressure", "eos_ramp", "compute_density", "compute_wall_density"]
 
 
 @wp.func
@@ -35,6 +40,15 @@ def eos_pressure(rho: float, rho0: float, c: SPHConstants):
     if c.clamp_negative_pressure != 0:
         p = wp.max(p, 0.0)
     return p
+
+
+@wp.func
+def eos_ramp(step: int, c: SPHConstants):
+    """r_k of the pressure force at step k: the s ramp when ``eos_ramp_steps`` > 0, else 1."""
+    r = float(1.0)
+    if c.eos_ramp_steps > 0:
+        r = strength_ramp(step, c.eos_ramp_steps)
+    return r
 
 
 @wp.kernel
@@ -54,6 +68,7 @@ def compute_density(
     wall_in_use: wp.array[wp.int32],
     packed_position: wp.array[wp.vec4],
     packed_velocity: wp.array[wp.vec4],
+    step: wp.array[wp.int32],
 ):
     """n_i and P_i of every fluid particle, summed over its neighbour list (or the grid, if the list
     overflowed), and the packed P/n^2 (into (x, P/n^2), whose x the grid pass wrote) and (v, n)
@@ -101,7 +116,7 @@ def compute_density(
     p = eos_pressure(type_mass[ti] * n, type_rho0[ti], c)
     pressure[i] = p
     # only the last component: other threads read this x concurrently
-    packed_position[i][3] = p / (n * n)
+    packed_position[i][3] = eos_ramp(step[0], c) * p / (n * n)
     v = velocities[i]
     packed_velocity[i] = wp.vec4(v[0], v[1], v[2], n)
 
@@ -120,6 +135,7 @@ def compute_wall_density(
     pressure: wp.array[float],
     packed_position: wp.array[wp.vec4],
     packed_velocity: wp.array[wp.vec4],
+    step: wp.array[wp.int32],
 ):
     """Own-summation n and P of the solids some fluid particle sees (WALL_SUMMATION), then clears
     the flag for the next step (and writes them into the packed arrays). A wall pushes but never pulls: P is clamped at zero, since wall
@@ -142,5 +158,5 @@ def compute_wall_density(
     p = wp.max(eos_pressure(type_mass[ti] * n, type_rho0[ti], c), 0.0)
     number_density[i] = n
     pressure[i] = p
-    packed_position[i][3] = p / (n * n)
+    packed_position[i][3] = eos_ramp(step[0], c) * p / (n * n)
     packed_velocity[i] = wp.vec4(0.0, 0.0, 0.0, n)

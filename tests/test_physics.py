@@ -393,3 +393,71 @@ def test_anneal_parameters_are_checked():
         ws.Parameters(**base, anneal_steps=50, anneal_speed=1.0, relax_damping=0.0)
     with pytest.raises(ValueError, match="anneal_speed = nan"):
         ws.Parameters(**base, anneal_steps=50, anneal_speed=float("nan"))
+
+
+def _wetting_rim(eos_ramp: bool, hdx: float = 5.0, ramp_steps: int = 200):
+    """Two fluid layers on a flat wall, as a lattice-cut cap leaves them at its rim: a disc of 12 dx on the
+    wall and one of 9 dx on it, whose point (9 dx, 0) has a single in-layer neighbour (a nub, n / n0 about
+    0.5), s_fs / s_ff = 1.1, 20 mPa s, wall repulsion k = 0.01, damped relaxation 0.02 per step."""
+    L = 2 * 12 + 2 * hdx + 6
+    dom = ws.Domain((-L / 2 * DX, -L / 2 * DX, -(hdx + 3) * DX), (L / 2 * DX, L / 2 * DX, 8 * hdx * DX), (True, True, False))
+    p = water_parameters(DX, h_over_dx=hdx, contact_angles=90.0, gravity=0.0, domain=dom, wall_repulsion=0.01,
+                         fluid=water(0.02))
+    s = np.array(p.interaction)
+    s[0, 1] = s[1, 0] = 1.1 * s[0, 0]
+    p = p.replace(interaction=tuple(map(tuple, s)), relax_steps=1500, relax_damping=0.02, ramp_steps=ramp_steps,
+                  eos_ramp=eos_ramp)
+    n = int(L)
+    g = (np.arange(n) - n // 2) * DX
+    X, Y = (a.ravel() for a in np.meshgrid(g, g, indexing="ij"))
+    r = np.hypot(X, Y) / DX
+    fluid = np.vstack([np.c_[X[r < R + 0.01], Y[r < R + 0.01], np.full((r < R + 0.01).sum(), z * DX)]
+                       for R, z in ((12, 0.5), (9, 1.5))])
+    wall = np.vstack([np.c_[X, Y, np.full(X.size, -(k + 0.5) * DX)] for k in range(int(math.ceil(hdx)) + 1)])
+    ps = ws.ParticleSet()
+    ps.add(fluid, type=0)
+    ps.add(wall, type=1)
+    return p, ps
+
+
+def test_eos_ramp_keeps_a_lattice_cut_rim_on_a_wetting_wall(device):
+    """model.md sec. 5: the s ramp alone is not enough, since the EOS pulls a lattice-cut surface particle in at
+    full strength at once. On a wetting wall at h = 5 dx that start blows up in the first tens of steps (the
+    failure of the h = 5 dx sessile run of session 24: a rim particle at 0.8 c in 5 steps, thrown about by the
+    wall repulsion at 3 c, out of the box); with the EOS ramped with s every particle stays under 0.3 c through
+    the ramp and 100 steps beyond it (measured on the CPU: 0.22 c)."""
+    p, ps = _wetting_rim(eos_ramp=False)
+    with pytest.raises(ws.SimulationError, match="blow-up"):
+        ws.Simulation(p, ps, device=device).run(steps=60)
+    p, ps = _wetting_rim(eos_ramp=True)
+    sim = ws.Simulation(p, ps, device=device)
+    top = 0.0
+    for _ in range(30):
+        sim.run(steps=10)
+        sn = sim.snapshot()
+        top = max(top, float(np.linalg.norm(sn.velocities[sn.types == 0], axis=1).max()))
+    assert top < 0.3 * p.sound_speed, top / p.sound_speed
+
+
+def test_eos_ramp_scales_the_pressure_force_by_the_s_ramp(device):
+    """With eos_ramp the force pass's pressure term at step k is r_k = 0.5 (1 - cos(pi k / ramp_steps)) times the
+    unramped one of the same state (0 at step 0); the pairwise and repulsion terms and the reported P are
+    unchanged."""
+    terms = {}
+    ramped = ws.Simulation(*_wetting_rim(eos_ramp=True, ramp_steps=8), device=device)
+    plain = ws.Simulation(*_wetting_rim(eos_ramp=False, ramp_steps=8), device=device)
+    for k in (0, 3):
+        if k:
+            ramped.run(steps=k)
+            plain.restore(ramped.snapshot())
+        sn = ramped.snapshot()
+        groups = np.where(sn.types == 0, 0, 1).astype(np.int32)
+        terms = {name: s.pair_forces_by_group(groups)[sn.types == 0] for name, s in (("ramped", ramped), ("plain", plain))}
+        r = 0.5 * (1.0 - math.cos(math.pi * k / 8))
+        np.testing.assert_allclose(terms["ramped"][:, :, 0], r * terms["plain"][:, :, 0], rtol=1e-5,
+                                   atol=1e-6 * np.abs(terms["plain"][:, :, 0]).max())
+        # pairwise and repulsion alike (the viscous term reads velocities a restore does not carry over)
+        np.testing.assert_allclose(terms["ramped"][:, :, 2:], terms["plain"][:, :, 2:], rtol=1e-5,
+                                   atol=1e-6 * np.abs(terms["plain"][:, :, 2:]).max())
+        np.testing.assert_allclose(sn.pressure, plain.snapshot().pressure, rtol=1e-5)  # float32 summation order
+    assert np.abs(terms["plain"][:, :, 0]).max() > 0.0

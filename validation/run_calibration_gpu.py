@@ -115,6 +115,8 @@ def main(argv=None) -> int:
     ap.add_argument("--ratios", type=float, nargs="+", default=RATIOS, help="sessile s_fs / s_ff values")
     ap.add_argument("--radii", type=float, nargs="+", default=None, help="Laplace radii / h (default: per h/dx)")
     ap.add_argument("--clamp", action="store_true", help="clamp negative pressures (model.md sec. 3 option)")
+    ap.add_argument("--eos-ramp", action="store_true",
+                    help="ramp the EOS with s over the relaxation's ramp (Parameters.eos_ramp, model.md sec. 5)")
     ap.add_argument("--wall-repulsion", type=float, default=None,
                     help="Parameters.wall_repulsion k (0: off; default: the scene builders' 0.01)")
     ap.add_argument("--anneal-ms", type=float, default=0.0, help="Langevin anneal appended to the relaxation [ms]")
@@ -147,6 +149,8 @@ def main(argv=None) -> int:
     options = {"clamp_negative_pressure": True} if a.clamp else {}
     if a.wall_repulsion is not None:
         options["wall_repulsion"] = a.wall_repulsion
+    if a.eos_ramp:
+        options["eos_ramp"] = True
     wp.config.quiet = True
     wp.init()
     out = Path(a.out)

@@ -86,7 +86,7 @@ class RelaxationSchedule:
     """How a calibration run reaches and samples its static state.
 
     Attributes:
-        relax_steps: Damped relaxation steps (s and the EOS ramp over the first ``ramp_steps``).
+        relax_steps: Damped relaxation steps (s ramps over the first ``ramp_steps``).
         relax_damping: Velocity fraction removed per relaxation step (the friction of the anneal).
         anneal_steps: The last this many relaxation steps before the quench are a Langevin anneal
             (:attr:`warpsph.Parameters.anneal_steps`): noise of RMS speed ``anneal_speed`` [m/s]

@@ -219,8 +219,16 @@ class Parameters:
             particle >= dx from every wall particle feels none). 0 (default) is the model as
             written, under which wetting liquid at h >= 4 dx seeps into the wall (validation/REPORT.md).
         ramp_steps: Steps over which s is ramped from 0 as 0.5 (1 - cos(pi k / ramp_steps)).
+        eos_ramp: Ramp the pressure force with s over ``ramp_steps`` (model.md sec. 5: "the EOS ramped
+            with s"): the force pass uses r_k P, r_k the s ramp, while the reported P stays the EOS value.
+            Off by default (every run in validation/ was made without it). A particle cut from the
+            lattice at a free surface starts with a density deficit, so at full strength the EOS pulls
+            it inward at once while s, ramped, does not hold it: at h = 5 dx a rim particle of a
+            wetting droplet (n / n0 = 0.46) reached 0.8 c in 5 steps, was thrown about by the wall
+            repulsion at up to 3 c and left the box (validation/REPORT.md, sessile findings).
         relax_steps: Steps of relaxation before physical time starts (t stays 0, gravity off,
-            velocities damped by ``relax_damping`` per step); the EOS and s ramp run over them.
+            velocities damped by ``relax_damping`` per step); the s ramp (and with ``eos_ramp`` the
+            EOS's) runs over their first ``ramp_steps``.
         relax_damping: Fraction of the velocity removed per relaxation step, in [0, 1).
         anneal_steps: Relaxation steps k = relax_steps - anneal_steps ... relax_steps - 1 anneal
             instead of damping (0: none): a
@@ -278,6 +286,7 @@ class Parameters:
     clamp_negative_pressure: bool = False
     wall_repulsion: float = 0.0
     ramp_steps: int = 200
+    eos_ramp: bool = False
     relax_steps: int = 0
     relax_damping: float = 0.05
     anneal_steps: int = 0
@@ -507,6 +516,7 @@ class Parameters:
             "density": "summation",
             # only when on, so tables measured before the option existed keep matching
             **({"wall_repulsion": self.wall_repulsion} if self.wall_repulsion > 0.0 else {}),
+            **({"eos_ramp": True} if self.eos_ramp else {}),
         }
 
     # -- serialisation (checkpoints, HDF5 attributes) ------------------------------------------

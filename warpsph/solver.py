@@ -105,6 +105,7 @@ class PairwiseForceSolver:
         c.viscosity_eps = p.viscosity_eps * p.h_s
         c.wall_repulsion = p.wall_repulsion * p.sound_speed**2
         c.wall_repulsion_radius = p.dx
+        c.eos_ramp_steps = p.ramp_steps if p.eos_ramp else 0
         c.lower = wp.vec3(*domain.lower)
         c.upper = wp.vec3(*domain.upper)
         c.box = wp.vec3(*domain.size)
@@ -216,7 +217,7 @@ class PairwiseForceSolver:
                 self.grid.id, c, state.velocities, self.grid_points, state.types,
                 self.type_is_fluid, self.type_mass, self.type_rho0, self.neighbours, self.neighbour_count,
                 state.number_density, state.pressure, self.wall_in_use,
-                self.packed_position, self.packed_velocity,
+                self.packed_position, self.packed_velocity, state.step,
             ],
             device=dev,
             block_dim=self.block_dim,
@@ -228,7 +229,7 @@ class PairwiseForceSolver:
                 inputs=[
                     self.grid.id, c, state.positions, self.grid_points, state.types, self.type_mass,
                     self.type_rho0, self.wall_in_use, state.number_density, state.pressure,
-                    self.packed_position, self.packed_velocity,
+                    self.packed_position, self.packed_velocity, state.step,
                 ],
                 device=dev,
             )
