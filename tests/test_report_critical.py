@@ -195,6 +195,27 @@ def test_glance_judges_the_prewetted_bar_wall_by_wall(make_report, report):
     assert glance(make_report, report, [a, c])["Prewetted / dry velocity ratio > 1"][0] == "met"
 
 
+def test_glance_counts_a_pair_run_again_for_longer_by_its_longest_run(make_report, report):
+    """The same lanes run to 30 and to 60 ms: only the 60 ms ratio enters the bar. A pair on a longer lane is
+    another experiment and counts beside it."""
+    run = {"target": 60.0, "dx": 8e-5, "h_over_dx": 4.0, "wall_repulsion": 0.01, "lane_length": 0.0105, "viscosity": 0.02}
+    short, long_ = report.SlidingSummary(label="30 ms"), report.SlidingSummary(label="60 ms")
+    short.run, long_.run = dict(run, t_end=0.03), dict(run, t_end=0.06)
+    short.wet_dry = [pair(3.54, 12.7, inclination=40.0), pair(1.64, 1.15, inclination=60.0),
+                     dict(pair(math.inf, math.inf, inclination=60.0), volume=5.0)]
+    long_.wet_dry = [pair(2.51, 2.00, inclination=40.0), pair(0.70, math.nan, inclination=60.0)]
+    status, measured = glance(make_report, report, [short, long_])["Prewetted / dry velocity ratio > 1"][:2]
+    assert status == "not met"
+    assert ("60-degree wall: U_wet / U_dry at the end of the run 0.70-2.51 over 2 GPU pair(s) (1 above 1 at the end and "
+            "by the asymptotes); 1 wet droplet(s) sliding beside a pinned dry twin (> 1 without bound); "
+            "2 pair(s) of shorter runs left out, run again for longer") in measured
+    other = report.SlidingSummary(label="long lane")
+    other.run = dict(run, t_end=0.03, lane_length=0.0154)
+    other.wet_dry = [pair(1.30, 1.20, inclination=40.0)]
+    measured = glance(make_report, report, [short, long_, other])["Prewetted / dry velocity ratio > 1"][1]
+    assert "0.70-2.51 over 3 GPU pair(s) (2 above 1" in measured
+
+
 def test_glance_k_is_decided_by_the_bracketed_ensembles_only(make_report, report):
     key = "Critical droplets: retention factor k in 1.2-1.8 at the verge of sliding"
     inside = report.SlidingSummary(label="in", critical=["5 uL: ..."], bracketed=True, k_verge=[1.3, 1.6])

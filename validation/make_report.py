@@ -662,9 +662,19 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
                    + ("; below the verge, the force balance of the pinned droplets gives k = " + "; ".join(fits)
                       + " (1-sigma ranges), a check, not the bar" if fits else "") + " |")
     # by the wall's target angle: the film may act differently on a partially wetting wall
+    # a pair run again for longer (same lanes and settings, a later t_end) counts by its longest run only
     walls: dict[float, list[dict]] = {}
+    longest: dict[tuple, float] = {}
     for x in slis:
-        walls.setdefault((x.run or {}).get("target", 90.0), []).extend(x.wet_dry)
+        for p in x.wet_dry:
+            longest[_pair_setup(x, p)] = max(longest.get(_pair_setup(x, p), 0.0), (x.run or {}).get("t_end", 0.0))
+    superseded = 0
+    for x in slis:
+        for p in x.wet_dry:
+            if (x.run or {}).get("t_end", 0.0) < longest[_pair_setup(x, p)]:
+                superseded += 1
+                continue
+            walls.setdefault((x.run or {}).get("target", 90.0), []).append(p)
     walls = {k: v for k, v in walls.items() if any(not math.isnan(p["end"]) for p in v)}
     if walls:
         parts, verdict = [], {}
@@ -686,9 +696,18 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
         status = ("met" if all(verdict.values()) else "not met" if not good else
                   f"met on the {good[0]}-degree wall only" if len(good) == 1 else
                   f"met on the {', '.join(good[:-1])}- and {good[-1]}-degree walls only")
-        out.append(f"| Prewetted / dry velocity ratio > 1 | {status} | {'; '.join(parts)} |")
+        out.append(f"| Prewetted / dry velocity ratio > 1 | {status} | {'; '.join(parts)}"
+                   + (f"; {superseded} pair(s) of shorter runs left out, run again for longer" if superseded else "") + " |")
     out += ["| REPORT.md states every bar as met / not met with the measured number | met | this table and the next |", ""]
     return out
+
+
+def _pair_setup(x, p: dict) -> tuple:
+    """What makes two prewetted pairs the same experiment, whatever the run's length: the run's resolution, wall,
+    liquid and lane, and the pair's volume, inclination and film."""
+    run = x.run or {}
+    return (run.get("target", 90.0), run.get("dx"), run.get("h_over_dx"), run.get("wall_repulsion"), run.get("lane_length"),
+            run.get("viscosity"), p["volume"], p["inclination"], p["layers"])
 
 
 def critical_row(sli) -> str:
