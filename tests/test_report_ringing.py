@@ -105,3 +105,15 @@ def test_film_mode_shape_tells_a_shear_mode_from_a_plug(mods):
     plug = np.vstack([swing * np.ones(8), np.zeros((60, 8))])
     assert report.film_mode_shape(shear, 60) == pytest.approx(list(np.sin(0.5 * math.pi * z) / np.sin(0.5 * math.pi * z[-1])), rel=1e-6)
     assert report.film_mode_shape(plug, 60) == pytest.approx([1.0] * 8)
+
+
+def test_starts_on_one_side_of_the_end_angle_do_not_establish_it(mods):
+    """Two starts that both rise to (or both fall to) the angles they end at approach it from one side: meeting there
+    says nothing about a start from the other side, so the pair is flagged; a pair that brackets its ends is not."""
+    report, _ = mods
+    point = lambda start, theta: AnglePoint(ratio=1.2, theta=theta, theta_error=0.1, theta_height_radius=theta,
+                                            initial_angle=start, equivalent_radius=1e-3, count=100, dx=1e-4)
+    assert report._one_sided(point(20.0, 36.1), point(30.0, 35.6)) == "below"
+    assert report._one_sided(point(130.0, 120.4), point(150.0, 120.6)) == "above"
+    assert report._one_sided(point(20.0, 27.4), point(60.0, 23.8)) == ""
+    assert report._one_sided(point(20.0, 36.1), point(36.0, 35.6)) == ""  # a start at an end angle brackets it

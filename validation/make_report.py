@@ -221,9 +221,11 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     met_starts = []
     for key, pairs in sorted(ses.pairs.items(), key=lambda kv: tuple(str(x) for x in kv[0])):
         mu, hdx = key[:2]
-        ok_r = [q for q, (lo, hi) in sorted(pairs.items()) if abs(hi - lo) <= START_SPREAD_TOL]
+        side = ses.one_sided.get(key, [])
+        ok_r = [q for q, (lo, hi) in sorted(pairs.items()) if abs(hi - lo) <= START_SPREAD_TOL and q not in side]
         met_starts.append(f"mu = {mu:g} Pa s{', ' + key[2] if len(key) > 2 else ''}, h/dx = {hdx:g}: starts within 5 deg at ratio(s) "
-                          f"{', '.join(f'{q:g}' for q in ok_r) or 'none'} of {', '.join(f'{q:g}' for q in sorted(pairs))}")
+                          f"{', '.join(f'{q:g}' for q in ok_r) or 'none'} of {', '.join(f'{q:g}' for q in sorted(pairs))}"
+                          + (f" (both starts on one side of the end angle at {', '.join(f'{q:g}' for q in side)})" if side else ""))
     # theta(ratio) tables: the anneal protocol run at the most h/dx (the sessile tables are CalibrationTable files)
     protos: dict[tuple, list[float]] = {}
     for key in ses.pairs:
@@ -274,9 +276,12 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         means = [np.mean(a4[q]) for q in common] + [np.mean(a5[q]) for q in common]
         lo, hi = min(means), max(means)
         # an angle is established where both starts end within 5 deg of each other at both h/dx
+        side = set(ses.one_sided.get(key4, [])) | set(ses.one_sided.get(key5, []))
         met_starts_q = [q for q in common
-                        if abs(a4[q][1] - a4[q][0]) <= START_SPREAD_TOL and abs(a5[q][1] - a5[q][0]) <= START_SPREAD_TOL]
-        others = [q for q in common if q not in met_starts_q]
+                        if abs(a4[q][1] - a4[q][0]) <= START_SPREAD_TOL and abs(a5[q][1] - a5[q][0]) <= START_SPREAD_TOL
+                        and q not in side]
+        one_side = [q for q in common if q in side]
+        others = [q for q in common if q not in met_starts_q and q not in side]
         est = [np.mean(a4[q]) for q in met_starts_q] + [np.mean(a5[q]) for q in met_starts_q]
         est_lo, est_hi = (min(est), max(est)) if est else (math.nan, math.nan)
         ok_est = bool(met_starts_q) and max(diffs[q] for q in met_starts_q) <= BAR_DTHETA
@@ -293,6 +298,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
             spread = max(max(abs(a4[q][1] - a4[q][0]), abs(a5[q][1] - a5[q][0])) for q in others)
             status += (f"; ratio(s) {qs(others)}: starts up to {spread:.0f} deg apart (no established angle), means of the "
                        f"two starts up to {max(diffs[q] for q in others):.1f} deg apart between h/dx")
+        if one_side:
+            status += f"; ratio(s) {qs(one_side)}: both starts on one side of the end angle (no established angle)"
         lifted = sorted(set(ses.lifted.get(key4, [])) | set(ses.lifted.get(key5, [])))
         lift = (f"; ratio(s) {', '.join(f'{q:g}' for q in lifted)} lifted off the wall (no contact angle)" if lifted else "")
         conv_numbers.append((label, max(diffs.values()), lo, hi, met_starts_q, status,

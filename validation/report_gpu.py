@@ -200,6 +200,9 @@ class SessileSummary:
     pairs: dict[tuple[float, float], dict[float, tuple[float, float]]] = field(default_factory=dict)
     # same keys -> ratios left out of ``pairs`` because a droplet lifted off the wall
     lifted: dict[tuple, list[float]] = field(default_factory=dict)
+    # same keys -> ratios in ``pairs`` whose two starts both lie below (or both above) the angles they end at: the
+    # angle is approached from one side only, so the starts meeting does not establish it
+    one_sided: dict[tuple, list[float]] = field(default_factory=dict)
 
     def convergence(self, viscosity: float, label: str | None = None) -> tuple[float, float, list[float]] | None:
         """(max |mean5 - mean4|, max start spread, ratios) over ratios with 30-150 degree means."""
@@ -213,6 +216,12 @@ class SessileSummary:
         d = max(abs(np.mean(b[q]) - np.mean(a[q])) for q in common)
         spread = max(max(abs(a[q][1] - a[q][0]), abs(b[q][1] - b[q][0])) for q in common)
         return d, spread, common
+
+
+def _one_sided(lo, hi) -> str:
+    """"below" or "above" when both starts of a ratio lie on one side of the two angles they end at, else ""."""
+    ends = (lo.theta, hi.theta)
+    return "below" if hi.initial_angle < min(ends) else "above" if lo.initial_angle > max(ends) else ""
 
 
 SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table above, as measured; H200, sessions 23-24).
@@ -229,7 +238,9 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
 - The wetting side (session 24). Ratio 0.5: 88.6 / 93.4 deg at h/dx 4 (starts 4.8 apart, just inside the 5 deg),
   89.3 / 89.3 at h/dx 5; 0.7: 69.9 / 70.1 and 69.7 / 70.2; 0.9: 54.8 / 58.6 and 55.9 / 57.5. The means of h/dx 4
   and 5 are 1.7, 0.0 and 0.0 deg apart. At h/dx 4 alone: 1.0: 48.8 / 49.8, 1.1: 43.4 / 44.7, 1.2: 36.1 / 35.6 deg,
-  the starts within 1.3 deg. The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle
+  the starts within 1.3 deg, but both starts (20 and 30 deg: the default offsets of -30 / +30 deg from a first
+  guess of 0, clipped at 20) lie below the angles they end at, so the angle is approached from below only and
+  is not established (the table flags these rows); water's tables started these ratios at 20 and 60 deg. The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle
   out of the box (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 at h/dx 5 are not
   measured. Rerun on this machine's CPU, the same particle ran away: a rim particle on the second layer of ratio
   1.1's 30-degree start, with one in-layer neighbour (n / n0 = 0.46), was pulled in by the EOS at full strength
@@ -240,8 +251,10 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
   made without it.
 - Against water's 56 ms tables the means agree within 3.2 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.4 and +2.5
   deg at 0.5, 0.7, 0.9, 1.0; h/dx 5: +2.6, -1.6, -0.5 at 0.5-0.9) and part at the most wetting ratios: +7.2 deg at
-  1.1 and +10.3 deg at 1.2 (h/dx 4), where both protocols end with their starts within 5 deg. Which of the two is
-  the wall's static angle there was not measured; the library's table (`ratio_for_angle`) is still water's.
+  1.1 and +10.3 deg at 1.2 (h/dx 4). There water's starts (20 and 60 deg) bracket their end angles (23.8-27.4 deg
+  at 1.2), while at 20 mPa s both starts rose from below to 36 deg, above water's bracket: the two protocols leave
+  the contact line in different places, and a start from above under 20 mPa s is not measured. The library's
+  table (`ratio_for_angle`) is still water's.
 - Ratio 0.25: 132.9 / 130.0 deg at h/dx 4 (lowest particle 0.40 / 0.41 dx above the wall plane) and 133.7 / 133.4
   at h/dx 5, where the lowest particle sat at 0.46 / 0.52 dx: the high start is past the 0.5 dx by which the
   calibration calls a droplet lifted off (`AnglePoint.LIFT_OFF`, set from droplets in contact at 0.19-0.33
@@ -250,8 +263,9 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
 - Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size (0.62-0.68 dx,
   141 deg): at this ratio the wall no longer holds a contact layer.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 57-122 deg (ratios
-  0.3-0.9), and at h/dx 4 down to 36 deg (ratio 1.2). The bar's 30-150 deg is not covered: above 122 deg the
-  ratios that would give it (0.25 and below) leave the wall at h/dx 5, and below 36 deg no ratio was run."""
+  0.3-0.9). The bar's 30-150 deg is not covered: above 122 deg the ratios that would give it (0.25 and below)
+  leave the wall at h/dx 5, and below 57 deg the ratios run (1.0-1.2, h/dx 4 only) were approached from below
+  only (`sesswet4b` / `sesswet5b` in `validation/gpu_queue.txt` start them at 20 and 60 deg)."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
 SIGMA_RING = 0.21
@@ -313,22 +327,31 @@ def sessile_section(w, runs: list[tuple[str, dict[float, CalibrationTable]]]) ->
             by = {}
             for a in t.angles:
                 by.setdefault(round(a.ratio, 9), []).append(a)
-            pairs = {}
+            pairs, side = {}, []
             for r, pts in sorted(by.items()):
                 pts = sorted(pts, key=lambda p: p.initial_angle)
                 lo, hi = pts[0], pts[-1]
                 off = [p for p in (lo, hi) if p.lifted_off]
+                one_side = ""
                 if off:
                     summary.lifted.setdefault(run_key(t, hdx), []).append(r)
                 else:
                     pairs[r] = (lo.theta, hi.theta)
+                    one_side = _one_sided(lo, hi)
+                    if one_side:
+                        side.append(r)
                 w(f"| {mu:g} | {t.options.get('wall_repulsion', 0.0):g} | {anneal or '-'} | {hdx:g} | {r:g} | {first_guess_contact_angle(r):.1f} | "
                   f"{lo.theta:.1f} (start {lo.initial_angle:.0f}) | "
                   f"{hi.theta:.1f} (start {hi.initial_angle:.0f}) | {hi.theta - lo.theta:.1f} | "
                   f"{lo.theta_height_radius:.1f} / {hi.theta_height_radius:.1f} | {lo.count} | "
                   f"{lo.detached} / {hi.detached}" + ("; lifted off, lowest particle " + " / ".join(
-                      f"{p.lowest_height / p.dx:.2f} dx" for p in (lo, hi)) if off else "") + " |")
+                      f"{p.lowest_height / p.dx:.2f} dx" for p in (lo, hi)) if off else "")
+                  + (f"; both starts {one_side} the angles they end at (approached from one side)" if one_side else "")
+                  + " |")
             summary.pairs.setdefault(run_key(t, hdx), {}).update(pairs)
+            # a later file of the protocol that runs a ratio again replaces its pair, and its flag with it
+            flagged = summary.one_sided.setdefault(run_key(t, hdx), [])
+            flagged[:] = [q for q in flagged if q not in pairs] + side
             rs = sorted(pairs)
             lo_t = np.array([pairs[r][0] for r in rs])
             hi_t = np.array([pairs[r][1] for r in rs])
