@@ -427,7 +427,7 @@ def test_eos_ramp_keeps_a_lattice_cut_rim_on_a_wetting_wall(device):
     wall repulsion at 3 c, out of the box); with the EOS ramped with s every particle stays under 0.3 c through
     the ramp and 100 steps beyond it (measured on the CPU: 0.22 c)."""
     p, ps = _wetting_rim(eos_ramp=False)
-    with pytest.raises(ws.SimulationError, match="blow-up"):
+    with pytest.raises(ws.SimulationError, match=r"blow-up .* Parameters\(eos_ramp=True\)"):
         ws.Simulation(p, ps, device=device).run(steps=60)
     p, ps = _wetting_rim(eos_ramp=True)
     sim = ws.Simulation(p, ps, device=device)
