@@ -229,7 +229,7 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
 - Under the protocol the reduced-size CPU runs chose (`sessile_ringing_cpuA-L`: the 56 ms anneal at 0.13 c, then
   40 ms of settling at 20 mPa s, where the l = 2 swing decays over 26 ms, and a 10 ms window of 10 cap fits), the
   full-size droplets (R = 16 dx) had stopped swinging: no cap-fit window of the 16 droplets of session 23 spans more
-  than 3 deg, and none of the 18 of session 24 (ratios 0.5-1.2) more than 0.2 deg.
+  than 3 deg, and none of the 18 of session 24 (ratios 0.5-1.2) more than 0.22 deg.
 - Ratio 0.3: 120.4 / 120.6 deg (low / high start) at h/dx 4 and 123.2 / 121.1 at h/dx 5; ratio 0.4: 104.2 / 107.9
   and 104.3 / 105.1. The starts end within 0.2-3.6 deg of each other, and the means of h/dx 4 and 5 are 1.6 and 1.3
   deg apart: both ratios meet the bar's 5 deg. Water's 56 ms tables, measured mid-swing, gave means of 128.7 (h/dx 4) and 133.1
@@ -242,16 +242,18 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
   guess of 0, clipped at 20) lie below the angles they end at, so the angle is approached from below only and
   is not established (the table flags these rows); water's tables started these ratios at 20 and 60 deg. The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle
   out of the box (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 at h/dx 5 are not
-  measured. Rerun on this machine's CPU, the same particle ran away: a rim particle on the second layer of ratio
+  measured. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the same particle id ran
+  away: a rim particle on the second layer of ratio
   1.1's 30-degree start, with one in-layer neighbour (n / n0 = 0.46), was pulled in by the EOS at full strength
   while the s ramp stood at 0.15 %, reached 0.8 c by step 5, was thrown about by the wall repulsion at up to 3.2 c
   (step 9) and was below the wall plane by step 22. Whether a lattice-cut cap has such a particle depends on where
   its centre falls on the lattice. `Parameters.eos_ramp` (the EOS ramped with s, model.md sec. 5) holds a small
-  copy of that rim under 0.22 c where the plain start blows up (`tests/test_physics.py`); the tables above were
-  made without it.
-- Against water's 56 ms tables the means agree within 3.2 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.4 and +2.5
-  deg at 0.5, 0.7, 0.9, 1.0; h/dx 5: +2.6, -1.6, -0.5 at 0.5-0.9) and part at the most wetting ratios: +7.2 deg at
-  1.1 and +10.3 deg at 1.2 (h/dx 4). There water's starts (20 and 60 deg) bracket their end angles (23.8-27.4 deg
+  copy of that rim under 0.3 c (0.22 c measured on the CPU) where the plain start blows up (`tests/test_physics.py`);
+  the tables above were made without it. Alone, ratios 1.0-1.2 at h/dx 5 passed their first 53-60 relaxation steps
+  in the same kind of CPU rerun with starts of 20 / 30 and of 20 / 60 deg (largest speeds 0.72 c at step 5, falling).
+- Against water's 56 ms tables the means agree within 3.2 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.3 and +2.5
+  deg at 0.5, 0.7, 0.9, 1.0; h/dx 5: +2.5, -1.5, -0.5 at 0.5-0.9) and part at the most wetting ratios: +7.1 deg at
+  1.1 and +10.2 deg at 1.2 (h/dx 4). There water's starts (20 and 60 deg) bracket their end angles (23.8-27.4 deg
   at 1.2), while at 20 mPa s both starts rose from below to 36 deg, above water's bracket: the two protocols leave
   the contact line in different places, and a start from above under 20 mPa s is not measured. The library's
   table (`ratio_for_angle`) is still water's.
@@ -766,8 +768,8 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   and over the sliding test's 1 mm/s at 70 (U(end) 1.30 mm/s). The 5 uL verge rests on a creep, though: over the
   5 ms windows from 15 ms the 60-degree lane moved at 0.44-0.74 mm/s and the 70-degree one at 1.22-1.82, slowing
   (its fitted asymptote 0.83 mm/s): a factor of 2-3 between them, where the 10 uL pair differs by 3-11 times. Session 10's printed tail
-  gave 4.8 mm/s for 5 uL at 70 deg, with the kernels of that session. Run to 60 ms (`_mu20_crit60f`, session 24) the
-  5 uL droplet slides at 65-80 deg: it was not coming to a stop.
+  gave 4.8 mm/s for 5 uL at 70 deg, with the kernels of that session. In a separate 60 ms run (`_mu20_crit60f`,
+  session 24) the 5 uL droplet slides at 65-80 deg (the 70-degree lane at 3.2-4.3 mm/s over 20-60 ms).
 - Critical Bo sin(alpha): 5 uL in (0.224, 0.243], 10 uL in (0.205, 0.224]. The brackets are adjacent: 10 uL
   slides at 0.2236 (33 deg) where 5 uL is pinned at 0.2240 (60 deg), so the 5 uL value is the higher, by 0 to
   0.038 (up to 17 %). That is consistent with the critical Bo sin(alpha) being the same for both volumes, as
@@ -818,10 +820,13 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   (80); the 65-degree lane nearly stopped over 30-40 ms and went on. The speed does not grow with the inclination
   over this range (Bo sin(alpha) 0.234-0.255, 9 % apart), so the Podgorski fit of these four (R^2 0.71, a negative
   slope) says nothing.
-- `_mu20_crit60e`'s 5 uL lane at 70 deg, which had slowed to 1.30 mm/s at 30 ms (asymptote 0.83), was not stopping:
-  the same lane here moves at 3.2-4.3 mm/s over 20-60 ms. Together with crit60e's 5 uL lane pinned at 60 deg
-  (0.224) the 5 uL verge lies in (0.224, 0.234], next to 10 uL's (0.205, 0.224]. That 60-degree lane ran only 30 ms
-  and crept at 0.44-0.74 mm/s, so the lower end is of a 30 ms run.
+- This is a separate run, not a continuation of `_mu20_crit60e`. Its 70-degree lane moves at 3.2-4.3 mm/s over
+  20-60 ms, where crit60e's identical lane had slowed to 1.30 mm/s at 30 ms (asymptote 0.83); the two runs of that
+  lane part by 20 ms (3.5 against 1.0 mm/s then, 4.1 against 1.2-1.3 over 20-30 ms). So the 5 uL droplet slides at
+  70 deg in one run and creeps in the other. Taken with crit60e's 5 uL lane pinned at 60 deg (0.224) the verge
+  would lie in (0.224, 0.234], next to 10 uL's (0.205, 0.224]; but this run's 65-degree lane crept at 0.44 mm/s
+  over 30-40 ms, the speed of that "pinned" 60-degree lane (0.44-0.74 mm/s over its 30 ms), so the run-to-run
+  spread does not resolve the lower end.
 - No lane is pinned, so this run gives no k. The sliding droplets' angles are 60.9-62.7 / 57.2-59.9 deg (advancing /
   receding): a hysteresis of 2.8-4.1 deg. The wall's forces add up to -0.99 to -1.03 of the drive, a balance on
   average; the bodies slide as plugs (slices 0.94-1.05 U, contact layer 0.85-0.91 U) and leave no trailing film.""",
@@ -831,30 +836,34 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   dry droplet at 60 deg slides steadily from 30 ms (7.85, 8.03, 7.97 mm/s over 30-40, 40-50, 50-60 ms); the one at
   40 deg creeps at 1.2-3.7 mm/s over 10 ms windows (U(end) 2.06 mm/s), near its verge (10 uL slides from 33 deg in
   `_mu20_crit60e`).
-- At 40 deg the wet droplet stays ahead: 7.00, 4.83, 4.07, 3.40, 5.11 and 5.16 mm/s over the six 10 ms windows,
-  U_wet / U_dry = 2.51 at the end (2.00 by the asymptotes). At 60 deg it leads until 31 ms (10.88, 8.66, 13.96 mm/s
-  over the first three windows) and then falls behind (6.25, 8.99, 5.15): 0.70 at the end, decelerating (no
-  asymptote).
+- At 40 deg the wet droplet is ahead in every 10 ms window (7.00, 4.83, 4.07, 3.40, 5.11 and 5.16 mm/s), though
+  not at every sample (0.68-0.77 at 28.6-30.6 ms): U_wet / U_dry = 2.51 at the end (2.00 by the asymptotes). At 60
+  deg it is ahead until 31 ms (10.88, 8.66, 13.96 mm/s over the first three windows), behind over 30-40 ms (6.25),
+  ahead again over 40-50 ms (8.99 against 8.03) and behind at the end (5.15 over 50-60 ms; 0.70 at the end,
+  decelerating, no asymptote); over the whole run it moved further than its twin (0.54 against 0.43 mm).
 - The two runs of the same lanes differ by more than the lead: over 20-30 ms the wet droplet at 40 deg moved at 4.07
   mm/s here and at 7.40 and 10.70 mm/s over 20-25 and 25-30 ms in `_mu20_wet60`, and the 30 ms ratios there (3.54, 1.64)
-  are not this run's. A ratio of one run at one time is not resolved to better than these differences.
+  are not this run's (0.68 and 1.31 at 30 ms). A ratio of one run at one time is not resolved to better than these
+  differences.
 - The wet droplets keep spreading and feeding the film: bulk -1.7 % (40 deg) and -3.8 % (60 deg), height 1.13-1.14
   -> 0.95 and 0.91 mm, cap angle on the cut plane 47-48 -> 35 and 33 deg; the dry ones keep 50 deg. The wall's
-  forces on the wet lanes add up to -1.00 and -1.02 of the drive: the wet droplets at 60 ms are held in balance,
-  mostly by the wall repulsion (-0.64 and -0.52) and the pairwise forces (-0.32 and -0.18) on the film and foot.
-- So on the 60-degree wall the film frees the droplet that the dry wall all but holds (40 deg), and slows the one
-  that slides freely on it (60 deg), as on the 90-degree wall.""",
+  forces on the wet lanes add up to -1.00 and -1.02 of the drive: the wet droplets at 60 ms are held in balance by
+  the wall repulsion (-0.64 and -0.52), the pairwise (-0.32 and -0.18) and the viscous forces (-0.18 and -0.18) on
+  the film and foot.
+- So at 60 ms on the 60-degree wall the film speeds the droplet whose dry twin creeps near its verge (40 deg, 2.51)
+  and ends slower than the one whose dry twin slides steadily (60 deg, 0.70), one pair each.""",
     "_mu20_wet_len8": """Findings (written from the tables above, as measured; H200, session 24).
 
-- `_mu20_wet_film`'s pairs (10 uL at 20 and 50 deg, one layer, 90-degree wall) on lanes twice as long (15.4 mm, 4
-  lanes, 109 s). The dry twins repeat the short lanes' speeds (10.29 and 32.23 mm/s at the end against 10.26 and
+- `_mu20_wet_film`'s pairs (10 uL at 20 and 50 deg, one layer, 90-degree wall) on lanes 1.78 times as long
+  (15.4 mm against 8.6: 8 footprint radii and 6 h against 4 and 6 h; 4 lanes, 109 s). The dry twins repeat the short lanes' speeds (10.29 and 32.23 mm/s at the end against 10.26 and
   32.21); the wet droplets end at 6.15 and 19.20 mm/s (6.30 and 23.36 on the short lanes): U_wet / U_dry = 0.60 and
   0.60. They lead first (up to 1.74 and 1.32 times, until 13.0 and 9.5 ms), as on the short lanes.
-- The wet bulk takes up 23 % more particles (+12 % on the short lanes) at 2.0-2.2 % of the drive on average: more
-  film to take up on a longer lane, too little momentum to explain the lag.
+- The wet bulk takes up 23 % more particles (+12 % on the short lanes) at 2.0-2.2 % of the drive on average: the
+  longer lane holds 1.78 times the film, and taking it up costs too little momentum to explain the lag.
 - The far-film test found no film beyond the footprint at the end: the footprint (99.5th percentile of |x - x_c|
-  of the bulk) spans 7.1-7.6 mm of the lane's 7.7 mm half length from 6.5 ms, set by scattered particles above
-  the cut, so the longer lane did not give the test room.""",
+  of the bulk) spans 7.0-7.6 mm of the lane's 7.7 mm half length from 6.5 ms, so the longer lane did not give the
+  test room. That film particles scattered above the cut set it is our reading; the files hold no per-particle
+  positions.""",
     "_mu20_wet_k0": """Findings (written from the tables above, as measured; H200, session 23).
 
 - `_mu20_wet_film`'s pairs (10 uL at 20 and 50 deg, one layer) without the wall repulsion. The wet droplet ends at
@@ -1373,7 +1382,8 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
 WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessions 14-15, 19-24).
 
 - On the GPU (dx = 80 um, h = 4 dx, R = 16.7 dx) every wet droplet on the 90-degree wall ends slower than its dry
-  twin. With the wall repulsion (k = 0.01) a one-layer film gives 0.61-0.74, two layers 0.70, three 0.29-0.33;
+  twin. With the wall repulsion (k = 0.01) a one-layer film gives 0.60-0.74 (0.60 on the lanes 1.78 times as long),
+  two layers 0.70, three 0.29-0.33;
   without it (`_mu20_wet_k0`, session 23) one layer gives 0.80 (20 deg) and 0.94 (50 deg), and the three older
   pairs whose files record no options, read as k = 0, gave 0.85-0.98 (sliding_gpu.json was committed before the
   option existed; the clamp and 20 mPa s files came with the commit that added it, so their k is not certain).
@@ -1381,9 +1391,10 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   at 30 ms: 10 uL ends at 3.54 (40 deg) and 1.64 (60 deg) times its dry twin's speed, both wet droplets still
   accelerating, and a 5 uL droplet passes the sliding test on the film at 60 deg (1.46 mm/s at the end, slowing)
   where its dry twin is pinned. Run to 60 ms (`_mu20_wet60_60ms`, session 24, the 10 uL pairs in a run of their
-  own) the pair at 60 deg ends at 0.70: the wet droplet led until 31 ms and then fell behind a dry twin that
-  slides steadily at 8 mm/s. The pair at 40 deg ends at 2.51 (2.00 by the asymptotes), beside a dry twin that
-  creeps at 1.2-3.7 mm/s over 10 ms windows, close to its verge (10 uL slides from 33 deg, `_mu20_crit60e`). These
+  own) the pair at 60 deg ends at 0.70: the wet droplet was ahead until 31 ms and again over 40-50 ms, and behind a
+  dry twin sliding steadily at 8 mm/s at the end. The pair at 40 deg ends at 2.51 (2.00 by the asymptotes), beside a
+  dry twin that creeps at 1.2-3.7 mm/s over 10 ms windows, close to its verge (10 uL slides from 33 deg,
+  `_mu20_crit60e`). These
   wet droplets spread over the film (cap angle on the cut plane 46-48 -> 29-36 deg at 30 ms, 33-35 deg at 60 ms)
   and feed it (bulk -1.7 to -5.4 %), where on the 90-degree wall the wet bulk takes film up.
 - On the CPU, the sign follows the resolution, not the lane: at h = 4 dx and k = 0.01 the end ratio falls from
@@ -1408,9 +1419,9 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   reduced-size ratio falls toward the full-size one as the droplet is resolved better; there the bar is not met,
   and the CPU ratios above 1 at coarse spacings are not evidence for it. On the 60-degree wall the full-size pairs
   meet it at 30 ms, and at 60 ms one of the two still does: the droplet at 40 deg, whose dry twin is near its
-  verge. The one at 60 deg falls to 0.70, as the reduced-size pair on that wall did (160 um, `_cpuX`: 0.66 at 60
-  ms). On that wall the film frees droplets that the dry wall all but holds, and slows the ones that slide
-  freely on it.
+  verge. The one at 60 deg ends at 0.70, as the reduced-size pair on that wall did (160 um, `_cpuX`: 0.66 at 60
+  ms). On that wall, one pair each, the film speeds a droplet whose dry twin creeps near its verge and ends slower
+  than one whose dry twin slides steadily.
 - Sessions 19-21 (CPU, no bar): the liquid of these films holds a shear stress in the bulk, with no wall or free
   surface (the bulk shear section): at h/dx = 4 and dx = 100 um it sticks and slips at 8 Pa and slides at 17 Pa
   (at h/dx = 3 the yield stress is a fixed share of the pair-force pressure, so that it grows as 1 / dx; at h/dx = 4
@@ -1425,12 +1436,13 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   dry droplet's speed falls with refinement (10 uL at 50 deg: U ~ dx^0.78 over 200-80 um; the rough runs' smooth
   lane, 10 uL at 70 deg on the 60-degree wall, from 21-24 mm/s at 160 um to 9.6 at 80 um), so neither
   configuration refined so far has a speed converged in dx.
-- Session 24: with lanes twice as long (15.4 mm, `_mu20_wet_len8`) the 90-degree wall's one-layer pairs end at 0.60
-  (20 deg) and 0.60 (50 deg), against 0.61 and 0.73 on the 8.6 mm lanes of `_mu20_wet_film`; the wet bulk takes
-  up twice as much film (+23 % against +12 %), as the longer lane holds twice as much. The far-film test still has
-  nowhere to look: the bulk's footprint (99.5th percentile of |x - x_c|) is 6.1-6.2 mm at 0.5 ms and 7.1-7.6 mm of
-  the lane's 7.7 mm half length from 6.5 ms, set by film particles scattered above the cut, not by the droplet
-  (a footprint that ignores them needs a change to `run_sliding_gpu.lane_record` and a new run)."""
+- Session 24: on lanes 1.78 times as long (15.4 mm, `_mu20_wet_len8`) the 90-degree wall's one-layer pairs end at
+  0.60 (20 deg) and 0.60 (50 deg), against 0.61 and 0.73 on the 8.6 mm lanes of `_mu20_wet_film`; the wet bulk
+  takes up about twice the share of particles (+23 % against +12 %). The far-film test still has nowhere to look:
+  the bulk's footprint (99.5th percentile of |x - x_c|) is 6.1-6.2 mm at 0.5 ms and 7.0-7.6 mm of the lane's 7.7 mm
+  half length from 6.5 ms, by our reading set by film particles scattered above the cut (the files hold no
+  per-particle positions); a footprint that ignores them needs a change to `run_sliding_gpu.lane_record` and a new
+  run."""
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
 
@@ -1841,7 +1853,7 @@ ROUGH_FINDINGS: dict[str, str] = {"_0": """Findings (written from the table abov
 
 - `_cpuC` / `_cpuD` at full size, on both seeds: 10 uL droplets at rest on a horizontal wall (target 60 deg),
   started at 40 and at 80 deg (14 lanes, 272 s). Every droplet's shape had settled by 15 ms: its body's cap angle
-  changes by at most 0.5 deg over 15-30 ms. The centres of mass still drift over the second half, at up to 0.34 mm/s
+  stays within 0.6 deg over 15-30 ms. The centres of mass still drift over the second half, at up to 0.34 mm/s
   on RMS 40 um, 0.44 on 80 um and 1.32 on 160 um (0.20 on the smooth wall), and moved -0.04 to 0.14 mm in all.
 - The apparent angle (cap fit against the mean plane) depends on the start on every wall. From the 40- and
   80-degree starts: smooth 39.9 and 68.3 deg (28.4 apart), RMS 40 um 41.2 / 65.2 and 41.4 / 63.8 (24.0, 22.4; seeds 0
