@@ -249,8 +249,9 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
   (step 9) and was below the wall plane by step 22. Whether a lattice-cut cap has such a particle depends on where
   its centre falls on the lattice. `Parameters.eos_ramp` (the EOS ramped with s, model.md sec. 5) holds a small
   copy of that rim under 0.3 c (0.22 c measured on the CPU) where the plain start blows up (`tests/test_physics.py`);
-  the tables above were made without it. Alone, ratios 1.0-1.2 at h/dx 5 passed their first 53-60 relaxation steps
-  in the same kind of CPU rerun with starts of 20 / 30 and of 20 / 60 deg (largest speeds 0.72 c at step 5, falling).
+  the tables above were made without it. Alone, ratios 1.0-1.2 at h/dx 5 passed their first 60 relaxation steps in
+  the same kind of CPU rerun, with starts of 20 / 30 and of 20 / 60 deg (largest speeds 0.72 and 0.80 c within the
+  first 12 steps, 0.24 c at step 60).
 - Against water's 56 ms tables the means agree within 3.2 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.3 and +2.5
   deg at 0.5, 0.7, 0.9, 1.0; h/dx 5: +2.5, -1.5, -0.5 at 0.5-0.9) and part at the most wetting ratios: +7.1 deg at
   1.1 and +10.2 deg at 1.2 (h/dx 4). There water's starts (20 and 60 deg) bracket their end angles (23.8-27.4 deg
