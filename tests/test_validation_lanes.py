@@ -235,3 +235,32 @@ def test_body_profile_and_foot_speed(lanes_module, prewetted_scene):
     v[bulk, 0] = 0.7
     plug = lanes_module.lane_record(snapshot(x, types, v), params, 0, DX, wall_z, layers=0)["u_profile"]
     assert plug == pytest.approx([0.7] * lanes_module.PROFILE_SLICES)
+
+
+def test_wet_bulk_check_splits_the_bulk_at_a_plane_radius(prewetted_scene):
+    """run_wet_bulk_check.split_bulk: the prewetted lane's bulk inside a plane radius r0 of its centre of mass moves at
+    2 m/s, outside it (film lifted above the cut, set here) at 0.5 m/s; the split recovers both means and counts."""
+    check = load_validation_script("run_wet_bulk_check")
+    params, x, types, wall_z = prewetted_scene
+    k, layers = 1, 1
+    x = x.copy()
+    sel = types == k
+    cut = (layers + 1.5) * DX
+    film = sel & (x[:, 2] - wall_z <= cut)
+    length = params.domain.size[0]
+    bulk0 = sel & ~film
+    xc = x[bulk0, 0].mean()
+    dxp = np.abs((x[:, 0] - xc + 0.5 * length) % length - 0.5 * length)
+    lifted = film & (dxp > 0.4 * length)  # film far ahead and behind, lifted above the cut
+    x[lifted, 2] += 2.5 * DX
+    v = np.zeros_like(x)
+    v[bulk0, 0] = 2.0
+    v[lifted, 0] = 0.5
+    lane_w = params.domain.size[1] / 2
+    r = np.hypot(dxp, x[:, 1] - params.domain.lower[1] - (k + 0.5) * lane_w)
+    r0 = r[bulk0].max() + 2.0 * params.h  # the lifted film lies beyond 0.4 L, well outside
+    out = check.split_bulk(snapshot(x, types, v), params, k, layers, wall_z, DX, r0, 2)
+    assert out["near_count"] == int(bulk0.sum()) and out["far_count"] == int(lifted.sum()) > 0
+    assert out["u_near"] == pytest.approx(2.0) and out["u_far"] == pytest.approx(0.5)
+    n = out["near_count"] + out["far_count"]
+    assert out["u_bulk_record"] == pytest.approx((2.0 * out["near_count"] + 0.5 * out["far_count"]) / n)
