@@ -1443,7 +1443,15 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   the bulk's footprint (99.5th percentile of |x - x_c|) is 6.1-6.2 mm at 0.5 ms and 7.0-7.6 mm of the lane's 7.7 mm
   half length from 6.5 ms, by our reading set by film particles scattered above the cut (the files hold no
   per-particle positions); a footprint that ignores them needs a change to `run_sliding_gpu.lane_record` and a new
-  run."""
+  run.
+- Session 24, CPU check of the measure (`validation/run_wet_bulk_check.py`, `wet_bulk_check_cpuA/B.json`: dx = 200 um,
+  h = 3 and 4 dx, 10 uL at 50 deg, one layer, 90-degree wall, 30 ms; no bar). If the liquid above the cut far from
+  the droplet were slow film, the wet U would read low. Split at the dry twin's footprint radius plus 2 h, 11-20 %
+  of the wet bulk lies beyond it, at 0.0-1.3 dx above the cut, and moves at 0.64-0.98 (h = 3 dx) and 0.81-1.09
+  (h = 4 dx) of the part near the droplet; the lane record's U is within 7 % (h = 3 dx, at 5 ms) and 2.6 % (h = 4 dx)
+  of the near part, and within 0.6 % at 30 ms, where the wet / dry ratios are 1.11 and 1.23 by the record and 1.11
+  and 1.22 by the near parts. At this size the liquid above the cut away from the droplet moves with it and does
+  not bias the ratio; at full size (16.7 dx against 6.7 dx here) it was not measured."""
 """Findings on the side-by-side table (``wet_dry_overview``), written from it as measured."""
 
 
