@@ -240,7 +240,9 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
   and 5 are 1.7, 0.0 and 0.0 deg apart. At h/dx 4 alone: 1.0: 48.8 / 49.8, 1.1: 43.4 / 44.7, 1.2: 36.1 / 35.6 deg,
   the starts within 1.3 deg, but both starts (20 and 30 deg: the default offsets of -30 / +30 deg from a first
   guess of 0, clipped at 20) lie below the angles they end at, so the angle is approached from below only and
-  is not established (the table flags these rows); water's tables started these ratios at 20 and 60 deg. The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle
+  is not established (the table flags these rows); water's tables started these ratios at 20 and 60 deg. At
+  reduced size (R = 8 dx, 200 um, `sessile_ringing_cpuM`) the same protocol started at 20 and 60 deg ends ratio
+  1.2 at 31.9 / 30.8 deg, the anneal having erased the start. The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle
   out of the box (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 at h/dx 5 are not
   measured. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the same particle id ran
   away: a rim particle on the second layer of ratio
@@ -3009,6 +3011,13 @@ def swing_period(t: np.ndarray, theta: np.ndarray, skip: float = 2e-3, smooth: i
 
 
 RINGING_FINDINGS: dict[str, str] = {
+    "_cpuM": "this machine's CPU, session 24, reduced size, no bar (R = 8 dx at dx = 200 um, h = 4 dx), ratio 1.2 at 20 mPa s, "
+             "started at 20 and 60 deg (the full-size run of session 24 started this ratio at 20 and 30 deg, both below "
+             "the angle they ended at). The anneal erased the start: 0.5 ms after it both droplets stood at 44.5-44.9 deg "
+             "(2 atan(H/a)), and they fell together to 33-34 by 10 ms and stayed there. The window's cap fits give 31.9 +- 0.1 "
+             "and 30.8 +- 0.04 deg, 1.1 deg apart, from below and above: at this size the protocol establishes about 31 deg "
+             "at ratio 1.2, between water's full-size tables (23.8-27.4 deg) and the one-sided full-size 20 mPa s value "
+             "(35.6-36.1 deg).",
     "_cpuA": "this machine's CPU, session 17, reduced size, no bar (R = 8 dx at dx = 200 um, the GPU droplets' "
              "1.6 mm), ratio 0.3. The anneal left both starts at the same angle (108.7 and 105.0 deg 0.5 ms after it): at this size it erased the start. From there both "
              "swung up together, past the angle they settle about: peaks of 129.6 / 134.7 deg at 10-11.5 ms, troughs of "
