@@ -117,3 +117,19 @@ def test_starts_on_one_side_of_the_end_angle_do_not_establish_it(mods):
     assert report._one_sided(point(130.0, 120.4), point(150.0, 120.6)) == "above"
     assert report._one_sided(point(20.0, 27.4), point(60.0, 23.8)) == ""
     assert report._one_sided(point(20.0, 36.1), point(36.0, 35.6)) == ""  # a start at an end angle brackets it
+
+
+def test_every_queued_sessile_run_has_a_report_tag(mods):
+    """A sessile run in validation/gpu_queue.txt writes calibration_gpu_hdx{H}{tag}.json; the report reads only the tags
+    of SESSILE_TAGS, so a queued tag missing there would be measured and never reported."""
+    report, _ = mods
+    import shlex
+
+    tags = []
+    for line in (VALIDATION / "gpu_queue.txt").read_text().splitlines():
+        if line.startswith("#") or "run_calibration_gpu.py" not in line or "--part sessile" not in line:
+            continue
+        args = shlex.split(line.split(None, 2)[2])
+        tags.append(args[args.index("--tag") + 1] if "--tag" in args else "")
+    assert tags, "no sessile run in the queue to check"
+    assert set(tags) <= set(report.SESSILE_TAGS), sorted(set(tags) - set(report.SESSILE_TAGS))

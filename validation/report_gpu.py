@@ -134,9 +134,12 @@ def laplace_section(w, tables: dict[float, CalibrationTable]) -> LaplaceSummary:
 
 
 SESSILE_TAGS = ("", "_water", "_water_wr", "_water_anneal28", "_water_anneal56", "_water_anneal56lo", "_water_anneal112lo",
-                "_water_anneal56lo_R24", "_mu20_anneal56_long", "_mu20_anneal56_long_wet", "_mu20_anneal56lo_R24")
+                "_water_anneal56lo_R24", "_mu20_anneal56_long", "_mu20_anneal56_long_wet", "_mu20_anneal56_long_wet2",
+                "_mu20_anneal56lo_R24")
 """File tags (calibration_gpu_hdx{H}{tag}.json) of the GPU sessile runs, in the report's order. Files of one protocol
-(the same viscosity, h/dx and schedule: ``run_key``) are one table in the convergence rows, their ratios pooled."""
+(the same viscosity, h/dx and schedule: ``run_key``) are one table in the convergence rows, their ratios pooled; a
+later file's ratio replaces an earlier one's (``_wet2``, queued, reruns ``_wet``'s ratios 1.0-1.2 with bracketing
+starts)."""
 
 
 def _sessile_water(t: CalibrationTable, hdx: float):
