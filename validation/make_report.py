@@ -671,18 +671,15 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
                       + " (1-sigma ranges), a check, not the bar" if fits else "") + " |")
     # by the wall's target angle: the film may act differently on a partially wetting wall
     # a pair run again for longer (same lanes and settings, a later t_end) counts by its longest run only
-    walls: dict[float, list[dict]] = {}
+    runs = [(x, p, _pair_setup(x, p), (x.run or {}).get("t_end", 0.0)) for x in slis for p in x.wet_dry]
     longest: dict[tuple, float] = {}
-    for x in slis:
-        for p in x.wet_dry:
-            longest[_pair_setup(x, p)] = max(longest.get(_pair_setup(x, p), 0.0), (x.run or {}).get("t_end", 0.0))
-    superseded = 0
-    for x in slis:
-        for p in x.wet_dry:
-            if (x.run or {}).get("t_end", 0.0) < longest[_pair_setup(x, p)]:
-                superseded += 1
-                continue
+    for _, _, key, t_end in runs:
+        longest[key] = max(longest.get(key, 0.0), t_end)
+    walls: dict[float, list[dict]] = {}
+    for x, p, key, t_end in runs:
+        if t_end == longest[key]:
             walls.setdefault((x.run or {}).get("target", 90.0), []).append(p)
+    superseded = sum(t_end < longest[key] for _, _, key, t_end in runs)
     walls = {k: v for k, v in walls.items() if any(not math.isnan(p["end"]) for p in v)}
     if walls:
         parts, verdict = [], {}

@@ -285,10 +285,9 @@ class Simulation:
             key = int(s.error_key.numpy()[0])
             pid, code = key // 4, key % 4
             t = self.time
-            hint = ("; it happened in the relaxation's s ramp, where a lattice-cut surface particle can be flung: "
+            hint = ("; it happened during the s ramp, where a lattice-cut surface particle can be flung: "
                     "Parameters(eos_ramp=True) ramps the EOS with s (model.md sec. 5)"
-                    if err_step < self.params.ramp_steps and err_step < self.params.relax_steps
-                    and not self.params.eos_ramp else "")
+                    if err_step < self.params.ramp_steps and not self.params.eos_ramp else "")
             raise SimulationError(
                 f"blow-up at step {err_step + 1}, t = {t:.6g} s: {_ERROR_NAMES.get(code, 'error')} "
                 f"(particle id {pid}); the state after that step is invalid{hint}",
