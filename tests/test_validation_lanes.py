@@ -78,6 +78,43 @@ def test_far_film_ignores_side_rims_and_the_footprint(lanes_module, prewetted_sc
     assert radius - 2.0 * DX <= rec["footprint_half_length"] <= radius + 1e-12
     assert rec["u_bulk"] != pytest.approx(1.0)  # the rims entered the bulk (mean of 2 and 3 m/s)
     assert 2.0 < rec["u_bulk"] < 3.0
+    # the body leaves out the rims and the splash: the droplet's speed, its footprint, the same far film
+    assert rec["u_body"] == pytest.approx(2.0, abs=1e-12)
+    assert radius - 2.0 * DX <= rec["body_half_length"] <= radius + 0.1 * DX  # centred on the band part
+    assert rec["u_far_film"] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_body_leaves_out_lifted_film_patches(lanes_module, prewetted_scene):
+    """A film patch far from the droplet lifted 2.5 dx (above the cut; 7 m/s) is bulk, and enough of it to stretch the
+    99.5th-percentile footprint to the patch; the body (largest linked cluster of the band's bulk) leaves it out, so
+    that its half length stays the droplet's, u_body is the droplet's 2 m/s, and the far film beyond it is exactly
+    the unlifted film at 1 m/s."""
+    params, x, types, wall_z = prewetted_scene
+    k = 1
+    x = x.copy()
+    sel = types == k
+    z = x[:, 2] - wall_z
+    bulk = sel & (z > 2.5 * DX)
+    film = sel & ~bulk
+    length = params.domain.size[0]
+    xc = x[bulk, 0].mean()
+    dxp = np.abs((x[:, 0] - xc + 0.5 * length) % length - 0.5 * length)
+    radius = dxp[bulk].max()
+    gap = 0.5 * length - radius  # from the droplet's edge to the lane's far point
+    assert gap > 6.0 * params.h
+    patch = film & (dxp > 0.5 * length - 0.4 * gap)  # the film's far stretch, more than 0.6 gap from the droplet
+    x[patch, 2] += 2.5 * DX
+    v = np.zeros_like(x)
+    v[film, 0] = 1.0
+    v[patch, 0] = 7.0
+    v[bulk, 0] = 2.0
+    rec = lanes_module.lane_record(snapshot(x, types, v), params, k, DX, wall_z, layers=1)
+    assert rec["footprint_half_length"] > radius + 0.5 * gap  # the percentile footprint reaches the patch
+    assert radius - 2.0 * DX <= rec["body_half_length"] <= radius + 0.1 * DX  # centred on the band part
+    assert rec["u_body"] == pytest.approx(2.0, abs=1e-12)
+    assert rec["body_count"] <= int(bulk.sum())
+    assert rec["far_film_count"] > 0
+    assert rec["u_far_film"] == pytest.approx(1.0, abs=1e-12)
 
 
 def test_far_film_undetermined_without_bulk_in_the_band(lanes_module, prewetted_scene):

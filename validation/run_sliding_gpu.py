@@ -170,7 +170,13 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     the 99.5th percentile of the bulk's |x - x_c| in the band that selects them; the count None where the band holds
     no bulk). The body's flow: ``u_profile``, its mean x velocity in ``PROFILE_SLICES`` height slices from the cut
     to its top (``height_profile``), and ``u_foot``, that of the contact layer under its footprint (below the cut:
-    the film it rides on, or on a dry lane its own first layers)."""
+    the film it rides on, or on a dry lane its own first layers).
+
+    The *body* (``body_fields``): the largest cluster, joined by links shorter than 1.5 dx, of the bulk in the band,
+    so that liquid lifted above the cut in patches away from the droplet, splashed off it, or beaded into rims at the
+    lane's sides is left out: ``body_count``, ``u_body`` (its mean x velocity: the droplet's middle, without its sides
+    beyond the band) and ``body_half_length`` (the largest |x - x_b| of its particles, x_b their centre along x); and
+    the far-film test again beyond that length plus 2 h: ``far_{name}_count``, ``u_far_{name}``."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - (wall_z[sel] if np.ndim(wall_z) else wall_z)
@@ -224,7 +230,30 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         else:  # no bulk in the band: the test cannot run
             out.update({f"{name}_count": None, f"u_{name}": math.nan, "footprint_half_length": math.nan,
                         "u_foot": math.nan})
+        out.update(body_fields(x[sel], v, bulk, band, params, dx, name))
     return out
+
+
+def body_fields(x, v, bulk, band, params, dx, name) -> dict:
+    """``lane_record``'s body and the far film beyond it, for one lane's particles ``x``, ``v`` [m, m/s] with its
+    ``bulk`` and middle ``band`` masks: the body is the largest cluster of the bulk in the band with links < 1.5 dx
+    (``analysis.connected_components``, periodic as the domain is); the far film (``far_{name}_*``) is the lane's
+    liquid below the cut in the band farther than the body's half length plus 2 h from the body's centre along x."""
+    core = bulk & band
+    if not core.any():
+        return {"body_count": 0, "u_body": math.nan, "body_half_length": math.nan, f"far_{name}_count": None,
+                f"u_far_{name}": math.nan}
+    labels = analysis.connected_components(x[core], 1.5 * dx, domain=params.domain)
+    body = np.flatnonzero(core)[labels == 0]
+    length = params.domain.size[0]
+    # the body's centre along x: a circular mean, as analysis.centre_of_mass takes over a periodic axis
+    phase = 2.0 * math.pi * (x[body, 0] - params.domain.lower[0]) / length
+    xb = params.domain.lower[0] + (math.atan2(np.sin(phase).mean(), np.cos(phase).mean()) / (2.0 * math.pi)) * length
+    dxp = (x[:, 0] - xb + 0.5 * length) % length - 0.5 * length
+    half = float(np.abs(dxp[body]).max())
+    far = ~bulk & band & (np.abs(dxp) > half + 2.0 * params.h)
+    return {"body_count": int(body.size), "u_body": float(v[body, 0].mean()), "body_half_length": half,
+            f"far_{name}_count": int(far.sum()), f"u_far_{name}": float(v[far, 0].mean()) if far.any() else math.nan}
 
 
 def command_line(argv, script: str = "validation/run_sliding_gpu.py") -> str:
