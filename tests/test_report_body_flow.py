@@ -43,3 +43,30 @@ def test_pinned_and_unrecorded_lanes_have_no_flow(report):
     for s in d["samples"]:
         del s["lanes"][0]["u_profile"]  # a run from before the profile was recorded
     assert report.body_flow(d, 0) is None
+
+
+def body_row(u, bulk, u_body, count, half, foot, far, u_far):
+    """A lane row of the report's sliding table with the body fields (report_gpu.BODY_KEYS) over three samples."""
+    keys = dict(body_count=count, u_body=u_body, body_half_length=half, footprint_half_length=foot,
+                far_film_count=far, u_far_film=u_far)
+    return {"u": np.array(u, float), "bulk": np.array(bulk), "t": np.array([0.0, 0.01, 0.02]),
+            "body": {k: np.array(v, float) for k, v in keys.items()}}
+
+
+def test_body_text_states_the_body_against_the_bulk_and_the_far_film(report):
+    """The wet body holds 900 of 1000 bulk particles and moves at 0.0095 m/s against the bulk's 0.01 (0.950 U); the
+    dry twin's body at 0.02 (1.000 U), so body speeds wet / dry 0.475; its half length 3 mm against the percentile
+    footprint's 7 mm; the far film 50 particles at 0.001 m/s (0.10 U) at the end. Without far film at the end, the
+    last sample that had some is named; files without the body fields give ''."""
+    nan = math.nan
+    r = body_row([0.01] * 3, [1000] * 3, [0.0095] * 3, [900] * 3, [3e-3] * 3, [7e-3] * 3, [60, 40, 50], [0.0, 0.0, 0.001])
+    q = body_row([0.02] * 3, [800] * 3, [0.02] * 3, [800] * 3, [2e-3] * 3, [2e-3] * 3, [nan] * 3, [nan] * 3)
+    text = report._body_text(r, q)
+    assert "holds 900 of the 1000 bulk particles" in text and "moves at 0.950 U" in text
+    assert "dry twin 1.000" in text and "wet / dry 0.475" in text
+    assert "half length is 3.00 mm" in text and "footprint 7.00 mm" in text
+    assert "50 particles at 0.10 U at the end" in text
+    r["body"]["far_film_count"] = np.array([60.0, 0.0, 0.0])
+    assert "no film beyond it plus 2 h at the end (last seen at 0.0 ms)" in report._body_text(r, q)
+    r["body"]["u_body"] = np.full(3, nan)
+    assert report._body_text(r, q) == ""

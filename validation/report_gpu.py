@@ -587,8 +587,10 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         film_band = any("footprint_half_length" in e for e in rec)
         # the body's shape (recorded since session 12): height above the wall plane, angle of the cap on the cut plane
         shape = {key: np.array([e.get(key, math.nan) for e in rec]) for key in ("bulk_height", "body_cap_angle")}
+        # the body (largest linked cluster of the band's bulk, recorded since session 25) and the far film beyond it
+        body = {key: np.array([math.nan if e.get(key) is None else e[key] for e in rec], float) for key in BODY_KEYS}
         rows.append(dict(lane=lane, u_end=pl.value, u_last=u_last, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
-                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band, **shape))
+                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band, body=body, t=t, **shape))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
           f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
@@ -1340,7 +1342,8 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
              f"(the dry twin's foot at {pair['rest_end_dry']:.2f} U)"
              + (f"; the film more than 2 h outside the droplet's footprint at {pair['film_end']:.2f} U"
                 if math.isfinite(pair["film_end"]) else ""))
-          + (f"; {shape}" if (shape := _shape_text(r, q)) else "") + ".")
+          + (f"; {shape}" if (shape := _shape_text(r, q)) else "")
+          + (f"; {body}" if (body := _body_text(r, q)) else "") + ".")
 
 
 def card(device: str) -> str:
@@ -1560,6 +1563,35 @@ BODY_FLOW_FINDINGS = """Findings (written from the table above, as measured; CPU
 
 def _ratio(a: float, b: float) -> float:
     return a / b if b != 0.0 and math.isfinite(b) else math.nan
+
+
+BODY_KEYS = ("body_count", "u_body", "body_half_length", "footprint_half_length", "far_film_count", "u_far_film")
+"""The lane records' body fields (``run_sliding_gpu.body_fields``, since session 25), with the percentile footprint
+beside them; NaN in a sample that has none."""
+
+
+def _body_text(r: dict, q: dict) -> str:
+    """The wet lane's body at the end (``run_sliding_gpu.body_fields``: the largest linked cluster of the band's bulk)
+    against its whole bulk, and the far film beyond the body's half length plus 2 h; the dry twin's body speed
+    beside it. '' for files without the body fields."""
+    b, bd = r["body"], q["body"]
+    if not np.isfinite(b["u_body"]).any():
+        return ""
+    u_end, ud_end = r["u"][-1], q["u"][-1]
+    text = (f"the body (largest linked cluster of the band's bulk) holds {b['body_count'][-1]:.0f} of the "
+            f"{r['bulk'][-1]} bulk particles at the end and moves at {_or_dash(_ratio(b['u_body'][-1], u_end), '{:.3f}')} U "
+            f"(dry twin {_or_dash(_ratio(bd['u_body'][-1], ud_end), '{:.3f}')}; body speeds wet / dry "
+            f"{_or_dash(_ratio(b['u_body'][-1], bd['u_body'][-1]), '{:.3f}')}); its half length is {b['body_half_length'][-1] * 1e3:.2f} mm "
+            f"(the bulk's 99.5th-percentile footprint {b['footprint_half_length'][-1] * 1e3:.2f} mm)")
+    far = b["far_film_count"]
+    seen = np.flatnonzero(np.isfinite(far) & (far > 0))
+    if math.isfinite(far[-1]) and far[-1] > 0:
+        text += (f"; the film beyond it plus 2 h: {far[-1]:.0f} particles at {_or_dash(_ratio(b['u_far_film'][-1], u_end), '{:.2f}')} U "
+                 f"at the end")
+    else:
+        text += ("; no film beyond it plus 2 h at the end"
+                 + (f" (last seen at {r['t'][seen[-1]] * 1e3:.1f} ms)" if seen.size else ""))
+    return text
 
 
 def _shape_text(r: dict, q: dict) -> str:
