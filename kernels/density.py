@@ -17,10 +17,10 @@ neighbour costs two 16-byte loads (``memory``) instead of eight scalar ones (sol
 import warp as wp
 
 from .constants import EOS_TAIT, WALL_SUMMATION, SPHConstants
-from .forces import strength_ramp
 from .memory import load_entry, load_vec4
 from .neighbours import minimum_image
 from .quintic import quintic_w
+from .ramp import strength_ramp
 
 # CUDA fast math (approximate sqrt, division, flush-to-zero) for the neighbour passes: 22 % off the
 # H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected

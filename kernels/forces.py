@@ -17,13 +17,14 @@ from .constants import PROFILE_KERNEL_DIFFERENCE, WALL_MIRRORED, SPHConstants
 from .memory import load_entry, load_vec4
 from .neighbours import minimum_image
 from .quintic import quintic_dwdr, quintic_w
+from .ramp import strength_ramp
 
 # CUDA fast math (approximate sqrt, division, flush-to-zero) for the neighbour passes: 22 % off the
 # H100 step at 1M particles (benchmarks/results_h100_bench_fast.log); CPU code is unaffected
 wp.set_module_options({"fast_math": True, "enable_backward": False})
 
 __all__ = [
-    "cos_three_half_pi", "interaction_profile", "strength_ramp", "wall_repulsion", "pair_force_terms",
+    "cos_three_half_pi", "interaction_profile", "wall_repulsion", "pair_force_terms",
     "compute_acceleration", "pair_virials", "pair_forces_by_group",
 ]
 
@@ -55,14 +56,6 @@ def interaction_profile(r: float, c: SPHConstants):
         h3 = c.h * c.h * c.h
         return h3 * (c.kd_amp_a * quintic_w(r, c.kd_h0, c.kd_a0) - c.kd_amp_b * quintic_w(r, c.h, c.kernel_a))
     return cos_three_half_pi(r / c.h)
-
-
-@wp.func
-def strength_ramp(step: int, ramp_steps: int):
-    """0.5 (1 - cos(pi k / K)) for k < K, else 1 (sec. 5)."""
-    if step >= ramp_steps:
-        return 1.0
-    return 0.5 * (1.0 - wp.cos(wp.pi * float(step) / float(ramp_steps)))
 
 
 @wp.func
