@@ -70,3 +70,21 @@ def test_body_text_states_the_body_against_the_bulk_and_the_far_film(report):
     assert "no film beyond it plus 2 h at the end (last seen at 0.0 ms)" in report._body_text(r, q)
     r["body"]["u_body"] = np.full(3, nan)
     assert report._body_text(r, q) == ""
+
+
+def test_far_columns_take_the_half_lane_opposite_the_droplet(report):
+    """Eight columns, the droplet's highest (8 dx) in column 1: the far half is the columns more than 2 away
+    (4, 5, 6), of which 5 is empty; their tops 1.0 and 3.0 dx and particle-weighted speed (10 x 1 + 30 x 2) / 40."""
+    count = [5, 50, 5, 5, 10, 0, 30, 5]
+    top = [2.0, 8.0, 2.0, 2.0, 1.0, None, 3.0, 2.0]
+    u = [0.0, 5.0, 0.0, 0.0, 1.0, None, 2.0, 0.0]
+    f = report.far_columns(count, top, u)
+    assert f["peak_top"] == 8.0 and f["far_columns"] == 3
+    assert f["far_top"] == (1.0, 3.0)
+    assert f["far_u"] == pytest.approx(70.0 / 40.0)
+    assert f["thin"] == 2  # column 4 (1.0 dx) and the empty column 5
+    r = {"columns": [(count, top, u), (count, top, u)], "u": np.array([1.75, 3.5])}
+    text = report._column_text(r)
+    assert "first sample 1.0-3.0 dx thick at 1.00 U" in text and "end 1.0-3.0 dx thick at 0.50 U" in text
+    assert "(2 of 8 columns empty or one layer thick)" in text
+    assert report._column_text({"columns": [], "u": np.array([1.0])}) == ""

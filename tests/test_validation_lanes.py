@@ -301,3 +301,31 @@ def test_wet_bulk_check_splits_the_bulk_at_a_plane_radius(prewetted_scene):
     assert out["u_near"] == pytest.approx(2.0) and out["u_far"] == pytest.approx(0.5)
     n = out["near_count"] + out["far_count"]
     assert out["u_bulk_record"] == pytest.approx((2.0 * out["near_count"] + 0.5 * out["far_count"]) / n)
+
+
+def test_column_profile_counts_heights_and_speeds(lanes_module):
+    """Columns at least 1 mm wide on a 4.5 mm periodic lane (4 columns of 1.125 mm): 10 particles at heights 1..10 dx in
+    column 0 (90th percentile: the 9th, 9 dx), 2 in column 2 at 0.5 dx moving at 1 and 3 m/s (mean 2), one at
+    x = -0.2 mm that wraps into the last column, and column 1 empty (None)."""
+    dx = 1.0e-4
+    x = np.concatenate([np.full(10, 0.5e-3), [2.3e-3, 2.4e-3], [-0.2e-3]])
+    z = np.concatenate([dx * np.arange(1, 11), [0.5 * dx, 0.5 * dx], [2.0 * dx]])
+    u = np.concatenate([np.full(10, 0.5), [1.0, 3.0], [-1.0]])
+    c = lanes_module.column_profile(x, z, u, 4.5e-3, 1.0e-3, dx)
+    assert c["column_count"] == [10, 0, 2, 1]
+    assert c["column_top"] == [pytest.approx(9.0), None, pytest.approx(0.5), pytest.approx(2.0)]
+    assert c["column_u"] == [pytest.approx(0.5), None, pytest.approx(2.0), pytest.approx(-1.0)]
+
+
+def test_lane_record_columns_hold_the_band(lanes_module, prewetted_scene):
+    """The prewetted lane's columns hold exactly its band's particles, and the built film (one layer) is one layer
+    thick away from the droplet while the droplet's column is the highest."""
+    params, x, types, wall_z = prewetted_scene
+    rec = lanes_module.lane_record(snapshot(x, types, np.zeros_like(x)), params, 1, DX, wall_z, layers=1)
+    sel = types == 1
+    lane_w = params.domain.size[1] / len(params.fluid_type_ids)
+    y = x[sel, 1] - params.domain.lower[1]
+    band = np.abs(y - 1.5 * lane_w) < 0.5 * lane_w - 4.0 * params.h
+    assert sum(rec["column_count"]) == int(band.sum())
+    tops = np.array([math.nan if t is None else t for t in rec["column_top"]])
+    assert np.nanmax(tops) > 5.0 and np.nanmin(tops) < 1.0

@@ -589,8 +589,11 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         shape = {key: np.array([e.get(key, math.nan) for e in rec]) for key in ("bulk_height", "body_cap_angle")}
         # the body (largest linked cluster of the band's bulk, recorded since session 25) and the far film beyond it
         body = {key: np.array([math.nan if e.get(key) is None else e[key] for e in rec], float) for key in BODY_KEYS}
+        # the liquid's columns along the lane (recorded since session 25): first and last sample
+        columns = [(e["column_count"], e["column_top"], e["column_u"]) for e in (rec[0], rec[-1]) if "column_top" in e]
         rows.append(dict(lane=lane, u_end=pl.value, u_last=u_last, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
-                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band, body=body, t=t, **shape))
+                         u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band, body=body, t=t,
+                         columns=columns, **shape))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
           f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
@@ -1343,7 +1346,8 @@ def _wet_dry(w, s: SlidingSummary, rows: list[dict], dry: list[dict], t: np.ndar
              + (f"; the film more than 2 h outside the droplet's footprint at {pair['film_end']:.2f} U"
                 if math.isfinite(pair["film_end"]) else ""))
           + (f"; {shape}" if (shape := _shape_text(r, q)) else "")
-          + (f"; {body}" if (body := _body_text(r, q)) else "") + ".")
+          + (f"; {body}" if (body := _body_text(r, q)) else "")
+          + (f"; {cols}" if (cols := _column_text(r)) else "") + ".")
 
 
 def card(device: str) -> str:
@@ -1592,6 +1596,40 @@ def _body_text(r: dict, q: dict) -> str:
         text += ("; no film beyond it plus 2 h at the end"
                  + (f" (last seen at {r['t'][seen[-1]] * 1e3:.1f} ms)" if seen.size else ""))
     return text
+
+
+def far_columns(count, top, u) -> dict:
+    """The lane's columns (``run_sliding_gpu.column_profile``) in the half of the lane farthest from the droplet's
+    highest column (circular distance over a quarter of the lane): their 90th-percentile heights' range [dx], their
+    liquid's mean speed (particle-weighted) [m/s], and how many of all columns are empty or one layer thick (top
+    under 1.5 dx)."""
+    nb = len(top)
+    t = np.array([math.nan if x is None else x for x in top], float)
+    n = np.array(count, float)
+    uu = np.array([0.0 if x is None else x for x in u], float)
+    peak = int(np.nanargmax(t))
+    dist = np.abs((np.arange(nb) - peak + nb // 2) % nb - nb // 2)
+    far = dist > nb / 4.0
+    occupied = far & (n > 0)
+    return {"peak_top": float(t[peak]), "far_columns": int(far.sum()),
+            "far_top": (float(np.min(t[occupied])), float(np.max(t[occupied]))) if occupied.any() else None,
+            "far_u": float((n[occupied] * uu[occupied]).sum() / n[occupied].sum()) if occupied.any() else math.nan,
+            "thin": int(np.sum(~(t >= 1.5))), "columns": nb}
+
+
+def _column_text(r: dict) -> str:
+    """The wet lane's columns at the start and end (``far_columns``): the liquid far from the droplet, its thickness
+    and speed against U. '' for files without the column profile."""
+    if len(r["columns"]) < 2:
+        return ""
+    parts = []
+    for (count, top, u), when, speed in zip(r["columns"], ("first sample", "end"), (r["u"][0], r["u"][-1])):
+        f = far_columns(count, top, u)
+        far = (f"{f['far_top'][0]:.1f}-{f['far_top'][1]:.1f} dx thick at {_or_dash(_ratio(f['far_u'], speed), '{:.2f}')} U"
+               if f["far_top"] else "empty")
+        parts.append(f"at the {when} {far} ({f['thin']} of {f['columns']} columns empty or one layer thick)")
+    return ("the liquid in the lane's far half (h-wide columns more than a quarter lane from the droplet's highest, "
+            "90th-percentile heights) is " + ", and ".join(parts))
 
 
 def _shape_text(r: dict, q: dict) -> str:

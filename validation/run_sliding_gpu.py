@@ -231,7 +231,29 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
             out.update({f"{name}_count": None, f"u_{name}": math.nan, "footprint_half_length": math.nan,
                         "u_foot": math.nan})
         out.update(body_fields(x[sel], v, bulk, band, params, dx, name))
+    if sel.any():
+        length, lane_w = params.domain.size[0], params.domain.size[1] / len(params.fluid_type_ids)
+        y = x[sel, 1] - params.domain.lower[1]
+        band = np.abs(y - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
+        out.update(column_profile(x[sel, 0][band] - params.domain.lower[0], z[band], v[band, 0], length, params.h, dx))
     return out
+
+
+def column_profile(x, z, u, length, width, dx) -> dict:
+    """The liquid along a periodic lane of ``length`` [m] in floor(length / width) equal columns (at least ``width``
+    [m] wide): ``column_count``, ``column_top`` (the 90th percentile of the heights ``z`` above the wall [m], in dx;
+    None in an empty column) and ``column_u`` (the mean of ``u`` [m/s]; None where empty), for particles at ``x`` [m]
+    from the lane's start. What lies far from the droplet, a film of some thickness or nothing, and how fast it goes,
+    whatever the bulk cut makes of it."""
+    nb = max(1, int(length // width))
+    b = np.minimum((np.mod(x, length) / length * nb).astype(int), nb - 1)
+    n = np.bincount(b, minlength=nb)
+    su = np.bincount(b, weights=u, minlength=nb)
+    order = np.lexsort((z, b))  # by column, then height
+    start = np.concatenate([[0], np.cumsum(n)[:-1]])
+    top = [float(z[order[start[i] + int(0.9 * (n[i] - 1))]] / dx) if n[i] else None for i in range(nb)]
+    return {"column_count": n.tolist(), "column_top": [None if t is None else round(t, 3) for t in top],
+            "column_u": [float(su[i] / n[i]) if n[i] else None for i in range(nb)]}
 
 
 def body_fields(x, v, bulk, band, params, dx, name) -> dict:
