@@ -49,7 +49,7 @@ def body_row(u, bulk, u_body, count, half, foot, far, u_far):
     """A lane row of the report's sliding table with the body fields (report_gpu.BODY_KEYS) over three samples."""
     keys = dict(body_count=count, u_body=u_body, body_half_length=half, footprint_half_length=foot,
                 far_film_count=far, u_far_film=u_far)
-    return {"u": np.array(u, float), "bulk": np.array(bulk), "t": np.array([0.0, 0.01, 0.02]),
+    return {"u": np.array(u, float), "bulk": np.array(bulk), "t": np.array([0.0, 0.01, 0.02]), "half_lane": 8.5e-3,
             "body": {k: np.array(v, float) for k, v in keys.items()}}
 
 
@@ -64,7 +64,7 @@ def test_body_text_states_the_body_against_the_bulk_and_the_far_film(report):
     text = report._body_text(r, q)
     assert "holds 900 of the 1000 bulk particles" in text and "moves at 0.950 U" in text
     assert "dry twin 1.000" in text and "wet / dry 0.475" in text
-    assert "half length is 3.00 mm" in text and "footprint 7.00 mm" in text
+    assert "half length is 3.00 mm" in text and "footprint 7.00 mm, the lane's half length 8.50 mm" in text
     assert "50 particles at 0.10 U at the end" in text
     r["body"]["far_film_count"] = np.array([60.0, 0.0, 0.0])
     assert "no film beyond it plus 2 h at the end (last seen at 0.0 ms)" in report._body_text(r, q)

@@ -593,7 +593,7 @@ def _sliding_table(w, d: dict, t: np.ndarray, sigma: float, tag: str) -> list[di
         columns = [(e["column_count"], e["column_top"], e["column_u"]) for e in (rec[0], rec[-1]) if "column_top" in e]
         rows.append(dict(lane=lane, u_end=pl.value, u_last=u_last, u_inf=pl.asymptote, tau=pl.tau, reached=pl.reached, bo=bo, fa=fa, re=re,
                          u=u, bulk=bulk, u_rest=u_rest, u_film=u_film, film_seen=film_seen, film_band=film_band, body=body, t=t,
-                         columns=columns, **shape))
+                         columns=columns, half_lane=0.5 * d["length"], **shape))
         ang = f"{fa['advancing']:.1f} / {fa['receding']:.1f}" if "advancing" in fa else "-"
         w(f"| {lane['volume_ul']:g} | {lane['inclination_deg']:g} | {film_layers(lane) or 'no'} | {bo:.3f} | "
           f"{pl.value:.4g} | {pl.asymptote:.4g} | {pl.tau * 1e3:.1f} | {'yes' if pl.reached else 'no'} | "
@@ -1047,6 +1047,28 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   1.18), 1.08 by the asymptotes. At this size and h = 4 dx the wet droplet stays the faster one on the long lane.
 - Both lane lengths give the same sign at each h / dx (`_cpuM` / `_cpuF` below 1, `_cpuN` / `_cpuJ` above): the
   sign follows h / dx and dx, not the lane length (the side-by-side table below).""",
+    "_cpuY": """Findings (written from the tables above, as measured; this machine's CPU, session 25; reduced size, no bar).
+
+- `_cpuM` run again (h = 3 dx, 17.0 mm lane) to record the lane's body (largest linked cluster of the band's bulk)
+  and columns (h-wide, along the lane). Every sample's bulk speed is bit for bit `_cpuM`'s, on both lanes.
+- The one-layer film does not stay one layer. In the lane's far half, 9-13 of the 28 columns are one layer thick
+  (90th-percentile height under 1.5 dx) until 3.5 ms, none from 10 ms. By then the liquid there is a sheet
+  2.6-3.3 dx high, above the bulk cut (2.5 dx), joined to the droplet: the body spans the lane (half length 8.45
+  of the lane's 8.5 mm at 10 ms), and the far-film test finds nothing below the cut from 10 ms on.
+- The sheet moves with the droplet: 0.72 U at 10 ms, 0.85 at 15 ms, 0.90 at 20 ms and 0.92 at 30 ms. The body
+  moves at U (1.000 U at the end), so leaving the sheet's scattered parts out does not change the wet speed.""",
+    "_cpuZ": """Findings (written from the tables above, as measured; this machine's CPU, session 25; reduced size, no bar).
+
+- `_cpuN` run again (h = 4 dx, 18.2 mm lane) with the body and column records. Every sample's bulk speed is bit for
+  bit `_cpuN`'s.
+- At h = 4 dx the one-layer film is already 2.3-2.4 dx high (90th percentile) at the first sample, after the
+  relaxation, and rises above the bulk cut by 2.5 ms (2.6-2.9 dx). From then on the body spans the lane (half
+  length 9.06-9.10 of 9.1 mm) and the far-film test finds nothing below the cut.
+- The far half's sheet moves at 0.75-0.86 U over 7.6-30 ms (0.86 at the end). The body moves at 1.003 U at the
+  end.
+- Together with `_cpuY`: at this size the film far from the droplet is neither at rest nor a single layer after
+  the first few ms. It is a sheet about 3 dx high that moves at 0.7-0.9 U. Whether this holds at full size is what
+  `wetbody` in the GPU queue measures.""",
     "_cpuO": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
 
 - `_cpuJ` at dx = 160 um instead of 200 (h = 4 dx; the droplet's radius 8.4 dx instead of 6.7). The wet droplet
@@ -1586,7 +1608,8 @@ def _body_text(r: dict, q: dict) -> str:
             f"{r['bulk'][-1]} bulk particles at the end and moves at {_or_dash(_ratio(b['u_body'][-1], u_end), '{:.3f}')} U "
             f"(dry twin {_or_dash(_ratio(bd['u_body'][-1], ud_end), '{:.3f}')}; body speeds wet / dry "
             f"{_or_dash(_ratio(b['u_body'][-1], bd['u_body'][-1]), '{:.3f}')}); its half length is {b['body_half_length'][-1] * 1e3:.2f} mm "
-            f"(the bulk's 99.5th-percentile footprint {b['footprint_half_length'][-1] * 1e3:.2f} mm)")
+            f"(the bulk's 99.5th-percentile footprint {b['footprint_half_length'][-1] * 1e3:.2f} mm"
+            + (f", the lane's half length {r['half_lane'] * 1e3:.2f} mm" if "half_lane" in r else "") + ")")
     far = b["far_film_count"]
     seen = np.flatnonzero(np.isfinite(far) & (far > 0))
     if math.isfinite(far[-1]) and far[-1] > 0:
