@@ -1600,6 +1600,8 @@ def _body_text(r: dict, q: dict) -> str:
     """The wet lane's body at the end (``run_sliding_gpu.body_fields``: the largest linked cluster of the band's bulk)
     against its whole bulk, and the far film beyond the body's half length plus 2 h; the dry twin's body speed
     beside it. '' for files without the body fields."""
+    if "body" not in r or "body" not in q:  # rows built without the body fields
+        return ""
     b, bd = r["body"], q["body"]
     if not np.isfinite(b["u_body"]).any():
         return ""
@@ -1643,7 +1645,7 @@ def far_columns(count, top, u) -> dict:
 def _column_text(r: dict) -> str:
     """The wet lane's columns at the start and end (``far_columns``): the liquid far from the droplet, its thickness
     and speed against U. '' for files without the column profile."""
-    if len(r["columns"]) < 2:
+    if len(r.get("columns", ())) < 2:
         return ""
     parts = []
     for (count, top, u), when, speed in zip(r["columns"], ("first sample", "end"), (r["u"][0], r["u"][-1])):
