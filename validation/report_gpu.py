@@ -1051,23 +1051,27 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 
 - `_cpuM` run again (h = 3 dx, 17.0 mm lane) to record the lane's body (largest linked cluster of the band's bulk)
   and columns (h-wide, along the lane). Every sample's bulk speed is bit for bit `_cpuM`'s, on both lanes.
-- The one-layer film does not stay one layer. In the lane's far half, 9-13 of the 28 columns are one layer thick
-  (90th-percentile height under 1.5 dx) until 3.5 ms, none from 10 ms. By then the liquid there is a sheet
-  2.6-3.3 dx high, above the bulk cut (2.5 dx), joined to the droplet: the body spans the lane (half length 8.45
-  of the lane's 8.5 mm at 10 ms), and the far-film test finds nothing below the cut from 10 ms on.
-- The sheet moves with the droplet: 0.72 U at 10 ms, 0.85 at 15 ms, 0.90 at 20 ms and 0.92 at 30 ms. The body
-  moves at U (1.000 U at the end), so leaving the sheet's scattered parts out does not change the wet speed.""",
+- The one-layer film does not stay one layer. Over 0.5-4 ms, 9-13 of the lane's 28 columns (9-12 of the far
+  half's 13) are one layer thick (90th-percentile height under 1.5 dx); none are from 9 ms. At 10 ms the far
+  half's liquid is a sheet 2.6-3.3 dx high (90th percentile; 2.5-3.9 dx later), its top above the bulk cut (2.5
+  dx), joined to the droplet: the body spans the lane (half length 8.45 of the lane's 8.5 mm at 10 ms). The
+  far-film test finds nothing from 8 ms on, when the body's half length plus 2 h passes the lane's half length:
+  from then on it has nowhere to look.
+- Once formed, the sheet moves with the droplet: 0.72 U at 10 ms, 0.84 at 15 ms, 0.90 at 20 ms and 0.92 at 30
+  ms (over 2.5-9.5 ms the far liquid moved at 0.18-0.64 U). The body moves at U (1.000 U at the end), so
+  leaving the sheet's scattered parts out does not change the wet speed.""",
     "_cpuZ": """Findings (written from the tables above, as measured; this machine's CPU, session 25; reduced size, no bar).
 
 - `_cpuN` run again (h = 4 dx, 18.2 mm lane) with the body and column records. Every sample's bulk speed is bit for
   bit `_cpuN`'s.
 - At h = 4 dx the one-layer film is already 2.3-2.4 dx high (90th percentile) at the first sample, after the
-  relaxation, and rises above the bulk cut by 2.5 ms (2.6-2.9 dx). From then on the body spans the lane (half
-  length 9.06-9.10 of 9.1 mm) and the far-film test finds nothing below the cut.
-- The far half's sheet moves at 0.75-0.86 U over 7.6-30 ms (0.86 at the end). The body moves at 1.003 U at the
+  relaxation, and its top rises above the bulk cut by 2.5 ms (2.6-2.9 dx). From then on the body spans the lane
+  (half length 9.05-9.10 of 9.1 mm), and the far-film test has nowhere to look.
+- The far half's sheet moves at 0.75-0.87 U over 7.6-30 ms (0.86 at the end). The body moves at 1.003 U at the
   end.
-- Together with `_cpuY`: at this size the film far from the droplet is neither at rest nor a single layer after
-  the first few ms. It is a sheet about 3 dx high that moves at 0.7-0.9 U. Whether this holds at full size is what
+- Together with `_cpuY`: at this size the film far from the droplet is neither at rest nor a single layer once
+  the sheet has formed (by 2.5 ms at h = 4 dx, by 9-10 ms at h = 3 dx). It is a sheet about 3 dx high (2.5-3.9
+  dx) that moves at 0.7-0.9 U. Whether this holds at full size is what
   `wetbody` in the GPU queue measures.""",
     "_cpuO": """Findings (written from the tables above, as measured; this machine's CPU, session 14; reduced size, no bar).
 
