@@ -88,3 +88,5 @@ def test_far_columns_take_the_half_lane_opposite_the_droplet(report):
     assert "first sample 1.0-3.0 dx thick at 1.00 U" in text and "end 1.0-3.0 dx thick at 0.50 U" in text
     assert "(2 of 8 columns empty or one layer thick)" in text
     assert report._column_text({"columns": [], "u": np.array([1.0])}) == ""
+    empty = report.far_columns([0, 0, 0, 0], [None] * 4, [None] * 4)
+    assert empty["far_top"] is None and empty["thin"] == 4

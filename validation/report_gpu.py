@@ -1636,6 +1636,8 @@ def far_columns(count, top, u) -> dict:
     t = np.array([math.nan if x is None else x for x in top], float)
     n = np.array(count, float)
     uu = np.array([0.0 if x is None else x for x in u], float)
+    if not np.isfinite(t).any():  # an empty band
+        return {"peak_top": math.nan, "far_columns": 0, "far_top": None, "far_u": math.nan, "thin": nb, "columns": nb}
     peak = int(np.nanargmax(t))
     dist = np.abs((np.arange(nb) - peak + nb // 2) % nb - nb // 2)
     far = dist > nb / 4.0

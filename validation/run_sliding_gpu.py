@@ -176,7 +176,8 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     so that liquid lifted above the cut in patches away from the droplet, splashed off it, or beaded into rims at the
     lane's sides is left out: ``body_count``, ``u_body`` (its mean x velocity: the droplet's middle, without its sides
     beyond the band) and ``body_half_length`` (the largest |x - x_b| of its particles, x_b their centre along x); and
-    the far-film test again beyond that length plus 2 h: ``far_{name}_count``, ``u_far_{name}``."""
+    the far-film test again beyond that length plus 2 h: ``far_{name}_count``, ``u_far_{name}``. The liquid's
+    columns along the lane, in the band (``column_profile``: h-wide columns' counts, heights and speeds)."""
     x = np.asarray(snap.positions)
     sel = np.asarray(snap.types) == k
     z = x[sel, 2] - (wall_z[sel] if np.ndim(wall_z) else wall_z)
@@ -185,6 +186,11 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     v = np.asarray(snap.velocities)[sel]
     in_bulk = sel.copy()
     in_bulk[sel] = bulk
+    # the lane's middle band, 4 h from its sides (the film ends 2 h from them, and its edges may bead up into rims that
+    # reach above the cut all along the lane)
+    length, lane_w = params.domain.size[0], params.domain.size[1] / len(params.fluid_type_ids)
+    y = x[sel, 1] - params.domain.lower[1]
+    band = np.abs(y - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
     # periodic (circular) mean along x
     com = analysis.centre_of_mass(snap, params, mask=in_bulk) if bulk.any() else np.full(3, math.nan)
     out = {
@@ -208,15 +214,10 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         out.update(bulk_height=top, body_cap_angle=angle, u_profile=height_profile(z[bulk], v[bulk, 0], cut, top))
     if bulk.any():
         # the film away from the droplet (on a dry lane: the trailing film it left): lane particles below the bulk
-        # cut, inside a band along the lane's middle
-        # that keeps 4 h from the lane's sides (the film ends 2 h from them, and its edges may bead up into rims that
-        # reach above the cut all along the lane), and more than 2 h ahead of or behind the bulk in that band
-        # (the footprint's half length: the 99.5th percentile of the bulk's |x - x_c| there, so that a few
-        # particles splashed above the cut do not stretch it over the lane)
-        length, lane_w = params.domain.size[0], params.domain.size[1] / len(params.fluid_type_ids)
+        # cut, in the middle band, and more than 2 h ahead of or behind the bulk in that band (the footprint's half
+        # length: the 99.5th percentile of the bulk's |x - x_c| there, so that a few particles splashed above the cut
+        # do not stretch it over the lane)
         dxp = (x[sel, 0] - com[0] + 0.5 * length) % length - 0.5 * length
-        y = x[sel, 1] - params.domain.lower[1]
-        band = np.abs(y - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
         foot = float(np.quantile(np.abs(dxp[bulk & band]), 0.995)) if (bulk & band).any() else math.nan
         name = "film" if layers else "trail"
         if math.isfinite(foot):
@@ -232,9 +233,6 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
                         "u_foot": math.nan})
         out.update(body_fields(x[sel], v, bulk, band, params, dx, name))
     if sel.any():
-        length, lane_w = params.domain.size[0], params.domain.size[1] / len(params.fluid_type_ids)
-        y = x[sel, 1] - params.domain.lower[1]
-        band = np.abs(y - (k + 0.5) * lane_w) < 0.5 * lane_w - 4.0 * params.h
         out.update(column_profile(x[sel, 0][band] - params.domain.lower[0], z[band], v[band, 0], length, params.h, dx))
     return out
 
