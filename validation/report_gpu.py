@@ -1054,7 +1054,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The one-layer film does not stay one layer. Over 0.5-4 ms, 9-13 of the lane's 28 columns (9-12 of the far
   half's 13) are one layer thick (90th-percentile height under 1.5 dx); none are from 9 ms. At 10 ms the far
   half's liquid is a sheet 2.6-3.3 dx high (90th percentile; 2.5-3.9 dx later), its top above the bulk cut (2.5
-  dx), joined to the droplet: the body spans the lane (half length 8.45 of the lane's 8.5 mm at 10 ms). The
+  dx), joined to the droplet: the body spans the lane (half length 8.49 of the lane's 8.5 mm at 10 ms). The
   far-film test finds nothing from 8 ms on, when the body's half length plus 2 h passes the lane's half length:
   from then on it has nowhere to look.
 - Once formed, the sheet moves with the droplet: 0.72 U at 10 ms, 0.84 at 15 ms, 0.90 at 20 ms and 0.92 at 30
@@ -1066,7 +1066,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   bit `_cpuN`'s.
 - At h = 4 dx the one-layer film is already 2.3-2.4 dx high (90th percentile) at the first sample, after the
   relaxation, and its top rises above the bulk cut by 2.5 ms (2.6-2.9 dx). From then on the body spans the lane
-  (half length 9.05-9.10 of 9.1 mm), and the far-film test has nowhere to look.
+  (half length 9.04-9.10 of 9.1 mm), and the far-film test has nowhere to look.
 - The far half's sheet moves at 0.75-0.87 U over 7.6-30 ms (0.86 at the end). The body moves at 1.003 U at the
   end.
 - Together with `_cpuY`: at this size the film far from the droplet is neither at rest nor a single layer once
@@ -1479,9 +1479,10 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   0.60 (20 deg) and 0.60 (50 deg), against 0.61 and 0.73 on the 8.6 mm lanes of `_mu20_wet_film`; the wet bulk
   takes up about twice the share of particles (+23 % against +12 %). The far-film test still has nowhere to look:
   the bulk's footprint (99.5th percentile of |x - x_c|) is 6.1-6.2 mm at 0.5 ms and 7.0-7.6 mm of the lane's 7.7 mm
-  half length from 6.5 ms, by our reading set by film particles scattered above the cut (the files hold no
-  per-particle positions); a footprint that ignores them needs a change to `run_sliding_gpu.lane_record` and a new
-  run.
+  half length from 6.5 ms, by our reading (session 24) set by film particles scattered above the cut (the files
+  hold no per-particle positions). Session 25's reduced-size records (`_cpuY`, `_cpuZ`: the body as a linked
+  cluster, and h-wide columns) read it otherwise there: the film gathers into a sheet about 3 dx high, its top
+  above the cut, joined to the droplet over the whole lane; at full size this is not measured (`wetbody` queued).
 - Session 24, CPU check of the measure (`validation/run_wet_bulk_check.py`, `wet_bulk_check_cpuA/B.json`: dx = 200 um,
   h = 3 and 4 dx, 10 uL at 50 deg, one layer, 90-degree wall, 30 ms; no bar). If the liquid above the cut far from
   the droplet were slow film, the wet U would read low. Split at the dry twin's footprint radius plus 2 h, 11-20 %
@@ -1658,7 +1659,7 @@ def _column_text(r: dict) -> str:
         f = far_columns(count, top, u)
         far = (f"{f['far_top'][0]:.1f}-{f['far_top'][1]:.1f} dx thick at {_or_dash(_ratio(f['far_u'], speed), '{:.2f}')} U"
                if f["far_top"] else "empty")
-        parts.append(f"at the {when} {far} ({f['thin']} of {f['columns']} columns empty or one layer thick)")
+        parts.append(f"at the {when} {far}, lane-wide ({f['thin']} of {f['columns']} columns empty or one layer thick)")
     return ("the liquid in the lane's far half (h-wide columns more than a quarter lane from the droplet's highest, "
             "90th-percentile heights) is " + ", and ".join(parts))
 

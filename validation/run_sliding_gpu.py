@@ -231,7 +231,7 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         else:  # no bulk in the band: the test cannot run
             out.update({f"{name}_count": None, f"u_{name}": math.nan, "footprint_half_length": math.nan,
                         "u_foot": math.nan})
-        out.update(body_fields(x[sel], v, bulk, band, params, dx, name))
+        out.update(body_fields(snap, sel, bulk, band, params, dx, name))
     if sel.any():
         out.update(column_profile(x[sel, 0][band] - params.domain.lower[0], z[band], v[band, 0], length, params.h, dx))
     return out
@@ -254,21 +254,24 @@ def column_profile(x, z, u, length, width, dx) -> dict:
             "column_u": [float(su[i] / n[i]) if n[i] else None for i in range(nb)]}
 
 
-def body_fields(x, v, bulk, band, params, dx, name) -> dict:
-    """``lane_record``'s body and the far film beyond it, for one lane's particles ``x``, ``v`` [m, m/s] with its
-    ``bulk`` and middle ``band`` masks: the body is the largest cluster of the bulk in the band with links < 1.5 dx
-    (``analysis.connected_components``, periodic as the domain is); the far film (``far_{name}_*``) is the lane's
-    liquid below the cut in the band farther than the body's half length plus 2 h from the body's centre along x."""
+def body_fields(snap, sel, bulk, band, params, dx, name) -> dict:
+    """``lane_record``'s body and the far film beyond it, for the lane's particles ``sel`` (a mask over ``snap``) with
+    its ``bulk`` and middle ``band`` masks (over the lane's particles): the body is the largest cluster of the bulk in
+    the band with links < 1.5 dx (``analysis.connected_components``, periodic as the domain is); the far film
+    (``far_{name}_*``) is the lane's liquid below the cut in the band farther than the body's half length plus 2 h
+    from the body's centre of mass along x."""
+    x = np.asarray(snap.positions)[sel]
+    v = np.asarray(snap.velocities)[sel]
     core = bulk & band
     if not core.any():
         return {"body_count": 0, "u_body": math.nan, "body_half_length": math.nan, f"far_{name}_count": None,
                 f"u_far_{name}": math.nan}
     labels = analysis.connected_components(x[core], 1.5 * dx, domain=params.domain)
     body = np.flatnonzero(core)[labels == 0]
+    in_body = np.zeros(len(sel), dtype=bool)
+    in_body[np.flatnonzero(sel)[body]] = True
+    xb = analysis.centre_of_mass(snap, params, mask=in_body)[0]  # periodic along the lane
     length = params.domain.size[0]
-    # the body's centre along x: a circular mean, as analysis.centre_of_mass takes over a periodic axis
-    phase = 2.0 * math.pi * (x[body, 0] - params.domain.lower[0]) / length
-    xb = params.domain.lower[0] + (math.atan2(np.sin(phase).mean(), np.cos(phase).mean()) / (2.0 * math.pi)) * length
     dxp = (x[:, 0] - xb + 0.5 * length) % length - 0.5 * length
     half = float(np.abs(dxp[body]).max())
     far = ~bulk & band & (np.abs(dxp) > half + 2.0 * params.h)
