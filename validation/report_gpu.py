@@ -227,7 +227,8 @@ def _one_sided(lo, hi) -> str:
     return "below" if hi.initial_angle < min(ends) else "above" if lo.initial_angle > max(ends) else ""
 
 
-SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table above, as measured; H200, sessions 23-24).
+SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table above, as measured; H200, sessions 23-24; H100,
+session 26).
 
 - Under the protocol the reduced-size CPU runs chose (`sessile_ringing_cpuA-L`: the 56 ms anneal at 0.13 c, then
   40 ms of settling at 20 mPa s, where the l = 2 swing decays over 26 ms, and a 10 ms window of 10 cap fits), the
@@ -240,15 +241,21 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
   and 122.2 / 122.3 (h/dx 5) at 0.3 and 105.0 / 105.3 at 0.4 (h/dx 4): within 2.6 deg of full size.
 - The wetting side (session 24). Ratio 0.5: 88.6 / 93.4 deg at h/dx 4 (starts 4.8 apart, just inside the 5 deg),
   89.3 / 89.3 at h/dx 5; 0.7: 69.9 / 70.1 and 69.7 / 70.2; 0.9: 54.8 / 58.6 and 55.9 / 57.5. The means of h/dx 4
-  and 5 are 1.7, 0.0 and 0.0 deg apart. At h/dx 4 alone: 1.0: 48.8 / 49.8, 1.1: 43.4 / 44.7, 1.2: 36.1 / 35.6 deg,
-  the starts within 1.3 deg, but both starts (20 and 30 deg: the default offsets of -30 / +30 deg from a first
-  guess of 0, clipped at 20) lie below the angles they end at, so the angle is approached from below only and
-  is not established (the table flags these rows); water's tables started these ratios at 20 and 60 deg. At
-  reduced size (R = 8 dx, 200 um, `sessile_ringing_cpuM`) the same protocol started at 20 and 60 deg ends ratio
-  1.2 at 31.9 / 30.8 deg, the anneal having erased the start. The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle
-  out of the box (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 at h/dx 5 are not
-  measured. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the same particle id ran
-  away: a rim particle on the second layer of ratio
+  and 5 are 1.7, 0.0 and 0.0 deg apart. At h/dx 4 alone, session 24 started ratios 1.0-1.2 at 20 and 30 deg
+  (the default offsets of -30 / +30 deg from a first guess of 0, clipped at 20), both below the angles they
+  ended at (48.8 / 49.8, 43.4 / 44.7, 36.1 / 35.6 deg). Session 26 (`sesswet4b`, H100) started them at 20 and 60
+  deg, from both sides, as water's tables did: 48.5 / 52.2 deg at 1.0, 42.8 / 45.1 at 1.1 and 36.2 / 35.5 at 1.2
+  (these pairs replace session 24's in the table). The starts end 3.7, 2.3 and 0.7 deg apart, so the angles are
+  established at h/dx 4, and the start from above lands within 2.4 deg of session 24's from below (52.2 against
+  49.8, 45.1 against 44.7, 35.5 against 35.6). At reduced size (R = 8 dx, 200 um, no bar) the same protocol
+  started at 20 and 60 deg ends ratio 1.2 at 31.9 / 30.8 deg at h/dx 4 (`sessile_ringing_cpuM`) and 30.3 / 29.9
+  at h/dx 5 (`_cpuN`, session 26), means 1.3 deg apart, and ratio 1.0 at 51.8 / 50.3 at h/dx 5 (`_cpuO`).
+  The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle out of the box
+  (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 at h/dx 5 are not measured at
+  full size: session 26's `sesswet5b` (1.0-1.2 alone at h/dx 5, starts 20 and 60 deg) was still running, with
+  no blow-up, when the call's budget stopped it after 533 s on an H100 beside three other runs; its checkpoint
+  went back with the machine. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the
+  same particle id ran away: a rim particle on the second layer of ratio
   1.1's 30-degree start, with one in-layer neighbour (n / n0 = 0.46), was pulled in by the EOS at full strength
   while the s ramp stood at 0.15 %, reached 0.8 c by step 5, was thrown about by the wall repulsion at up to 3.2 c
   (step 9) and was below the wall plane by step 22. Whether a lattice-cut cap has such a particle depends on where
@@ -259,10 +266,13 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
   first 12 steps, 0.24 c at step 60).
 - Against water's 56 ms tables the means agree within 3.2 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.3 and +2.5
   deg at 0.5, 0.7, 0.9, 1.0; h/dx 5: +2.5, -1.5, -0.5 at 0.5-0.9) and part at the most wetting ratios: +7.1 deg at
-  1.1 and +10.2 deg at 1.2 (h/dx 4). There water's starts (20 and 60 deg) bracket their end angles (23.8-27.4 deg
-  at 1.2), while at 20 mPa s both starts rose from below to 36 deg, above water's bracket: the two protocols leave
-  the contact line in different places, and a start from above under 20 mPa s is not measured. The library's
-  table (`ratio_for_angle`) is still water's.
+  1.1 and +10.2 deg at 1.2 (h/dx 4, session 24's starts). Session 26's starts from both sides keep the gap: +3.6,
+  +7.0 and +10.3 deg at 1.0, 1.1 and 1.2 (means 50.4, 43.9 and 35.9 against water's 46.8, 36.9 and 25.6). At 1.2
+  water's starts (20 and 60 deg) end at 27.4 / 23.8 deg and the 20 mPa s starts (20 and 60) at 36.2 / 35.5: both
+  protocols bracket their own angle, and the two angles lie 8-12 deg apart. So the angle a wetting droplet comes
+  to rest at depends on the protocol (the two differ in viscosity, settling and window), not only on the ratio,
+  by more than the bar's 5 deg; our reading is that the contact line's pinning on the lattice wall (model.md
+  sec. 6) leaves it where the protocol's dynamics stopped it. The library's table (`ratio_for_angle`) is still water's.
 - Ratio 0.25: 132.9 / 130.0 deg at h/dx 4 (lowest particle 0.40 / 0.41 dx above the wall plane) and 133.7 / 133.4
   at h/dx 5, where the lowest particle sat at 0.46 / 0.52 dx: the high start is past the 0.5 dx by which the
   calibration calls a droplet lifted off (`AnglePoint.LIFT_OFF`, set from droplets in contact at 0.19-0.33
@@ -272,8 +282,8 @@ SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table abov
   141 deg): at this ratio the wall no longer holds a contact layer.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 57-122 deg (ratios
   0.3-0.9). The bar's 30-150 deg is not covered: above 122 deg the ratios that would give it (0.25 and below)
-  leave the wall at h/dx 5, and below 57 deg the ratios run (1.0-1.2, h/dx 4 only) were approached from below
-  only (`sesswet4b` / `sesswet5b` in `validation/gpu_queue.txt` start them at 20 and 60 deg)."""
+  leave the wall at h/dx 5, and below 57 deg the ratios 1.0-1.2 are established at h/dx 4 (36-50 deg) but not
+  measured at h/dx 5 at full size (`sesswet5b` in `validation/gpu_queue.txt`)."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
 SIGMA_RING = 0.21
@@ -875,6 +885,31 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   of the bulk) spans 7.0-7.6 mm of the lane's 7.7 mm half length from 6.5 ms, so the longer lane did not give the
   test room. That film particles scattered above the cut set it is our reading; the files hold no per-particle
   positions.""",
+    "_mu20_wet_len8_body": """Findings (written from the tables above, as measured; H100, session 26).
+
+- `_mu20_wet_len8`'s four lanes run again with the lane record's body (largest linked cluster of the middle band's
+  bulk) and columns (h-wide, along the lane), on an H100 beside three other runs (228 s; 109 s alone on the H200).
+  Every field the two files share is the same in all 60 samples on all four lanes (speeds, counts, footprints,
+  forces; the final angles' fit errors differ in the 13th digit): the H100 and the H200 give this run bit for bit.
+  So the speeds and ratios above are `_mu20_wet_len8`'s; what is new is the body and the columns.
+- The dry bodies are the droplets: 12,440-12,535 particles, half length 1.44-1.49 mm beside the bulk's footprint
+  of 1.54-1.57 mm, moving at 0.995-1.016 U from 1 ms on. No liquid lies beyond them.
+- The wet bodies stand apart from the film at full size, where at reduced size (`_cpuY`, `_cpuZ`) the body
+  spanned the lane: 11,150-11,800 particles (15,150-15,700 in 4 samples at 0.5-5 ms, where it linked with a
+  patch of film), half length 1.45-1.6 mm at 1-2.5 ms, growing to 2.0 mm by 6.5-7 ms, peaking at 4.7 mm (20 deg,
+  8 ms) and 3.0 mm (50 deg, 7.5 ms), and 2.4-2.6 mm from 10 ms on, against the bulk's footprint of 7.2-7.6 mm and the lane's
+  half length of 7.68 mm. So at full size the far-film test has room: beyond the body's half length plus 2 h lie
+  6,190 / 6,060 particles (20 / 50 deg) at 0.5 ms and 2,990 / 3,050 at the end, moving at 0.58 / 0.83 U at the
+  end (0.26-0.77 / 0.30-0.88 U from 10 ms on).
+- The body moves at 0.95-1.15 U (20 deg) and 0.99-1.13 U (50 deg) from 3.5 ms on, 1.075 and 1.017 U at the end.
+  Body speeds wet / dry at the end: 0.694 (20 deg) and 0.597 (50 deg), against 0.598 and 0.596 by the bulk. Leaving
+  the film out of U does not bring the wet droplet near its dry twin's speed.
+- The one-layer film is not one layer at full size either, from the first sample on: at 0.5 ms no column of the
+  48 is under 1.5 dx (90th-percentile heights from 1.67-1.70 dx; the far half 1.97-2.16 dx). The far half stays
+  at 1.7-2.7 dx to 2.5 ms; its highest columns reach 4.4-4.6 dx by 10 ms, and it spans 3.9-6.2 dx from 15 ms on, a sheet over the whole
+  lane (no column empty or one layer thick in any sample), moving at 0.59 and 0.88 U at the end (0.52-0.91 U from
+  15 ms; between -0.63 and 1.00 U before). The wet body holds 6 % fewer particles than its dry twin's (11,755 /
+  11,788 against 12,517 / 12,532), its bulk cut lying a film layer (1 dx) higher.""",
     "_mu20_wet_k0": """Findings (written from the tables above, as measured; H200, session 23).
 
 - `_mu20_wet_film`'s pairs (10 uL at 20 and 50 deg, one layer) without the wall repulsion. The wet droplet ends at
@@ -1418,7 +1453,7 @@ def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
         w("")
 
 
-WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessions 14-15, 19-24).
+WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessions 14-15, 19-24, 26).
 
 - On the GPU (dx = 80 um, h = 4 dx, R = 16.7 dx) every wet droplet on the 90-degree wall ends slower than its dry
   twin. With the wall repulsion (k = 0.01) a one-layer film gives 0.60-0.74 (0.60 on the lanes 1.78 times as long),
@@ -1482,7 +1517,14 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   half length from 6.5 ms, by our reading (session 24) set by film particles scattered above the cut (the files
   hold no per-particle positions). Session 25's reduced-size records (`_cpuY`, `_cpuZ`: the body as a linked
   cluster, and h-wide columns) read it otherwise there: the film gathers into a sheet about 3 dx high, its top
-  above the cut, joined to the droplet over the whole lane; at full size this is not measured (`wetbody` queued).
+  above the cut, joined to the droplet over the whole lane.
+- Session 26, the same pairs at full size with those records (`_mu20_wet_len8_body`, H100: bit for bit
+  `_mu20_wet_len8`'s H200 run). The film is a sheet there too, 1.97-2.16 dx high in the lane's far half at the first
+  sample and 3.9-6.2 dx from 15 ms, over the whole lane, moving at 0.59 and 0.88 U at the end; but the droplet's body stands apart from it
+  (half length 2.4-2.6 mm from 10 ms against a lane half length of 7.7 mm), and about 3,000 particles of film lie
+  beyond it at the end, at 0.58 / 0.83 U. The body moves at 1.075 / 1.017 U, and body speeds wet / dry end at 0.69
+  (20 deg) and 0.60 (50 deg) against 0.60 and 0.60 by the bulk: the wet droplet itself ends slower than its dry
+  twin, so the film's share of the bulk does not make the bar's ratio fall below 1.
 - Session 24, CPU check of the measure (`validation/run_wet_bulk_check.py`, `wet_bulk_check_cpuA/B.json`: dx = 200 um,
   h = 3 and 4 dx, 10 uL at 50 deg, one layer, 90-degree wall, 30 ms; no bar). If the liquid above the cut far from
   the droplet were slow film, the wet U would read low. Split at the dry twin's footprint radius plus 2 h, 11-20 %
@@ -3122,7 +3164,16 @@ RINGING_FINDINGS: dict[str, str] = {
              "(2 atan(H/a)), and they fell together to 33-34 by 10 ms and stayed there. The window's cap fits give 31.9 +- 0.1 "
              "and 30.8 +- 0.04 deg, 1.1 deg apart, from below and above: at this size the protocol establishes about 31 deg "
              "at ratio 1.2, between water's full-size tables (23.8-27.4 deg) and the one-sided full-size 20 mPa s value "
-             "(35.6-36.1 deg).",
+             "(35.6-36.1 deg; 36.2 / 35.5 from 20 and 60 deg in session 26).",
+    "_cpuN": "session 26: `_cpuM` at h/dx 5 (same dx and R = 8 dx, so h is 1.25 times as long). Again the anneal erased the "
+             "start: both droplets left it at 43.0-43.5 deg (0.5 ms), fell to 37.9-38.3 at 3.5 ms, rose to 40.6-41.0 at 6.5 ms "
+             "and from 18 ms on held at 33.2-34.4 deg (2 atan(H/a)), within 0.8 deg of each other. The window's cap fits give 30.3 +- 0.03 and "
+             "29.9 +- 0.03 deg, 0.4 deg apart: means of 31.3 (h/dx 4) and 30.1 deg (h/dx 5), 1.3 deg apart, within the "
+             "bar's 5 deg at this size. Lowest particle 0.20 dx: on the wall.",
+    "_cpuO": "session 26: ratio 1.0 at h/dx 5, started at 20 and 60 deg. Both left the anneal at 51.2-53.6 deg (0.5 ms), "
+             "dipped to 45.3-46.8 at 3.5 ms and from 12 ms on held at 50.5-54.1 deg (2 atan(H/a)), the 20-degree start "
+             "0.5-2.1 deg above the other. The window's cap fits give 51.8 +- 0.03 and 50.3 +- 0.04 deg, 1.5 deg apart; the "
+             "full-size h/dx 4 pair (session 26) ended at 48.5 / 52.2. Lowest particle 0.20 dx.",
     "_cpuA": "this machine's CPU, session 17, reduced size, no bar (R = 8 dx at dx = 200 um, the GPU droplets' "
              "1.6 mm), ratio 0.3. The anneal left both starts at the same angle (108.7 and 105.0 deg 0.5 ms after it): at this size it erased the start. From there both "
              "swung up together, past the angle they settle about: peaks of 129.6 / 134.7 deg at 10-11.5 ms, troughs of "
