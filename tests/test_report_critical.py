@@ -121,6 +121,11 @@ def test_wet_droplet_beside_a_pinned_dry_twin(report):
     assert "wet not shown to slide (U(end) 1.80 mm/s, U_inf -66.00 mm/s), no ratio" in make_report.wet_dry_row(s2)
     s.wet_dry = [both]
     assert "not determined" in make_report.wet_dry_row(s)
+    assert "bit for bit the pairs of earlier.json" in make_report.wet_dry_row(s, "earlier.json")
+    assert "bit for bit" not in make_report.wet_dry_row(s)
+    s.run = {"dx": 8e-5, "h_over_dx": 4.0}
+    assert report.wet_dry_pair_key(s, sliding) == (8e-5, 4.0, 10, 60, 1, sliding["u_wet"], sliding["u_dry"])
+    assert report.wet_dry_pair_key(s, freed) is None  # no sliding dry twin: no pair to repeat
 
 
 def test_pair_at_rest_is_compared_by_shape_only(report):

@@ -336,12 +336,24 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
         w(x)
     if not lines:
         w("| theta within 5 deg between h/dx = 4 and 5 over 30-150 deg | not run | no h/dx = 4 and 5 sessile pair on the GPU |")
+    seen_pairs: dict[tuple, str] = {}  # wet_dry_pair_key -> the label of the first ensemble with that pair
+
+    def rerun_of(sli) -> str:
+        """The label of an earlier ensemble holding every one of this ensemble's pairs bit for bit, else ''."""
+        import report_gpu as G
+        keys = [G.wet_dry_pair_key(sli, p) for p in sli.wet_dry]
+        earlier = {seen_pairs.get(k) for k in keys}
+        for k in keys:
+            if k is not None:
+                seen_pairs.setdefault(k, sli.label)
+        return earlier.pop() if len(earlier) == 1 and None not in earlier and keys else ""
+
     for sli in gpu_slis:
         if not sli.r2:  # prewetted pairs, or a critical-droplet study where (almost) nothing slides
             if sli.critical:
                 w(critical_row(sli))
             if sli.wet_dry:
-                w(wet_dry_row(sli))
+                w(wet_dry_row(sli, rerun_of(sli)))
             continue
         kinds = list(sli.r2)
         ok = (sli.runs >= 8 and sli.volumes >= 2 and sli.angles >= 4)
@@ -364,7 +376,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
           f"{sli.reached} of {sli.runs} runs; Re up to {sli.re_max:.0f}{' (not small)' if sli.re_max > 10 else ''} |")
         w(critical_row(sli))
         if sli.wet_dry:
-            w(wet_dry_row(sli))
+            w(wet_dry_row(sli, rerun_of(sli)))
     if not gpu_slis:
         w("| Podgorski | not run | - |")
     w("| REPORT.md states every bar as met / not met with the measured number | met | this table |")
@@ -724,11 +736,12 @@ def critical_row(sli) -> str:
             f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'} |")
 
 
-def wet_dry_row(sli) -> str:
+def wet_dry_row(sli, rerun_of: str = "") -> str:
     """The prewetted bar's row of one ensemble: met where every pair has U_wet / U_dry > 1 at the end of the run and by
     the asymptotes (an undetermined asymptote does not count as > 1). A wet droplet that slides beside a pinned dry
     twin is > 1 without bound; a pair whose wet droplet is pinned too, or not shown to slide (its fitted asymptote
-    not above 1 mm/s), has no ratio and is listed, not counted."""
+    not above 1 mm/s), has no ratio and is listed, not counted. ``rerun_of``: the label of an earlier ensemble whose
+    pairs these repeat bit for bit (``report_gpu.wet_dry_pair_key``), said in the row."""
 
     import report_gpu as G
 
@@ -750,7 +763,9 @@ def wet_dry_row(sli) -> str:
     status = ("met" if above and all(above) else ("met for some pairs, not all" if any(above) else "not met")
               if counted else "not determined (no pair has a ratio: every dry twin pinned, no wet droplet sliding)")
     pairs = "; ".join(one(x) for x in sli.wet_dry)
-    return f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {status} | U_wet / U_dry: {pairs} ({len(sli.wet_dry)} pair(s)) |"
+    again = f"; bit for bit the pairs of {rerun_of}" if rerun_of else ""
+    return (f"| Prewetted / dry velocity ratio > 1 ({sli.label}) | {status} | U_wet / U_dry: {pairs} "
+            f"({len(sli.wet_dry)} pair(s){again}) |")
 
 
 def main() -> int:

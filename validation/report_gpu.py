@@ -1416,14 +1416,22 @@ def card(device: str) -> str:
     return "CPU" if device.startswith("cpu") else device.split("(")[-1].rstrip(")")
 
 
+def wet_dry_pair_key(x: SlidingSummary, p: dict) -> tuple | None:
+    """What makes two prewetted pairs the same run (resolution, droplet, film and both speeds), so that a bit-for-bit
+    rerun is listed once; None for a pair without a sliding dry twin or a file without run settings."""
+    if x.run is None or p.get("dry_pinned"):
+        return None
+    return (x.run["dx"], x.run["h_over_dx"], p["volume"], p["inclination"], p["layers"], p["u_wet"], p["u_dry"])
+
+
 def wet_dry_overview(w, slis: list[SlidingSummary]) -> None:
     """Every prewetted pair of every ensemble (GPU and reduced-size CPU runs) in one table, with what differs between
     the runs: device, resolution (dx, h / dx, the droplet's radius in dx), wall repulsion, lane length and film."""
     rows = {}  # a bit-for-bit rerun of a run (same settings and speeds) is listed once
     for x in slis:
         for p in x.wet_dry:
-            if x.run is not None and not p.get("dry_pinned"):
-                key = (x.run["dx"], x.run["h_over_dx"], p["volume"], p["inclination"], p["layers"], p["u_wet"], p["u_dry"])
+            key = wet_dry_pair_key(x, p)
+            if key is not None:
                 rows.setdefault(key, (x, p))
     if not rows:
         return
