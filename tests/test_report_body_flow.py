@@ -63,7 +63,7 @@ def test_body_text_states_the_body_against_the_bulk_and_the_far_film(report):
     q = body_row([0.02] * 3, [800] * 3, [0.02] * 3, [800] * 3, [2e-3] * 3, [2e-3] * 3, [nan] * 3, [nan] * 3)
     text = report._body_text(r, q)
     assert "holds 900 of the 1000 bulk particles" in text and "moves at 0.950 U" in text
-    assert "dry twin 1.000" in text and "wet / dry 0.475" in text
+    assert "dry twin 1.000" in text and "wet / dry 0.475 over the last 20 % of the run" in text
     assert "half length is 3.00 mm" in text and "footprint 7.00 mm, the lane's half length 8.50 mm" in text
     assert "50 particles at 0.10 U at the end" in text
     r["body"]["far_film_count"] = np.array([60.0, 0.0, 0.0])
@@ -90,3 +90,14 @@ def test_far_columns_take_the_half_lane_opposite_the_droplet(report):
     assert report._column_text({"columns": [], "u": np.array([1.0])}) == ""
     empty = report.far_columns([0, 0, 0, 0], [None] * 4, [None] * 4)
     assert empty["far_top"] is None and empty["thin"] == 4
+
+
+def test_body_speed_ratio_uses_the_window_of_u_wet_over_u_dry(report):
+    """Body speeds wet / dry are compared over the window that gives U_wet / U_dry at the end of the run: the mean over
+    the last 20 % of the time span, terminal_velocity's value (0.9 for u = t on 0..1 in 21 samples, not the last
+    sample's 1.0)."""
+    from warpsph import analysis
+
+    t = np.linspace(0.0, 1.0, 21)
+    assert report._last_fifth_mean(t, t) == pytest.approx(0.9)
+    assert report._last_fifth_mean(t, t) == pytest.approx(analysis.terminal_velocity(t, t).value)

@@ -246,15 +246,15 @@ session 26).
   ended at (48.8 / 49.8, 43.4 / 44.7, 36.1 / 35.6 deg). Session 26 (`sesswet4b`, H100) started them at 20 and 60
   deg, from both sides, as water's tables did: 48.5 / 52.2 deg at 1.0, 42.8 / 45.1 at 1.1 and 36.2 / 35.5 at 1.2
   (these pairs replace session 24's in the table). The starts end 3.7, 2.3 and 0.7 deg apart, so the angles are
-  established at h/dx 4, and the start from above lands within 2.4 deg of session 24's from below (52.2 against
+  established at h/dx 4, and the start from above lands within 2.5 deg of session 24's from below (52.2 against
   49.8, 45.1 against 44.7, 35.5 against 35.6). At reduced size (R = 8 dx, 200 um, no bar) the same protocol
   started at 20 and 60 deg ends ratio 1.2 at 31.9 / 30.8 deg at h/dx 4 (`sessile_ringing_cpuM`) and 30.3 / 29.9
   at h/dx 5 (`_cpuN`, session 26), means 1.3 deg apart, and ratio 1.0 at 51.8 / 50.3 at h/dx 5 (`_cpuO`).
   The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle out of the box
   (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 at h/dx 5 are not measured at
-  full size: session 26's `sesswet5b` (1.0-1.2 alone at h/dx 5, starts 20 and 60 deg) was still running, with
-  no blow-up, when the call's budget stopped it after 533 s on an H100 beside three other runs; its checkpoint
-  went back with the machine. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the
+  full size: session 26's `sesswet5b` (1.0-1.2 alone at h/dx 5, starts 20 and 60 deg) was still running (no
+  error in its log, which prints nothing before a table) when the call's budget stopped it after 533 s on an H100
+  beside three other runs; its checkpoint went back with the machine. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the
   same particle id ran away: a rim particle on the second layer of ratio
   1.1's 30-degree start, with one in-layer neighbour (n / n0 = 0.46), was pulled in by the EOS at full strength
   while the s ramp stood at 0.15 %, reached 0.8 c by step 5, was thrown about by the wall repulsion at up to 3.2 c
@@ -264,10 +264,11 @@ session 26).
   the tables above were made without it. Alone, ratios 1.0-1.2 at h/dx 5 passed their first 60 relaxation steps in
   the same kind of CPU rerun, with starts of 20 / 30 and of 20 / 60 deg (largest speeds 0.72 and 0.80 c within the
   first 12 steps, 0.24 c at step 60).
-- Against water's 56 ms tables the means agree within 3.2 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.3 and +2.5
-  deg at 0.5, 0.7, 0.9, 1.0; h/dx 5: +2.5, -1.5, -0.5 at 0.5-0.9) and part at the most wetting ratios: +7.1 deg at
-  1.1 and +10.2 deg at 1.2 (h/dx 4, session 24's starts). Session 26's starts from both sides keep the gap: +3.6,
-  +7.0 and +10.3 deg at 1.0, 1.1 and 1.2 (means 50.4, 43.9 and 35.9 against water's 46.8, 36.9 and 25.6). At 1.2
+- Against water's 56 ms tables the means agree within 3.6 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.3 and +3.6
+  deg at 0.5, 0.7, 0.9, 1.0, the last from session 26's starts, +2.5 from session 24's; h/dx 5: +2.5, -1.5, -0.5 at
+  0.5-0.9) and part at the most wetting ratios: +7.1 deg at 1.1 and +10.2 deg at 1.2 (h/dx 4, session 24's
+  starts). Session 26's starts from both sides keep the gap: +7.0 and +10.2 deg at 1.1 and 1.2 (means 43.9 and
+  35.9 against water's 36.9 and 25.6). At 1.2
   water's starts (20 and 60 deg) end at 27.4 / 23.8 deg and the 20 mPa s starts (20 and 60) at 36.2 / 35.5: both
   protocols bracket their own angle, and the two angles lie 8-12 deg apart. So the angle a wetting droplet comes
   to rest at depends on the protocol (the two differ in viscosity, settling and window), not only on the ratio,
@@ -901,9 +902,10 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   half length of 7.68 mm. So at full size the far-film test has room: beyond the body's half length plus 2 h lie
   6,190 / 6,060 particles (20 / 50 deg) at 0.5 ms and 2,990 / 3,050 at the end, moving at 0.58 / 0.83 U at the
   end (0.26-0.77 / 0.30-0.88 U from 10 ms on).
-- The body moves at 0.95-1.15 U (20 deg) and 0.99-1.13 U (50 deg) from 3.5 ms on, 1.075 and 1.017 U at the end.
-  Body speeds wet / dry at the end: 0.694 (20 deg) and 0.597 (50 deg), against 0.598 and 0.596 by the bulk. Leaving
-  the film out of U does not bring the wet droplet near its dry twin's speed.
+- The body moves at 0.94-1.15 U (20 deg) and 0.99-1.13 U (50 deg) from 3.5 ms on, 1.057 and 1.015 U over the last
+  20 % of the run. Over that window (the one U_wet / U_dry is taken over) the body speeds wet / dry are 0.632 (20
+  deg) and 0.605 (50 deg), against 0.598 and 0.596 by the bulk. Leaving the film out of U raises the ratio by 0.03
+  and 0.01 and does not bring the wet droplet near its dry twin's speed.
 - The one-layer film is not one layer at full size either, from the first sample on: at 0.5 ms no column of the
   48 is under 1.5 dx (90th-percentile heights from 1.67-1.70 dx; the far half 1.97-2.16 dx). The far half stays
   at 1.7-2.7 dx to 2.5 ms; its highest columns reach 4.4-4.6 dx by 10 ms, and it spans 3.9-6.2 dx from 15 ms on, a sheet over the whole
@@ -1530,9 +1532,9 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   `_mu20_wet_len8`'s H200 run). The film is a sheet there too, 1.97-2.16 dx high in the lane's far half at the first
   sample and 3.9-6.2 dx from 15 ms, over the whole lane, moving at 0.59 and 0.88 U at the end; but the droplet's body stands apart from it
   (half length 2.4-2.6 mm from 10 ms against a lane half length of 7.7 mm), and about 3,000 particles of film lie
-  beyond it at the end, at 0.58 / 0.83 U. The body moves at 1.075 / 1.017 U, and body speeds wet / dry end at 0.69
-  (20 deg) and 0.60 (50 deg) against 0.60 and 0.60 by the bulk: the wet droplet itself ends slower than its dry
-  twin, so the film's share of the bulk does not make the bar's ratio fall below 1.
+  beyond it at the end, at 0.58 / 0.83 U. Over the last 20 % of the run the body moves at 1.057 / 1.015 U, and body
+  speeds wet / dry are 0.63 (20 deg) and 0.61 (50 deg) against 0.60 and 0.60 by the bulk: the wet droplet itself
+  ends slower than its dry twin, so the film's share of the bulk does not make the bar's ratio fall below 1.
 - Session 24, CPU check of the measure (`validation/run_wet_bulk_check.py`, `wet_bulk_check_cpuA/B.json`: dx = 200 um,
   h = 3 and 4 dx, 10 uL at 50 deg, one layer, 90-degree wall, 30 ms; no bar). If the liquid above the cut far from
   the droplet were slow film, the wet U would read low. Split at the dry twin's footprint radius plus 2 h, 11-20 %
@@ -1651,6 +1653,13 @@ BODY_KEYS = ("body_count", "u_body", "body_half_length", "footprint_half_length"
 beside them; NaN in a sample that has none."""
 
 
+def _last_fifth_mean(t, u) -> float:
+    """Mean of ``u`` over the last 20 % of the time span of ``t``: the window of ``analysis.terminal_velocity``'s
+    value, which gives U_wet / U_dry "at the end of the run"."""
+    t, u = np.asarray(t, float), np.asarray(u, float)
+    return float(np.nanmean(u[t >= t[-1] - 0.2 * (t[-1] - t[0])]))
+
+
 def _body_text(r: dict, q: dict) -> str:
     """The wet lane's body at the end (``run_sliding_gpu.body_fields``: the largest linked cluster of the band's bulk)
     against its whole bulk, and the far film beyond the body's half length plus 2 h; the dry twin's body speed
@@ -1664,7 +1673,8 @@ def _body_text(r: dict, q: dict) -> str:
     text = (f"the body (largest linked cluster of the band's bulk) holds {b['body_count'][-1]:.0f} of the "
             f"{r['bulk'][-1]} bulk particles at the end and moves at {_or_dash(_ratio(b['u_body'][-1], u_end), '{:.3f}')} U "
             f"(dry twin {_or_dash(_ratio(bd['u_body'][-1], ud_end), '{:.3f}')}; body speeds wet / dry "
-            f"{_or_dash(_ratio(b['u_body'][-1], bd['u_body'][-1]), '{:.3f}')}); its half length is {b['body_half_length'][-1] * 1e3:.2f} mm "
+            f"{_or_dash(_ratio(_last_fifth_mean(r['t'], b['u_body']), _last_fifth_mean(q['t'], bd['u_body'])), '{:.3f}')} "
+            f"over the last 20 % of the run, as U_wet / U_dry); its half length is {b['body_half_length'][-1] * 1e3:.2f} mm "
             f"(the bulk's 99.5th-percentile footprint {b['footprint_half_length'][-1] * 1e3:.2f} mm"
             + (f", the lane's half length {r['half_lane'] * 1e3:.2f} mm" if "half_lane" in r else "") + ")")
     far = b["far_film_count"]
@@ -3171,15 +3181,15 @@ RINGING_FINDINGS: dict[str, str] = {
              "the angle they ended at). The anneal erased the start: 0.5 ms after it both droplets stood at 44.5-44.9 deg "
              "(2 atan(H/a)), and they fell together to 33-34 by 10 ms and stayed there. The window's cap fits give 31.9 +- 0.1 "
              "and 30.8 +- 0.04 deg, 1.1 deg apart, from below and above: at this size the protocol establishes about 31 deg "
-             "at ratio 1.2, between water's full-size tables (23.8-27.4 deg) and the one-sided full-size 20 mPa s value "
-             "(35.6-36.1 deg; 36.2 / 35.5 from 20 and 60 deg in session 26).",
+             "at ratio 1.2, between water's full-size tables (23.8-27.4 deg) and the full-size 20 mPa s value "
+             "(35.6-36.1 deg from below in session 24; 36.2 / 35.5 from 20 and 60 deg in session 26).",
     "_cpuN": "session 26: `_cpuM` at h/dx 5 (same dx and R = 8 dx, so h is 1.25 times as long). Again the anneal erased the "
-             "start: both droplets left it at 43.0-43.5 deg (0.5 ms), fell to 37.9-38.3 at 3.5 ms, rose to 40.6-41.0 at 6.5 ms "
+             "start: both droplets left it at 43.0-43.5 deg (0.5 ms), fell to 37.4 at 3 ms, peaked at 42.0 / 43.0 at 5-5.5 ms "
              "and from 18 ms on held at 33.2-34.4 deg (2 atan(H/a)), within 0.8 deg of each other. The window's cap fits give 30.3 +- 0.03 and "
              "29.9 +- 0.03 deg, 0.4 deg apart: means of 31.3 (h/dx 4) and 30.1 deg (h/dx 5), 1.3 deg apart, within the "
              "bar's 5 deg at this size. Lowest particle 0.20 dx: on the wall.",
     "_cpuO": "session 26: ratio 1.0 at h/dx 5, started at 20 and 60 deg. Both left the anneal at 51.2-53.6 deg (0.5 ms), "
-             "dipped to 45.3-46.8 at 3.5 ms and from 12 ms on held at 50.5-54.1 deg (2 atan(H/a)), the 20-degree start "
+             "dipped to 46.4 / 45.2 at 3 ms, peaked at 56.0 / 53.8 at 6 ms and from 12 ms on held at 50.5-54.1 deg (2 atan(H/a)), the 20-degree start "
              "0.5-2.1 deg above the other. The window's cap fits give 51.8 +- 0.03 and 50.3 +- 0.04 deg, 1.5 deg apart; the "
              "full-size h/dx 4 pair (session 26) ended at 48.5 / 52.2. Lowest particle 0.20 dx.",
     "_cpuA": "this machine's CPU, session 17, reduced size, no bar (R = 8 dx at dx = 200 um, the GPU droplets' "
