@@ -249,7 +249,8 @@ session 26).
   established at h/dx 4, and the start from above lands within 2.5 deg of session 24's from below (52.2 against
   49.8, 45.1 against 44.7, 35.5 against 35.6). At reduced size (R = 8 dx, 200 um, no bar) the same protocol
   started at 20 and 60 deg ends ratio 1.2 at 31.9 / 30.8 deg at h/dx 4 (`sessile_ringing_cpuM`) and 30.3 / 29.9
-  at h/dx 5 (`_cpuN`, session 26), means 1.3 deg apart, and ratio 1.0 at 51.8 / 50.3 at h/dx 5 (`_cpuO`).
+  at h/dx 5 (`_cpuN`, session 26), means 1.3 deg apart, and ratio 1.0 at 50.5 / 50.4 at h/dx 4 (`_cpuP`) and
+  51.8 / 50.3 at h/dx 5 (`_cpuO`), means 0.6 deg apart.
   The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle out of the box
   (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 at h/dx 5 are not measured at
   full size: session 26's `sesswet5b` (1.0-1.2 alone at h/dx 5, starts 20 and 60 deg) was still running (no
@@ -3192,6 +3193,12 @@ RINGING_FINDINGS: dict[str, str] = {
              "dipped to 46.4 / 45.2 at 3 ms, peaked at 56.0 / 53.8 at 6 ms and from 12 ms on held at 50.5-54.1 deg (2 atan(H/a)), the 20-degree start "
              "0.5-2.1 deg above the other. The window's cap fits give 51.8 +- 0.03 and 50.3 +- 0.04 deg, 1.5 deg apart; the "
              "full-size h/dx 4 pair (session 26) ended at 48.5 / 52.2. Lowest particle 0.20 dx.",
+    "_cpuP": "session 26: `_cpuO` at h/dx 4 (ratio 1.0, starts 20 and 60 deg). Both left the anneal at 53.6-54.4 deg "
+             "(0.5 ms), dipped to 44.6 / 45.0 at 3.5 ms, peaked at 50.3 / 50.8 at 6-6.5 ms and from 12 ms on held at "
+             "47.5-48.7 deg (2 atan(H/a)), within 0.9 deg of each other. The window's cap fits give 50.5 +- 0.05 and "
+             "50.4 +- 0.04 deg, 0.1 deg apart: means of 50.4 (h/dx 4) and 51.0 deg (h/dx 5, `_cpuO`), 0.6 deg apart, "
+             "within the bar's 5 deg at this size; the full-size h/dx 4 mean is 50.4 (48.5 / 52.2). Lowest particle "
+             "0.20 dx.",
     "_cpuA": "this machine's CPU, session 17, reduced size, no bar (R = 8 dx at dx = 200 um, the GPU droplets' "
              "1.6 mm), ratio 0.3. The anneal left both starts at the same angle (108.7 and 105.0 deg 0.5 ms after it): at this size it erased the start. From there both "
              "swung up together, past the angle they settle about: peaks of 129.6 / 134.7 deg at 10-11.5 ms, troughs of "
