@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from warpsph import analysis
-from warpsph.calibration import CalibrationTable, reduced_surface_tension
+from warpsph.calibration import AnglePoint, CalibrationTable, reduced_surface_tension
 from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle, water_parameters
 
 from run_bulk_shear import pair_cohesion_scale  # noqa: E402 (a sibling script)
@@ -3285,10 +3285,13 @@ def ringing_section(w) -> None:
     w("the settling; period: from the crossings of that trace's mean after the first 2 ms (`swing_period`), where the")
     w(f"swing exceeds {WINDOW_SWING_DEG:g} deg.")
     w("")
-    w("| file | device | dx [um] | h/dx | R [dx] | mu [Pa s] | s_fs/s_ff | start [deg] | anneal [ms] at u0/c | settle + window [ms] | "
-      "2 atan(H/a) at 6 ms and 12 ms [deg] | last half of settling: mean, swing [deg] | period [ms] (crossings) | "
-      "window cap fit [deg] | wall [s] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("Lowest particle: the window's mean height of the droplet's lowest particle above the wall plane; above")
+    w(f"{AnglePoint.LIFT_OFF:g} dx the calibration calls the droplet lifted off (`AnglePoint.LIFT_OFF`).")
+    w("")
+    w("| file | device | dx [um] | h/dx | R [dx] | mu [Pa s] | wall repulsion k | s_fs/s_ff | start [deg] | anneal [ms] at u0/c | "
+      "settle + window [ms] | 2 atan(H/a) at 6 ms and 12 ms [deg] | last half of settling: mean, swing [deg] | "
+      "period [ms] (crossings) | window cap fit [deg] | lowest particle [dx] | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     from warpsph.params import FluidType
     from warpsph.scene import water_parameters
 
@@ -3317,12 +3320,12 @@ def ringing_section(w) -> None:
             per, n = swing_period(t, y)
             swing = np.nanmax(y[half]) - np.nanmin(y[half])
             w(f"| {path.name} | {d['device'].split(' (')[0]} | {d['dx_m'] * 1e6:.0f} | {d['h_over_dx']:g} | {d['radius_dx']:g} | "
-              f"{d['viscosity']:g} | {d['ratio']:g} | {pt['initial_angle']:.1f} | {sch['anneal_steps'] * dt * 1e3:.0f} at "
+              f"{d['viscosity']:g} | {d.get('wall_repulsion', 0.0):g} | {d['ratio']:g} | {pt['initial_angle']:.1f} | {sch['anneal_steps'] * dt * 1e3:.0f} at "
               f"{d['anneal_mach']:g} | {sch['settle_steps'] * dt * 1e3:.0f} + {sch['measure_steps'] * dt * 1e3:.0f} | "
               f"{at[0]} / {at[1]} | {np.nanmean(y[half]):.1f}, {swing:.1f} | "
               + ("- (no swing above the noise)" if swing <= WINDOW_SWING_DEG
                  else f"{per * 1e3:.1f} ({n})" if math.isfinite(per) else f"- ({n})")
-              + f" | {pt['theta']:.1f} +- {pt['theta_error']:.1f} | {d['wall_s']:.0f} |")
+              + f" | {pt['theta']:.1f} +- {pt['theta_error']:.1f} | {pt['lowest_height'] / pt['dx']:.2f} | {d['wall_s']:.0f} |")
             ax.plot(t * 1e3, y, lw=1, label=f"start {pt['initial_angle']:.0f} deg")
         win = [e for e in tr if e["step"] > settle_end]
         if win:
