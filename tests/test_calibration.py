@@ -14,6 +14,7 @@ from warpsph.calibration import (
     LaplacePoint,
     RelaxationSchedule,
     angle_for_ratio,
+    lowest_height_and_seepage,
     measure_contact_angles,
     measure_laplace,
     measure_laplace_batch,
@@ -259,6 +260,23 @@ def test_batched_sessile_droplets_each_wet_their_own_tile():
     assert lo.count == hi.count == n
     assert lo.theta > hi.theta + 20.0, (lo.theta, hi.theta)
     assert lo.lowest_height < 2.0 * lo.dx and hi.lowest_height < 2.0 * hi.dx  # both still on their walls
+    assert lo.in_wall == hi.in_wall == 0  # the wall repulsion of the scene builders keeps the liquid out
+
+
+def test_lowest_height_leaves_out_and_counts_liquid_in_the_wall():
+    # a droplet hovering 0.6 dx above the plane with two particles seeped 6.9 and 0.1 dx into the
+    # wall (as a ratio-0.2 droplet without wall repulsion did on the CPU): its lowest height is the
+    # hovering body's, so the lift-off rule still sees it, and the seeped two are counted apart
+    dx = 2e-4
+    zeta = np.array([0.6, 0.9, 1.4, 3.0, -6.9, -0.1]) * dx
+    low, inside = lowest_height_and_seepage(zeta)
+    assert low == pytest.approx(0.6 * dx) and inside == 2
+    pt = AnglePoint(ratio=0.2, theta=141.0, theta_error=1.0, theta_height_radius=141.0, initial_angle=90.0,
+                    equivalent_radius=1.6e-3, count=6, dx=dx, lowest_height=low, in_wall=inside)
+    assert pt.lifted_off
+    low, inside = lowest_height_and_seepage(np.array([-1.0, -2.0]) * dx)
+    assert math.isnan(low) and inside == 2
+    assert lowest_height_and_seepage(np.array([0.0, 0.3]) * dx) == (0.0, 0)  # on the plane is not in the wall
 
 
 @pytest.mark.skipif(not CPU_KERNELS, reason="no CPU kernel compiler on this host")

@@ -133,3 +133,11 @@ def test_every_queued_sessile_run_has_a_report_tag(mods):
         tags.append(args[args.index("--tag") + 1] if "--tag" in args else "")
     assert tags, "no sessile run in the queue to check"
     assert set(tags) <= set(report.SESSILE_TAGS), sorted(set(tags) - set(report.SESSILE_TAGS))
+
+
+def test_lowest_particle_cell_names_liquid_in_the_wall(mods):
+    rep = mods[0]
+    dx = 2e-4
+    assert rep.lowest_particle_cell({"lowest_height": 0.46 * dx, "dx": dx}) == "0.46"
+    assert rep.lowest_particle_cell({"lowest_height": -6.86 * dx, "dx": dx}) == "-6.86 (liquid in the wall)"
+    assert rep.lowest_particle_cell({"lowest_height": 0.62 * dx, "dx": dx, "in_wall": 3}) == "0.62; 3 particle(s) in the wall"

@@ -3176,6 +3176,19 @@ def swing_period(t: np.ndarray, theta: np.ndarray, skip: float = 2e-3, smooth: i
     return float(2.0 * (tc[-1] - tc[0]) / (len(tc) - 1)), int(len(tc))
 
 
+def lowest_particle_cell(pt: dict) -> str:
+    """The ringing table's lowest-particle entry [dx] of one angle point (a dict of ``AnglePoint``).
+
+    Files written before ``AnglePoint.in_wall`` took the lowest of all the droplet's particles, so a
+    negative height there is liquid that seeped into the wall, not the droplet's base; later files
+    count those particles apart and give the lowest on or above the plane.
+    """
+    low = pt["lowest_height"] / pt["dx"]
+    cell = f"{low:.2f}" + (" (liquid in the wall)" if low < 0.0 else "")
+    n = int(pt.get("in_wall", 0))
+    return cell + (f"; {n} particle(s) in the wall" if n else "")
+
+
 RINGING_FINDINGS: dict[str, str] = {
     "_cpuM": "this machine's CPU, session 24, reduced size, no bar (R = 8 dx at dx = 200 um, h = 4 dx), ratio 1.2 at 20 mPa s, "
              "started at 20 and 60 deg (the full-size run of session 24 started this ratio at 20 and 30 deg, both below "
@@ -3325,7 +3338,7 @@ def ringing_section(w) -> None:
               f"{at[0]} / {at[1]} | {np.nanmean(y[half]):.1f}, {swing:.1f} | "
               + ("- (no swing above the noise)" if swing <= WINDOW_SWING_DEG
                  else f"{per * 1e3:.1f} ({n})" if math.isfinite(per) else f"- ({n})")
-              + f" | {pt['theta']:.1f} +- {pt['theta_error']:.1f} | {pt['lowest_height'] / pt['dx']:.2f} | {d['wall_s']:.0f} |")
+              + f" | {pt['theta']:.1f} +- {pt['theta_error']:.1f} | {lowest_particle_cell(pt)} | {d['wall_s']:.0f} |")
             ax.plot(t * 1e3, y, lw=1, label=f"start {pt['initial_angle']:.0f} deg")
         win = [e for e in tr if e["step"] > settle_end]
         if win:

@@ -191,7 +191,7 @@ def main(argv=None) -> int:
                 raise SystemExit(f"{e}\nmove {ckpt} away to start this run afresh (h/dx = {hdx:g} was not run)") from None
             t.meta["traces"] = [
                 {"step": s, "time_s": tm, "theta_deg": [v[0] for v in vals], "lowest_height_m": [v[3] for v in vals],
-                 "detached": [v[4] for v in vals]}
+                 "detached": [v[4] for v in vals], "in_wall": [v[5] for v in vals]}
                 for s, tm, vals in traces
             ]
         t.meta["schedule"] = dataclasses.asdict(sch)

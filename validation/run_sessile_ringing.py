@@ -76,7 +76,8 @@ def main(argv=None) -> int:
         "anneal_ms": a.anneal_ms, "anneal_mach": a.anneal_mach,
         "schedule": dataclasses.asdict(sch),
         "points": [dataclasses.asdict(p) for p in pts],
-        "trace": [{"step": s, "time_s": t, "theta_deg": [v[0] for v in vals], "lowest_height_m": [v[3] for v in vals]}
+        "trace": [{"step": s, "time_s": t, "theta_deg": [v[0] for v in vals], "lowest_height_m": [v[3] for v in vals],
+                   "in_wall": [v[5] for v in vals]}
                   for s, t, vals in traces],
         "wall_s": round(time.time() - t0, 1),
     }

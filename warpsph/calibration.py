@@ -204,10 +204,13 @@ class AnglePoint:
         equivalent_radius: (3 V / 4 pi)^(1/3) of the droplet [m].
         count: Fluid particles.
         dx: Lattice spacing [m].
-        lowest_height: Window mean of the lowest fluid particle's height above the wall plane [m]
-            (0.19-0.33 dx for droplets in contact on the GPU; above ``LIFT_OFF`` dx it left the wall).
+        lowest_height: Window mean of the lowest height above the wall plane [m] of the droplet's
+            fluid particles on or above it (0.19-0.33 dx for droplets in contact on the GPU; above
+            ``LIFT_OFF`` dx it left the wall). Particles below the plane are counted in ``in_wall``.
         detached: Fluid particles of the droplet with summation density below n0 / 2 at the
             window's last sample (evaporated by an anneal, or flung out), excluded from no fit.
+        in_wall: Fluid particles of the droplet below the wall plane at the window's last sample:
+            liquid that seeped into the wall lattice (``Parameters.wall_repulsion`` keeps it out).
     """
 
     ratio: float
@@ -220,6 +223,7 @@ class AnglePoint:
     dx: float
     lowest_height: float = math.nan
     detached: int = 0
+    in_wall: int = 0
 
     #: lowest particle this far above the wall plane [dx]: no contact layer left (droplets in
     #: contact measured 0.19-0.33 dx on the GPU; ones that left the wall 0.55-13 dx)
@@ -865,6 +869,18 @@ def measure_contact_angle(*, ratio: float, initial_angle: float | None = None, t
     return pt
 
 
+def lowest_height_and_seepage(zeta: np.ndarray) -> tuple[float, int]:
+    """Lowest of the heights ``zeta`` [m] above the wall plane that are >= 0, and how many are < 0.
+
+    Fluid below the plane has seeped into the wall lattice; it says nothing of whether the droplet
+    still touches the wall, so it is counted apart (``AnglePoint.in_wall``) and left out of the
+    lowest height (``AnglePoint.lowest_height``; NaN when every particle is below the plane).
+    """
+    zeta = np.asarray(zeta, dtype=np.float64)
+    above = zeta >= 0.0
+    return (float(zeta[above].min()) if above.any() else math.nan), int(np.count_nonzero(~above))
+
+
 def measure_contact_angles(
     *,
     ratios: Sequence[float],
@@ -894,7 +910,7 @@ def measure_contact_angles(
     angle rings for several ms (ratio 0.3: a 90-degree start reached 142 degrees in 4000 steps, a
     150-degree start fell to 108 and was back at 120 after 8000), so check that starts from both
     sides agree. With ``traces`` (a list) and ``schedule.trace_every``, one entry
-    (step, t, [(theta_cap, error, theta_2atan, lowest height) per droplet]) is appended per trace
+    (step, t, [(theta_cap, error, theta_2atan, lowest height, detached, in wall) per droplet]) is appended per trace
     point (the cap fit only in the window; during the settling theta_cap is 2 atan(H/a), which
     needs no neighbour search).
 
@@ -986,30 +1002,30 @@ def measure_contact_angles(
         for k in range(len(ratios)):
             sub = droplet(snap, k)
             plane = analysis.wall_plane_from_solids(sub, params)
-            low = float(plane.height(np.asarray(sub.positions)[analysis.fluid_mask(sub, params)]).min())
+            low, inside = lowest_height_and_seepage(plane.height(np.asarray(sub.positions)[analysis.fluid_mask(sub, params)]))
             try:
                 hr = analysis.contact_angle_height_radius(sub, params, wall=plane).theta
             except ValueError:  # no particle in the contact layer: the droplet lifted off
                 hr = math.nan
             fl = analysis.fluid_mask(sub, params)
             gone = int(np.sum(np.asarray(sub.number_density)[fl] < 0.5 * params.number_density0))
-            out.append((hr, math.nan, hr, low, gone))
+            out.append((hr, math.nan, hr, low, gone, inside))
         return out
 
     def measure(snap):
         out = []
-        for k, (hr, _, _, low, gone) in enumerate(quick(snap)):
+        for k, (hr, _, _, low, gone, inside) in enumerate(quick(snap)):
             sub = droplet(snap, k)
             plane = analysis.wall_plane_from_solids(sub, params)
             surf = analysis.free_surface_mask(sub, params, method="centroid")
             cap = analysis.contact_angle_cap_fit(sub, params, wall=plane, surface=surf, radius_offset=offset)
-            out.append((cap.theta, cap.error, hr, low, gone))
+            out.append((cap.theta, cap.error, hr, low, gone, inside))
         return out
 
     key = {"ratios": ratios, "initial_angles": thetas, "radius_over_dx": float(radius_over_dx), "dx": float(dx),
            "h_over_dx": float(h_over_dx)}
     vals = np.array(_window(sim, schedule, measure, traces, settle_measure=quick, checkpoint=checkpoint,
-                            checkpoint_every=checkpoint_every, run_key=key))  # [sample, droplet, 5]
+                            checkpoint_every=checkpoint_every, run_key=key))  # [sample, droplet, 6]
     points = []
     for k, q in enumerate(ratios):
         v = vals[:, k, :]
@@ -1025,6 +1041,7 @@ def measure_contact_angles(
             dx=dx,
             lowest_height=float(v[:, 3].mean()),
             detached=int(v[-1, 4]),
+            in_wall=int(v[-1, 5]),
         ))
     return points
 
