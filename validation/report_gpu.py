@@ -3241,6 +3241,18 @@ RINGING_FINDINGS: dict[str, str] = {
              "12.5 ms, down to 136 deg at 24 ms and up to 146-149 at 33 ms: at this ratio the swing is not yet dead after 40 "
              "ms. The window gives 141.3 +- 1.1 and 140.3 +- 1.3 deg, 1.0 deg apart (means over the last 20 ms of settling "
              "141.5 / 142.5).",
+    "_cpuQ": "session 28: `_cpuE` (ratio 0.2, h/dx 4, 20 mPa s) without the wall repulsion (k = 0, `Parameters`' "
+             "default: the model as written), to see whether the repulsion is what lifts the non-wetting droplets. "
+             "Liquid went into the wall: from the first trace point (0.5 ms after the anneal) to the end, each "
+             "droplet's lowest particle lay 6.86-6.93 dx below the wall plane, in the wall's lattice (this file, "
+             "written before `AnglePoint.in_wall`, does not count how many). So the run cannot tell whether the "
+             "body hovers, and the window's cap fits (96.5 +- 6.0 and 103.1 +- 6.0 deg, 40-45 deg below 2 atan(H/a) "
+             "of the same samples) are spoiled; the cause was not traced (no state was kept). 2 atan(H/a), which "
+             "counts only liquid on or above the plane, swung higher than with k = 0.01 (peaks of 166.1 / 174.7 deg "
+             "at 11.5-13 ms against 156.7 / 157.1, troughs of 132.0 / 129.2 at 24-26 ms) about the same angle: means "
+             "over the last 20 ms of settling 142.1 / 140.9 deg (141.5 / 142.5 with k = 0.01), window means "
+             "143.4 / 141.9 (141.3 / 140.6). So the repulsion moves this ratio's angle by 2 deg or less, and without "
+             "it even a non-wetting droplet leaks into the wall under the anneal's noise.",
     "_cpuF": "ratio 0.15 at 20 mPa s. Both starts bounced on the wall: 2 atan(H/a) reached 175-176 deg by 6.5 ms, the "
              "droplets left the contact layer at about 12-18 ms (no angle; lowest particle up to 1.4 dx above the "
              "wall), came back and went on bouncing at 160-176 deg (lowest particle 0.95-0.98 dx in the window). The window's 170.7 +- 9.9 and 170.1 +- 10.3 deg are "

@@ -874,7 +874,8 @@ def lowest_height_and_seepage(zeta: np.ndarray) -> tuple[float, int]:
 
     Fluid below the plane has seeped into the wall lattice; it says nothing of whether the droplet
     still touches the wall, so it is counted apart (``AnglePoint.in_wall``) and left out of the
-    lowest height (``AnglePoint.lowest_height``; NaN when every particle is below the plane).
+    lowest height (``AnglePoint.lowest_height``; NaN when every particle is below the plane) and,
+    in :func:`measure_contact_angles`, of the angle fits.
     """
     zeta = np.asarray(zeta, dtype=np.float64)
     above = zeta >= 0.0
@@ -997,15 +998,22 @@ def measure_contact_angles(
         keep = (label[snap.ids] == k) | (np.asarray(snap.types) == 1 + k)
         return subset_snapshot(snap, keep)
 
+    def on_wall(sub, plane):
+        # the droplet's body: liquid on or above the wall plane (liquid that seeped into the wall is
+        # counted apart and kept out of the fits, whose centre of mass it would move)
+        fl = analysis.fluid_mask(sub, params)
+        zeta = plane.height(np.asarray(sub.positions))
+        return fl & (zeta >= 0.0), lowest_height_and_seepage(zeta[fl])
+
     def quick(snap):
         out = []
         for k in range(len(ratios)):
             sub = droplet(snap, k)
             plane = analysis.wall_plane_from_solids(sub, params)
-            low, inside = lowest_height_and_seepage(plane.height(np.asarray(sub.positions)[analysis.fluid_mask(sub, params)]))
+            body, (low, inside) = on_wall(sub, plane)
             try:
-                hr = analysis.contact_angle_height_radius(sub, params, wall=plane).theta
-            except ValueError:  # no particle in the contact layer: the droplet lifted off
+                hr = analysis.contact_angle_height_radius(sub, params, wall=plane, mask=body).theta
+            except ValueError:  # no particle in the contact layer (or none above the wall): the droplet lifted off
                 hr = math.nan
             fl = analysis.fluid_mask(sub, params)
             gone = int(np.sum(np.asarray(sub.number_density)[fl] < 0.5 * params.number_density0))
@@ -1017,8 +1025,9 @@ def measure_contact_angles(
         for k, (hr, _, _, low, gone, inside) in enumerate(quick(snap)):
             sub = droplet(snap, k)
             plane = analysis.wall_plane_from_solids(sub, params)
+            body, _ = on_wall(sub, plane)
             surf = analysis.free_surface_mask(sub, params, method="centroid")
-            cap = analysis.contact_angle_cap_fit(sub, params, wall=plane, surface=surf, radius_offset=offset)
+            cap = analysis.contact_angle_cap_fit(sub, params, wall=plane, surface=surf, radius_offset=offset, mask=body)
             out.append((cap.theta, cap.error, hr, low, gone, inside))
         return out
 
