@@ -3253,6 +3253,18 @@ RINGING_FINDINGS: dict[str, str] = {
              "over the last 20 ms of settling 142.1 / 140.9 deg (141.5 / 142.5 with k = 0.01), window means "
              "143.4 / 141.9 (141.3 / 140.6). So the repulsion moves this ratio's angle by 2 deg or less, and without "
              "it even a non-wetting droplet leaks into the wall under the anneal's noise.",
+    "_cpuS": "session 28: a shorter diagnostic of `_cpuQ` (ratio 0.2, h/dx 4, k = 0, one start at 156.9 deg, anneal 14 ms "
+             "instead of 56, 6 ms of settling, 2 ms window), with the code that counts the liquid in the wall "
+             "(`AnglePoint.in_wall`) and keeps it out of the fits. By 0.5 ms after the anneal 91 of the droplet's 2145 "
+             "particles (4.2 %) lay below the wall plane; 89 stayed there to the end. The body's lowest particle rose "
+             "from 0.21 dx to 0.53-0.56 dx as 2 atan(H/a) swung up from 118.9 to 156.6 deg (no settled angle: 8 ms "
+             "in all). The window's cap fit, now of the body alone, gives 153.4 +- 4.5 deg beside 2 atan(H/a)'s 150.3 "
+             "(in `_cpuQ`, with the seeped liquid in the fit, 96-103 deg beside 142-143).",
+    "_cpuT": "session 28: `_cpuS` with the wall repulsion (k = 0.01), beside it on the same CPU: no liquid in the wall "
+             "(in_wall 0 throughout). 2 atan(H/a) followed `_cpuS`'s within 3.9 deg at every trace point (122.9 to 153.0 "
+             "deg); the window gives a cap fit of 150.6 +- 3.4 deg (153.4 without the repulsion), 2 atan(H/a) 147.4 "
+             "(150.3), and a lowest particle of 0.60 dx (0.55). So the repulsion keeps the liquid out of the wall and "
+             "moves the angle by 3 deg or less; the body's rise above 0.5 dx comes with or without it.",
     "_cpuF": "ratio 0.15 at 20 mPa s. Both starts bounced on the wall: 2 atan(H/a) reached 175-176 deg by 6.5 ms, the "
              "droplets left the contact layer at about 12-18 ms (no angle; lowest particle up to 1.4 dx above the "
              "wall), came back and went on bouncing at 160-176 deg (lowest particle 0.95-0.98 dx in the window). The window's 170.7 +- 9.9 and 170.1 +- 10.3 deg are "

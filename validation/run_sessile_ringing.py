@@ -12,7 +12,9 @@ that the swing, its period and the mean over whole periods can be read off.
         --starts 83.6 143.6 --out validation/data --tag _cpuA
 
 writes ``sessile_ringing{tag}.json``: the schedule, the window's points and the trace
-(t [s], 2 atan(H/a) [deg] and lowest fluid height [m] per droplet).
+(t [s], 2 atan(H/a) [deg], lowest fluid height on or above the wall plane [m] and the number of
+fluid particles below it, seeped into the wall, per droplet; files before session 28 hold no such count and
+their lowest height is of all the droplet's particles).
 """
 from __future__ import annotations
 
