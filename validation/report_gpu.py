@@ -3253,6 +3253,14 @@ RINGING_FINDINGS: dict[str, str] = {
              "over the last 20 ms of settling 142.1 / 140.9 deg (141.5 / 142.5 with k = 0.01), window means "
              "143.4 / 141.9 (141.3 / 140.6). So the repulsion moves this ratio's angle by 2 deg or less, and without "
              "it even a non-wetting droplet leaks into the wall under the anneal's noise.",
+    "_cpuR": "session 28: `_cpuH` (ratio 0.25, h/dx 5, 20 mPa s) without the wall repulsion (k = 0), beside `_cpuQ` "
+             "(9425 s). As at ratio 0.2, liquid went into the wall: each droplet's lowest particle lay 8.81-8.98 dx "
+             "below the wall plane from 0.5 ms after the anneal to the end (this file counts no particles), and the "
+             "window's cap fits (74.4 +- 5.0 and 69.8 +- 4.4 deg, 63 deg below 2 atan(H/a)) are spoiled. 2 atan(H/a) "
+             "peaked at 155.7 / 158.6 deg at 9-9.6 ms (154.5 / 156.0 with k = 0.01), fell to 123.0 / 121.2 at 21-22 ms "
+             "and averaged 137.2 / 135.3 over the last 20 ms of settling (135.1 / 133.3 with k = 0.01); window means "
+             "137.6 / 133.0 (133.5 / 131.3). So at h/dx 5 too the repulsion moves the angle by about 2-4 deg and keeps "
+             "the liquid out of the wall.",
     "_cpuS": "session 28: a shorter diagnostic of `_cpuQ` (ratio 0.2, h/dx 4, k = 0, one start at 156.9 deg, anneal 14 ms "
              "instead of 56, 6 ms of settling, 2 ms window), with the code that counts the liquid in the wall "
              "(`AnglePoint.in_wall`) and keeps it out of the fits. By 0.5 ms after the anneal 91 of the droplet's 2145 "
