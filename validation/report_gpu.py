@@ -3259,7 +3259,7 @@ RINGING_FINDINGS: dict[str, str] = {
              "window's cap fits (74.4 +- 5.0 and 69.8 +- 4.4 deg, 63 deg below 2 atan(H/a)) are spoiled. 2 atan(H/a) "
              "peaked at 155.7 / 158.6 deg at 9-9.6 ms (154.5 / 156.0 with k = 0.01), fell to 123.0 / 121.2 at 21-22 ms "
              "and averaged 137.2 / 135.3 over the last 20 ms of settling (135.1 / 133.3 with k = 0.01); window means "
-             "137.6 / 133.0 (133.5 / 131.3). So at h/dx 5 too the repulsion moves the angle by about 2-4 deg and keeps "
+             "137.6 / 133.0 (133.5 / 131.3). So at h/dx 5 too the repulsion moves the angle by 1.7-4.1 deg and keeps "
              "the liquid out of the wall.",
     "_cpuS": "session 28: a shorter diagnostic of `_cpuQ` (ratio 0.2, h/dx 4, k = 0, one start at 156.9 deg, anneal 14 ms "
              "instead of 56, 6 ms of settling, 2 ms window), with the code that counts the liquid in the wall "
