@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 import warp as wp
 
-from warpsph import Simulation, analysis, heightfield
+from warpsph import Simulation, analysis, calibration, heightfield
 from warpsph.params import FluidType
 from warpsph.runner import write_json  # atomic: a file without final_angles is a run stopped before its end
 from warpsph.scene import SceneBuilder, cap_radius, inclined_gravity, lattice_domain, water_parameters
@@ -199,7 +199,8 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
         "com_x": float(com[0]),
         "bulk_count": int(bulk.sum()),
         "layer_count": int((~bulk).sum()),
-        "in_wall_count": int((z < 0.0).sum()),  # below the wall plane: liquid that seeped into the wall
+        # below the wall plane: liquid that seeped into the wall (the sessile measurements' rule)
+        "in_wall_count": calibration.lowest_height_and_seepage(z)[1],
     }
     if bulk.any():
         # the droplet body's shape, to compare wet and dry twins: its height above the wall plane (99.5th percentile of
