@@ -252,10 +252,14 @@ session 26).
   at h/dx 5 (`_cpuN`, session 26), means 1.3 deg apart, and ratio 1.0 at 50.5 / 50.4 at h/dx 4 (`_cpuP`) and
   51.8 / 50.3 at h/dx 5 (`_cpuO`), means 0.6 deg apart.
   The h/dx 5 run of all six ratios stopped at step 41 of its relaxation with a particle out of the box
-  (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 at h/dx 5 are not measured at
-  full size: session 26's `sesswet5b` (1.0-1.2 alone at h/dx 5, starts 20 and 60 deg) was still running (no
-  error in its log, which prints nothing before a table) when the call's budget stopped it after 533 s on an H100
-  beside three other runs; its checkpoint went back with the machine. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the
+  (`session24_call2_sesswet5.log`); ratios 0.5-0.9 then ran alone, and 1.0-1.2 alone as `sesswet5b` (starts 20
+  and 60 deg): session 26's try was stopped by the call's budget after 533 s on an H100 beside three other runs;
+  session 29's, alone on an H200 (436 s), gives 50.0 / 51.4 deg at 1.0, 42.3 / 42.4 at 1.1 and 31.1 / 31.0 at 1.2,
+  the starts 1.4, 0.1 and 0.1 deg apart, no particle detached or in the wall, lowest particle 0.20 dx. The means
+  are 0.4, 1.6 and 4.8 deg from h/dx 4's (50.7 against 50.4, 42.3 against 43.9, 31.0 against 35.9): inside the
+  bar's 5 deg, at 1.2 only just. At reduced size the two resolutions were 1.3 deg apart at 1.2 (31.4 and 30.1):
+  there the full-size h/dx 5 angle (31.0) lies on the reduced-size ones, and the full-size h/dx 4 angle (35.9) 4.5
+  deg above the reduced-size h/dx 4 one. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the
   same particle id ran away: a rim particle on the second layer of ratio
   1.1's 30-degree start, with one in-layer neighbour (n / n0 = 0.46), was pulled in by the EOS at full strength
   while the s ramp stood at 0.15 %, reached 0.8 c by step 5, was thrown about by the wall repulsion at up to 3.2 c
@@ -268,7 +272,8 @@ session 26).
 - Against water's 56 ms tables the means agree within 3.6 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.3 and +3.6
   deg at 0.5, 0.7, 0.9, 1.0, the last from session 26's starts, +2.5 from session 24's; h/dx 5: +2.5, -1.5, -0.5 at
   0.5-0.9) and part at the most wetting ratios: +7.1 deg at 1.1 and +10.2 deg at 1.2 (h/dx 4, session 24's
-  starts). Session 26's starts from both sides keep the gap: +7.0 and +10.2 deg at 1.1 and 1.2 (means 43.9 and
+  starts); at h/dx 5 (session 29) +5.3, +7.0 and +7.5 deg at 1.0, 1.1 and 1.2 (means 50.7, 42.3 and 31.0 against
+  water's 45.4, 35.3 and 23.5). Session 26's starts from both sides keep the gap: +7.0 and +10.2 deg at 1.1 and 1.2 (means 43.9 and
   35.9 against water's 36.9 and 25.6). At 1.2
   water's starts (20 and 60 deg) end at 27.4 / 23.8 deg and the 20 mPa s starts (20 and 60) at 36.2 / 35.5: both
   protocols bracket their own angle, and the two angles lie 8-12 deg apart. So the angle a wetting droplet comes
@@ -282,10 +287,10 @@ session 26).
   droplet sat on the same edge (0.46 / 0.50 dx, `_cpuH`).
 - Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size (0.62-0.68 dx,
   141 deg): at this ratio the wall no longer holds a contact layer.
-- So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 57-122 deg (ratios
-  0.3-0.9). The bar's 30-150 deg is not covered: above 122 deg the ratios that would give it (0.25 and below)
-  leave the wall at h/dx 5, and below 57 deg the ratios 1.0-1.2 are established at h/dx 4 (36-50 deg) but not
-  measured at h/dx 5 at full size (`sesswet5b` in `validation/gpu_queue.txt`)."""
+- So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
+  0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
+  above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 on the lift-off
+  edge, 0.2 hovering)."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
 SIGMA_RING = 0.21
