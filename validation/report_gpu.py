@@ -284,7 +284,9 @@ session 26).
   at h/dx 5, where the lowest particle sat at 0.46 / 0.52 dx: the high start is past the 0.5 dx by which the
   calibration calls a droplet lifted off (`AnglePoint.LIFT_OFF`, set from droplets in contact at 0.19-0.33
   dx), so the ratio is left out of the bar. Its means would be 2.1 deg apart. At reduced size the h/dx 5
-  droplet sat on the same edge (0.46 / 0.50 dx, `_cpuH`).
+  droplet sat on the same edge (0.46 / 0.50 dx, `_cpuH`). At R = 24 dx (session 29, the 150-degree start alone,
+  `sessile_ringing_gpuA` / `_gpuB`) the h/dx 5 droplet sat higher, at 0.60 dx (lifted off by the criterion; cap fit
+  132.7 deg), and the h/dx 4 one stayed in contact (0.42 dx) at 135.4 deg, 5.4 deg above its R = 16 dx angle.
 - Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size (0.62-0.68 dx,
   141 deg): at this ratio the wall no longer holds a contact layer.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
@@ -3316,6 +3318,22 @@ RINGING_FINDINGS: dict[str, str] = {
              "above its 2 atan(H/a): its height is lower, for its contact radius, than that of the cap the surface "
              "particles fit (a shape off the spherical cap at R = 1.6 h). Lowest particle "
              "0.21 / 0.24 dx.",
+    "_gpuA": "session 29, H200: full size, R = 24 dx (dx = 100 um, R = 2.4 mm), ratio 0.25 at h/dx 5, 20 mPa s, the "
+             "20 mPa s tables' schedule (56 ms anneal at 0.13 c, 40 ms settling, 10 ms window), one start at 150 deg: the "
+             "start whose R = 16 dx droplet sat at 0.52 dx, on the lift-off edge (the session's last 200 s of device time "
+             "held one droplet). 2 atan(H/a) left the anneal at 126.3 deg (1 ms) and drifted down to 123.8 at 39 ms (mean "
+             "124.4 over the last 20 ms of settling, swing 1.3 deg). Window cap fit 132.7 +- 0.02 deg (samples "
+             "132.67-132.72), 8.3 deg above 2 atan(H/a) (6.3 at R = 16 dx). Lowest particle 0.50-0.60 dx through the "
+             "settling and 0.60 dx in the window, no liquid in the wall: higher than at R = 16 dx (0.52), so by "
+             "`AnglePoint.LIFT_OFF` this droplet left the wall too. The larger droplet does not bring ratio 0.25 back "
+             "into contact at h/dx 5. 196 s.",
+    "_gpuB": "session 29, H200: `_gpuA` at h/dx 4 (126 s). 2 atan(H/a) 129.7 deg at 1 ms, 127.1 at 11 ms, then up slowly "
+             "to 128.9-129.3 (mean 128.4 over the last 20 ms of settling, swing 1.4 deg). Window cap fit 135.4 +- 0.06 deg "
+             "(samples 135.39-135.56), lowest particle 0.42 dx (0.41-0.49 through the settling): in contact. Against the "
+             "R = 16 dx high start of the 20 mPa s table (130.0, 2 atan(H/a) 126.8, 0.41 dx) the angle is 5.4 deg higher: "
+             "at h/dx 4 this ratio's angle still moves with the droplet's size between R = 4 h and 6 h. Against `_gpuA` "
+             "(h/dx 5, lifted off by the criterion): cap fits 2.7 deg apart (135.4 and 132.7), 2 atan(H/a) 4.0 (128.4 and "
+             "124.4). One start each, so neither is an established angle for the bar.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
