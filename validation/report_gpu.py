@@ -287,6 +287,11 @@ session 26).
   droplet sat on the same edge (0.46 / 0.50 dx, `_cpuH`). At R = 24 dx (session 29, the 150-degree start alone,
   `sessile_ringing_gpuA` / `_gpuB`) the h/dx 5 droplet sat higher, at 0.60 dx (lifted off by the criterion; cap fit
   132.7 deg), and the h/dx 4 one stayed in contact (0.42 dx) at 135.4 deg, 5.4 deg above its R = 16 dx angle.
+  Across the table the lowest particle rises as the ratio falls, alike at both h/dx: 0.20-0.26 dx at 0.5-1.2,
+  0.23-0.30 at 0.4, 0.32-0.34 at 0.3, 0.40-0.52 at 0.25 (0.42 / 0.60 at R = 24 dx) and 0.84-1.24 at 0.2. The
+  layer of liquid next to the wall stands off it further and further down to 0.25, with no jump, and jumps by
+  about a factor 2 between 0.25 and 0.2; the 0.5 dx cut of `AnglePoint.LIFT_OFF` falls inside ratio 0.25's spread
+  at h/dx 5, on the continuous part, not in the jump.
 - Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size (0.62-0.68 dx,
   141 deg): at this ratio the wall no longer holds a contact layer.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
