@@ -292,8 +292,9 @@ session 26).
   layer of liquid next to the wall stands off it further and further down to 0.25, with no jump, and jumps by
   about a factor 2 between 0.25 and 0.2; the 0.5 dx cut of `AnglePoint.LIFT_OFF` falls inside ratio 0.25's spread
   at h/dx 5, on the continuous part, not in the jump.
-- Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size (0.62-0.68 dx,
-  141 deg): at this ratio the wall no longer holds a contact layer.
+- Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size at h/dx 4
+  (0.62-0.68 dx, 141 deg); at reduced size at h/dx 5 its droplets bounce (`_cpuU`: 140-176 deg, no contact layer
+  for 2 ms, 0.83-0.88 dx in the window): at this ratio the wall no longer holds a contact layer.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
   above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 on the lift-off
@@ -3323,6 +3324,14 @@ RINGING_FINDINGS: dict[str, str] = {
              "above its 2 atan(H/a): its height is lower, for its contact radius, than that of the cap the surface "
              "particles fit (a shape off the spherical cap at R = 1.6 h). Lowest particle "
              "0.21 / 0.24 dx.",
+    "_cpuU": "session 29: `_cpuE` (ratio 0.2, 20 mPa s, R = 8 dx) at h/dx 5, starts 96.9 and 156.9 deg (2857 s, beside "
+             "`_cpuV`). It bounced, as ratio 0.15 did at h/dx 4 (`_cpuF`): both starts left the anneal at 119 deg "
+             "(0.5 ms), rose to 176 deg by 12.6-14.6 ms, lost their contact layer over 18.1-20.1 ms (no angle; lowest "
+             "particle 1.02 dx), came back down to 143.2-143.6 deg at 25.6-26.6 ms and were rising again through "
+             "165-171 deg at the end of the settling (swing 32-33 deg over its last half). The window's cap fits fell "
+             "from 162.3 / 169.6 to 142.4 / 140.5 deg over its 10 ms (149.9 +- 7.2 and 152.5 +- 10.2), lowest particle "
+             "0.83 / 0.88 dx, no liquid in the wall. At h/dx 4 (`_cpuE`) the same droplets held at 140-142 deg with a "
+             "10-14 deg swing and 0.62-0.68 dx: at this size, ratio 0.2 has no contact angle at h/dx 5.",
     "_gpuA": "session 29, H200: full size, R = 24 dx (dx = 100 um, R = 2.4 mm), ratio 0.25 at h/dx 5, 20 mPa s, the "
              "20 mPa s tables' schedule (56 ms anneal at 0.13 c, 40 ms settling, 10 ms window), one start at 150 deg: the "
              "start whose R = 16 dx droplet sat at 0.52 dx, on the lift-off edge (the session's last 200 s of device time "
