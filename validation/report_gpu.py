@@ -272,7 +272,7 @@ session 26).
 - Against water's 56 ms tables the means agree within 3.6 deg over ratios 0.5-1.0 (h/dx 4: +3.2, +0.1, +0.3 and +3.6
   deg at 0.5, 0.7, 0.9, 1.0, the last from session 26's starts, +2.5 from session 24's; h/dx 5: +2.5, -1.5, -0.5 at
   0.5-0.9) and part at the most wetting ratios: +7.1 deg at 1.1 and +10.2 deg at 1.2 (h/dx 4, session 24's
-  starts); at h/dx 5 (session 29) +5.3, +7.0 and +7.5 deg at 1.0, 1.1 and 1.2 (means 50.7, 42.3 and 31.0 against
+  starts); at h/dx 5 (session 29) +5.4, +7.1 and +7.5 deg at 1.0, 1.1 and 1.2 (means 50.7, 42.3 and 31.0 against
   water's 45.4, 35.3 and 23.5). Session 26's starts from both sides keep the gap: +7.0 and +10.2 deg at 1.1 and 1.2 (means 43.9 and
   35.9 against water's 36.9 and 25.6). At 1.2
   water's starts (20 and 60 deg) end at 27.4 / 23.8 deg and the 20 mPa s starts (20 and 60) at 36.2 / 35.5: both
@@ -3346,7 +3346,7 @@ RINGING_FINDINGS: dict[str, str] = {
              "(samples 135.39-135.56), lowest particle 0.42 dx (0.41-0.49 through the settling): in contact. Against the "
              "R = 16 dx high start of the 20 mPa s table (130.0, 2 atan(H/a) 126.8, 0.41 dx) the angle is 5.4 deg higher: "
              "at h/dx 4 this ratio's angle still moves with the droplet's size between R = 4 h and 6 h. Against `_gpuA` "
-             "(h/dx 5, lifted off by the criterion): cap fits 2.7 deg apart (135.4 and 132.7), 2 atan(H/a) 4.0 (128.4 and "
+             "(h/dx 5, lifted off by the criterion): cap fits 2.8 deg apart (135.4 and 132.7), 2 atan(H/a) 4.0 (128.4 and "
              "124.4). One start each, so neither is an established angle for the bar.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
