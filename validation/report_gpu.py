@@ -286,7 +286,7 @@ session 26).
   dx), so the ratio is left out of the bar. Its means would be 2.1 deg apart. At reduced size the h/dx 5
   droplet sat on the same edge (0.46 / 0.50 dx, `_cpuH`). At R = 24 dx (session 29, the 150-degree start alone,
   `sessile_ringing_gpuA` / `_gpuB`) the h/dx 5 droplet sat higher, at 0.60 dx (lifted off by the criterion; cap fit
-  132.7 deg), and the h/dx 4 one stayed in contact (0.42 dx) at 135.4 deg, 5.4 deg above its R = 16 dx angle.
+  132.7 deg), and the h/dx 4 one stayed in contact (0.42 dx) at 135.4 deg, 5.5 deg above its R = 16 dx angle.
   Across the table the lowest particle rises as the ratio falls, alike at both h/dx: 0.20-0.26 dx at 0.5-1.2,
   0.23-0.30 at 0.4, 0.32-0.34 at 0.3, 0.40-0.52 at 0.25 (0.42 / 0.60 at R = 24 dx) and 0.84-1.24 at 0.2. The
   layer of liquid next to the wall stands off it further and further down to 0.25, with no jump, and jumps by
@@ -3344,7 +3344,7 @@ RINGING_FINDINGS: dict[str, str] = {
     "_gpuB": "session 29, H200: `_gpuA` at h/dx 4 (126 s). 2 atan(H/a) 129.7 deg at 1 ms, 127.1 at 11 ms, then up slowly "
              "to 128.9-129.3 (mean 128.4 over the last 20 ms of settling, swing 1.4 deg). Window cap fit 135.4 +- 0.06 deg "
              "(samples 135.39-135.56), lowest particle 0.42 dx (0.41-0.49 through the settling): in contact. Against the "
-             "R = 16 dx high start of the 20 mPa s table (130.0, 2 atan(H/a) 126.8, 0.41 dx) the angle is 5.4 deg higher: "
+             "R = 16 dx high start of the 20 mPa s table (130.0, 2 atan(H/a) 126.8, 0.41 dx) the angle is 5.5 deg higher: "
              "at h/dx 4 this ratio's angle still moves with the droplet's size between R = 4 h and 6 h. Against `_gpuA` "
              "(h/dx 5, lifted off by the criterion): cap fits 2.8 deg apart (135.4 and 132.7), 2 atan(H/a) 4.0 (128.4 and "
              "124.4). One start each, so neither is an established angle for the bar.",
