@@ -257,7 +257,7 @@ session 26).
   session 29's, alone on an H200 (436 s), gives 50.0 / 51.4 deg at 1.0, 42.3 / 42.4 at 1.1 and 31.1 / 31.0 at 1.2,
   the starts 1.4, 0.1 and 0.1 deg apart, no particle detached or in the wall, lowest particle 0.20 dx. The means
   are 0.4, 1.6 and 4.8 deg from h/dx 4's (50.7 against 50.4, 42.3 against 43.9, 31.0 against 35.9): inside the
-  bar's 5 deg, at 1.2 only just. At reduced size the two resolutions were 1.3 deg apart at 1.2 (31.4 and 30.1):
+  bar's 5 deg, at 1.2 only just. At reduced size the two resolutions were 1.3 deg apart at 1.2 (31.3 and 30.1):
   there the full-size h/dx 5 angle (31.0) lies on the reduced-size ones, and the full-size h/dx 4 angle (35.9) 4.5
   deg above the reduced-size h/dx 4 one. In a scratch rerun of that scene on this machine's CPU (its log is not kept), the
   same particle id ran away: a rim particle on the second layer of ratio
