@@ -3334,11 +3334,11 @@ RINGING_FINDINGS: dict[str, str] = {
              "10-14 deg swing and 0.62-0.68 dx: at this size, ratio 0.2 has no contact angle at h/dx 5.",
     "_gpuA": "session 29, H200: full size, R = 24 dx (dx = 100 um, R = 2.4 mm), ratio 0.25 at h/dx 5, 20 mPa s, the "
              "20 mPa s tables' schedule (56 ms anneal at 0.13 c, 40 ms settling, 10 ms window), one start at 150 deg: the "
-             "start whose R = 16 dx droplet sat at 0.52 dx, on the lift-off edge (the session's last 200 s of device time "
-             "held one droplet). 2 atan(H/a) left the anneal at 126.3 deg (1 ms) and drifted down to 123.8 at 39 ms (mean "
+             "start whose R = 16 dx droplet sat at 0.52 dx, on the lift-off edge (the session's last 340 s of device time "
+             "held one droplet at each h/dx). 2 atan(H/a) left the anneal at 126.3 deg (1 ms) and drifted down to 123.8 at 39 ms (mean "
              "124.4 over the last 20 ms of settling, swing 1.3 deg). Window cap fit 132.7 +- 0.02 deg (samples "
-             "132.67-132.72), 8.3 deg above 2 atan(H/a) (6.3 at R = 16 dx). Lowest particle 0.50-0.60 dx through the "
-             "settling and 0.60 dx in the window, no liquid in the wall: higher than at R = 16 dx (0.52), so by "
+             "132.67-132.72), 9.1 deg above the window's 2 atan(H/a) (123.6; 6.4 at R = 16 dx). Lowest particle "
+             "0.50-0.60 dx through the settling and 0.60 dx in the window, no liquid in the wall: higher than at R = 16 dx (0.52), so by "
              "`AnglePoint.LIFT_OFF` this droplet left the wall too. The larger droplet does not bring ratio 0.25 back "
              "into contact at h/dx 5. 196 s.",
     "_gpuB": "session 29, H200: `_gpuA` at h/dx 4 (126 s). 2 atan(H/a) 129.7 deg at 1 ms, 127.1 at 11 ms, then up slowly "
@@ -3346,8 +3346,8 @@ RINGING_FINDINGS: dict[str, str] = {
              "(samples 135.39-135.56), lowest particle 0.42 dx (0.41-0.49 through the settling): in contact. Against the "
              "R = 16 dx high start of the 20 mPa s table (130.0, 2 atan(H/a) 126.8, 0.41 dx) the angle is 5.5 deg higher: "
              "at h/dx 4 this ratio's angle still moves with the droplet's size between R = 4 h and 6 h. Against `_gpuA` "
-             "(h/dx 5, lifted off by the criterion): cap fits 2.8 deg apart (135.4 and 132.7), 2 atan(H/a) 4.0 (128.4 and "
-             "124.4). One start each, so neither is an established angle for the bar.",
+             "(h/dx 5, lifted off by the criterion): cap fits 2.8 deg apart (135.4 and 132.7), 2 atan(H/a) over "
+             "the last 20 ms of settling 4.0 (128.4 and 124.4). One start each, so neither is an established angle for the bar.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
