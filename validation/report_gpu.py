@@ -3332,6 +3332,14 @@ RINGING_FINDINGS: dict[str, str] = {
              "from 162.3 / 169.6 to 142.4 / 140.5 deg over its 10 ms (149.9 +- 7.2 and 152.5 +- 10.2), lowest particle "
              "0.83 / 0.88 dx, no liquid in the wall. At h/dx 4 (`_cpuE`) the same droplets held at 140-142 deg with a "
              "10-14 deg swing and 0.62-0.68 dx: at this size, ratio 0.2 has no contact angle at h/dx 5.",
+    "_cpuV": "session 29: `_cpuH` (ratio 0.25, h/dx 5, 20 mPa s) with a larger droplet, R = 10 dx, from the 150-degree "
+             "start alone (the one whose R = 8 dx droplet sat at 0.50 dx; 2866 s, beside `_cpuU`). Still ringing at the "
+             "end: 2 atan(H/a) rose from 111.8 deg (0.5 ms) to 147.4 at 16 ms, fell to 124.8 at 31.7 ms and was at 134.2 "
+             "at 39.7 ms (swing 16.2 deg over the last half of the settling; 13.1 at R = 8 dx). The window's cap fits "
+             "went 135.2 -> 137.1 -> 133.9 deg (136.0 +- 1.1), so the window lies on a swing, not on a rest. Lowest "
+             "particle 0.29-0.50 dx through the settling and 0.42 dx in the window, in contact by `AnglePoint.LIFT_OFF` "
+             "(0.50 at R = 8 dx, 0.60 at full size R = 24 dx, `_gpuA`): the stand-off moves with the swing and the size, "
+             "and this run gives no settled angle.",
     "_gpuA": "session 29, H200: full size, R = 24 dx (dx = 100 um, R = 2.4 mm), ratio 0.25 at h/dx 5, 20 mPa s, the "
              "20 mPa s tables' schedule (56 ms anneal at 0.13 c, 40 ms settling, 10 ms window), one start at 150 deg: the "
              "start whose R = 16 dx droplet sat at 0.52 dx, on the lift-off edge (the session's last 340 s of device time "
