@@ -3202,6 +3202,18 @@ def lowest_particle_cell(pt: dict) -> str:
     return cell + (f"; {n} particle(s) in the wall" if n else "")
 
 
+def window_fit_cell(pt: dict, samples) -> str:
+    """The ringing table's window cap-fit entry [deg]: mean +- error, and the span of the window's cap-fit
+    ``samples`` where it exceeds ``WINDOW_SWING_DEG`` (the droplet was still moving when measured)."""
+    cell = f"{pt['theta']:.1f} +- {pt['theta_error']:.1f}"
+    y = np.asarray([math.nan if v is None else v for v in samples], dtype=float)
+    if np.isfinite(y).any():
+        span = float(np.nanmax(y) - np.nanmin(y))
+        if span > WINDOW_SWING_DEG:
+            cell += f" (samples span {span:.1f}: still moving)"
+    return cell
+
+
 RINGING_FINDINGS: dict[str, str] = {
     "_cpuM": "this machine's CPU, session 24, reduced size, no bar (R = 8 dx at dx = 200 um, h = 4 dx), ratio 1.2 at 20 mPa s, "
              "started at 20 and 60 deg (the full-size run of session 24 started this ratio at 20 and 30 deg, both below "
@@ -3373,7 +3385,8 @@ def ringing_section(w) -> None:
     w("trace 2 atan(H/a) densely through a long settling and cap-fit over a longer window, to see whether the angle is")
     w("still swinging when the calibration measures it. Swing: highest minus lowest 2 atan(H/a) over the last half of")
     w("the settling; period: from the crossings of that trace's mean after the first 2 ms (`swing_period`), where the")
-    w(f"swing exceeds {WINDOW_SWING_DEG:g} deg.")
+    w(f"swing exceeds {WINDOW_SWING_DEG:g} deg. A window cap fit whose samples span more than {WINDOW_SWING_DEG:g} deg is marked")
+    w("still moving: it was measured on a swing, not at rest.")
     w("")
     w("Lowest particle: the window's mean height of the droplet's lowest particle above the wall plane; above")
     w(f"{AnglePoint.LIFT_OFF:g} dx the calibration calls the droplet lifted off (`AnglePoint.LIFT_OFF`).")
@@ -3415,7 +3428,8 @@ def ringing_section(w) -> None:
               f"{at[0]} / {at[1]} | {np.nanmean(y[half]):.1f}, {swing:.1f} | "
               + ("- (no swing above the noise)" if swing <= WINDOW_SWING_DEG
                  else f"{per * 1e3:.1f} ({n})" if math.isfinite(per) else f"- ({n})")
-              + f" | {pt['theta']:.1f} +- {pt['theta_error']:.1f} | {lowest_particle_cell(pt)} | {d['wall_s']:.0f} |")
+              + f" | {window_fit_cell(pt, [e['theta_deg'][k] for e in tr if e['step'] > settle_end])} | "
+              f"{lowest_particle_cell(pt)} | {d['wall_s']:.0f} |")
             ax.plot(t * 1e3, y, lw=1, label=f"start {pt['initial_angle']:.0f} deg")
         win = [e for e in tr if e["step"] > settle_end]
         if win:
