@@ -146,9 +146,13 @@ def test_lowest_particle_cell_names_liquid_in_the_wall(mods):
 def test_window_fit_cell_flags_a_window_on_a_swing(mods):
     rep = mods[0]
     pt = {"theta": 136.0, "theta_error": 1.06}
+
+    def cell(samples):
+        trace = [{"step": 10, "theta_deg": [120.0]}] + [{"step": 11 + i, "theta_deg": [v]} for i, v in enumerate(samples)]
+        return rep.window_fit_cell(pt, rep.trace_window_swings(trace, 10, 1)[0])  # step 10: the settling's end
+
     # _cpuV's window: 135.2 -> 137.1 -> 133.9 deg spans 3.2 deg, above WINDOW_SWING_DEG (3 deg)
-    assert rep.window_fit_cell(pt, [135.2, 136.1, 137.1, 136.3, 133.9]) == (
-        "136.0 +- 1.1 (samples span 3.2: still moving)")
-    assert rep.window_fit_cell(pt, [132.67, 132.72, 132.70]) == "136.0 +- 1.1"  # at rest
-    assert rep.window_fit_cell(pt, [None, 150.0, 141.0]) == "136.0 +- 1.1 (samples span 9.0: still moving)"  # no angle
-    assert rep.window_fit_cell(pt, [None, None]) == "136.0 +- 1.1"  # no sample had an angle
+    assert cell([135.2, 136.1, 137.1, 136.3, 133.9]) == "136.0 +- 1.1 (samples span 3.2: still moving)"
+    assert cell([132.67, 132.72, 132.70]) == "136.0 +- 1.1"  # at rest
+    assert cell([None, 150.0, 141.0]) == "136.0 +- 1.1 (samples span 9.0: still moving)"  # no angle
+    assert cell([None, None]) == "136.0 +- 1.1"  # no sample had an angle

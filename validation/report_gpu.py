@@ -316,10 +316,15 @@ def window_swings(t: CalibrationTable) -> list[tuple[float, float, float, float]
     sch = t.meta.get("sessile_schedule") or {}
     if not tr or "relax_steps" not in sch:
         return [None] * len(t.angles)
-    settle_end = sch["relax_steps"] + sch.get("settle_steps", 0)
-    win = [e["theta_deg"] for e in tr if e["step"] > settle_end]
+    return trace_window_swings(tr, sch["relax_steps"] + sch.get("settle_steps", 0), len(t.angles))
+
+
+def trace_window_swings(trace: list[dict], settle_end: int, n: int) -> list[tuple[float, float, float, float] | None]:
+    """(first, highest, lowest, last) cap-fit sample [deg] of each of ``n`` droplets over the trace entries after step
+    ``settle_end`` (the window); ``None`` where fewer than two of them have a number."""
+    win = [e["theta_deg"] for e in trace if e["step"] > settle_end]
     out = []
-    for k in range(len(t.angles)):
+    for k in range(n):
         v = [x[k] for x in win if x[k] is not None and math.isfinite(x[k])]
         out.append((v[0], max(v), min(v), v[-1]) if len(v) >= 2 else None)
     return out
@@ -3202,15 +3207,12 @@ def lowest_particle_cell(pt: dict) -> str:
     return cell + (f"; {n} particle(s) in the wall" if n else "")
 
 
-def window_fit_cell(pt: dict, samples) -> str:
-    """The ringing table's window cap-fit entry [deg]: mean +- error, and the span of the window's cap-fit
-    ``samples`` where it exceeds ``WINDOW_SWING_DEG`` (the droplet was still moving when measured)."""
+def window_fit_cell(pt: dict, swing: tuple[float, float, float, float] | None) -> str:
+    """The ringing table's window cap-fit entry [deg]: mean +- error, and the span of the window's cap-fit samples
+    (``swing``, from :func:`trace_window_swings`) where it exceeds ``WINDOW_SWING_DEG`` (still moving when measured)."""
     cell = f"{pt['theta']:.1f} +- {pt['theta_error']:.1f}"
-    y = np.asarray([math.nan if v is None else v for v in samples], dtype=float)
-    if np.isfinite(y).any():
-        span = float(np.nanmax(y) - np.nanmin(y))
-        if span > WINDOW_SWING_DEG:
-            cell += f" (samples span {span:.1f}: still moving)"
+    if swing is not None and swing[1] - swing[2] > WINDOW_SWING_DEG:
+        cell += f" (samples span {swing[1] - swing[2]:.1f}: still moving)"
     return cell
 
 
@@ -3414,6 +3416,7 @@ def ringing_section(w) -> None:
         tr = d["trace"]
         settle_end = sch["relax_steps"] + sch["settle_steps"]
         settle = [e for e in tr if e["step"] <= settle_end]
+        swings = trace_window_swings(tr, settle_end, len(d["points"]))
         t = np.array([e["time_s"] for e in settle])
         th = np.array([e["theta_deg"] for e in settle], dtype=float)
         for k, pt in enumerate(d["points"]):
@@ -3428,7 +3431,7 @@ def ringing_section(w) -> None:
               f"{at[0]} / {at[1]} | {np.nanmean(y[half]):.1f}, {swing:.1f} | "
               + ("- (no swing above the noise)" if swing <= WINDOW_SWING_DEG
                  else f"{per * 1e3:.1f} ({n})" if math.isfinite(per) else f"- ({n})")
-              + f" | {window_fit_cell(pt, [e['theta_deg'][k] for e in tr if e['step'] > settle_end])} | "
+              + f" | {window_fit_cell(pt, swings[k])} | "
               f"{lowest_particle_cell(pt)} | {d['wall_s']:.0f} |")
             ax.plot(t * 1e3, y, lw=1, label=f"start {pt['initial_angle']:.0f} deg")
         win = [e for e in tr if e["step"] > settle_end]

@@ -998,38 +998,33 @@ def measure_contact_angles(
         keep = (label[snap.ids] == k) | (np.asarray(snap.types) == 1 + k)
         return subset_snapshot(snap, keep)
 
-    def body_of(sub):
+    def settle_row(sub):
         # the droplet's wall plane, its body (liquid on or above the plane: liquid that seeped into
         # the wall is counted apart and kept out of the fits, whose centre of mass it would move) and
-        # the row of quick() without 2 atan(H/a): lowest height, detached, in the wall
+        # its trace row: (2 atan(H/a), NaN, 2 atan(H/a), lowest height, detached, in the wall)
         plane = analysis.wall_plane_from_solids(sub, params)
         fl = analysis.fluid_mask(sub, params)
         zeta = plane.height(np.asarray(sub.positions))
+        body = fl & (zeta >= 0.0)
         low, inside = lowest_height_and_seepage(zeta[fl])
         gone = int(np.sum(np.asarray(sub.number_density)[fl] < 0.5 * params.number_density0))
-        return plane, fl & (zeta >= 0.0), (low, gone, inside)
+        try:
+            hr = analysis.contact_angle_height_radius(sub, params, wall=plane, mask=body).theta
+        except ValueError:  # no particle in the contact layer (or none above the wall): the droplet lifted off
+            hr = math.nan
+        return plane, body, (hr, math.nan, hr, low, gone, inside)
 
-    def quick(snap, keep=None):
+    def quick(snap):
+        return [settle_row(droplet(snap, k))[2] for k in range(len(ratios))]
+
+    def measure(snap):
         out = []
         for k in range(len(ratios)):
             sub = droplet(snap, k)
-            plane, body, rest = body_of(sub)
-            try:
-                hr = analysis.contact_angle_height_radius(sub, params, wall=plane, mask=body).theta
-            except ValueError:  # no particle in the contact layer (or none above the wall): the droplet lifted off
-                hr = math.nan
-            out.append((hr, math.nan, hr, *rest))
-            if keep is not None:
-                keep.append((sub, plane, body))
-        return out
-
-    def measure(snap):
-        parts: list = []
-        out = []
-        for (hr, _, _, *rest), (sub, plane, body) in zip(quick(snap, parts), parts):
+            plane, body, row = settle_row(sub)
             surf = analysis.free_surface_mask(sub, params, method="centroid")
             cap = analysis.contact_angle_cap_fit(sub, params, wall=plane, surface=surf, radius_offset=offset, mask=body)
-            out.append((cap.theta, cap.error, hr, *rest))
+            out.append((cap.theta, cap.error, *row[2:]))
         return out
 
     key = {"ratios": ratios, "initial_angles": thetas, "radius_over_dx": float(radius_over_dx), "dx": float(dx),
