@@ -3370,6 +3370,19 @@ RINGING_FINDINGS: dict[str, str] = {
              "at h/dx 4 this ratio's angle still moves with the droplet's size between R = 4 h and 6 h. Against `_gpuA` "
              "(h/dx 5, lifted off by the criterion): cap fits 2.8 deg apart (135.4 and 132.7), 2 atan(H/a) over "
              "the last 20 ms of settling 4.0 (128.4 and 124.4). One start each, so neither is an established angle for the bar.",
+    "_cpuW": "session 30: `_cpuV` (ratio 0.25, h/dx 5, R = 10 dx, 20 mPa s, 150-degree start) settled 100 ms instead of "
+             "40 (4328 s, beside `_cpuX`). Its trace through 40 ms is `_cpuV`'s bit for bit (79 trace points); then the "
+             "ring decays: swing of 2 atan(H/a) 16.2 deg over 20-40 ms, 7.3 over 40-60, 3.5 over 60-80, 2.2 over 80-100 "
+             "(mean 131.6). Window cap fit 132.2 +- 0.3 deg (2 atan(H/a) 131.0), lowest particle 0.40 dx (0.40-0.42 "
+             "over the last 20 ms of settling), no liquid in the wall: in contact, and settled. So `_cpuV`'s 136.0 "
+             "and its stand-off of up to 0.50 dx at 15-20 ms were a swing, not the rest state.",
+    "_cpuX": "session 30: `_cpuW` at h/dx 4 (2960 s, beside `_cpuW`). The ring dies sooner than at h/dx 5: swing 3.3 deg "
+             "over 20-40 ms, 0.6 over 40-60, 0.4 over 80-100 (highest 137.5 deg at 13 ms against 147.4 at h/dx 5). "
+             "Window cap fit 132.0 +- 0.02 deg (2 atan(H/a) 130.8), lowest particle 0.41 dx, no liquid in the wall. "
+             "Against `_cpuW`: cap fits 0.1 deg apart (132.2 and 132.0), 2 atan(H/a) in the window 0.2 (131.0 and "
+             "130.8), lowest particle 0.40 and 0.41 dx: at this size, after 100 ms of settling, ratio 0.25 (about "
+             "132 deg) is converged between h/dx 4 and 5 from this start; R = 8 dx at h/dx 4 (`_cpuD`, 40 ms) gave "
+             "132.3 / 132.1 from both starts. One start at h/dx 5, so not yet an established angle there.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
