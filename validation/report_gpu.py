@@ -287,6 +287,9 @@ session 26).
   droplet sat on the same edge (0.46 / 0.50 dx, `_cpuH`). At R = 24 dx (session 29, the 150-degree start alone,
   `sessile_ringing_gpuA` / `_gpuB`) the h/dx 5 droplet sat higher, at 0.60 dx (lifted off by the criterion; cap fit
   132.7 deg), and the h/dx 4 one stayed in contact (0.42 dx) at 135.4 deg, 5.5 deg above its R = 16 dx angle.
+  Settled 80-100 ms instead of 40 at reduced size (R = 10 dx, session 30, `_cpuW` / `_cpuY` / `_cpuX`), the h/dx 5
+  ring decays and the droplets rest in contact (0.37-0.40 dx) at 131.9 / 132.2 deg from the 90 / 150-degree starts,
+  against 132.0 at h/dx 4: the lift-off at h/dx 5 after 40 ms may be a swing; full size is queued (ring5r16L / ring4r16L).
   Across the table the lowest particle rises as the ratio falls, alike at both h/dx: 0.20-0.26 dx at 0.5-1.2,
   0.23-0.30 at 0.4, 0.32-0.34 at 0.3, 0.40-0.52 at 0.25 (0.42 / 0.60 at R = 24 dx) and 0.84-1.24 at 0.2. The
   layer of liquid next to the wall stands off it further and further down to 0.25, with no jump, and jumps by
@@ -3382,7 +3385,14 @@ RINGING_FINDINGS: dict[str, str] = {
              "Against `_cpuW`: cap fits 0.1 deg apart (132.2 and 132.0), 2 atan(H/a) in the window 0.2 (131.0 and "
              "130.8), lowest particle 0.40 and 0.41 dx: at this size, after 100 ms of settling, ratio 0.25 (about "
              "132 deg) is converged between h/dx 4 and 5 from this start; R = 8 dx at h/dx 4 (`_cpuD`, 40 ms) gave "
-             "132.3 / 132.1 from both starts. One start at h/dx 5, so not yet an established angle there.",
+             "132.3 / 132.1 from both starts.",
+    "_cpuY": "session 30: `_cpuW`'s droplet from the 90-degree start, settled 80 ms (4179 s, beside `_cpuZ`, which was "
+             "stopped unfinished, then the CI run). 2 atan(H/a) overshot to 152.0 deg at 15.6 ms, then swung 18.4 deg over "
+             "20-40 ms, 8.3 over 40-60 and 3.1 over 60-80. Window cap fit 131.9 +- 0.5 deg (2 atan(H/a) 130.8), lowest "
+             "particle 0.37 dx, no liquid in the wall. With `_cpuW` (132.2 from 150 deg): the two starts 0.3 deg apart, "
+             "mean 132.0, against 132.0 at h/dx 4 (`_cpuX`, one start; `_cpuD` at R = 8 dx 132.3 / 132.1 from both). At "
+             "this reduced size and with 80-100 ms of settling, ratio 0.25 has an established angle at h/dx 5, in "
+             "contact, converged with h/dx 4; the full-size runs (R = 16 dx, 40 ms) have not been settled that long.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
