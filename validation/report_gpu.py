@@ -227,8 +227,8 @@ def _one_sided(lo, hi) -> str:
     return "below" if hi.initial_angle < min(ends) else "above" if lo.initial_angle > max(ends) else ""
 
 
-SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table above, as measured; H200, sessions 23-24; H100,
-session 26).
+SESSILE_FINDINGS = """Findings on the 20 mPa s rows (written from the table above, as measured; H200, sessions 23-24, 29
+and 31; H100, session 26).
 
 - Under the protocol the reduced-size CPU runs chose (`sessile_ringing_cpuA-L`: the 56 ms anneal at 0.13 c, then
   40 ms of settling at 20 mPa s, where the l = 2 swing decays over 26 ms, and a 10 ms window of 10 cap fits), the
@@ -289,7 +289,12 @@ session 26).
   132.7 deg), and the h/dx 4 one stayed in contact (0.42 dx) at 135.4 deg, 5.5 deg above its R = 16 dx angle.
   Settled 80-100 ms instead of 40 at reduced size (R = 10 dx, session 30, `_cpuW` / `_cpuY` / `_cpuX`), the h/dx 5
   ring decays and the droplets rest in contact (0.37-0.40 dx) at 131.9 / 132.2 deg from the 90 / 150-degree starts,
-  against 132.0 at h/dx 4: the lift-off at h/dx 5 after 40 ms may be a swing; full size is queued (ring5r16L / ring4r16L).
+  against 132.0 at h/dx 4. At full size the same long settling (R = 16 dx, 100 ms, both starts; session 31, H200,
+  `sessile_ringing_gpuC` / `_gpuD`) does not bring the h/dx 5 droplet down: its ring dies (swing of 2 atan(H/a) 0.5-0.8
+  deg over 80-100 ms) with the lowest particle steady at 0.52-0.53 dx, a rest just past the cut, not a swing; cap fits
+  133.1 / 133.3 deg (0.6 / 0.2 below the 40 ms table's). h/dx 4 rests in contact (0.38 / 0.45 dx) at 132.7 / 130.1
+  (within 0.2 of the table's); the means are 1.8 deg apart. So at h/dx 5 the stand-off grows with the droplet's size
+  at rest: 0.37-0.40 dx at R = 10 dx, 0.52-0.53 at 16, 0.60 at 24 (40 ms); at h/dx 4 it stays at 0.38-0.45.
   Across the table the lowest particle rises as the ratio falls, alike at both h/dx: 0.20-0.26 dx at 0.5-1.2,
   0.23-0.30 at 0.4, 0.32-0.34 at 0.3, 0.40-0.52 at 0.25 (0.42 / 0.60 at R = 24 dx) and 0.84-1.24 at 0.2. The
   layer of liquid next to the wall stands off it further and further down to 0.25, with no jump, and jumps by
@@ -300,8 +305,13 @@ session 26).
   for 2 ms, 0.83-0.88 dx in the window): at this ratio the wall no longer holds a contact layer.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
-  above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 on the lift-off
-  edge, 0.2 hovering)."""
+  above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 at rest 0.52-0.53 dx
+  above it after 100 ms, just past the lift-off cut; 0.2 hovering).
+- R = 24 dx at h/dx 4 with the lower anneal (56 ms at 0.066 c, 40 ms of settling; session 31, H200, table
+  `_mu20_anneal56lo_R24`): the starts do not meet: 129.3 / 139.4 deg at 0.25 (10.1 apart), 118.4 / 131.0 at 0.3
+  (12.6 apart); ratio 0.2 lifted off (lowest particle 1.21 / 0.90 dx). The 0.13 c anneal at R = 16 dx brought the
+  same ratios' starts within 3 deg: at R = 24 dx the 0.066 c anneal does not erase the start. Its h/dx 5 run
+  (sess5r24) was stopped by the call's budget beside it; its checkpoint went back with the machine."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
 SIGMA_RING = 0.21
@@ -3393,6 +3403,20 @@ RINGING_FINDINGS: dict[str, str] = {
              "mean 132.0, against 132.0 at h/dx 4 (`_cpuX`, one start; `_cpuD` at R = 8 dx 132.3 / 132.1 from both). At "
              "this reduced size and with 80-100 ms of settling, ratio 0.25 has an established angle at h/dx 5, in "
              "contact, converged with h/dx 4; the full-size runs (R = 16 dx, 40 ms) have not been settled that long.",
+    "_gpuC": "session 31, H200: full size, R = 16 dx (dx = 100 um), ratio 0.25 at h/dx 5, 20 mPa s, the 0.13 c anneal, "
+             "both starts (90 / 150 deg), settled 100 ms as `_cpuW` / `_cpuY` were at R = 10 dx (400 s, beside `_gpuD`). "
+             "2 atan(H/a) peaked at 142.9 / 136.3 deg at 10 ms; its swing over 20-40 ms was 5.2 / 2.3 deg, over 40-60 "
+             "1.5 / 0.8, over 80-100 0.8 / 0.5 (means 129.6 / 128.1). The lowest particle stayed at 0.52-0.53 dx over "
+             "80-100 ms and in the window, no liquid in the wall: at rest, 0.02-0.03 dx past `AnglePoint.LIFT_OFF`'s "
+             "cut, so by it lifted off. Window cap fits 133.06 +- 0.005 and 133.29 +- 0.003 deg (2 atan(H/a) 129.9 / "
+             "128.5), the starts 0.2 deg apart and 0.6 / 0.2 deg below the 40 ms table's 133.7 / 133.4. Unlike R = 10 "
+             "dx on the CPU (0.37-0.40 dx), the full-size droplet does not come down with long settling.",
+    "_gpuD": "session 31, H200: `_gpuC` at h/dx 4 (317 s). The ring dies sooner (swing 0.8 / 0.6 deg over 20-40 ms, "
+             "0.5 / 0.3 over 80-100; means 130.6 / 126.9). Window cap fits 132.75 +- 0.01 and 130.09 +- 0.01 deg (2 "
+             "atan(H/a) 130.7 / 126.7), the starts 2.7 deg apart, within 0.2 deg of the 40 ms table's 132.9 / 130.0; "
+             "lowest particle 0.38 / 0.45 dx, in contact. Against `_gpuC` the means are 1.8 deg apart (131.4 and 133.2): "
+             "inside the bar's 5 deg, but the h/dx 5 droplet is off the wall by the criterion, so ratio 0.25 stays out "
+             "of the bar.",
 }
 """Findings per ``sessile_ringing{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
