@@ -291,10 +291,14 @@ and 31; H100, session 26).
   ring decays and the droplets rest in contact (0.37-0.40 dx) at 131.9 / 132.2 deg from the 90 / 150-degree starts,
   against 132.6 / 132.0 at h/dx 4 (`_cpuZ`, session 31 / `_cpuX`; means 0.3 deg apart). At full size the same
   long settling (R = 16 dx, 100 ms, both starts; session 31, H200, `sessile_ringing_gpuC` / `_gpuD`) does not
-  bring the h/dx 5 droplet down: its ring dies (swing of 2 atan(H/a) 0.5-0.8 deg over 80-100 ms) with the lowest particle steady at 0.52-0.53 dx, a rest just past the cut, not a swing; cap fits
-  133.1 / 133.3 deg (0.6 / 0.2 below the 40 ms table's). h/dx 4 rests in contact (0.38 / 0.45 dx) at 132.7 / 130.1
-  (within 0.2 of the table's); the means are 1.8 deg apart. So at h/dx 5 the stand-off grows with the droplet's size
-  at rest: 0.37-0.40 dx at R = 10 dx, 0.52-0.53 at 16, 0.60 at 24 (40 ms); at h/dx 4 it stays at 0.38-0.45.
+  bring the h/dx 5 droplet down: its ring dies (swing of 2 atan(H/a) 0.5-0.8 deg over 80-100 ms) with the lowest
+  particle steady at 0.52-0.53 dx, a rest just past the cut, not a swing; cap fits 133.1 / 133.3 deg (0.6 / 0.2 below the 40 ms table's). h/dx 4 rests in contact (0.38 / 0.45 dx) at 132.7 / 130.1
+  (within 0.2 of the table's); the means are 1.8 deg apart. So at h/dx 5 and dx = 100 um the stand-off at rest grows
+  with the droplet's size: 0.52-0.53 dx at R = 16 dx, 0.60 at 24 (40 ms); at R = 10 dx and dx = 200 um (CPU) it was
+  0.37-0.40 (size in spacings and spacing both differ there). At h/dx 4 it stays at 0.38-0.45 in all of these.
+  In units of h the R = 16 dx stand-offs at rest overlap (0.103 / 0.107 h at h/dx 5, 0.095 / 0.113 h at h/dx 4): the
+  cut is 0.5 dx, a smaller fraction of h at h/dx 5 (0.100 h) than at 4 (0.125 h). The cut was set before these runs
+  and is left as it is; the bar counts ratio 0.25 at h/dx 5 as off the wall.
   Across the table the lowest particle rises as the ratio falls, alike at both h/dx: 0.20-0.26 dx at 0.5-1.2,
   0.23-0.30 at 0.4, 0.32-0.34 at 0.3, 0.40-0.52 at 0.25 (0.42 / 0.60 at R = 24 dx) and 0.84-1.24 at 0.2. The
   layer of liquid next to the wall stands off it further and further down to 0.25, with no jump, and jumps by
@@ -3417,7 +3421,7 @@ RINGING_FINDINGS: dict[str, str] = {
              "80-100 ms and in the window, no liquid in the wall: at rest, 0.02-0.03 dx past `AnglePoint.LIFT_OFF`'s "
              "cut, so by it lifted off. Window cap fits 133.06 +- 0.005 and 133.29 +- 0.003 deg (2 atan(H/a) 129.9 / "
              "128.5), the starts 0.2 deg apart and 0.6 / 0.2 deg below the 40 ms table's 133.7 / 133.4. Unlike R = 10 "
-             "dx on the CPU (0.37-0.40 dx), the full-size droplet does not come down with long settling.",
+             "dx and dx = 200 um on the CPU (0.37-0.40 dx), the full-size droplet does not come down with long settling.",
     "_gpuD": "session 31, H200: `_gpuC` at h/dx 4 (317 s). The ring dies sooner (swing 0.8 / 0.6 deg over 20-40 ms, "
              "0.5 / 0.3 over 80-100; means 130.6 / 126.9). Window cap fits 132.75 +- 0.01 and 130.09 +- 0.01 deg (2 "
              "atan(H/a) 130.7 / 126.7), the starts 2.7 deg apart, within 0.2 deg of the 40 ms table's 132.9 / 130.0; "
