@@ -292,8 +292,9 @@ and 31; H100, session 26).
   against 132.6 / 132.0 at h/dx 4 (`_cpuZ`, session 31 / `_cpuX`; means 0.3 deg apart). At full size the same
   long settling (R = 16 dx, 100 ms, both starts; session 31, H200, `sessile_ringing_gpuC` / `_gpuD`) does not
   bring the h/dx 5 droplet down: its ring dies (swing of 2 atan(H/a) 0.5-0.8 deg over 80-100 ms) with the lowest
-  particle steady at 0.52-0.53 dx, a rest just past the cut, not a swing; cap fits 133.1 / 133.3 deg (0.6 / 0.2 below the 40 ms table's). h/dx 4 rests in contact (0.38 / 0.45 dx) at 132.7 / 130.1
-  (within 0.2 of the table's); the means are 1.8 deg apart. So at h/dx 5 and dx = 100 um the stand-off at rest grows
+  particle steady at 0.52-0.53 dx, a rest just past the cut, not a swing; cap fits 133.1 / 133.3 deg (0.6 / 0.2
+  below the 40 ms table's). h/dx 4 rests in contact (0.38 / 0.45 dx) at 132.7 / 130.1 (within 0.2 of the table's);
+  the means are 1.8 deg apart. So at h/dx 5 and dx = 100 um the stand-off at rest grows
   with the droplet's size: 0.52-0.53 dx at R = 16 dx, 0.60 at 24 (40 ms); at R = 10 dx and dx = 200 um (CPU) it was
   0.37-0.40 (size in spacings and spacing both differ there). At h/dx 4 it stays at 0.38-0.45 in all of these.
   In units of h the R = 16 dx stand-offs at rest overlap (0.103 / 0.107 h at h/dx 5, 0.095 / 0.113 h at h/dx 4): the
@@ -3406,8 +3407,8 @@ RINGING_FINDINGS: dict[str, str] = {
              "particle 0.37 dx, no liquid in the wall. With `_cpuW` (132.2 from 150 deg): the two starts 0.3 deg apart, "
              "mean 132.0, against 132.0 at h/dx 4 (`_cpuX`, one start; `_cpuD` at R = 8 dx 132.3 / 132.1 from both). At "
              "this reduced size and with 80-100 ms of settling, ratio 0.25 has an established angle at h/dx 5, in "
-             "contact, converged with h/dx 4; the full-size runs (R = 16 dx, 40 ms) have not been settled that long (session 31's "
-             "`_gpuC` / `_gpuD` settle them 100 ms).",
+             "contact, converged with h/dx 4; the full-size runs (R = 16 dx, 40 ms) have not been settled that long "
+             "(session 31's `_gpuC` / `_gpuD` settle them 100 ms).",
     "_cpuZ": "session 31: `_cpuX` (ratio 0.25, h/dx 4, R = 10 dx) from the 90-degree start, settled 80 ms (3098 s, beside "
              "`_cpuAA`). 2 atan(H/a) overshot to 141.2 deg at 13.5 ms, then swung 6.1 deg over 20-40 ms, 0.8 over 40-60 "
              "and 0.8 over 60-80. Window cap fit 132.60 +- 0.05 deg (2 atan(H/a) 132.7), lowest particle 0.40 dx, no "
