@@ -308,6 +308,10 @@ and 31; H100, session 26).
 - Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size at h/dx 4
   (0.62-0.68 dx, 141 deg); at reduced size at h/dx 5 its droplets bounce (`_cpuU`: 140-176 deg, no contact layer
   for 2 ms, 0.83-0.88 dx in the window): at this ratio the wall no longer holds a contact layer.
+  Settled 100 ms at R = 10 dx (session 31, the 156.9-degree start alone): at h/dx 4 (`_cpuAB`) the droplet comes to
+  rest standing off the wall, lowest particle 0.71-0.74 dx over 40-100 ms, 2 atan(H/a) 140.8 deg (swing 0.9 over
+  80-100 ms), cap fit 142.7; at h/dx 5 (`_cpuAA`) it balls up (2 atan(H/a) 176.3-177.1 deg from 20 ms on) and hovers
+  at 0.8-1.04 dx. So at ratio 0.2 the two resolutions do not give the same droplet, with long settling or without.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
   above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 at rest 0.52-0.53 dx
@@ -3415,6 +3419,20 @@ RINGING_FINDINGS: dict[str, str] = {
              "liquid in the wall. With `_cpuX` (132.03 from 150 deg) the starts end 0.6 deg apart, mean 132.3, against "
              "132.0 at h/dx 5 (`_cpuW` / `_cpuY`): at this reduced size ratio 0.25 is established at both h/dx, from "
              "both starts, 0.3 deg apart.",
+    "_cpuAA": "session 31: ratio 0.2 at h/dx 5, R = 10 dx, 20 mPa s, the 156.9-degree start alone, settled 100 ms "
+              "(4610 s, beside `_cpuZ`, then `_cpuAB`). It does not come back down as `_cpuU` (R = 8 dx, 40 ms) did "
+              "for a while: 2 atan(H/a) rose to 177.1 deg by 18.6 ms and from 20 ms on held at 176.3-177.1 deg (a "
+              "contact radius near zero), undefined at 57 of the 210 trace points, each time the lowest particle was "
+              "above 1 dx; the lowest particle rose to 0.8-1.04 dx and rocked there (0.80 at 37-40 ms, 1.04 at 55, "
+              "0.95 at 67, 0.98-1.02 over 80-100). Window cap fit 143.9 +- 0.3 deg (2 atan(H/a) undefined), lowest "
+              "particle 1.01 dx, no liquid in the wall: the droplet hovers about a spacing above the wall, and the cap "
+              "fit measures its lower surface, not a contact angle.",
+    "_cpuAB": "session 31: `_cpuAA` at h/dx 4 (2973 s, beside `_cpuAA`, then alone). 2 atan(H/a) peaked at 155.3 deg "
+              "at 16.5 ms, swung 14.0 deg over 20-40 ms, 3.0 over 40-60, 1.4 over 60-80 and 0.9 over 80-100 (mean "
+              "140.8). Window cap fit 142.73 +- 0.08 deg (2 atan(H/a) 141.1), lowest particle 0.71 dx (0.71-0.74 over "
+              "40-100 ms), no liquid in the wall: at rest, standing off the wall past `AnglePoint.LIFT_OFF`'s 0.5 dx "
+              "(`_cpuE`, R = 8 dx, 40 ms: 140-142 deg, 0.62-0.68 dx, still swinging 10-14 deg). Against `_cpuAA` the "
+              "h/dx 5 droplet balls up and hovers at 1 dx: ratio 0.2 is not converged between h/dx 4 and 5.",
     "_gpuC": "session 31, H200: full size, R = 16 dx (dx = 100 um), ratio 0.25 at h/dx 5, 20 mPa s, the 0.13 c anneal, "
              "both starts (90 / 150 deg), settled 100 ms as `_cpuW` / `_cpuY` were at R = 10 dx (400 s, beside `_gpuD`). "
              "2 atan(H/a) peaked at 142.9 / 136.3 deg at 10 ms; its swing over 20-40 ms was 5.2 / 2.3 deg, over 40-60 "
