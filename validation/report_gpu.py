@@ -319,7 +319,7 @@ and 31; H100, session 26).
 - R = 24 dx at h/dx 4 with the lower anneal (56 ms at 0.066 c, 40 ms of settling; session 31, H200, table
   `_mu20_anneal56lo_R24`): the starts do not meet: 129.3 / 139.4 deg at 0.25 (10.1 apart), 118.4 / 131.0 at 0.3
   (12.6 apart); ratio 0.2 lifted off (lowest particle 1.21 / 0.90 dx). The 0.13 c anneal at R = 16 dx brought the
-  same ratios' starts within 3 deg: at R = 24 dx the 0.066 c anneal does not erase the start. Its h/dx 5 run
+  starts of 0.25 and 0.3 within 3 deg (h/dx 4): at R = 24 dx the 0.066 c anneal does not erase the start. Its h/dx 5 run
   (sess5r24) was stopped by the call's budget beside it; its checkpoint went back with the machine."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
