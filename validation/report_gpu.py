@@ -310,7 +310,8 @@ and 31; H100, session 26).
   for 2 ms, 0.83-0.88 dx in the window): at this ratio the wall no longer holds a contact layer.
   Settled 100 ms at R = 10 dx (session 31, the 156.9-degree start alone): at h/dx 4 (`_cpuAB`) the droplet comes to
   rest standing off the wall, lowest particle 0.71-0.74 dx over 40-100 ms, 2 atan(H/a) 140.8 deg (swing 0.9 over
-  80-100 ms), cap fit 142.7; at h/dx 5 (`_cpuAA`) it balls up (2 atan(H/a) 176.3-177.1 deg from 20 ms on) and hovers
+  80-100 ms), cap fit 142.7, and from the 96.9-degree start (`_cpuAC`, 80 ms) at 0.74-0.77 dx, cap fit 142.0; at
+  h/dx 5 (`_cpuAA`) it balls up (2 atan(H/a) 176.3-177.1 deg from 20 ms on) and hovers
   at 0.8-1.04 dx. So at ratio 0.2 the two resolutions do not give the same droplet, with long settling or without.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
@@ -3433,6 +3434,12 @@ RINGING_FINDINGS: dict[str, str] = {
               "40-100 ms), no liquid in the wall: at rest, standing off the wall past `AnglePoint.LIFT_OFF`'s 0.5 dx "
               "(`_cpuE`, R = 8 dx, 40 ms: 140-142 deg, 0.62-0.68 dx, still swinging 10-14 deg). Against `_cpuAA` the "
               "h/dx 5 droplet balls up and hovers at 1 dx: ratio 0.2 is not converged between h/dx 4 and 5.",
+    "_cpuAC": "session 31: `_cpuAB` from the 96.9-degree start, settled 80 ms (2526 s, beside the CI run, then alone). "
+              "2 atan(H/a) overshot to 163.4 deg at 17 ms, then swung 27.9 deg over 20-40 ms, 8.6 over 40-60 and 3.3 "
+              "over 60-80. Window cap fit 142.01 +- 0.21 deg (2 atan(H/a) 138.9), lowest particle 0.77 dx (0.74-0.76 "
+              "over 60-80 ms), no liquid in the wall. With `_cpuAB` (142.73 from 156.9 deg) the starts end 0.7 deg "
+              "apart: at h/dx 4 and this size ratio 0.2 comes to one angle from both sides while standing 0.7-0.8 dx "
+              "off the wall, past `AnglePoint.LIFT_OFF`'s cut.",
     "_gpuC": "session 31, H200: full size, R = 16 dx (dx = 100 um), ratio 0.25 at h/dx 5, 20 mPa s, the 0.13 c anneal, "
              "both starts (90 / 150 deg), settled 100 ms as `_cpuW` / `_cpuY` were at R = 10 dx (400 s, beside `_gpuD`). "
              "2 atan(H/a) peaked at 142.9 / 136.3 deg at 10 ms; its swing over 20-40 ms was 5.2 / 2.3 deg, over 40-60 "
