@@ -294,9 +294,9 @@ and 31; H100, session 26).
   bring the h/dx 5 droplet down: its ring dies (swing of 2 atan(H/a) 0.5-0.8 deg over 80-100 ms) with the lowest
   particle steady at 0.52-0.53 dx, a rest just past the cut, not a swing; cap fits 133.1 / 133.3 deg (0.6 / 0.2
   below the 40 ms table's). h/dx 4 rests in contact (0.38 / 0.45 dx) at 132.7 / 130.1 (within 0.2 of the table's);
-  the means are 1.8 deg apart. So at h/dx 5 and dx = 100 um the stand-off at rest grows
-  with the droplet's size: 0.52-0.53 dx at R = 16 dx, 0.60 at 24 (40 ms); at R = 10 dx and dx = 200 um (CPU) it was
-  0.37-0.40 (size in spacings and spacing both differ there). At h/dx 4 it stays at 0.38-0.45 in all of these.
+  the means are 1.8 deg apart. So at h/dx 5 and dx = 100 um the stand-off at rest grows with the droplet's size:
+  0.52-0.53 dx at R = 16 dx, 0.60 at 24 (40 ms); at R = 10 dx and dx = 200 um (CPU) it was 0.37-0.40 (size in
+  spacings and spacing both differ there). At h/dx 4 it stays at 0.38-0.45 in all of these.
   In units of h the R = 16 dx stand-offs at rest overlap (0.103 / 0.107 h at h/dx 5, 0.095 / 0.113 h at h/dx 4): the
   cut is 0.5 dx, a smaller fraction of h at h/dx 5 (0.100 h) than at 4 (0.125 h). The cut was set before these runs
   and is left as it is; the bar counts ratio 0.25 at h/dx 5 as off the wall.
@@ -312,7 +312,7 @@ and 31; H100, session 26).
   rest standing off the wall, lowest particle 0.71-0.74 dx over 40-100 ms, 2 atan(H/a) 140.8 deg (swing 0.9 over
   80-100 ms), cap fit 142.7, and from the 96.9-degree start (`_cpuAC`, 80 ms) at 0.74-0.77 dx, cap fit 142.0; at
   h/dx 5 (`_cpuAA`) it balls up (2 atan(H/a) 176.3-177.1 deg from 20 ms on) and hovers
-  at 0.8-1.04 dx. So at ratio 0.2 the two resolutions do not give the same droplet, with long settling or without.
+  at 0.8-1.09 dx. So at ratio 0.2 the two resolutions do not give the same droplet, with long settling or without.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
   above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 at rest 0.52-0.53 dx
@@ -3423,8 +3423,8 @@ RINGING_FINDINGS: dict[str, str] = {
     "_cpuAA": "session 31: ratio 0.2 at h/dx 5, R = 10 dx, 20 mPa s, the 156.9-degree start alone, settled 100 ms "
               "(4610 s, beside `_cpuZ`, then `_cpuAB`). It does not come back down as `_cpuU` (R = 8 dx, 40 ms) did "
               "for a while: 2 atan(H/a) rose to 177.1 deg by 18.6 ms and from 20 ms on held at 176.3-177.1 deg (a "
-              "contact radius near zero), undefined at 57 of the 210 trace points, each time the lowest particle was "
-              "above 1 dx; the lowest particle rose to 0.8-1.04 dx and rocked there (0.80 at 37-40 ms, 1.04 at 55, "
+              "contact radius near zero), undefined at 57 of the 210 trace points, all with the lowest particle at "
+              "1.00-1.09 dx; the lowest particle rose to 0.8-1.09 dx and rocked there (0.80 at 37-40 ms, 1.04 at 55, "
               "0.95 at 67, 0.98-1.02 over 80-100). Window cap fit 143.9 +- 0.3 deg (2 atan(H/a) undefined), lowest "
               "particle 1.01 dx, no liquid in the wall: the droplet hovers about a spacing above the wall, and the cap "
               "fit measures its lower surface, not a contact angle.",
