@@ -3540,6 +3540,98 @@ def ringing_section(w) -> None:
     w("")
 
 
+STANDOFF_FINDINGS: dict[str, str] = {
+}
+"""Findings per ``planar_standoff{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
+
+
+def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float, wall_repulsion: float) -> list[tuple[str, float, float, float]]:
+    """(file, R [dx], dx [m], window lowest height [dx]) of every traced sessile droplet (``sessile_ringing*.json``)
+    at this s_fs / s_ff, h/dx, viscosity and wall repulsion, files before ``in_wall`` left out (their lowest
+    height is of every particle, seeped ones too)."""
+    out = []
+    for path in sorted(DATA.glob("sessile_ringing*.json")):
+        d = json.loads(path.read_text())
+        if not (math.isclose(d["ratio"], ratio) and math.isclose(d["h_over_dx"], h_over_dx)
+                and math.isclose(d["viscosity"], viscosity) and math.isclose(d.get("wall_repulsion", 0.0), wall_repulsion)):
+            continue
+        for pt in d["points"]:
+            if "in_wall" in pt and math.isfinite(pt["lowest_height"]):
+                out.append((path.name, d["radius_dx"], d["dx_m"], pt["lowest_height"] / pt["dx"]))
+    return out
+
+
+def standoff_section(w) -> None:
+    """Flat liquid slabs on a wall: the stand-off with no contact line (validation/run_planar_standoff.py)."""
+    paths = sorted(DATA.glob("planar_standoff*.json"))
+    if not paths:
+        return
+    from warpsph.params import FluidType
+
+    plt = _plt()
+    w("### Planar stand-off: a flat layer on the wall (`validation/run_planar_standoff.py`)")
+    w("")
+    w(f"`AnglePoint.LIFT_OFF` calls a sessile droplet lifted off when its lowest particle stands more than {AnglePoint.LIFT_OFF:g} dx")
+    w("above the wall plane (the top solid centres plus dx/2, where the first lattice layer of liquid starts). These")
+    w("runs measure that height with no droplet: a liquid slab filling a box periodic along x and y on a flat wall (no")
+    w("contact line, no curvature, so no Laplace pressure; g = 0 as in the sessile runs), through the sessile runs'")
+    w("phases (300 damped steps, an anneal cooling from u0 to 0, undamped settling, a window of samples). Lowest")
+    w("particle: the window mean of the lowest fluid particle above the plane (the droplets' `lowest_height`); lowest")
+    w("layer: the mean and spread of the lowest n_col particles (n_col lattice columns, one layer's worth). Beside each")
+    w("slab, the window lowest particles of the traced sessile droplets (ringing runs above) at the same ratio, h/dx,")
+    w("viscosity and wall repulsion, with their R and dx.")
+    w("")
+    w("| file | device | dx [um] | h/dx | box side, thickness [h] | fluid particles (columns) | mu [Pa s] | wall repulsion k | "
+      "s_fs/s_ff | anneal [ms] at u0/c | settle + window [ms] | lowest particle [dx] | lowest layer [dx] | "
+      "lowest layer [h] | in the wall | droplets: lowest particle [dx] (R [dx], dx [um]) | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    found = []
+    fig, ax = plt.subplots(figsize=(7.0, 4.6))
+    colours = {}
+    for path in paths:
+        d = json.loads(path.read_text())
+        tag = path.stem[len("planar_standoff"):]
+        dx, hd = d["dx_m"], d["h_over_dx"]
+        c = colours.setdefault(hd, f"C{len(colours)}")
+        q, low, mean, std = [], [], [], []
+        step_ms = 1e3 * water_parameters(dx, h_over_dx=hd, gravity=0.0,
+                                         fluid=FluidType("water", viscosity=d["viscosity"])).nominal_dt()
+        for pt in d["points"]:
+            dt = pt["steps"]
+            drops = droplet_lowest_heights(pt["ratio"], hd, d["viscosity"], d["wall_repulsion"])
+            cell = "; ".join(f"{v:.2f} ({r:g}, {x * 1e6:.0f})" for _, r, x, v in drops) or "-"
+            w(f"| {path.name} | {d['device'].split(' (')[0]} | {dx * 1e6:.0f} | {hd:g} | {d['side_h']:g}, {d['thickness_h']:g} | "
+              f"{pt['fluid_count']} ({pt['columns']}) | {d['viscosity']:g} | {d['wall_repulsion']:g} | {pt['ratio']:g} | "
+              f"{dt['anneal'] * step_ms:.3g} at {d['anneal_mach']:g} | {dt['settle'] * step_ms:.3g} + {dt['window'] * step_ms:.3g} | "
+              f"{pt['lowest_height_m'] / dx:.2f} | {pt['layer_mean_m'] / dx:.3f} +- {pt['layer_std_m'] / dx:.3f} | "
+              f"{pt['layer_mean_m'] / (hd * dx):.3f} | {pt['in_wall']} | {cell} | {pt['wall_s']:.0f} |")
+            q.append(pt["ratio"])
+            low.append(pt["lowest_height_m"] / dx)
+            mean.append(pt["layer_mean_m"] / dx)
+            std.append(pt["layer_std_m"] / dx)
+            for _, r, x, v in drops:
+                ax.plot(pt["ratio"] + (0.004 if hd == 5.0 else -0.004), v, "x", color=c, ms=6)
+        o = np.argsort(q)
+        q, low, mean, std = (np.asarray(v)[o] for v in (q, low, mean, std))
+        ax.errorbar(q, mean, yerr=std, fmt="o-", color=c, capsize=3, label=f"slab, lowest layer, h/dx {hd:g} ({path.name})")
+        ax.plot(q, low, "s--", mfc="none", color=c, label=f"slab, lowest particle, h/dx {hd:g}")
+        if tag in STANDOFF_FINDINGS:
+            found.append(f"- {path.name}: {STANDOFF_FINDINGS[tag]}")
+    ax.plot([], [], "kx", label="sessile droplets (ringing runs), lowest particle")
+    ax.axhline(AnglePoint.LIFT_OFF, color="k", lw=0.8, ls=":", label=f"AnglePoint.LIFT_OFF ({AnglePoint.LIFT_OFF:g} dx)")
+    ax.set_xlabel("s_fs / s_ff")
+    ax.set_ylabel("height above the wall plane [dx]")
+    ax.legend(fontsize=7)
+    w("")
+    for line in found:
+        w(line)
+    if found:
+        w("")
+    save_figure(fig, "planar_standoff.png")
+    w("![planar stand-off](planar_standoff.png)")
+    w("")
+
+
 def anneal_section(w) -> None:
     """The anneal's effect on sessile droplets started from both sides (validation/run_anneal.py)."""
     runs = []

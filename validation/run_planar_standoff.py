@@ -1,0 +1,191 @@
+"""How far a flat liquid layer rests above the wall, per s_fs / s_ff: the stand-off with no contact line.
+
+The calibration calls a sessile droplet lifted off when its lowest particle stands more than
+``AnglePoint.LIFT_OFF`` (0.5 dx) above the wall plane (the top solid centres plus dx / 2, where the
+first lattice layer of liquid starts). At low ratios the full-size droplets rest at or past that cut
+(ratio 0.25 at h/dx 5: 0.52-0.53 dx at R = 16 dx, 0.37-0.41 at R = 10 dx), and the cut is set in dx, not
+in h. This run measures the same height without a droplet: a liquid slab filling a box periodic along
+x and y (no contact line, no curvature, so no Laplace pressure; g = 0 as in the sessile runs, or
+``--gravity`` along -z, whose weight per area presses the slab on the wall as a droplet's Laplace pressure
+presses its base) on a flat wall of the given ratio, through the sessile runs' phases (damped relaxation, an anneal at
+``--anneal-mach`` c cooling to 0 over ``--anneal-ms``, undamped settling, a window). Per sample it
+records, above the wall plane: the lowest fluid particle (the droplets' ``lowest_height``), the mean
+and spread of the lowest layer (the lowest n_col particles, n_col the number of lattice columns), and
+the fluid below the plane (seeped into the wall).
+
+    python validation/run_planar_standoff.py --device cpu --dx 2e-4 --h-over-dx 5 --ratios 0.2 0.25 0.3 \
+        --viscosity 0.02 --tag _cpuA --out validation/data
+
+writes ``planar_standoff{tag}.json`` (one entry per ratio, rewritten after each ratio).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import warp as wp
+
+from warpsph import FluidType, Simulation, analysis, heightfield
+from warpsph.calibration import lowest_height_and_seepage
+from warpsph.scene import SceneBuilder, lattice_domain, wall_depth, water_parameters
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from run_calibration_gpu import check_positive  # noqa: E402
+from run_sliding_gpu import command_line  # noqa: E402
+
+
+def slab_scene(ratio: float, *, dx: float, h_over_dx: float, side_h: float, thickness_h: float, viscosity: float,
+               wall_repulsion: float, anneal_steps: int, anneal_mach: float, relax_steps: int, ramp_steps: int,
+               gravity: float = 0.0):
+    """A slab of round(thickness_h h / dx) layers over a flat wall, periodic along x and y (side_h h each),
+    s_fs = ratio s_ff, g = ``gravity`` [m/s^2] along -z; relaxation = ``relax_steps`` damped steps then
+    ``anneal_steps`` of anneal."""
+    h = h_over_dx * dx
+    depth = max(2.0 * h, h + dx)
+    thick = thickness_h * h
+    dom = lattice_domain(dx, (0.0, 0.0, -depth - 2.0 * dx), (side_h * h, side_h * h, thick + 8.0 * h),
+                         periodic=(True, True, False))
+    probe = water_parameters(dx, h_over_dx=h_over_dx, gravity=gravity, domain=dom, fluid=FluidType("water", viscosity=viscosity),
+                             wall_repulsion=wall_repulsion)
+    params = water_parameters(dx, h_over_dx=h_over_dx, gravity=gravity, domain=dom, fluid=FluidType("water", viscosity=viscosity),
+                              wall_repulsion=wall_repulsion, relax_steps=relax_steps + anneal_steps, ramp_steps=ramp_steps,
+                              anneal_steps=anneal_steps, anneal_speed=anneal_mach * probe.sound_speed)
+    s = np.array(params.interaction)
+    s[0, 1] = s[1, 0] = ratio * s[0, 0]
+    params = params.replace(interaction=tuple(map(tuple, s)))
+    b = SceneBuilder(params)
+    nx, ny, _ = b.shape
+    b.add_wall(heightfield.flat(nx, ny, dx, periodic=True), depth=wall_depth(params))
+    b.add_film(thick)
+    return b.build("planar_standoff", t_end=1.0), nx * ny
+
+
+def layer_row(snap, params, columns: int) -> tuple[float, float, float, int]:
+    """(lowest height, lowest layer's mean and standard deviation [m] above the wall plane, particles below it)."""
+    plane = analysis.wall_plane_from_solids(snap, params)
+    zeta = plane.height(np.asarray(snap.positions, dtype=np.float64))[analysis.fluid_mask(snap, params)]
+    low, inside = lowest_height_and_seepage(zeta)
+    layer = np.sort(zeta[zeta >= 0.0])[:columns]
+    return low, float(layer.mean()), float(layer.std()), inside
+
+
+def measure_slab(ratio: float, *, device, dx: float, h_over_dx: float, side_h: float, thickness_h: float,
+                 viscosity: float, wall_repulsion: float, anneal_ms: float, anneal_mach: float, settle_ms: float,
+                 window_ms: float, samples: int, trace_ms: float, gravity: float = 0.0) -> dict:
+    """One slab through relaxation, anneal, settling and window (see the module docstring); its record."""
+    probe, _ = slab_scene(ratio, dx=dx, h_over_dx=h_over_dx, side_h=side_h, thickness_h=thickness_h, viscosity=viscosity,
+                          wall_repulsion=wall_repulsion, anneal_steps=0, anneal_mach=0.0, relax_steps=300, ramp_steps=200,
+                          gravity=gravity)
+    dt = probe.params.nominal_dt()
+    anneal = round(anneal_ms * 1e-3 / dt)
+    scene, columns = slab_scene(ratio, dx=dx, h_over_dx=h_over_dx, side_h=side_h, thickness_h=thickness_h,
+                                viscosity=viscosity, wall_repulsion=wall_repulsion, anneal_steps=anneal,
+                                anneal_mach=anneal_mach, relax_steps=300, ramp_steps=200, gravity=gravity)
+    params = scene.params
+    fluid = np.isin(np.asarray(scene.particles.types), params.fluid_type_ids)
+    area = params.domain.size[0] * params.domain.size[1]
+    trace_every = max(1, round(trace_ms * 1e-3 / dt))
+    settle = trace_every * max(1, round(settle_ms / trace_ms))
+    window = max(samples, round(window_ms * 1e-3 / dt))
+    sim = Simulation(params, scene.particles, device=device)
+    t0 = time.time()
+    sim.run(steps=params.relax_steps)
+    trace = []
+    for _ in range(settle // trace_every):
+        sim.run(steps=trace_every)
+        trace.append((sim.time, *layer_row(sim.snapshot(), params, columns)))
+    rows = []
+    for k in range(1, samples + 1):
+        sim.run(steps=settle + params.relax_steps + window * k // samples - sim.step_count)
+        rows.append(layer_row(sim.snapshot(), params, columns))
+    v = np.array(rows)
+    return {
+        "ratio": ratio,
+        "fluid_count": int(np.count_nonzero(fluid)),
+        "gravity": gravity,
+        # the slab's weight per wall area: the pressure gravity adds at its base [Pa]
+        "base_pressure_pa": float(np.count_nonzero(fluid) * params.type_mass(0) * gravity / area),
+        "columns": columns,
+        "sound_speed": params.sound_speed,
+        "steps": {"relax": params.relax_steps, "anneal": anneal, "settle": settle, "window": window,
+                  "trace_every": trace_every},
+        "lowest_height_m": float(v[:, 0].mean()),
+        "layer_mean_m": float(v[:, 1].mean()),
+        "layer_std_m": float(v[:, 2].mean()),
+        "layer_mean_spread_m": float(v[:, 1].std(ddof=1)) if len(v) > 1 else 0.0,
+        "in_wall": int(v[-1, 3]),
+        "window": [list(map(float, r)) for r in rows],
+        "trace": [{"time_s": t, "lowest_height_m": lo, "layer_mean_m": m, "layer_std_m": s, "in_wall": int(n)}
+                  for t, lo, m, s, n in trace],
+        "wall_s": round(time.time() - t0, 1),
+    }
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--device", default="cpu")
+    ap.add_argument("--dx", type=float, default=2e-4, help="lattice spacing [m]")
+    ap.add_argument("--h-over-dx", type=float, default=4.0)
+    ap.add_argument("--ratios", type=float, nargs="+", required=True, help="s_fs / s_ff, one slab each (in turn)")
+    ap.add_argument("--side-h", type=float, default=4.0, help="periodic length along x and y [h]")
+    ap.add_argument("--thickness-h", type=float, default=2.5, help="slab thickness [h]")
+    ap.add_argument("--viscosity", type=float, default=0.02, help="[Pa s]")
+    ap.add_argument("--wall-repulsion", type=float, default=0.01)
+    ap.add_argument("--gravity", type=float, default=0.0,
+                    help="|g| along -z [m/s^2]: presses the slab on the wall with its weight per area (0: none, as the sessile runs)")
+    ap.add_argument("--anneal-ms", type=float, default=14.0)
+    ap.add_argument("--anneal-mach", type=float, default=0.13)
+    ap.add_argument("--settle-ms", type=float, default=10.0)
+    ap.add_argument("--window-ms", type=float, default=5.0)
+    ap.add_argument("--samples", type=int, default=10)
+    ap.add_argument("--trace-ms", type=float, default=0.5)
+    ap.add_argument("--tag", default="")
+    ap.add_argument("--out", type=Path, default=Path("validation/data"))
+    a = ap.parse_args(argv)
+    check_positive(ap, a, ("dx", "h_over_dx", "side_h", "thickness_h", "settle_ms", "window_ms", "trace_ms"))
+    if a.side_h <= 2.0:
+        ap.error(f"--side-h {a.side_h!r}: the periodic length must exceed 2 h (the kernel support on both sides)")
+    if a.thickness_h <= 1.0:
+        ap.error(f"--thickness-h {a.thickness_h!r}: the slab must be thicker than h, so its lowest layer has bulk liquid above")
+    if a.samples < 1:
+        ap.error(f"--samples {a.samples!r}: take at least one sample")
+    if not (0.0 <= a.gravity < float("inf")):
+        ap.error(f"--gravity {a.gravity!r}: give a finite |g| >= 0 [m/s^2]")
+    if not (0.0 <= a.anneal_ms < float("inf")):
+        ap.error(f"--anneal-ms {a.anneal_ms!r}: give a finite anneal time >= 0 (0: no anneal)")
+    if a.anneal_ms > 0.0 and not (0.0 < a.anneal_mach < float("inf")):
+        ap.error(f"--anneal-mach {a.anneal_mach!r}: an anneal needs a noise speed u0 / c > 0")
+    for q in a.ratios:
+        if not (math.isfinite(q) and q >= 0.0):
+            ap.error(f"--ratios: {q!r} is not a finite s_fs / s_ff >= 0")
+    out = a.out / f"planar_standoff{a.tag}.json"
+    a.out.mkdir(parents=True, exist_ok=True)
+    dev = wp.get_device(a.device)
+    rec = {
+        "command": command_line(sys.argv[1:] if argv is None else argv, "validation/run_planar_standoff.py"),
+        "device": str(dev.alias) + (f" ({dev.name})" if dev.is_cuda else ""),
+        "dx_m": a.dx, "h_over_dx": a.h_over_dx, "side_h": a.side_h, "thickness_h": a.thickness_h,
+        "viscosity": a.viscosity, "wall_repulsion": a.wall_repulsion, "gravity": a.gravity, "anneal_ms": a.anneal_ms,
+        "anneal_mach": a.anneal_mach, "settle_ms": a.settle_ms, "window_ms": a.window_ms, "samples": a.samples,
+        "points": [],
+    }
+    for q in a.ratios:
+        p = measure_slab(q, device=a.device, dx=a.dx, h_over_dx=a.h_over_dx, side_h=a.side_h, thickness_h=a.thickness_h,
+                         viscosity=a.viscosity, wall_repulsion=a.wall_repulsion, anneal_ms=a.anneal_ms,
+                         anneal_mach=a.anneal_mach, settle_ms=a.settle_ms, window_ms=a.window_ms, samples=a.samples,
+                         trace_ms=a.trace_ms, gravity=a.gravity)
+        rec["points"].append(p)
+        out.write_text(json.dumps(rec, indent=1, allow_nan=True))
+        print(f"ratio {q:g}, base pressure {p['base_pressure_pa']:.3g} Pa: lowest {p['lowest_height_m'] / a.dx:.3f} dx, lowest layer {p['layer_mean_m'] / a.dx:.3f} "
+              f"+- {p['layer_std_m'] / a.dx:.3f} dx, {p['in_wall']} in the wall ({p['wall_s']:.0f} s)", flush=True)
+    print(f"wrote {out}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
