@@ -191,7 +191,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     G.seepage_section(body.append)
     G.anneal_section(body.append)
     G.ringing_section(body.append)
-    G.standoff_section(body.append)
+    G.standoff_section(body.append, {h: G.WATER_SIGMA * lap.mean(h) / G.FIRST_GUESS_C for h in (3.0, 4.0, 5.0)})
     thermal = G.thermal_laplace_section(body.append)
     c4 = lap.mean(4.0)
     sigma = G.WATER_SIGMA * c4 / G.FIRST_GUESS_C if math.isfinite(c4) else G.WATER_SIGMA

@@ -3545,10 +3545,14 @@ STANDOFF_FINDINGS: dict[str, str] = {
 """Findings per ``planar_standoff{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
 
-def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float, wall_repulsion: float) -> list[tuple[str, float, float, float]]:
-    """(file, R [dx], dx [m], window lowest height [dx]) of every traced sessile droplet (``sessile_ringing*.json``)
-    at this s_fs / s_ff, h/dx, viscosity and wall repulsion, files before ``in_wall`` left out (their lowest
-    height is of every particle, seeped ones too)."""
+def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
+                           wall_repulsion: float) -> list[tuple[str, float, float, float, float]]:
+    """(file, R [dx], dx [m], window lowest height [dx], 2 dx / R_cap) of every traced sessile droplet
+    (``sessile_ringing*.json``) at this s_fs / s_ff, h/dx, viscosity and wall repulsion; R_cap is the curvature
+    radius of a cap of the droplet's volume at its window angle, so 2 dx / R_cap is its Laplace pressure in units
+    of sigma / dx. Files before ``in_wall`` are left out (their lowest height is of every particle, seeped ones too)."""
+    from warpsph.scene import cap_radius
+
     out = []
     for path in sorted(DATA.glob("sessile_ringing*.json")):
         d = json.loads(path.read_text())
@@ -3556,13 +3560,17 @@ def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float, wal
                 and math.isclose(d["viscosity"], viscosity) and math.isclose(d.get("wall_repulsion", 0.0), wall_repulsion)):
             continue
         for pt in d["points"]:
-            if "in_wall" in pt and math.isfinite(pt["lowest_height"]):
-                out.append((path.name, d["radius_dx"], d["dx_m"], pt["lowest_height"] / pt["dx"]))
+            if "in_wall" in pt and math.isfinite(pt["lowest_height"]) and math.isfinite(pt["theta"]):
+                rc = cap_radius(4.0 / 3.0 * math.pi * pt["equivalent_radius"] ** 3, pt["theta"])
+                out.append((path.name, d["radius_dx"], d["dx_m"], pt["lowest_height"] / pt["dx"], 2.0 * pt["dx"] / rc))
     return out
 
 
-def standoff_section(w) -> None:
-    """Flat liquid slabs on a wall: the stand-off with no contact line (validation/run_planar_standoff.py)."""
+def standoff_section(w, sigma: dict[float, float]) -> None:
+    """Flat liquid slabs on a wall: the stand-off with no contact line (validation/run_planar_standoff.py).
+
+    ``sigma``: the surface tension [N/m] per h/dx (the Laplace fits), to put a slab's base pressure in units of
+    sigma / dx beside the droplets' Laplace pressures 2 sigma / R_cap."""
     paths = sorted(DATA.glob("planar_standoff*.json"))
     if not paths:
         return
@@ -3574,54 +3582,82 @@ def standoff_section(w) -> None:
     w(f"`AnglePoint.LIFT_OFF` calls a sessile droplet lifted off when its lowest particle stands more than {AnglePoint.LIFT_OFF:g} dx")
     w("above the wall plane (the top solid centres plus dx/2, where the first lattice layer of liquid starts). These")
     w("runs measure that height with no droplet: a liquid slab filling a box periodic along x and y on a flat wall (no")
-    w("contact line, no curvature, so no Laplace pressure; g = 0 as in the sessile runs), through the sessile runs'")
-    w("phases (300 damped steps, an anneal cooling from u0 to 0, undamped settling, a window of samples). Lowest")
-    w("particle: the window mean of the lowest fluid particle above the plane (the droplets' `lowest_height`); lowest")
-    w("layer: the mean and spread of the lowest n_col particles (n_col lattice columns, one layer's worth). Beside each")
-    w("slab, the window lowest particles of the traced sessile droplets (ringing runs above) at the same ratio, h/dx,")
-    w("viscosity and wall repulsion, with their R and dx.")
+    w("contact line, no curvature, so no Laplace pressure), through the sessile runs' phases (300 damped steps, an")
+    w("anneal cooling from u0 to 0, undamped settling, a window of samples). With g = 0 (as in the sessile runs) nothing")
+    w("presses the slab on the wall; with g > 0 along -z its weight per area p_base does, as a droplet's Laplace")
+    w("pressure 2 sigma / R_cap presses its base (both given in units of sigma / dx, sigma from the Laplace fit at the")
+    w("slab's h/dx: a droplet's is 2 dx / R_cap, R_cap the curvature radius of a cap of its volume at its window angle).")
+    w("Lowest particle: the window mean of the lowest fluid particle above the plane (the droplets' `lowest_height`);")
+    w("lowest layer: the mean and spread of the lowest n_col particles (n_col lattice columns, one layer's worth).")
+    w("Beside each slab, the window lowest particles of the traced sessile droplets (ringing runs above) at the same")
+    w("ratio, h/dx, viscosity and wall repulsion, with their R, dx and Laplace pressure.")
     w("")
     w("| file | device | dx [um] | h/dx | box side, thickness [h] | fluid particles (columns) | mu [Pa s] | wall repulsion k | "
-      "s_fs/s_ff | anneal [ms] at u0/c | settle + window [ms] | lowest particle [dx] | lowest layer [dx] | "
-      "lowest layer [h] | in the wall | droplets: lowest particle [dx] (R [dx], dx [um]) | wall [s] |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+      "s_fs/s_ff | g [m/s^2]: p_base [Pa] (sigma/dx) | anneal [ms] at u0/c | settle + window [ms] | lowest particle [dx] | "
+      "lowest layer [dx] | lowest layer [h] | in the wall | droplets: lowest particle [dx] (R [dx], dx [um], 2 dx / R_cap) | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     found = []
-    fig, ax = plt.subplots(figsize=(7.0, 4.6))
-    colours = {}
+    fig, (ax, axp) = plt.subplots(1, 2, figsize=(13.0, 4.8))
+    colours: dict[float, str] = {}
+    markers = ["o", "s", "^", "D", "v"]
+    by_ratio: dict[tuple[float, float], list] = {}  # (h/dx, ratio) -> [(p dx / sigma, layer mean, lowest)]
+    drops_at: dict[tuple[float, float], list] = {}
     for path in paths:
         d = json.loads(path.read_text())
         tag = path.stem[len("planar_standoff"):]
         dx, hd = d["dx_m"], d["h_over_dx"]
         c = colours.setdefault(hd, f"C{len(colours)}")
-        q, low, mean, std = [], [], [], []
         step_ms = 1e3 * water_parameters(dx, h_over_dx=hd, gravity=0.0,
                                          fluid=FluidType("water", viscosity=d["viscosity"])).nominal_dt()
+        sig = sigma.get(hd, math.nan)
+        q, low, mean, std = [], [], [], []
         for pt in d["points"]:
-            dt = pt["steps"]
+            st = pt["steps"]
+            g = pt.get("gravity", 0.0)
+            p_red = pt.get("base_pressure_pa", 0.0) * dx / sig
             drops = droplet_lowest_heights(pt["ratio"], hd, d["viscosity"], d["wall_repulsion"])
-            cell = "; ".join(f"{v:.2f} ({r:g}, {x * 1e6:.0f})" for _, r, x, v in drops) or "-"
+            cell = "; ".join(f"{v:.2f} ({r:g}, {x * 1e6:.0f}, {pl:.3f})" for _, r, x, v, pl in drops) or "-"
             w(f"| {path.name} | {d['device'].split(' (')[0]} | {dx * 1e6:.0f} | {hd:g} | {d['side_h']:g}, {d['thickness_h']:g} | "
               f"{pt['fluid_count']} ({pt['columns']}) | {d['viscosity']:g} | {d['wall_repulsion']:g} | {pt['ratio']:g} | "
-              f"{dt['anneal'] * step_ms:.3g} at {d['anneal_mach']:g} | {dt['settle'] * step_ms:.3g} + {dt['window'] * step_ms:.3g} | "
+              f"{g:g}: {pt.get('base_pressure_pa', 0.0):.3g} ({p_red:.3f}) | "
+              f"{st['anneal'] * step_ms:.3g} at {d['anneal_mach']:g} | {st['settle'] * step_ms:.3g} + {st['window'] * step_ms:.3g} | "
               f"{pt['lowest_height_m'] / dx:.2f} | {pt['layer_mean_m'] / dx:.3f} +- {pt['layer_std_m'] / dx:.3f} | "
               f"{pt['layer_mean_m'] / (hd * dx):.3f} | {pt['in_wall']} | {cell} | {pt['wall_s']:.0f} |")
-            q.append(pt["ratio"])
-            low.append(pt["lowest_height_m"] / dx)
-            mean.append(pt["layer_mean_m"] / dx)
-            std.append(pt["layer_std_m"] / dx)
-            for _, r, x, v in drops:
-                ax.plot(pt["ratio"] + (0.004 if hd == 5.0 else -0.004), v, "x", color=c, ms=6)
-        o = np.argsort(q)
-        q, low, mean, std = (np.asarray(v)[o] for v in (q, low, mean, std))
-        ax.errorbar(q, mean, yerr=std, fmt="o-", color=c, capsize=3, label=f"slab, lowest layer, h/dx {hd:g} ({path.name})")
-        ax.plot(q, low, "s--", mfc="none", color=c, label=f"slab, lowest particle, h/dx {hd:g}")
+            by_ratio.setdefault((hd, pt["ratio"]), []).append((p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx))
+            drops_at[(hd, pt["ratio"])] = drops
+            if g == 0.0:
+                q.append(pt["ratio"])
+                low.append(pt["lowest_height_m"] / dx)
+                mean.append(pt["layer_mean_m"] / dx)
+                std.append(pt["layer_std_m"] / dx)
+        if q:
+            o = np.argsort(q)
+            q, low, mean, std = (np.asarray(v)[o] for v in (q, low, mean, std))
+            ax.errorbar(q, mean, yerr=std, fmt="o-", color=c, capsize=3, label=f"slab, lowest layer, h/dx {hd:g} ({path.name})")
+            ax.plot(q, low, "s--", mfc="none", color=c, label=f"slab, lowest particle, h/dx {hd:g}")
         if tag in STANDOFF_FINDINGS:
             found.append(f"- {path.name}: {STANDOFF_FINDINGS[tag]}")
+    for (hd, q), drops in drops_at.items():
+        for _, _, _, v, _ in drops:
+            ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)
     ax.plot([], [], "kx", label="sessile droplets (ringing runs), lowest particle")
-    ax.axhline(AnglePoint.LIFT_OFF, color="k", lw=0.8, ls=":", label=f"AnglePoint.LIFT_OFF ({AnglePoint.LIFT_OFF:g} dx)")
-    ax.set_xlabel("s_fs / s_ff")
-    ax.set_ylabel("height above the wall plane [dx]")
-    ax.legend(fontsize=7)
+    pressed = sorted(k for k, v in by_ratio.items() if any(p > 0.0 for p, _, _ in v))
+    for n, (hd, q) in enumerate(pressed):
+        v = sorted(by_ratio[(hd, q)])
+        m = markers[n % len(markers)]
+        axp.plot([a for a, _, _ in v], [b for _, b, _ in v], m + "-", color=colours[hd],
+                 label=f"slab, lowest layer, h/dx {hd:g}, ratio {q:g}")
+        axp.plot([a for a, _, _ in v], [b for _, _, b in v], m + "--", mfc="none", color=colours[hd],
+                 label=f"slab, lowest particle, h/dx {hd:g}, ratio {q:g}")
+        dr = drops_at.get((hd, q), [])
+        axp.plot([pl for *_, pl in dr], [v for _, _, _, v, _ in dr], "x", color=colours[hd], ms=7,
+                 label=f"droplets (ringing runs), lowest particle, h/dx {hd:g}, ratio {q:g}")
+    for a in (ax, axp):
+        a.axhline(AnglePoint.LIFT_OFF, color="k", lw=0.8, ls=":", label=f"AnglePoint.LIFT_OFF ({AnglePoint.LIFT_OFF:g} dx)")
+        a.set_ylabel("height above the wall plane [dx]")
+        a.legend(fontsize=6)
+    ax.set_xlabel("s_fs / s_ff (slabs at g = 0)")
+    axp.set_xlabel("pressure on the base [sigma / dx]: slab p_base dx / sigma, droplet 2 dx / R_cap")
     w("")
     for line in found:
         w(line)

@@ -32,7 +32,7 @@ import warp as wp
 
 from warpsph import FluidType, Simulation, analysis, heightfield
 from warpsph.calibration import lowest_height_and_seepage
-from warpsph.scene import SceneBuilder, lattice_domain, wall_depth, water_parameters
+from warpsph.scene import SceneBuilder, cap_radius, droplet_domain, lattice_domain, wall_depth, water_parameters
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from run_calibration_gpu import check_positive  # noqa: E402
@@ -41,18 +41,26 @@ from run_sliding_gpu import command_line  # noqa: E402
 
 def slab_scene(ratio: float, *, dx: float, h_over_dx: float, side_h: float, thickness_h: float, viscosity: float,
                wall_repulsion: float, anneal_steps: int, anneal_mach: float, relax_steps: int, ramp_steps: int,
-               gravity: float = 0.0):
+               gravity: float = 0.0, droplet: tuple[float, float] | None = None):
     """A slab of round(thickness_h h / dx) layers over a flat wall, periodic along x and y (side_h h each),
     s_fs = ratio s_ff, g = ``gravity`` [m/s^2] along -z; relaxation = ``relax_steps`` damped steps then
-    ``anneal_steps`` of anneal."""
+    ``anneal_steps`` of anneal. Returns (scene, lattice columns of the wall).
+
+    ``droplet`` = (R [dx], start angle [deg]): in place of the slab, one sessile droplet of the volume of a
+    sphere of radius R dx started as a cap of that angle, in its own periodic box
+    (:func:`warpsph.scene.droplet_domain`), for the same measurement of its base."""
     h = h_over_dx * dx
     depth = max(2.0 * h, h + dx)
     thick = thickness_h * h
-    dom = lattice_domain(dx, (0.0, 0.0, -depth - 2.0 * dx), (side_h * h, side_h * h, thick + 8.0 * h),
-                         periodic=(True, True, False))
-    probe = water_parameters(dx, h_over_dx=h_over_dx, gravity=gravity, domain=dom, fluid=FluidType("water", viscosity=viscosity),
-                             wall_repulsion=wall_repulsion)
-    params = water_parameters(dx, h_over_dx=h_over_dx, gravity=gravity, domain=dom, fluid=FluidType("water", viscosity=viscosity),
+    if droplet is None:
+        dom = lattice_domain(dx, (0.0, 0.0, -depth - 2.0 * dx), (side_h * h, side_h * h, thick + 8.0 * h),
+                             periodic=(True, True, False))
+    else:
+        volume = 4.0 / 3.0 * math.pi * (droplet[0] * dx) ** 3
+        dom = droplet_domain(dx, h, volume, droplet[1])
+    fluid = FluidType("water", viscosity=viscosity)
+    probe = water_parameters(dx, h_over_dx=h_over_dx, gravity=gravity, domain=dom, fluid=fluid, wall_repulsion=wall_repulsion)
+    params = water_parameters(dx, h_over_dx=h_over_dx, gravity=gravity, domain=dom, fluid=fluid,
                               wall_repulsion=wall_repulsion, relax_steps=relax_steps + anneal_steps, ramp_steps=ramp_steps,
                               anneal_steps=anneal_steps, anneal_speed=anneal_mach * probe.sound_speed)
     s = np.array(params.interaction)
@@ -61,7 +69,10 @@ def slab_scene(ratio: float, *, dx: float, h_over_dx: float, side_h: float, thic
     b = SceneBuilder(params)
     nx, ny, _ = b.shape
     b.add_wall(heightfield.flat(nx, ny, dx, periodic=True), depth=wall_depth(params))
-    b.add_film(thick)
+    if droplet is None:
+        b.add_film(thick)
+    else:
+        b.add_droplet(x=0.5 * dom.size[0], y=0.5 * dom.size[1], volume_ul=volume * 1e9, contact_angle=droplet[1])
     return b.build("planar_standoff", t_end=1.0), nx * ny
 
 
@@ -74,21 +85,57 @@ def layer_row(snap, params, columns: int) -> tuple[float, float, float, int]:
     return low, float(layer.mean()), float(layer.std()), inside
 
 
+def base_profile(snap, params, *, bin_dx: float = 1.0) -> dict:
+    """A droplet's base, ring by ring about its axis (the fluid's mean x, y: the droplet sits mid-box).
+
+    Rings of ``bin_dx`` dx in r (the horizontal distance from the axis); per ring, heights above the wall plane
+    [m]: the lowest particle, and the mean of the lowest n particles, n = round(ring area / dx^2) (one layer's
+    worth, as the slab's lowest layer), with ``cover``, the fraction of those n found below 1.25 dx (the ring
+    lies under the droplet's base). Also the lowest particle's r [m]."""
+    dx = params.dx
+    plane = analysis.wall_plane_from_solids(snap, params)
+    fl = analysis.fluid_mask(snap, params)
+    x = np.asarray(snap.positions, dtype=np.float64)[fl]
+    zeta = plane.height(x)
+    up = zeta >= 0.0
+    x, zeta = x[up], zeta[up]
+    r = np.hypot(x[:, 0] - x[:, 0].mean(), x[:, 1] - x[:, 1].mean())
+    edges = np.arange(0.0, r.max() + bin_dx * dx, bin_dx * dx)
+    low, mean, cover = [], [], []
+    for r0, r1 in zip(edges[:-1], edges[1:]):
+        z = np.sort(zeta[(r >= r0) & (r < r1)])
+        n = max(1, round(math.pi * (r1 * r1 - r0 * r0) / (dx * dx)))
+        low.append(float(z[0]) if z.size else math.nan)
+        mean.append(float(z[:n].mean()) if z.size else math.nan)
+        cover.append(float(np.count_nonzero(z[:n] < 1.25 * dx)) / n)
+    k = int(np.argmin(zeta))
+    return {"r_edges_m": edges.tolist(), "lowest_m": low, "layer_mean_m": mean, "cover": cover,
+            "lowest_r_m": float(r[k])}
+
+
 def measure_slab(ratio: float, *, device, dx: float, h_over_dx: float, side_h: float, thickness_h: float,
                  viscosity: float, wall_repulsion: float, anneal_ms: float, anneal_mach: float, settle_ms: float,
-                 window_ms: float, samples: int, trace_ms: float, gravity: float = 0.0) -> dict:
-    """One slab through relaxation, anneal, settling and window (see the module docstring); its record."""
+                 window_ms: float, samples: int, trace_ms: float, gravity: float = 0.0,
+                 droplet: tuple[float, float] | None = None) -> dict:
+    """One slab (or, with ``droplet``, one sessile droplet: see :func:`slab_scene`) through relaxation, anneal,
+    settling and window (see the module docstring); its record. A droplet's record adds its base ring by ring
+    (:func:`base_profile`, window means) and its lowest layer is that of as many particles as the wall has
+    columns under its initial contact disc."""
     probe, _ = slab_scene(ratio, dx=dx, h_over_dx=h_over_dx, side_h=side_h, thickness_h=thickness_h, viscosity=viscosity,
                           wall_repulsion=wall_repulsion, anneal_steps=0, anneal_mach=0.0, relax_steps=300, ramp_steps=200,
-                          gravity=gravity)
+                          gravity=gravity, droplet=droplet)
     dt = probe.params.nominal_dt()
     anneal = round(anneal_ms * 1e-3 / dt)
     scene, columns = slab_scene(ratio, dx=dx, h_over_dx=h_over_dx, side_h=side_h, thickness_h=thickness_h,
                                 viscosity=viscosity, wall_repulsion=wall_repulsion, anneal_steps=anneal,
-                                anneal_mach=anneal_mach, relax_steps=300, ramp_steps=200, gravity=gravity)
+                                anneal_mach=anneal_mach, relax_steps=300, ramp_steps=200, gravity=gravity,
+                                droplet=droplet)
     params = scene.params
     fluid = np.isin(np.asarray(scene.particles.types), params.fluid_type_ids)
     area = params.domain.size[0] * params.domain.size[1]
+    if droplet is not None:  # one layer's worth: the lattice columns under the initial cap's contact disc
+        foot = cap_radius(4.0 / 3.0 * math.pi * (droplet[0] * dx) ** 3, droplet[1]) * math.sin(math.radians(droplet[1]))
+        columns = max(1, round(math.pi * foot * foot / (dx * dx)))
     trace_every = max(1, round(trace_ms * 1e-3 / dt))
     settle = trace_every * max(1, round(settle_ms / trace_ms))
     window = max(samples, round(window_ms * 1e-3 / dt))
@@ -99,11 +146,22 @@ def measure_slab(ratio: float, *, device, dx: float, h_over_dx: float, side_h: f
     for _ in range(settle // trace_every):
         sim.run(steps=trace_every)
         trace.append((sim.time, *layer_row(sim.snapshot(), params, columns)))
-    rows = []
+    rows, profiles = [], []
     for k in range(1, samples + 1):
         sim.run(steps=settle + params.relax_steps + window * k // samples - sim.step_count)
-        rows.append(layer_row(sim.snapshot(), params, columns))
+        snap = sim.snapshot()
+        rows.append(layer_row(snap, params, columns))
+        if droplet is not None:
+            profiles.append(base_profile(snap, params))
     v = np.array(rows)
+    extra = {}
+    if droplet is not None:
+        n = min(len(p["lowest_m"]) for p in profiles)
+        extra = {"droplet": {"radius_dx": droplet[0], "start_deg": droplet[1],
+                             "r_edges_m": profiles[0]["r_edges_m"][:n + 1],
+                             **{key: np.mean([p[key][:n] for p in profiles], axis=0).tolist()
+                                for key in ("lowest_m", "layer_mean_m", "cover")},
+                             "lowest_r_m": [p["lowest_r_m"] for p in profiles]}}
     return {
         "ratio": ratio,
         "fluid_count": int(np.count_nonzero(fluid)),
@@ -122,6 +180,7 @@ def measure_slab(ratio: float, *, device, dx: float, h_over_dx: float, side_h: f
         "window": [list(map(float, r)) for r in rows],
         "trace": [{"time_s": t, "lowest_height_m": lo, "layer_mean_m": m, "layer_std_m": s, "in_wall": int(n)}
                   for t, lo, m, s, n in trace],
+        **extra,
         "wall_s": round(time.time() - t0, 1),
     }
 
@@ -134,6 +193,9 @@ def main(argv=None) -> int:
     ap.add_argument("--ratios", type=float, nargs="+", required=True, help="s_fs / s_ff, one slab each (in turn)")
     ap.add_argument("--side-h", type=float, default=4.0, help="periodic length along x and y [h]")
     ap.add_argument("--thickness-h", type=float, default=2.5, help="slab thickness [h]")
+    ap.add_argument("--droplet", type=float, nargs=2, metavar=("R_DX", "START_DEG"),
+                    help="measure one sessile droplet instead (sphere-equivalent radius [dx], initial cap angle [deg]): "
+                         "its base ring by ring, for the comparison with the slab")
     ap.add_argument("--viscosity", type=float, default=0.02, help="[Pa s]")
     ap.add_argument("--wall-repulsion", type=float, default=0.01)
     ap.add_argument("--gravity", type=float, default=0.0,
@@ -160,6 +222,8 @@ def main(argv=None) -> int:
         ap.error(f"--anneal-ms {a.anneal_ms!r}: give a finite anneal time >= 0 (0: no anneal)")
     if a.anneal_ms > 0.0 and not (0.0 < a.anneal_mach < float("inf")):
         ap.error(f"--anneal-mach {a.anneal_mach!r}: an anneal needs a noise speed u0 / c > 0")
+    if a.droplet is not None and not (0.0 < a.droplet[0] < float("inf") and 0.0 < a.droplet[1] <= 180.0):
+        ap.error(f"--droplet {a.droplet!r}: give a radius > 0 [dx] and a start angle in (0, 180] degrees")
     for q in a.ratios:
         if not (math.isfinite(q) and q >= 0.0):
             ap.error(f"--ratios: {q!r} is not a finite s_fs / s_ff >= 0")
@@ -172,17 +236,19 @@ def main(argv=None) -> int:
         "dx_m": a.dx, "h_over_dx": a.h_over_dx, "side_h": a.side_h, "thickness_h": a.thickness_h,
         "viscosity": a.viscosity, "wall_repulsion": a.wall_repulsion, "gravity": a.gravity, "anneal_ms": a.anneal_ms,
         "anneal_mach": a.anneal_mach, "settle_ms": a.settle_ms, "window_ms": a.window_ms, "samples": a.samples,
+        "kind": "slab" if a.droplet is None else "droplet",
         "points": [],
     }
     for q in a.ratios:
         p = measure_slab(q, device=a.device, dx=a.dx, h_over_dx=a.h_over_dx, side_h=a.side_h, thickness_h=a.thickness_h,
                          viscosity=a.viscosity, wall_repulsion=a.wall_repulsion, anneal_ms=a.anneal_ms,
                          anneal_mach=a.anneal_mach, settle_ms=a.settle_ms, window_ms=a.window_ms, samples=a.samples,
-                         trace_ms=a.trace_ms, gravity=a.gravity)
+                         trace_ms=a.trace_ms, gravity=a.gravity,
+                         droplet=None if a.droplet is None else (a.droplet[0], a.droplet[1]))
         rec["points"].append(p)
         out.write_text(json.dumps(rec, indent=1, allow_nan=True))
-        print(f"ratio {q:g}, base pressure {p['base_pressure_pa']:.3g} Pa: lowest {p['lowest_height_m'] / a.dx:.3f} dx, lowest layer {p['layer_mean_m'] / a.dx:.3f} "
-              f"+- {p['layer_std_m'] / a.dx:.3f} dx, {p['in_wall']} in the wall ({p['wall_s']:.0f} s)", flush=True)
+        print(f"ratio {q:g}, base pressure {p['base_pressure_pa']:.3g} Pa: lowest {p['lowest_height_m'] / a.dx:.3f} dx, "
+              f"lowest layer {p['layer_mean_m'] / a.dx:.3f} +- {p['layer_std_m'] / a.dx:.3f} dx, {p['in_wall']} in the wall ({p['wall_s']:.0f} s)", flush=True)
     print(f"wrote {out}", flush=True)
     return 0
 
