@@ -3566,6 +3566,48 @@ def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
     return out
 
 
+def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
+    """The droplet-mode records of ``run_planar_standoff.py``: each droplet's base ring by ring (table and ``ax``),
+    beside the g = 0 slab of its h/dx and ratio from ``slabs`` ((h/dx, ratio) -> [(p, layer mean, lowest) [dx]])."""
+    w("Droplets through the slabs' schedule (`--droplet R START`): the base ring by ring about the droplet's axis, rings")
+    w("of 1 dx; per ring the lowest particle and the mean of the lowest n particles (n the lattice columns of the ring,")
+    w("the slabs' lowest layer), contact radius a: the outer edge of the outermost ring whose lowest n lie at least half")
+    w("below 1.25 dx. Centre: rings inside a / 2; rim: the outermost ring inside a.")
+    w("")
+    w("| file | h/dx | R [dx] | start [deg] | s_fs/s_ff | settle + window [ms] | a [dx] | lowest particle [dx] at r / a | "
+      "lowest layer, centre [dx] | lowest layer, rim ring [dx] | lowest particle, rim ring [dx] | slab at g = 0: lowest layer [dx] | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for path, d in files:
+        dx, hd = d["dx_m"], d["h_over_dx"]
+        for pt in d["points"]:
+            b = pt["droplet"]
+            edges = np.asarray(b["r_edges_m"]) / dx
+            low = np.asarray(b["lowest_m"]) / dx
+            mean = np.asarray(b["layer_mean_m"]) / dx
+            cover = np.asarray(b["cover"])
+            inside = np.flatnonzero(cover >= 0.5)
+            if not inside.size:
+                continue
+            rim = int(inside[-1])
+            a = float(edges[rim + 1])
+            mid = 0.5 * (edges[:-1] + edges[1:])
+            centre = mean[mid < 0.5 * a]
+            r_low = np.mean(b["lowest_r_m"]) / dx
+            slab = [m for p, m, _ in slabs.get((hd, pt["ratio"]), []) if p == 0.0]
+            w(f"| {path.name} | {hd:g} | {b['radius_dx']:g} | {b['start_deg']:g} | {pt['ratio']:g} | "
+              f"{d['settle_ms']:g} + {d['window_ms']:g} | {a:.0f} | {pt['lowest_height_m'] / dx:.2f} at {r_low / a:.2f} | "
+              f"{np.mean(centre):.3f} | {mean[rim]:.3f} | {low[rim]:.2f} | "
+              + (f"{slab[0]:.3f}" if slab else "-") + f" | {pt['wall_s']:.0f} |")
+            c = colours.get(hd, "k")
+            ax.plot(mid[: rim + 1] / a, mean[: rim + 1], "o-", color=c, ms=3,
+                    label=f"droplet R {b['radius_dx']:g} dx, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}")
+            ax.plot(mid[: rim + 1] / a, low[: rim + 1], "v--", mfc="none", color=c, ms=3, label="droplet, lowest particle per ring")
+            if slab:
+                ax.axhline(slab[0], color=c, lw=1.0, ls="-.", label=f"slab at g = 0, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}")
+    w("")
+    ax.set_xlabel("r / a (droplets of the slabs' schedule)")
+
+
 def standoff_section(w, sigma: dict[float, float]) -> None:
     """Flat liquid slabs on a wall: the stand-off with no contact line (validation/run_planar_standoff.py).
 
@@ -3597,16 +3639,22 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
       "lowest layer [dx] | lowest layer [h] | in the wall | droplets: lowest particle [dx] (R [dx], dx [um], 2 dx / R_cap) | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     found = []
-    fig, (ax, axp) = plt.subplots(1, 2, figsize=(13.0, 4.8))
+    fig, (ax, axp, axr) = plt.subplots(1, 3, figsize=(19.0, 4.8))
     colours: dict[float, str] = {}
     markers = ["o", "s", "^", "D", "v"]
     by_ratio: dict[tuple[float, float], list] = {}  # (h/dx, ratio) -> [(p dx / sigma, layer mean, lowest)]
     drops_at: dict[tuple[float, float], list] = {}
+    droplet_files = []
     for path in paths:
         d = json.loads(path.read_text())
         tag = path.stem[len("planar_standoff"):]
         dx, hd = d["dx_m"], d["h_over_dx"]
         c = colours.setdefault(hd, f"C{len(colours)}")
+        if tag in STANDOFF_FINDINGS:
+            found.append(f"- {path.name}: {STANDOFF_FINDINGS[tag]}")
+        if d.get("kind", "slab") == "droplet":
+            droplet_files.append((path, d))
+            continue
         step_ms = 1e3 * water_parameters(dx, h_over_dx=hd, gravity=0.0,
                                          fluid=FluidType("water", viscosity=d["viscosity"])).nominal_dt()
         sig = sigma.get(hd, math.nan)
@@ -3635,8 +3683,6 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
             q, low, mean, std = (np.asarray(v)[o] for v in (q, low, mean, std))
             ax.errorbar(q, mean, yerr=std, fmt="o-", color=c, capsize=3, label=f"slab, lowest layer, h/dx {hd:g} ({path.name})")
             ax.plot(q, low, "s--", mfc="none", color=c, label=f"slab, lowest particle, h/dx {hd:g}")
-        if tag in STANDOFF_FINDINGS:
-            found.append(f"- {path.name}: {STANDOFF_FINDINGS[tag]}")
     for (hd, q), drops in drops_at.items():
         for _, _, _, v, _ in drops:
             ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)
@@ -3652,13 +3698,17 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
         dr = drops_at.get((hd, q), [])
         axp.plot([pl for *_, pl in dr], [v for _, _, _, v, _ in dr], "x", color=colours[hd], ms=7,
                  label=f"droplets (ringing runs), lowest particle, h/dx {hd:g}, ratio {q:g}")
-    for a in (ax, axp):
+    for a in (ax, axp, axr):
         a.axhline(AnglePoint.LIFT_OFF, color="k", lw=0.8, ls=":", label=f"AnglePoint.LIFT_OFF ({AnglePoint.LIFT_OFF:g} dx)")
         a.set_ylabel("height above the wall plane [dx]")
         a.legend(fontsize=6)
     ax.set_xlabel("s_fs / s_ff (slabs at g = 0)")
     axp.set_xlabel("pressure on the base [sigma / dx]: slab p_base dx / sigma, droplet 2 dx / R_cap")
     w("")
+    if droplet_files:
+        droplet_base_table(w, droplet_files, by_ratio, axr, colours)
+    else:
+        axr.set_visible(False)
     for line in found:
         w(line)
     if found:
