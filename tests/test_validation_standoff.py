@@ -41,3 +41,16 @@ def test_bad_options_are_refused_before_any_run(standoff, bad, tmp_path, capsys)
     assert e.value.code == 2
     assert bad[0] in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_wetting_wall_holds_the_slab_closer_than_a_non_wetting_one(standoff):
+    """h = 3 dx, a 4 h x 4 h x 2.5 h slab, 2 ms of anneal and 3 ms of settling at 20 mPa s: the lowest layer of liquid
+    on a wall of s_fs / s_ff = 1 rests lower than on one of 0.2 (the fluid-solid attraction pulls the liquid in
+    against the wall repulsion), and neither lets liquid into the wall (measured: 0.48 and 0.70 dx, spreads 0.12 and
+    0.05 dx)."""
+    dx = 2e-4
+    kw = dict(device="cpu", dx=dx, h_over_dx=3.0, side_h=4.0, thickness_h=2.5, viscosity=0.02, wall_repulsion=0.01,
+              anneal_ms=2.0, anneal_mach=0.13, settle_ms=3.0, window_ms=1.0, samples=2, trace_ms=1.0)
+    wet, dry = (standoff.measure_slab(q, **kw) for q in (1.0, 0.2))
+    assert wet["in_wall"] == 0 and dry["in_wall"] == 0
+    assert wet["layer_mean_m"] < dry["layer_mean_m"] - 0.05 * dx
