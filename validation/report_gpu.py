@@ -3698,17 +3698,16 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
         dr = drops_at.get((hd, q), [])
         axp.plot([pl for *_, pl in dr], [v for _, _, _, v, _ in dr], "x", color=colours[hd], ms=7,
                  label=f"droplets (ringing runs), lowest particle, h/dx {hd:g}, ratio {q:g}")
-    for a in (ax, axp, axr):
+    w("")
+    if droplet_files:
+        droplet_base_table(w, droplet_files, by_ratio, axr, colours)
+    for a, shown in ((ax, True), (axp, bool(pressed)), (axr, bool(droplet_files))):
+        a.set_visible(shown)
         a.axhline(AnglePoint.LIFT_OFF, color="k", lw=0.8, ls=":", label=f"AnglePoint.LIFT_OFF ({AnglePoint.LIFT_OFF:g} dx)")
         a.set_ylabel("height above the wall plane [dx]")
         a.legend(fontsize=6)
     ax.set_xlabel("s_fs / s_ff (slabs at g = 0)")
     axp.set_xlabel("pressure on the base [sigma / dx]: slab p_base dx / sigma, droplet 2 dx / R_cap")
-    w("")
-    if droplet_files:
-        droplet_base_table(w, droplet_files, by_ratio, axr, colours)
-    else:
-        axr.set_visible(False)
     for line in found:
         w(line)
     if found:
