@@ -191,8 +191,11 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     G.seepage_section(body.append)
     G.anneal_section(body.append)
     G.ringing_section(body.append)
-    G.standoff_section(body.append, {h: G.WATER_SIGMA * lap.mean(h) / G.FIRST_GUESS_C for h in (3.0, 4.0, 5.0)})
-    thermal = G.thermal_laplace_section(body.append)
+    thermal_lines: list[str] = []  # written after the stand-off section, which needs its sigma fits
+    thermal = G.thermal_laplace_section(thermal_lines.append)
+    G.standoff_section(body.append, {h: (G.WATER_SIGMA * lap.mean(h) / G.FIRST_GUESS_C, thermal.sigma_fit(0.02, h))
+                                     for h in (3.0, 4.0, 5.0)})
+    body.extend(thermal_lines)
     c4 = lap.mean(4.0)
     sigma = G.WATER_SIGMA * c4 / G.FIRST_GUESS_C if math.isfinite(c4) else G.WATER_SIGMA
     slis = [x for x in (G.sliding_section(body.append, sigma, tag) for tag in G.sliding_runs()) if x is not None]

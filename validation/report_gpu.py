@@ -2971,6 +2971,15 @@ class ThermalSummary:
         return [g for g in self.groups if math.isclose(g.mach, mach) and g.scale == 1.0
                 and g.table.h_over_dx == h_over_dx and g.geometry == geometry]
 
+    def sigma_fit(self, mach: float, h_over_dx: float) -> float:
+        """sigma [N/m] of the fit P = P0 + 2 sigma / R through the first-guess droplets at noise speed ``mach`` and
+        h/dx (the first such table with a fit), NaN without one."""
+        for g in self._first_guess(mach, h_over_dx, "sphere"):
+            f = g.fit()
+            if f is not None:
+                return f[0]
+        return math.nan
+
     def column_check(self, mach: float, h_over_dx: float) -> list[tuple[float, float, float, float, float]]:
         """(R/h, sigma of the droplet, its error, sigma of the column, its error) at every radius both were measured
         at (noise speed ``mach``, h/dx, first-guess s_ff, the same steps and sampling)."""
@@ -3568,7 +3577,8 @@ def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
 
 def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
     """The droplet-mode records of ``run_planar_standoff.py``: each droplet's base ring by ring (table and ``ax``),
-    beside the g = 0 slab of its h/dx and ratio from ``slabs`` ((h/dx, ratio) -> [(p, layer mean, lowest) [dx]])."""
+    beside the g = 0 slab of its h/dx and ratio from ``slabs`` ((h/dx, ratio) -> [(p dx / sigma, layer mean [dx],
+    lowest [dx], p dx / sigma at constant temperature)])."""
     w("Droplets through the slabs' schedule (`--droplet R START`): the base ring by ring about the droplet's axis, rings")
     w("of 1 dx; per ring the lowest particle and the mean of the lowest n particles (n the lattice columns of the ring,")
     w("the slabs' lowest layer), contact radius a: the outer edge of the outermost ring whose lowest n lie at least half")
@@ -3593,7 +3603,7 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
             mid = 0.5 * (edges[:-1] + edges[1:])
             centre = mean[mid < 0.5 * a]
             r_low = np.mean(b["lowest_r_m"]) / dx
-            slab = [m for p, m, _ in slabs.get((hd, pt["ratio"]), []) if p == 0.0]
+            slab = [e[1] for e in slabs.get((hd, pt["ratio"]), []) if e[0] == 0.0]
             w(f"| {path.name} | {hd:g} | {b['radius_dx']:g} | {b['start_deg']:g} | {pt['ratio']:g} | "
               f"{d['settle_ms']:g} + {d['window_ms']:g} | {a:.0f} | {pt['lowest_height_m'] / dx:.2f} at {r_low / a:.2f} | "
               f"{np.mean(centre):.3f} | {mean[rim]:.3f} | {low[rim]:.2f} | "
@@ -3611,8 +3621,9 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
 def standoff_section(w, sigma: dict[float, float]) -> None:
     """Flat liquid slabs on a wall: the stand-off with no contact line (validation/run_planar_standoff.py).
 
-    ``sigma``: the surface tension [N/m] per h/dx (the Laplace fits), to put a slab's base pressure in units of
-    sigma / dx beside the droplets' Laplace pressures 2 sigma / R_cap."""
+    ``sigma``: per h/dx, the surface tension [N/m] of the cold Laplace fit (the one the sliding sections use) and of
+    the fit at constant temperature (u0 = 0.02 c), to put a slab's base pressure in units of sigma / dx beside the
+    droplets' Laplace pressures 2 sigma / R_cap (the two sigmas differ by about 2: both are shown)."""
     paths = sorted(DATA.glob("planar_standoff*.json"))
     if not paths:
         return
@@ -3627,8 +3638,10 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
     w("contact line, no curvature, so no Laplace pressure), through the sessile runs' phases (300 damped steps, an")
     w("anneal cooling from u0 to 0, undamped settling, a window of samples). With g = 0 (as in the sessile runs) nothing")
     w("presses the slab on the wall; with g > 0 along -z its weight per area p_base does, as a droplet's Laplace")
-    w("pressure 2 sigma / R_cap presses its base (both given in units of sigma / dx, sigma from the Laplace fit at the")
-    w("slab's h/dx: a droplet's is 2 dx / R_cap, R_cap the curvature radius of a cap of its volume at its window angle).")
+    w("pressure 2 sigma / R_cap presses its base. Both are given in units of sigma / dx: a droplet's is 2 dx / R_cap")
+    w("(R_cap the curvature radius of a cap of its volume at its window angle), a slab's p_base dx / sigma, with sigma")
+    w("of the slab's h/dx from the cold Laplace fit (the sliding sections' sigma) / from the fit at constant")
+    w("temperature (u0 = 0.02 c), which differ by about a factor 2.")
     w("Lowest particle: the window mean of the lowest fluid particle above the plane (the droplets' `lowest_height`);")
     w("lowest layer: the mean and spread of the lowest n_col particles (n_col lattice columns, one layer's worth).")
     w("Beside each slab, the window lowest particles of the traced sessile droplets (ringing runs above) at the same")
@@ -3657,21 +3670,23 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
             continue
         step_ms = 1e3 * water_parameters(dx, h_over_dx=hd, gravity=0.0,
                                          fluid=FluidType("water", viscosity=d["viscosity"])).nominal_dt()
-        sig = sigma.get(hd, math.nan)
+        sig, sig_t = sigma.get(hd, (math.nan, math.nan))
         q, low, mean, std = [], [], [], []
         for pt in d["points"]:
             st = pt["steps"]
             g = pt.get("gravity", 0.0)
             p_red = pt.get("base_pressure_pa", 0.0) * dx / sig
+            p_red_t = pt.get("base_pressure_pa", 0.0) * dx / sig_t
             drops = droplet_lowest_heights(pt["ratio"], hd, d["viscosity"], d["wall_repulsion"])
             cell = "; ".join(f"{v:.2f} ({r:g}, {x * 1e6:.0f}, {pl:.3f})" for _, r, x, v, pl in drops) or "-"
             w(f"| {path.name} | {d['device'].split(' (')[0]} | {dx * 1e6:.0f} | {hd:g} | {d['side_h']:g}, {d['thickness_h']:g} | "
               f"{pt['fluid_count']} ({pt['columns']}) | {d['viscosity']:g} | {d['wall_repulsion']:g} | {pt['ratio']:g} | "
-              f"{g:g}: {pt.get('base_pressure_pa', 0.0):.3g} ({p_red:.3f}) | "
+              f"{g:g}: {pt.get('base_pressure_pa', 0.0):.3g} ({p_red:.3f} / {p_red_t:.3f}) | "
               f"{st['anneal'] * step_ms:.3g} at {d['anneal_mach']:g} | {st['settle'] * step_ms:.3g} + {st['window'] * step_ms:.3g} | "
               f"{pt['lowest_height_m'] / dx:.2f} | {pt['layer_mean_m'] / dx:.3f} +- {pt['layer_std_m'] / dx:.3f} | "
               f"{pt['layer_mean_m'] / (hd * dx):.3f} | {pt['in_wall']} | {cell} | {pt['wall_s']:.0f} |")
-            by_ratio.setdefault((hd, pt["ratio"]), []).append((p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx))
+            by_ratio.setdefault((hd, pt["ratio"]), []).append((p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx,
+                                                               p_red_t))
             drops_at[(hd, pt["ratio"])] = drops
             if g == 0.0:
                 q.append(pt["ratio"])
@@ -3687,13 +3702,15 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
         for _, _, _, v, _ in drops:
             ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)
     ax.plot([], [], "kx", label="sessile droplets (ringing runs), lowest particle")
-    pressed = sorted(k for k, v in by_ratio.items() if any(p > 0.0 for p, _, _ in v))
+    pressed = sorted(k for k, v in by_ratio.items() if any(p[0] > 0.0 for p in v))
     for n, (hd, q) in enumerate(pressed):
         v = sorted(by_ratio[(hd, q)])
         m = markers[n % len(markers)]
-        axp.plot([a for a, _, _ in v], [b for _, b, _ in v], m + "-", color=colours[hd],
-                 label=f"slab, lowest layer, h/dx {hd:g}, ratio {q:g}")
-        axp.plot([a for a, _, _ in v], [b for _, _, b in v], m + "--", mfc="none", color=colours[hd],
+        x = np.array([e[0] for e in v])
+        span = [x - np.array([e[3] for e in v]), np.zeros_like(x)]  # down to the constant-temperature sigma's value
+        axp.errorbar(x, [e[1] for e in v], xerr=span, fmt=m + "-", color=colours[hd], capsize=2,
+                     label=f"slab, lowest layer, h/dx {hd:g}, ratio {q:g} (bar: sigma cold / at u0 = 0.02 c)")
+        axp.plot(x, [e[2] for e in v], m + "--", mfc="none", color=colours[hd],
                  label=f"slab, lowest particle, h/dx {hd:g}, ratio {q:g}")
         dr = drops_at.get((hd, q), [])
         axp.plot([pl for *_, pl in dr], [v for _, _, _, v, _ in dr], "x", color=colours[hd], ms=7,
