@@ -3550,6 +3550,45 @@ def ringing_section(w) -> None:
 
 
 STANDOFF_FINDINGS: dict[str, str] = {
+    "_cpuA": "session 32: h/dx 5, dx = 200 um, g = 0, the box of `_cpuB` in units of h (4800 fluid particles over 400 "
+             "columns; 990-1167 s a ratio, beside `_cpuB` and the runs after it). Lowest layer 0.505 +- 0.078 dx at "
+             "ratio 0.5, 0.604 at 0.3, 0.852 at 0.25 and 1.103 at 0.2 (lowest particle 0.29, 0.44, 0.75, 1.02 dx). At "
+             "0.3-0.5 the layer sits within 0.01 dx of h/dx 4's (alike in dx, not in h); at 0.25 and 0.2 it stands 0.11 "
+             "and 0.18 dx higher than at h/dx 4 (0.170 / 0.221 h against 0.185 / 0.230 h: nearer alike in h). At 0.25 "
+             "and 0.2 it was still rising between 5 and 10 ms of settling (0.831 -> 0.852, 1.080 -> 1.108 dx). No liquid "
+             "entered the wall.",
+    "_cpuB": "session 32: h/dx 4, dx = 200 um, g = 0, a 4 h x 4 h box, slab 2.5 h thick (2560 fluid particles over 256 "
+             "columns; 369-415 s a ratio, beside `_cpuA`). Lowest layer 0.514 +- 0.096 dx at ratio 0.5, 0.596 at 0.3, "
+             "0.739 at 0.25 and 0.922 at 0.2 (lowest particle 0.28, 0.46, 0.67, 0.88 dx): with no contact line and "
+             "nothing lifting it, the liquid next to the wall stands off further as the ratio falls, and at 0.25 and 0.2 "
+             "its lowest particle is above `AnglePoint.LIFT_OFF`'s 0.5 dx. Between 0.25 and 0.2 the lowest particle "
+             "rises by a factor 1.3 (the droplets' by about 2). The layer is flatter the lower the ratio (spread 0.096 "
+             "dx at 0.5, 0.013 at 0.2). It moved by 0.01 dx or less between 5 and 10 ms of settling; no liquid entered "
+             "the wall.",
+    "_cpuC": "session 32: one droplet, R = 10 dx, ratio 0.25, h/dx 4, started at 130 deg, through the slabs' schedule "
+             "(14 ms anneal, 10 ms settling, 5 ms window; 577 s beside `_cpuA`). Contact radius 7 dx. Its base's lowest "
+             "layer lies at 0.53-0.63 dx over r < 6 dx (0.597 inside a / 2) and 0.81 in the rim ring (6-7 dx); its lowest "
+             "particle, 0.38 dx, sits at r = 4.4 dx (r / a = 0.63), under the base, not at the contact line; the "
+             "long-settled ringing droplets of this ratio and h/dx have theirs at 0.38-0.45. So the whole base rests "
+             "below the g = 0 slab (0.739) and a little below the slab pressed by 110 Pa (`_cpuE`, 0.610), about this "
+             "droplet's Laplace pressure (2 dx / R_cap = 0.195: 108 Pa with the cold sigma, 207 Pa with the "
+             "constant-temperature one).",
+    "_cpuD": "session 32: `_cpuB`'s ratio 0.25 pressed by its weight, g = 33 m/s^2: 66 Pa on the base (0.119 sigma/dx with "
+             "the cold sigma, 0.062 with the constant-temperature one). Lowest layer 0.663 +- 0.030 dx, lowest particle "
+             "0.56 (0.739 / 0.67 at g = 0). 514 s.",
+    "_cpuE": "session 32: as `_cpuD` with g = 55 m/s^2, 110 Pa (0.199 / 0.104 sigma/dx): lowest layer 0.610 +- 0.040 dx, "
+             "lowest particle 0.49. Over 0-110 Pa (`_cpuB`, `_cpuF`, `_cpuD`, this) the layer falls steadily, 0.739 -> "
+             "0.684 -> 0.663 -> 0.610 dx, and the lowest particle 0.67 -> 0.60 -> 0.56 -> 0.49: pressing the liquid on "
+             "the wall brings it closer. The ringing droplets of this ratio and h/dx (2 dx / R_cap = 0.08-0.20) keep "
+             "their lowest particle at 0.38-0.45 dx whatever their pressure, 0.1-0.2 dx below the slab at theirs. "
+             "387 s.",
+    "_cpuF": "session 32: as `_cpuD` with g = 22 m/s^2, 44 Pa (0.079 / 0.041 sigma/dx): lowest layer 0.684 +- 0.027 dx, "
+             "lowest particle 0.60. 450 s.",
+    "_cpuG": "session 32: `_cpuB`'s ratio 0.25 at dx = 100 um, the GPU droplets' spacing (the same box in h, 2560 "
+             "particles; 1166 s beside `_cpuA`): lowest layer 0.727 +- 0.020 dx, lowest particle 0.67, against 0.739 / "
+             "0.67 at 200 um: at h/dx 4 the flat layer's stand-off in dx does not depend on dx (0.012 dx apart). Not "
+             "checked at h/dx 5, where the droplets' stand-off differs between full size (0.52-0.60 dx, R = 16-24 dx at "
+             "100 um) and the CPU's (0.37-0.42, R = 10 dx at 200 um).",
 }
 """Findings per ``planar_standoff{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
