@@ -3,6 +3,8 @@ refusal of bad options before any run."""
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -54,3 +56,64 @@ def test_a_wetting_wall_holds_the_slab_closer_than_a_non_wetting_one(standoff):
     wet, dry = (standoff.measure_slab(q, **kw) for q in (1.0, 0.2))
     assert wet["in_wall"] == 0 and dry["in_wall"] == 0
     assert wet["layer_mean_m"] < dry["layer_mean_m"] - 0.05 * dx
+
+
+@pytest.fixture()
+def report(monkeypatch, tmp_path):
+    import importlib
+    import sys
+
+    validation = Path(__file__).resolve().parents[1] / "validation"
+    sys.path.insert(0, str(validation))
+    try:
+        mod = importlib.import_module("report_gpu")
+    finally:
+        sys.path.remove(str(validation))
+    monkeypatch.setattr(mod, "DATA", tmp_path)
+    return mod
+
+
+def _ringing_file(path, ratio, lowest_dx, *, dx=2e-4, h_over_dx=4.0, radius_dx=10.0, theta=90.0):
+    point = {"ratio": ratio, "theta": theta, "lowest_height": lowest_dx * dx, "dx": dx, "in_wall": 0,
+             "equivalent_radius": radius_dx * dx}
+    path.write_text(json.dumps({"ratio": ratio, "h_over_dx": h_over_dx, "viscosity": 0.02, "wall_repulsion": 0.01,
+                                "radius_dx": radius_dx, "dx_m": dx, "points": [point]}))
+
+
+def test_report_compares_slabs_with_droplets_of_the_same_settings_only(report, tmp_path):
+    """Of three traced droplets only the one at the slab's ratio, h/dx, viscosity and wall repulsion is taken; its
+    Laplace pressure in sigma / dx is 2 dx / R_cap, R_cap = 2^(1/3) R for a hemisphere of the volume of a sphere of
+    radius R."""
+    _ringing_file(tmp_path / "sessile_ringing_a.json", 0.25, 0.4)
+    _ringing_file(tmp_path / "sessile_ringing_b.json", 0.3, 0.3)
+    _ringing_file(tmp_path / "sessile_ringing_c.json", 0.25, 0.5, h_over_dx=5.0)
+    got = report.droplet_lowest_heights(0.25, 4.0, 0.02, 0.01)
+    assert len(got) == 1
+    name, radius, dx, lowest, pressure = got[0]
+    assert (name, radius, dx) == ("sessile_ringing_a.json", 10.0, 2e-4)
+    assert lowest == pytest.approx(0.4)
+    assert pressure == pytest.approx(2.0 / (10.0 * 2.0 ** (1.0 / 3.0)), rel=1e-9)
+
+
+def test_droplet_base_table_finds_the_contact_radius_and_the_rim(report):
+    """Rings of 1 dx with cover 1, 1, 1, 0.2: the contact radius is 3 dx, the rim ring the third, the centre the
+    first (r < a / 2)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    dx = 2e-4
+    d = {"dx_m": dx, "h_over_dx": 4.0, "settle_ms": 10.0, "window_ms": 5.0,
+         "points": [{"ratio": 0.25, "lowest_height_m": 0.38 * dx, "wall_s": 1.0,
+                     "droplet": {"radius_dx": 10.0, "start_deg": 130.0, "r_edges_m": [0.0, dx, 2 * dx, 3 * dx, 4 * dx],
+                                 "lowest_m": [0.45 * dx, 0.4 * dx, 0.6 * dx, 1.2 * dx],
+                                 "layer_mean_m": [0.55 * dx, 0.6 * dx, 0.8 * dx, 1.4 * dx],
+                                 "cover": [1.0, 1.0, 1.0, 0.2], "lowest_r_m": [1.5 * dx, 1.5 * dx]}}]}
+    rows: list[str] = []
+    fig, ax = plt.subplots()
+    report.droplet_base_table(rows.append, [(Path("planar_standoff_x.json"), d)], {(4.0, 0.25): [(0.0, 0.74, 0.67, 0.0)]},
+                              ax, {4.0: "C0"})
+    plt.close(fig)
+    row = [r for r in rows if r.startswith("| planar_standoff_x.json")][0].split(" | ")
+    assert row[6:12] == ["3", "0.38 at 0.50", "0.550", "0.800", "0.60", "0.740"]
