@@ -3573,6 +3573,12 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "below the g = 0 slab (0.739) and a little below the slab pressed by 110 Pa (`_cpuE`, 0.610), about this "
              "droplet's Laplace pressure (2 dx / R_cap = 0.195: 108 Pa with the cold sigma, 207 Pa with the "
              "constant-temperature one).",
+    "_cpuH": "session 32: `_cpuC` at h/dx 5 (R = 10 dx, ratio 0.25, 130-degree start, the slabs' schedule; 828 s beside "
+             "`_cpuI`). Contact radius 7 dx. Its base's lowest layer lies at 0.56-0.70 dx over r < 5 dx and 0.81 in the "
+             "5-6 dx ring; its lowest particle, 0.41 dx, sits at r = 0.8-2.8 dx, near the axis, not at the contact "
+             "line (the ringing droplets of this ratio and h/dx at R = 10 dx: 0.37-0.42). As at h/dx 4 the base rests "
+             "below the g = 0 slab (`_cpuA`: lowest layer 0.852, lowest particle 0.75 dx). The base was still rising "
+             "through the settling (its lowest 196 particles from 0.54 dx at 0.5 ms to 0.76 at 9.6 ms).",
     "_cpuD": "session 32: `_cpuB`'s ratio 0.25 pressed by its weight, g = 33 m/s^2: 66 Pa on the base (0.119 sigma/dx with "
              "the cold sigma, 0.062 with the constant-temperature one). Lowest layer 0.663 +- 0.030 dx, lowest particle "
              "0.56 (0.739 / 0.67 at g = 0). 514 s.",
