@@ -305,6 +305,19 @@ and 31; H100, session 26).
   layer of liquid next to the wall stands off it further and further down to 0.25, with no jump, and jumps by
   about a factor 2 between 0.25 and 0.2; the 0.5 dx cut of `AnglePoint.LIFT_OFF` falls inside ratio 0.25's spread
   at h/dx 5, on the continuous part, not in the jump.
+  A flat layer with no contact line (planar stand-off runs, session 32, CPU, `planar_standoff_cpuA` / `_cpuB`,
+  g = 0, dx = 200 um) rests with its lowest particle at 0.44 / 0.46 dx (h/dx 5 / 4) at 0.3, 0.75 / 0.67 at 0.25
+  and 1.02 / 0.88 at 0.2 (lowest layer 0.60 / 0.60, 0.85 / 0.74 and 1.10 / 0.92 dx), and alike at dx = 100 um
+  (h/dx 4, 0.25: 0.67, `_cpuG`). So on walls of ratio 0.25 and below liquid at rest stands past the 0.5 dx cut
+  with nothing lifting it: there the cut does not tell liquid on the wall from liquid off it. Pressing the layer
+  lowers it (h/dx 4, 0.25: lowest particle 0.67 -> 0.49 dx over 0-110 Pa), and the ratio-0.25 droplets rest
+  lower still: lowest particle 0.37-0.60 dx at h/dx 5 and 0.38-0.45 at 4, each below the flat layer of its h/dx;
+  R = 10 dx droplets through the slabs' schedule keep their whole base 0.1-0.3 dx below it (`_cpuC` / `_cpuH`).
+  At 0.2 the droplets' lowest particle (0.84-1.24 dx at full size, 0.60-1.09 at R = 8-10 dx) lies about at the
+  flat layer's. With the flat layer as the reference in place of the cut, ratio 0.25 at h/dx 5 would count as
+  on the wall, its full-size means (R = 16 dx, 100 ms) 1.8 deg from h/dx 4's, and the converged range would
+  reach 133 deg; at 0.2 the h/dx 5 droplet still balls up (2 atan(H/a) 176-177 deg at R = 10 dx) where h/dx 4's
+  does not, so 150 deg is not reached either way. The cut is left as it is, and the bar is read by it.
 - Ratio 0.2 hovers at both h/dx (lowest particle 0.84-1.24 dx) at 140-144 deg, as at reduced size at h/dx 4
   (0.62-0.68 dx, 141 deg); at reduced size at h/dx 5 its droplets bounce (`_cpuU`: 140-176 deg, no contact layer
   for 2 ms, 0.83-0.88 dx in the window): at this ratio the wall no longer holds a contact layer.
@@ -316,7 +329,8 @@ and 31; H100, session 26).
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
   above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 at rest 0.52-0.53 dx
-  above it after 100 ms, just past the lift-off cut; 0.2 hovering).
+  above it after 100 ms, just past the lift-off cut; 0.2 hovering). A flat layer on those walls rests past the
+  cut too (planar stand-off, 0.75 dx at 0.25), so at 0.25 it is the cut, not the droplet, that leaves it out.
 - R = 24 dx at h/dx 4 with the lower anneal (56 ms at 0.066 c, 40 ms of settling; session 31, H200, table
   `_mu20_anneal56lo_R24`): the starts do not meet: 129.3 / 139.4 deg at 0.25 (10.1 apart), 118.4 / 131.0 at 0.3
   (12.6 apart); ratio 0.2 lifted off (lowest particle 1.21 / 0.90 dx). The 0.13 c anneal at R = 16 dx brought the
