@@ -3593,6 +3593,13 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "line (the ringing droplets of this ratio and h/dx at R = 10 dx: 0.37-0.42). As at h/dx 4 the base rests "
              "below the g = 0 slab (`_cpuA`: lowest layer 0.852, lowest particle 0.75 dx). The base was still rising "
              "through the settling (its lowest 196 particles from 0.54 dx at 0.5 ms to 0.76 at 9.6 ms).",
+    "_cpuI": "session 32: `_cpuA`'s ratio 0.25 (h/dx 5) pressed by its weight, g = 36 m/s^2: 86 Pa on the base (0.199 "
+             "sigma/dx with the cold sigma, 0.076 with the constant-temperature one). Lowest layer 0.630 +- 0.040 dx, "
+             "lowest particle 0.50 (0.852 / 0.75 at g = 0): at the same 0.2 sigma/dx (cold sigma) h/dx 5 and 4 "
+             "(`_cpuE`, 0.610 / 0.49) stand within 0.02 dx of each other, where at g = 0 they were 0.11 dx apart. The "
+             "R = 10 dx droplets of this ratio and h/dx (2 dx / R_cap = 0.196) rest with their base at 0.56-0.70 dx "
+             "(`_cpuH`) and their lowest particle at 0.37-0.42: the base near the pressed slab, the lowest particle "
+             "about 0.1 dx below its. 1065 s (828 s beside `_cpuH`, then alone).",
     "_cpuD": "session 32: `_cpuB`'s ratio 0.25 pressed by its weight, g = 33 m/s^2: 66 Pa on the base (0.119 sigma/dx with "
              "the cold sigma, 0.062 with the constant-temperature one). Lowest layer 0.663 +- 0.030 dx, lowest particle "
              "0.56 (0.739 / 0.67 at g = 0). 514 s.",
