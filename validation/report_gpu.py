@@ -313,6 +313,10 @@ and 31; H100, session 26).
   lowers it (h/dx 4, 0.25: lowest particle 0.67 -> 0.49 dx over 0-110 Pa), and the ratio-0.25 droplets rest
   lower still: lowest particle 0.37-0.60 dx at h/dx 5 and 0.38-0.45 at 4, each below the flat layer of its h/dx;
   R = 10 dx droplets through the slabs' schedule keep their whole base 0.1-0.3 dx below it (`_cpuC` / `_cpuH`).
+  At h/dx 5 the ratio-0.25 droplets' lowest particle falls with their Laplace pressure as a pressed layer's does
+  (0.60, 0.52-0.53 and 0.37-0.42 dx at 2 dx / R_cap = 0.08, 0.12 and 0.20 for R = 24, 16 and 10 dx; the layer 0.75
+  -> 0.50 dx over 0-0.2 sigma/dx with the cold sigma, `_cpuI`): the growth of the stand-off with the droplet's size
+  goes with the fall of its Laplace pressure. At h/dx 4 the droplets stay at 0.38-0.45 dx over the same pressures.
   At 0.2 the droplets' lowest particle (0.84-1.24 dx at full size, 0.60-1.09 at R = 8-10 dx) lies about at the
   flat layer's. With the flat layer as the reference in place of the cut, ratio 0.25 at h/dx 5 would count as
   on the wall, its full-size means (R = 16 dx, 100 ms) 1.8 deg from h/dx 4's, and the converged range would
@@ -3599,7 +3603,10 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "(`_cpuE`, 0.610 / 0.49) stand within 0.02 dx of each other, where at g = 0 they were 0.11 dx apart. The "
              "R = 10 dx droplets of this ratio and h/dx (2 dx / R_cap = 0.196) rest with their base at 0.56-0.70 dx "
              "(`_cpuH`) and their lowest particle at 0.37-0.42: the base near the pressed slab, the lowest particle "
-             "about 0.1 dx below its. 1065 s (828 s beside `_cpuH`, then alone).",
+             "about 0.1 dx below its. Against the pressure the h/dx 5 droplets' lowest particles fall as the slab's "
+             "does: 0.60 dx at 2 dx / R_cap = 0.081 (R = 24 dx), 0.52-0.53 at 0.122 (16 dx), 0.37-0.42 at 0.196 (10 dx), "
+             "against the slab's 0.75 at 0 and 0.50 at 0.199 (cold sigma; the droplets at R = 16-24 dx are at dx = 100 "
+             "um, the slab at 200). 1065 s (828 s beside `_cpuH`, then alone).",
     "_cpuD": "session 32: `_cpuB`'s ratio 0.25 pressed by its weight, g = 33 m/s^2: 66 Pa on the base (0.119 sigma/dx with "
              "the cold sigma, 0.062 with the constant-temperature one). Lowest layer 0.663 +- 0.030 dx, lowest particle "
              "0.56 (0.739 / 0.67 at g = 0). 514 s.",
