@@ -16,7 +16,10 @@ the fluid below the plane (seeped into the wall).
     python validation/run_planar_standoff.py --device cpu --dx 2e-4 --h-over-dx 5 --ratios 0.2 0.25 0.3 \
         --viscosity 0.02 --tag _cpuA --out validation/data
 
-writes ``planar_standoff{tag}.json`` (one entry per ratio, rewritten after each ratio).
+writes ``planar_standoff{tag}.json`` (one entry per ratio, rewritten after each ratio). With ``--droplet R START``
+one sessile droplet (sphere-equivalent radius R dx, started as a cap of START degrees) takes the slab's place
+in its own periodic box, through the same phases, and its base is recorded ring by ring about its axis
+(``base_profile``), to set beside the slab of its ratio.
 """
 from __future__ import annotations
 
