@@ -3721,14 +3721,15 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
     w("ratio, h/dx, viscosity and wall repulsion, with their R, dx and Laplace pressure.")
     w("")
     w("| file | device | dx [um] | h/dx | box side, thickness [h] | fluid particles (columns) | mu [Pa s] | wall repulsion k | "
-      "s_fs/s_ff | g [m/s^2]: p_base [Pa] (sigma/dx) | anneal [ms] at u0/c | settle + window [ms] | lowest particle [dx] | "
+      "s_fs/s_ff | g [m/s^2]: p_base [Pa] (sigma/dx: cold / u0 = 0.02 c) | anneal [ms] at u0/c | settle + window [ms] | lowest particle [dx] | "
       "lowest layer [dx] | lowest layer [h] | in the wall | droplets: lowest particle [dx] (R [dx], dx [um], 2 dx / R_cap) | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     found = []
     fig, (ax, axp, axr) = plt.subplots(1, 3, figsize=(19.0, 4.8))
     colours: dict[float, str] = {}
     markers = ["o", "s", "^", "D", "v"]
-    by_ratio: dict[tuple[float, float], list] = {}  # (h/dx, ratio) -> [(p dx / sigma, layer mean, lowest)]
+    # (h/dx, ratio) -> [(p dx / sigma (cold), layer mean [dx], lowest [dx], p dx / sigma (u0 = 0.02 c))]
+    by_ratio: dict[tuple[float, float], list] = {}
     drops_at: dict[tuple[float, float], list] = {}
     droplet_files = []
     for path in paths:
