@@ -3607,6 +3607,11 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "does: 0.60 dx at 2 dx / R_cap = 0.081 (R = 24 dx), 0.52-0.53 at 0.122 (16 dx), 0.37-0.42 at 0.196 (10 dx), "
              "against the slab's 0.75 at 0 and 0.50 at 0.199 (cold sigma; the droplets at R = 16-24 dx are at dx = 100 "
              "um, the slab at 200). 1065 s (828 s beside `_cpuH`, then alone).",
+    "_cpuK": "session 32: `_cpuB`'s ratio 0.2 (h/dx 4) pressed by its weight, g = 55 m/s^2: 110 Pa (0.199 sigma/dx "
+             "with the cold sigma, 0.104 with the constant-temperature one). Lowest layer 0.759 +- 0.019 dx, lowest "
+             "particle 0.70 (0.922 / 0.88 at g = 0). The R = 10 dx droplets of this ratio and h/dx (`sessile_ringing_cpuAB` "
+             "/ `_cpuAC`, 2 dx / R_cap = 0.198) rest with their lowest particle at 0.71 / 0.77 dx: where the flat layer "
+             "rests under their Laplace pressure. 415 s beside `_cpuJ`.",
     "_cpuD": "session 32: `_cpuB`'s ratio 0.25 pressed by its weight, g = 33 m/s^2: 66 Pa on the base (0.119 sigma/dx with "
              "the cold sigma, 0.062 with the constant-temperature one). Lowest layer 0.663 +- 0.030 dx, lowest particle "
              "0.56 (0.739 / 0.67 at g = 0). 514 s.",
