@@ -330,6 +330,9 @@ and 31; H100, session 26).
   80-100 ms), cap fit 142.7, and from the 96.9-degree start (`_cpuAC`, 80 ms) at 0.74-0.77 dx, cap fit 142.0; at
   h/dx 5 (`_cpuAA`) it balls up (2 atan(H/a) 176.3-177.1 deg from 20 ms on) and hovers
   at 0.8-1.09 dx. So at ratio 0.2 the two resolutions do not give the same droplet, with long settling or without.
+  At h/dx 4 the R = 10 dx droplets' 0.71-0.77 dx is the height a flat layer of liquid rests at on that wall under
+  their Laplace pressure (lowest particle 0.70 dx at 110 Pa, 2 dx / R_cap = 0.2 sigma/dx with the cold sigma;
+  `planar_standoff_cpuK`): they rest on the wall as liquid on it does, past the cut.
 - So the 20 mPa s protocol gives established angles, converged between h/dx 4 and 5, over 31-122 deg (ratios
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
   above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 at rest 0.52-0.53 dx
