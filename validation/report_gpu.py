@@ -3615,6 +3615,9 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "particle 0.70 (0.922 / 0.88 at g = 0). The R = 10 dx droplets of this ratio and h/dx (`sessile_ringing_cpuAB` "
              "/ `_cpuAC`, 2 dx / R_cap = 0.198) rest with their lowest particle at 0.71 / 0.77 dx: where the flat layer "
              "rests under their Laplace pressure. 415 s beside `_cpuJ`.",
+    "_cpuL": "session 32: `_cpuB`'s ratio 0.3 (h/dx 4) pressed as `_cpuK`, 110 Pa: lowest layer 0.549 +- 0.062 dx, lowest "
+             "particle 0.39 (0.596 / 0.46 at g = 0). The full-size 20 mPa s table's droplets of this ratio had their "
+             "lowest particle at 0.32-0.34 dx. 378 s beside `_cpuJ`.",
     "_cpuD": "session 32: `_cpuB`'s ratio 0.25 pressed by its weight, g = 33 m/s^2: 66 Pa on the base (0.119 sigma/dx with "
              "the cold sigma, 0.062 with the constant-temperature one). Lowest layer 0.663 +- 0.030 dx, lowest particle "
              "0.56 (0.739 / 0.67 at g = 0). 514 s.",
