@@ -5,6 +5,7 @@ and the step counts a schedule's times give."""
 from __future__ import annotations
 
 import importlib
+import json
 import math
 import sys
 from pathlib import Path
@@ -121,8 +122,10 @@ def test_starts_on_one_side_of_the_end_angle_do_not_establish_it(mods):
 
 def test_every_queued_sessile_run_has_a_report_tag(mods):
     """A sessile run in validation/gpu_queue.txt writes calibration_gpu_hdx{H}{tag}.json; the report reads only the tags
-    of SESSILE_TAGS, so a queued tag missing there would be measured and never reported."""
+    of SESSILE_TAGS, so a queued tag, or the tag of a committed file, missing there would be measured and never
+    reported."""
     report, _ = mods
+    import re
     import shlex
 
     tags = []
@@ -131,7 +134,10 @@ def test_every_queued_sessile_run_has_a_report_tag(mods):
             continue
         args = shlex.split(line.split(None, 2)[2])
         tags.append(args[args.index("--tag") + 1] if "--tag" in args else "")
-    assert tags, "no sessile run in the queue to check"
+    for path in (VALIDATION / "data").glob("calibration_gpu_hdx*.json"):
+        if json.loads(path.read_text()).get("angles"):
+            tags.append(re.fullmatch(r"calibration_gpu_hdx\d+(.*)", path.stem).group(1))
+    assert tags, "no sessile run queued or committed to check"
     assert set(tags) <= set(report.SESSILE_TAGS), sorted(set(tags) - set(report.SESSILE_TAGS))
 
 

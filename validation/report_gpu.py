@@ -307,12 +307,16 @@ and 31; H100, session 26).
   at h/dx 5, on the continuous part, not in the jump.
   A flat layer with no contact line (planar stand-off runs, session 32, CPU, `planar_standoff_cpuA` / `_cpuB`,
   g = 0, dx = 200 um) rests with its lowest particle at 0.44 / 0.46 dx (h/dx 5 / 4) at 0.3, 0.75 / 0.67 at 0.25
-  and 1.02 / 0.88 at 0.2 (lowest layer 0.60 / 0.60, 0.85 / 0.74 and 1.10 / 0.92 dx), and alike at dx = 100 um
-  (h/dx 4, 0.25: 0.67, `_cpuG`). So on walls of ratio 0.25 and below liquid at rest stands past the 0.5 dx cut
+  and 1.02 / 0.88 at 0.2 (lowest layer 0.60 / 0.60, 0.85 / 0.74 and 1.10 / 0.92 dx), and alike at dx = 100 um,
+  the full-size droplets' spacing (h/dx 4, 0.25: 0.67, `_cpuG`; GPU, session 33, `_gpuB` / `_gpuA`: lowest particle
+  0.46 / 0.46, 0.73 / 0.67 and 1.01 / 0.86 dx at 0.3, 0.25 and 0.2, lowest layer 0.58 / 0.59, 0.81 / 0.73 and
+  1.10 / 0.90, h/dx 5's at 0.25 still falling through the window, 0.82 -> 0.79 dx). So on walls of ratio 0.25 and below liquid at rest stands past the 0.5 dx cut
   with nothing lifting it: there the cut does not tell liquid on the wall from liquid off it. Pressing the layer
   lowers it (h/dx 4, 0.25: lowest particle 0.67 -> 0.49 dx over 0-110 Pa), and the ratio-0.25 droplets rest
   lower still: lowest particle 0.37-0.60 dx at h/dx 5 and 0.38-0.45 at 4, each below the flat layer of its h/dx;
-  R = 10 dx droplets through the slabs' schedule keep their whole base 0.1-0.3 dx below it (`_cpuC` / `_cpuH`).
+  R = 10 dx droplets through the slabs' schedule keep their whole base 0.1-0.3 dx below it (`_cpuC` / `_cpuH`),
+  and so do R = 16 dx ones at full size (`_gpuC` / `_gpuD`: base 0.56-0.64 / 0.66-0.69 dx inside the rim, lowest
+  particle 0.40 / 0.49 dx).
   At h/dx 5 the ratio-0.25 droplets' lowest particle falls with their Laplace pressure as a pressed layer's does
   (0.60, 0.52-0.53 and 0.37-0.42 dx at 2 dx / R_cap = 0.08, 0.12 and 0.20 for R = 24, 16 and 10 dx; the layer 0.75
   -> 0.50 dx over 0-0.2 sigma/dx with the cold sigma, `_cpuI`): the growth of the stand-off with the droplet's size
@@ -342,11 +346,19 @@ and 31; H100, session 26).
   `_mu20_anneal56lo_R24`): the starts do not meet: 129.3 / 139.4 deg at 0.25 (10.1 apart), 118.4 / 131.0 at 0.3
   (12.6 apart); ratio 0.2 lifted off (lowest particle 1.21 / 0.90 dx). The 0.13 c anneal at R = 16 dx brought the
   starts of 0.25 and 0.3 within 3 deg (h/dx 4): at R = 24 dx the 0.066 c anneal does not erase the start. Its h/dx 5 run
-  (sess5r24) was stopped by the call's budget beside it; its checkpoint went back with the machine."""
+  (sess5r24) was stopped by the call's budget beside it; its checkpoint went back with the machine.
+- The h/dx 5 run of it (session 33, H200, `calibration_gpu_hdx5_mu20_anneal56lo_R24`; 535 s beside the R = 20 h
+  Laplace run until the call's budget stopped it, then 361 s alone from its checkpoint; 880 s by its own count): there
+  the starts meet, 135.6 / 137.3 deg at 0.25 (1.7 apart) and 123.9 / 126.7 at 0.3 (2.8 apart), where h/dx 4's stay
+  10-13 deg apart. So at R = 24 dx with the 0.066 c anneal the start is erased at h/dx 5 and not at 4, and the two
+  h/dx do not give one established angle (means 136.4 / 134.4 deg at 0.25, 125.3 / 124.7 at 0.3, h/dx 5 / 4).
+  The 0.25 droplets rest with their lowest particle at 0.51 / 0.61 dx, past the 0.5 dx cut (the table counts them
+  lifted off) and 0.2-0.3 dx below the flat layer of that wall at h/dx 5 (0.79-0.85 dx, `planar_standoff_gpuB` /
+  `_cpuA`); ratio 0.2 lifted off (1.46 / 1.07 dx) and its cap gives no 2 atan(H/a): balled up, as at R = 10 dx."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
-SIGMA_RING = 0.21
-"""N/m: sigma of the water parameters at u0 = 0.02 c, h/dx = 4 (the Laplace fit, 0.212 +- 0.0085), for the swing period
+SIGMA_RING = 0.22
+"""N/m: sigma of the water parameters at u0 = 0.02 c, h/dx = 4 (the Laplace fit over R = 6-20 h, 0.220 +- 0.0073), for the swing period
 the sessile section quotes."""
 WINDOW_SWING_DEG = 3.0
 """deg: a sessile droplet whose cap-fit samples in the window span more than this was still moving when measured."""
@@ -819,8 +831,8 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   -0.07 to +0.07 with errors of 0.014-0.037 per lane, as large as the 0.01-0.05 that the force balance asks at
   k = 1. A pinned droplet's contact line carries its weight, F = k sigma w dcos: the weighted fit over the
   twelve gives 1/k = 0.70 +- 0.20 (k = 1.42, one-sigma range 1.10-1.99; chi^2 = 15 for 11 degrees of
-  freedom) with the sigma = 0.111 N/m of these sections, and k = 0.74 with the constant-temperature sigma of
-  h/dx = 4 (0.212 N/m). This is a check of the force balance below the verge, not the bar's retention factor.
+  freedom) with the sigma = 0.111 N/m of these sections, and k = 0.72 with the constant-temperature sigma of
+  h/dx = 4 (0.220 N/m). This is a check of the force balance below the verge, not the bar's retention factor.
 - What holds the droplets is not resolved. Per lane, dcos exceeds two errors only at 10 uL and 14 degrees
   (0.074 +- 0.024); the twelve together resolve it (1/k 3.5 errors from 0), small as it is, and the
   noise-free liquid also resists slow shear (film flow section). Next: the same lanes at 16-30 degrees (run in
@@ -838,7 +850,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - Angles 55.7-66.2 degrees; dcos = -0.069 to +0.072 with errors of 0.024-0.048 per lane. The 10 uL lanes all have
   dcos > 0 (0.030-0.072), two of them beyond two errors; the 5 uL lanes are within two errors of 0. The
   force-balance fit over these eight gives 1/k = 0.47 +- 0.13 (k = 2.12, one-sigma range 1.65-2.96; chi^2 = 9.5
-  for 7 degrees of freedom) with sigma = 0.111 N/m (k = 1.11 with the constant-temperature 0.212 N/m), against
+  for 7 degrees of freedom) with sigma = 0.111 N/m (k = 1.07 with the constant-temperature 0.220 N/m), against
   1/k = 0.70 +- 0.20 at 4-14 degrees: the two agree within one combined error.
 - Next: steeper inclinations (40-70 degrees) or larger volumes, to find where a 60-degree droplet slides.
 - Session 10 ran 33-70 degrees on an H100; its data files were lost before they were fetched (runs without
@@ -861,7 +873,7 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   model.md sec. 9 (test 2) asks, but these brackets do not test it more sharply than that.
 - The bar's k at the verge: the steepest pinned 10 uL droplet (30 deg) has advancing / receding 69.0 +- 1.8 /
   56.7 +- 1.2 deg, dcos = 0.19 +- 0.03, so k = rho g V sin(alpha) / (sigma w dcos) = 0.57 (about 0.48-0.69 over
-  dcos's one-sigma range) with sigma = 0.111 N/m, or 0.30 with the constant-temperature sigma of h/dx = 4 (0.212
+  dcos's one-sigma range) with sigma = 0.111 N/m, or 0.29 with the constant-temperature sigma of h/dx = 4 (0.220
   N/m): below 1.2-1.8 with either. The steepest pinned 5 uL droplet (60 deg) has its receding angle above its
   advancing one (67.0 +- 3.1 / 60.3 +- 1.5 deg): no k. The k bar is not met.
 - The force balance over the four pinned droplets gives k = 1.85 (1.33-3.01), but with chi^2 = 29.5 for 3 degrees
@@ -2152,7 +2164,7 @@ ROUGH_FINDINGS: dict[str, str] = {"_0": """Findings (written from the table abov
 - Between the two patches the ratio at RMS 40 um differs by a factor of four (0.67 and 0.15): in 30 ms a droplet
   moves less than a footprint radius (0.1-0.5 mm against 2.15 mm), so each lane samples one place of its patch, and
   whether it is caught depends on what lies under it. A speed on a rough wall needs longer lanes and runs, or more
-  seeds, than these; the full-size runs carry two seeds (`rough_gpu_70.json`; `rough0` is queued in `validation/gpu_queue.txt`).
+  seeds, than these; the full-size runs carry two seeds (`rough_gpu_70.json`; the horizontal `rough_gpu_0.json`, session 24).
 - Here too the wall's pressure pushes down the slope (+1.2, +3.5, +1.5 drives) and the pairwise attraction holds
   (-2.2, -4.3, -2.1); the hysteresis at the end is small (|cos(rec) - cos(adv)| <= 0.08): these droplets stopped where
   the pinning balanced them, not at the largest hysteresis the wall can hold.""",
@@ -2215,8 +2227,8 @@ bar).
   slowest), so the rough lanes' ratios lie far outside that scatter except where they are near 1.
 - At this size a droplet moves less than a footprint radius in 30 ms, so each lane samples one place of its patch;
   four seeds give the spread of what a patch does, not a speed on a rough wall. The full-size inclined run
-  (`rough_gpu_70.json`, the GPU rows above: two seeds) ran in session 23; the horizontal one (`rough0` in
-  `validation/gpu_queue.txt`) has not run."""
+  (`rough_gpu_70.json`, the GPU rows above: two seeds) ran in session 23; the horizontal one (`rough_gpu_0.json`)
+  ran in session 24."""
 
 
 ROUGH_MIN_SAMPLES = 15
@@ -3156,10 +3168,11 @@ def thermal_laplace_section(w) -> ThermalSummary:
 # written from the tables above when they were measured (the tables and fits themselves regenerate from the data)
 THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 
-- At u0 = 0.02 c the probe pressure falls as 1 / R at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3), 6-18 h (4)
-  and 4-12 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-18 h (1.56 M particles at 18 h), fit P = P0 + 2
-  sigma / R: sigma = 0.212 +- 0.009 N/m, P0 = 5 +- 4 Pa (C = 0.0412); the radii agree within two errors, though
-  P R / 2 is 0.220-0.226 at 8-14 h and 0.232-0.234 at 16-18 h. h/dx = 5: 0.214-0.237 N/m at R = 4-12 h
+- At u0 = 0.02 c the probe pressure falls as 1 / R at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3), 6-20 h (4)
+  and 4-12 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-20 h (2.14 M particles at 20 h), fit P = P0 + 2
+  sigma / R: sigma = 0.220 +- 0.007 N/m, P0 = 1.5 +- 2.8 Pa (C = 0.0426); the radii agree within two errors:
+  P R / 2 is 0.220-0.226 at 8-14 h, 0.232-0.234 at 16-18 h and 0.215 +- 0.008 at 20 h (session 33), so the rise
+  at 16-18 h does not go on. Up to 18 h the fit was 0.212 +- 0.009 N/m, P0 = 5 +- 4 Pa. h/dx = 5: 0.214-0.237 N/m at R = 4-12 h
   (905,000 particles at 12 h), sigma = 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa (C = 0.0442). h/dx = 3 is less clean: P R / 2
   is 0.183-0.221 N/m at R = 6-10 h and 0.203-0.217 at 12-20 h (GPU, 905,000 particles at 20 h; CPU 0.185-0.195
   at 3-5 h), so it rises a little with R; the fit through the eight GPU radii leaves sigma = 0.180 +- 0.015 N/m
@@ -3169,12 +3182,13 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   first CPU tables at s_ff x 1 were written before the drift was recorded.
 - Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h),
   0.220 / 0.227 (10 h) and 0.222 / 0.234 N/m (12 h): 15 % apart at 6 h, within 3.5 % at 8 and 10 h, 5.5 % (1.5
-  combined errors) at 12 h. The fits differ by 7.5 % (1.3 combined errors). h/dx = 3 is 2-17 % (on average 10 %)
+  combined errors) at 12 h. The fits differ by 3.6 % (0.7 combined errors; 7.5 %, 1.3 errors,
+  with h/dx 4's fit to 18 h). h/dx = 3 is 2-17 % (on average 10 %)
   lower than 4 at the same R.
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
   m u0^2 / (s_ff h) (c^2 scales with s_ff: u0 = 0.321, 0.454, 0.642 m/s), so the three are one state.
-- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.041 (4), 0.044 (5), against 0.0424 for
+- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.043 (4), 0.044 (5), against 0.0424 for
   Kirkwood-Buff and 0.01413 for the first guess (2.5-3.1 times it): with the first-guess s_ff the model's water
   has sigma = 0.18-0.23 N/m at this temperature, not 0.0728.
 - The temperature matters. h/dx = 4 (GPU, R = 6-10 h): at u0 = 0.015 c P R / 2 = 0.192-0.196 N/m (fit sigma =
@@ -3225,7 +3239,9 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   = 5 356 s in two calls, the second continuing from the checkpoint of the first (`--checkpoint-dir`; the 31 s
   after its last save were run again). R = 20 h at h/dx = 4 (2.15 M) did not finish in the 455 s of the last
   call nor R = 14 h at h/dx = 5 (1.44 M) in the 195 s it had left, and their checkpoints went with the
-  machine. A CPU
+  machine. In session 33 (H200) R = 20 h at h/dx = 4 ran 528 s beside the stand-off runs until the call's budget
+  stopped it and finished in 258 s from its checkpoint in the next call, beside one other run (738 s by its own
+  count). A CPU
   table of three radii (24,000 particles) took 2650-3180 s on this project's 2-core CPU box, two runs at a
   time."""
 
@@ -3592,7 +3608,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "particle, 0.38 dx, sits at r = 4.4 dx (r / a = 0.63), under the base, not at the contact line; the "
              "long-settled ringing droplets of this ratio and h/dx have theirs at 0.38-0.45. So the whole base rests "
              "below the g = 0 slab (0.739) and a little below the slab pressed by 110 Pa (`_cpuE`, 0.610), about this "
-             "droplet's Laplace pressure (2 dx / R_cap = 0.195: 108 Pa with the cold sigma, 207 Pa with the "
+             "droplet's Laplace pressure (2 dx / R_cap = 0.195: 108 Pa with the cold sigma, 215 Pa with the "
              "constant-temperature one).",
     "_cpuH": "session 32: `_cpuC` at h/dx 5 (R = 10 dx, ratio 0.25, 130-degree start, the slabs' schedule; 828 s beside "
              "`_cpuI`). Contact radius 7 dx. Its base's lowest layer lies at 0.56-0.70 dx over r < 5 dx and 0.81 in the "
@@ -3611,7 +3627,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "against the slab's 0.75 at 0 and 0.50 at 0.199 (cold sigma; the droplets at R = 16-24 dx are at dx = 100 "
              "um, the slab at 200). 1065 s (828 s beside `_cpuH`, then alone).",
     "_cpuK": "session 32: `_cpuB`'s ratio 0.2 (h/dx 4) pressed by its weight, g = 55 m/s^2: 110 Pa (0.199 sigma/dx "
-             "with the cold sigma, 0.104 with the constant-temperature one). Lowest layer 0.759 +- 0.019 dx, lowest "
+             "with the cold sigma, 0.100 with the constant-temperature one). Lowest layer 0.759 +- 0.019 dx, lowest "
              "particle 0.70 (0.922 / 0.88 at g = 0). The R = 10 dx droplets of this ratio and h/dx (`sessile_ringing_cpuAB` "
              "/ `_cpuAC`, 2 dx / R_cap = 0.198) rest with their lowest particle at 0.71 / 0.77 dx: where the flat layer "
              "rests under their Laplace pressure. 415 s beside `_cpuJ`.",
@@ -3619,21 +3635,45 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "particle 0.39 (0.596 / 0.46 at g = 0). The full-size 20 mPa s table's droplets of this ratio had their "
              "lowest particle at 0.32-0.34 dx. 378 s beside `_cpuJ`.",
     "_cpuD": "session 32: `_cpuB`'s ratio 0.25 pressed by its weight, g = 33 m/s^2: 66 Pa on the base (0.119 sigma/dx with "
-             "the cold sigma, 0.062 with the constant-temperature one). Lowest layer 0.663 +- 0.030 dx, lowest particle "
+             "the cold sigma, 0.060 with the constant-temperature one). Lowest layer 0.663 +- 0.030 dx, lowest particle "
              "0.56 (0.739 / 0.67 at g = 0). 514 s.",
-    "_cpuE": "session 32: as `_cpuD` with g = 55 m/s^2, 110 Pa (0.199 / 0.104 sigma/dx): lowest layer 0.610 +- 0.040 dx, "
+    "_cpuE": "session 32: as `_cpuD` with g = 55 m/s^2, 110 Pa (0.199 / 0.100 sigma/dx): lowest layer 0.610 +- 0.040 dx, "
              "lowest particle 0.49. Over 0-110 Pa (`_cpuB`, `_cpuF`, `_cpuD`, this) the layer falls steadily, 0.739 -> "
              "0.684 -> 0.663 -> 0.610 dx, and the lowest particle 0.67 -> 0.60 -> 0.56 -> 0.49: pressing the liquid on "
              "the wall brings it closer. The ringing droplets of this ratio and h/dx (2 dx / R_cap = 0.08-0.20) keep "
              "their lowest particle at 0.38-0.45 dx whatever their pressure, 0.1-0.2 dx below the slab at theirs. "
              "387 s.",
-    "_cpuF": "session 32: as `_cpuD` with g = 22 m/s^2, 44 Pa (0.079 / 0.041 sigma/dx): lowest layer 0.684 +- 0.027 dx, "
+    "_cpuF": "session 32: as `_cpuD` with g = 22 m/s^2, 44 Pa (0.079 / 0.040 sigma/dx): lowest layer 0.684 +- 0.027 dx, "
              "lowest particle 0.60. 450 s.",
     "_cpuG": "session 32: `_cpuB`'s ratio 0.25 at dx = 100 um, the GPU droplets' spacing (the same box in h, 2560 "
              "particles; 1166 s beside `_cpuA`): lowest layer 0.727 +- 0.020 dx, lowest particle 0.67, against 0.739 / "
              "0.67 at 200 um: at h/dx 4 the flat layer's stand-off in dx does not depend on dx (0.012 dx apart). Not "
              "checked at h/dx 5, where the droplets' stand-off differs between full size (0.52-0.60 dx, R = 16-24 dx at "
-             "100 um) and the CPU's (0.37-0.42, R = 10 dx at 200 um).",
+             "100 um) and the CPU's (0.37-0.42, R = 10 dx at 200 um), until `_gpuB` (session 33).",
+    "_gpuA": "session 33, H200: `_cpuB` at dx = 100 um (h/dx 4, g = 0, the same box in h; 44-46 s a ratio beside one "
+             "other run). Lowest layer 0.901 +- 0.014 dx at ratio 0.2, 0.733 +- 0.023 at 0.25, 0.587 +- 0.046 at 0.3 "
+             "(lowest particle 0.86, 0.67, 0.46), against 0.922 / 0.739 / 0.596 (0.88 / 0.67 / 0.46) at 200 um: within "
+             "0.021 dx. At 0.25 the CPU at 100 um (`_cpuG`) gave 0.727 / 0.67: the devices agree within 0.006 dx at equal "
+             "spacing. Every layer moved by 0.004 dx or less between 5 and 10 ms of settling; no liquid entered the wall.",
+    "_gpuB": "session 33, H200: `_cpuA` at dx = 100 um (h/dx 5, g = 0; 46-57 s a ratio beside one other run). Lowest "
+             "layer 1.099 +- 0.033 dx at ratio 0.2, 0.806 +- 0.030 at 0.25, 0.584 +- 0.052 at 0.3 (lowest particle 1.01, "
+             "0.73, 0.46), against 1.103 / 0.852 / 0.604 (1.02 / 0.75 / 0.44) at 200 um. At 0.25 the layer had not come "
+             "to rest: it fell from 0.833 dx at 5 ms of settling to 0.821 at 10 ms and from 0.819 to 0.791 through the "
+             "window, where at 200 um it rose (0.831 -> 0.852); so at h/dx 5 the flat layer of ratio 0.25 rests at "
+             "0.79-0.85 dx, known to about 0.05 dx, 0.3 dx past the 0.5 dx cut either way. The 0.2 layer fell 1.125 -> "
+             "1.103 dx over 3.5-10 ms, the 0.3 one 0.592 -> 0.586. No liquid entered the wall.",
+    "_gpuC": "session 33, H200: one droplet of R = 16 dx at dx = 100 um (h/dx 4, ratio 0.25, 130-degree start; the "
+             "slabs' schedule, 38 s), `_cpuC`'s at full size. Contact radius 12 dx. Its base's lowest layer lies at "
+             "0.56-0.64 dx over r < 10 dx (0.594 inside a / 2, `_cpuC` 0.597), 0.68 at 10-11 dx and 0.85 in the rim "
+             "ring; its lowest particle, 0.40 dx (`_cpuC` 0.38), sits at r = 7-8 dx (r / a 0.65), under the base as "
+             "at R = 10 dx. The base rests 0.13-0.17 dx below the g = 0 slab at this dx (0.727-0.733).",
+    "_gpuD": "session 33, H200: `_gpuC` at h/dx 5 (R = 16 dx, dx = 100 um; 56 s). Contact radius 11 dx. Its base's lowest "
+             "layer lies at 0.66-0.69 dx over r < 8 dx (0.682 inside a / 2, against 0.630 at R = 10 dx, `_cpuH`), "
+             "0.75-0.95 in 8-11 dx; its lowest particle, 0.49 dx (0.41 at R = 10 dx), sits at r = 3-7 dx (r / a "
+             "0.55). The base stands 0.12 dx below the g = 0 slab at this dx (`_gpuB`, 0.806) and higher than at "
+             "R = 10 dx, as the lower Laplace pressure of the larger droplet lets it (the pressed slabs above). Its "
+             "lowest particle is within 0.01 dx of the 0.5 dx cut; the full-size R = 16 dx calibration droplets of "
+             "this ratio (100 ms) rest at 0.52-0.53 dx.",
 }
 """Findings per ``planar_standoff{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
@@ -3661,16 +3701,17 @@ def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
 
 def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
     """The droplet-mode records of ``run_planar_standoff.py``: each droplet's base ring by ring (table and ``ax``),
-    beside the g = 0 slab of its h/dx and ratio from ``slabs`` ((h/dx, ratio) -> [(p dx / sigma, layer mean [dx],
-    lowest [dx], p dx / sigma at constant temperature)])."""
+    beside the g = 0 slab of its h/dx, ratio and dx from ``slabs`` ((h/dx, ratio, dx [m]) -> [(p dx / sigma, layer
+    mean [dx], lowest [dx], p dx / sigma at constant temperature)]; a slab at another dx where none has its own)."""
     w("Droplets through the slabs' schedule (`--droplet R START`): the base ring by ring about the droplet's axis, rings")
     w("of 1 dx; per ring the lowest particle and the mean of the lowest n particles (n the lattice columns of the ring,")
     w("the slabs' lowest layer), contact radius a: the outer edge of the outermost ring whose lowest n lie at least half")
     w("below 1.25 dx. Centre: rings inside a / 2; rim: the outermost ring inside a.")
     w("")
     w("| file | h/dx | R [dx] | start [deg] | s_fs/s_ff | settle + window [ms] | a [dx] | lowest particle [dx] at r / a | "
-      "lowest layer, centre [dx] | lowest layer, rim ring [dx] | lowest particle, rim ring [dx] | slab at g = 0: lowest layer [dx] | wall [s] |")
+      "lowest layer, centre [dx] | lowest layer, rim ring [dx] | lowest particle, rim ring [dx] | slab at g = 0, same dx: lowest layer [dx] | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    drawn = set()
     for path, d in files:
         dx, hd = d["dx_m"], d["h_over_dx"]
         for pt in d["points"]:
@@ -3687,17 +3728,23 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
             mid = 0.5 * (edges[:-1] + edges[1:])
             centre = mean[mid < 0.5 * a]
             r_low = np.mean(b["lowest_r_m"]) / dx
-            slab = [e[1] for e in slabs.get((hd, pt["ratio"]), []) if e[0] == 0.0]
+            same = [e[1] for e in slabs.get((hd, pt["ratio"], dx), []) if e[0] == 0.0]
+            slab = same or [e[1] for (h, q, _), v in slabs.items() if (h, q) == (hd, pt["ratio"]) for e in v if e[0] == 0.0]
             w(f"| {path.name} | {hd:g} | {b['radius_dx']:g} | {b['start_deg']:g} | {pt['ratio']:g} | "
               f"{d['settle_ms']:g} + {d['window_ms']:g} | {a:.0f} | {pt['lowest_height_m'] / dx:.2f} at {r_low / a:.2f} | "
               f"{np.mean(centre):.3f} | {mean[rim]:.3f} | {low[rim]:.2f} | "
-              + (f"{slab[0]:.3f}" if slab else "-") + f" | {pt['wall_s']:.0f} |")
+              + (f"{slab[0]:.3f}" + ("" if same else " (other dx)") if slab else "-") + f" | {pt['wall_s']:.0f} |")
             c = colours.get(hd, "k")
-            ax.plot(mid[: rim + 1] / a, mean[: rim + 1], "o-", color=c, ms=3,
+            big = b["radius_dx"] > 12.0
+            ax.plot(mid[: rim + 1] / a, mean[: rim + 1], "s-" if big else "o-", color=c, ms=3,
                     label=f"droplet R {b['radius_dx']:g} dx, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}")
-            ax.plot(mid[: rim + 1] / a, low[: rim + 1], "v--", mfc="none", color=c, ms=3, label="droplet, lowest particle per ring")
-            if slab:
-                ax.axhline(slab[0], color=c, lw=1.0, ls="-.", label=f"slab at g = 0, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}")
+            ax.plot(mid[: rim + 1] / a, low[: rim + 1], "^:" if big else "v--", mfc="none", color=c, ms=3,
+                    label=f"droplet R {b['radius_dx']:g} dx, lowest particle per ring")
+            if slab and (hd, pt["ratio"], slab[0]) not in drawn:
+                drawn.add((hd, pt["ratio"], slab[0]))
+                ax.axhline(slab[0], color=c, lw=1.0, ls="-." if same else ":",
+                           label=f"slab at g = 0, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}, dx {dx * 1e6:.0f} um"
+                           + ("" if same else " (other dx)"))
     w("")
     ax.set_xlabel("r / a (droplets of the slabs' schedule)")
 
@@ -3739,7 +3786,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
     fig, (ax, axp, axr) = plt.subplots(1, 3, figsize=(19.0, 4.8))
     colours: dict[float, str] = {}
     markers = ["o", "s", "^", "D", "v"]
-    # (h/dx, ratio) -> [(p dx / sigma (cold), layer mean [dx], lowest [dx], p dx / sigma (u0 = 0.02 c))]
+    # (h/dx, ratio, dx [m]) -> [(p dx / sigma (cold), layer mean [dx], lowest [dx], p dx / sigma (u0 = 0.02 c))]
     by_ratio: dict[tuple[float, float], list] = {}
     drops_at: dict[tuple[float, float], list] = {}
     droplet_files = []
@@ -3770,7 +3817,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
               f"{st['anneal'] * step_ms:.3g} at {d['anneal_mach']:g} | {st['settle'] * step_ms:.3g} + {st['window'] * step_ms:.3g} | "
               f"{pt['lowest_height_m'] / dx:.2f} | {pt['layer_mean_m'] / dx:.3f} +- {pt['layer_std_m'] / dx:.3f} | "
               f"{pt['layer_mean_m'] / (hd * dx):.3f} | {pt['in_wall']} | {cell} | {pt['wall_s']:.0f} |")
-            by_ratio.setdefault((hd, pt["ratio"]), []).append((p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx,
+            by_ratio.setdefault((hd, pt["ratio"], dx), []).append((p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx,
                                                                p_red_t))
             drops_at[(hd, pt["ratio"])] = drops
             if g == 0.0:
@@ -3781,15 +3828,17 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
         if q:
             o = np.argsort(q)
             q, low, mean, std = (np.asarray(v)[o] for v in (q, low, mean, std))
-            ax.errorbar(q, mean, yerr=std, fmt="o-", color=c, capsize=3, label=f"slab, lowest layer, h/dx {hd:g} ({path.name})")
-            ax.plot(q, low, "s--", mfc="none", color=c, label=f"slab, lowest particle, h/dx {hd:g}")
+            fine = dx < 1.5e-4
+            ax.errorbar(q, mean, yerr=std, fmt="D-" if fine else "o-", color=c, capsize=3, alpha=0.6 if fine else 1.0,
+                        label=f"slab, lowest layer, h/dx {hd:g}, dx {dx * 1e6:.0f} um ({path.stem[len('planar_standoff_'):]})")
+            ax.plot(q, low, "d:" if fine else "s--", mfc="none", color=c, label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um")
     for (hd, q), drops in drops_at.items():
         for _, _, _, v, _ in drops:
             ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)
     ax.plot([], [], "kx", label="sessile droplets (ringing runs), lowest particle")
     pressed = sorted(k for k, v in by_ratio.items() if any(p[0] > 0.0 for p in v))
-    for n, (hd, q) in enumerate(pressed):
-        v = sorted(by_ratio[(hd, q)])
+    for n, (hd, q, dx) in enumerate(pressed):
+        v = sorted(by_ratio[(hd, q, dx)])
         m = markers[n % len(markers)]
         x = np.array([e[0] for e in v])
         span = [x - np.array([e[3] for e in v]), np.zeros_like(x)]  # down to the constant-temperature sigma's value
