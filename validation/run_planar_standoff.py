@@ -43,11 +43,12 @@ from run_sliding_gpu import command_line  # noqa: E402
 
 
 def slab_scene(ratio: float, *, dx: float, h_over_dx: float, side_h: float, thickness_h: float, viscosity: float,
-               wall_repulsion: float, anneal_steps: int, anneal_mach: float, relax_steps: int, ramp_steps: int,
+               wall_repulsion: float, anneal_ms: float, anneal_mach: float, relax_steps: int, ramp_steps: int,
                gravity: float = 0.0, droplet: tuple[float, float] | None = None):
     """A slab of round(thickness_h h / dx) layers over a flat wall, periodic along x and y (side_h h each),
-    s_fs = ratio s_ff, g = ``gravity`` [m/s^2] along -z; relaxation = ``relax_steps`` damped steps then
-    ``anneal_steps`` of anneal. Returns (scene, lattice columns of the wall).
+    s_fs = ratio s_ff, g = ``gravity`` [m/s^2] along -z; relaxation = ``relax_steps`` damped steps then an anneal
+    of ``anneal_ms`` (in nominal steps; noise u0 = ``anneal_mach`` c, :meth:`Parameters.with_anneal`). Returns
+    (scene, lattice columns of the wall); ``scene.params.anneal_steps`` is the anneal's step count.
 
     ``droplet`` = (R [dx], start angle [deg]): in place of the slab, one sessile droplet of the volume of a
     sphere of radius R dx started as a cap of that angle, in its own periodic box
@@ -62,10 +63,11 @@ def slab_scene(ratio: float, *, dx: float, h_over_dx: float, side_h: float, thic
         volume = 4.0 / 3.0 * math.pi * (droplet[0] * dx) ** 3
         dom = droplet_domain(dx, h, volume, droplet[1])
     fluid = FluidType("water", viscosity=viscosity)
-    probe = water_parameters(dx, h_over_dx=h_over_dx, gravity=gravity, domain=dom, fluid=fluid, wall_repulsion=wall_repulsion)
     params = water_parameters(dx, h_over_dx=h_over_dx, gravity=gravity, domain=dom, fluid=fluid,
-                              wall_repulsion=wall_repulsion, relax_steps=relax_steps + anneal_steps, ramp_steps=ramp_steps,
-                              anneal_steps=anneal_steps, anneal_speed=anneal_mach * probe.sound_speed)
+                              wall_repulsion=wall_repulsion, relax_steps=relax_steps, ramp_steps=ramp_steps)
+    anneal = round(anneal_ms * 1e-3 / params.nominal_dt())
+    if anneal > 0:
+        params = params.with_anneal(anneal, anneal_mach * params.sound_speed)
     s = np.array(params.interaction)
     s[0, 1] = s[1, 0] = ratio * s[0, 0]
     params = params.replace(interaction=tuple(map(tuple, s)))
@@ -124,16 +126,12 @@ def measure_slab(ratio: float, *, device, dx: float, h_over_dx: float, side_h: f
     settling and window (see the module docstring); its record. A droplet's record adds its base ring by ring
     (:func:`base_profile`, window means) and its lowest layer is that of as many particles as the wall has
     columns under its initial contact disc."""
-    probe, _ = slab_scene(ratio, dx=dx, h_over_dx=h_over_dx, side_h=side_h, thickness_h=thickness_h, viscosity=viscosity,
-                          wall_repulsion=wall_repulsion, anneal_steps=0, anneal_mach=0.0, relax_steps=300, ramp_steps=200,
-                          gravity=gravity, droplet=droplet)
-    dt = probe.params.nominal_dt()
-    anneal = round(anneal_ms * 1e-3 / dt)
     scene, columns = slab_scene(ratio, dx=dx, h_over_dx=h_over_dx, side_h=side_h, thickness_h=thickness_h,
-                                viscosity=viscosity, wall_repulsion=wall_repulsion, anneal_steps=anneal,
+                                viscosity=viscosity, wall_repulsion=wall_repulsion, anneal_ms=anneal_ms,
                                 anneal_mach=anneal_mach, relax_steps=300, ramp_steps=200, gravity=gravity,
                                 droplet=droplet)
     params = scene.params
+    dt, anneal = params.nominal_dt(), params.anneal_steps
     fluid = np.isin(np.asarray(scene.particles.types), params.fluid_type_ids)
     area = params.domain.size[0] * params.domain.size[1]
     if droplet is not None:  # one layer's worth: the lattice columns under the initial cap's contact disc
