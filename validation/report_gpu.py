@@ -3650,6 +3650,19 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "0.67 at 200 um: at h/dx 4 the flat layer's stand-off in dx does not depend on dx (0.012 dx apart). Not "
              "checked at h/dx 5, where the droplets' stand-off differs between full size (0.52-0.60 dx, R = 16-24 dx at "
              "100 um) and the CPU's (0.37-0.42, R = 10 dx at 200 um), until `_gpuB` (session 33).",
+    "_cpuM": "session 33: `_cpuB`'s ratios 0.25 and 0.5 (h/dx 4, 200 um, g = 0) with no wall repulsion (k = 0; 449 / "
+             "433 s beside `_cpuN`). Lowest layer 0.713 +- 0.024 / 0.509 +- 0.083 dx, lowest particle 0.64 / 0.30, "
+             "against 0.739 / 0.514 and 0.67 / 0.28 with k = 0.01: the repulsion, which acts only within dx of a wall "
+             "particle (a fluid particle more than 0.5 dx above the plane feels none), moves the layer by 0.03 dx or less, so it does not set the "
+             "stand-off. Without it 26 / 28 of the 2560 particles (1 %) went into the wall at both ratios, non-wetting "
+             "0.25 too, all by the first sample of the settling (0.5 ms; the count stayed the same through settling and "
+             "window, 26 / 28-29): under the relaxation's and anneal's motion the flat wall's lattice gaps let liquid through unless the repulsion closes them.",
+    "_cpuN": "session 33: `_cpuA`'s ratio 0.25 (h/dx 5, 200 um, g = 0) settled 30 ms instead of 10 (1531 s, 449 of them "
+             "beside `_cpuM`). The lowest layer rose to 0.852 dx by 10 ms of settling (as in `_cpuA`), then fell slowly, "
+             "0.850 at 20 ms and 0.844 at 28 ms, and sat at 0.842-0.844 through the window (lowest particle 0.75): at "
+             "200 um it has come to rest at 0.84 dx, 0.01 dx below the 10 ms value. At 100 um (`_gpuB`, 10 ms) it was "
+             "lower and still falling (0.82 -> 0.79 through the window): the h/dx 5 flat layer of 0.25 rests at 0.79-0.84 "
+             "dx over the two spacings, 0.3 dx past the cut.",
     "_gpuA": "session 33, H200: `_cpuB` at dx = 100 um (h/dx 4, g = 0, the same box in h; 44-46 s a ratio beside one "
              "other run). Lowest layer 0.901 +- 0.014 dx at ratio 0.2, 0.733 +- 0.023 at 0.25, 0.587 +- 0.046 at 0.3 "
              "(lowest particle 0.86, 0.67, 0.46), against 0.922 / 0.739 / 0.596 (0.88 / 0.67 / 0.46) at 200 um: within "
@@ -3699,10 +3712,16 @@ def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
     return out
 
 
+def slab_key(d: dict, ratio: float) -> tuple[float, float, float, float, float]:
+    """(h/dx, ratio, dx [m], wall repulsion k, settling [ms]) of a ``run_planar_standoff.py`` record ``d``: the runs
+    that one series of pressures, or one droplet and its slab, may share."""
+    return d["h_over_dx"], ratio, d["dx_m"], d["wall_repulsion"], d["settle_ms"]
+
+
 def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
     """The droplet-mode records of ``run_planar_standoff.py``: each droplet's base ring by ring (table and ``ax``),
-    beside the g = 0 slab of its h/dx, ratio and dx from ``slabs`` ((h/dx, ratio, dx [m]) -> [(p dx / sigma, layer
-    mean [dx], lowest [dx], p dx / sigma at constant temperature)]; a slab at another dx where none has its own)."""
+    beside the g = 0 slab of its :func:`slab_key` from ``slabs`` (key -> [(p dx / sigma, layer mean [dx], lowest
+    [dx], p dx / sigma at constant temperature)]; one at another dx, all else alike, where none has its own)."""
     w("Droplets through the slabs' schedule (`--droplet R START`): the base ring by ring about the droplet's axis, rings")
     w("of 1 dx; per ring the lowest particle and the mean of the lowest n particles (n the lattice columns of the ring,")
     w("the slabs' lowest layer), contact radius a: the outer edge of the outermost ring whose lowest n lie at least half")
@@ -3728,8 +3747,9 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
             mid = 0.5 * (edges[:-1] + edges[1:])
             centre = mean[mid < 0.5 * a]
             r_low = np.mean(b["lowest_r_m"]) / dx
-            same = [e[1] for e in slabs.get((hd, pt["ratio"], dx), []) if e[0] == 0.0]
-            slab = same or [e[1] for (h, q, _), v in slabs.items() if (h, q) == (hd, pt["ratio"]) for e in v if e[0] == 0.0]
+            key = slab_key(d, pt["ratio"])
+            same = [e[1] for e in slabs.get(key, []) if e[0] == 0.0]
+            slab = same or [e[1] for k, v in slabs.items() if k[:2] + k[3:] == key[:2] + key[3:] for e in v if e[0] == 0.0]
             w(f"| {path.name} | {hd:g} | {b['radius_dx']:g} | {b['start_deg']:g} | {pt['ratio']:g} | "
               f"{d['settle_ms']:g} + {d['window_ms']:g} | {a:.0f} | {pt['lowest_height_m'] / dx:.2f} at {r_low / a:.2f} | "
               f"{np.mean(centre):.3f} | {mean[rim]:.3f} | {low[rim]:.2f} | "
@@ -3786,8 +3806,8 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
     fig, (ax, axp, axr) = plt.subplots(1, 3, figsize=(19.0, 4.8))
     colours: dict[float, str] = {}
     markers = ["o", "s", "^", "D", "v"]
-    # (h/dx, ratio, dx [m]) -> [(p dx / sigma (cold), layer mean [dx], lowest [dx], p dx / sigma (u0 = 0.02 c))]
-    by_ratio: dict[tuple[float, float], list] = {}
+    # slab_key -> [(p dx / sigma (cold), layer mean [dx], lowest [dx], p dx / sigma (u0 = 0.02 c))]
+    by_ratio: dict[tuple[float, ...], list] = {}
     drops_at: dict[tuple[float, float], list] = {}
     droplet_files = []
     for path in paths:
@@ -3817,7 +3837,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
               f"{st['anneal'] * step_ms:.3g} at {d['anneal_mach']:g} | {st['settle'] * step_ms:.3g} + {st['window'] * step_ms:.3g} | "
               f"{pt['lowest_height_m'] / dx:.2f} | {pt['layer_mean_m'] / dx:.3f} +- {pt['layer_std_m'] / dx:.3f} | "
               f"{pt['layer_mean_m'] / (hd * dx):.3f} | {pt['in_wall']} | {cell} | {pt['wall_s']:.0f} |")
-            by_ratio.setdefault((hd, pt["ratio"], dx), []).append((p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx,
+            by_ratio.setdefault(slab_key(d, pt["ratio"]), []).append((p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx,
                                                                p_red_t))
             drops_at[(hd, pt["ratio"])] = drops
             if g == 0.0:
@@ -3828,17 +3848,22 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
         if q:
             o = np.argsort(q)
             q, low, mean, std = (np.asarray(v)[o] for v in (q, low, mean, std))
-            fine = dx < 1.5e-4
-            ax.errorbar(q, mean, yerr=std, fmt="D-" if fine else "o-", color=c, capsize=3, alpha=0.6 if fine else 1.0,
-                        label=f"slab, lowest layer, h/dx {hd:g}, dx {dx * 1e6:.0f} um ({path.stem[len('planar_standoff_'):]})")
-            ax.plot(q, low, "d:" if fine else "s--", mfc="none", color=c, label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um")
+            fine, odd = dx < 1.5e-4, d["wall_repulsion"] != 0.01  # odd: not the tables' wall repulsion (points, no line)
+            ax.errorbar(q, mean, yerr=std, fmt="P" if odd else "D-" if fine else "o-", color=c, capsize=3,
+                        alpha=0.6 if fine else 1.0, ms=8 if odd else None,
+                        label=f"slab, lowest layer, h/dx {hd:g}, dx {dx * 1e6:.0f} um"
+                        + (f", wall repulsion k = {d['wall_repulsion']:g}" if odd else "")
+                        + f" ({path.stem[len('planar_standoff_'):]})")
+            ax.plot(q, low, "X" if odd else "d:" if fine else "s--", mfc="none", color=c,
+                    label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um" + (f", k = {d['wall_repulsion']:g}" if odd else ""))
     for (hd, q), drops in drops_at.items():
         for _, _, _, v, _ in drops:
             ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)
     ax.plot([], [], "kx", label="sessile droplets (ringing runs), lowest particle")
     pressed = sorted(k for k, v in by_ratio.items() if any(p[0] > 0.0 for p in v))
-    for n, (hd, q, dx) in enumerate(pressed):
-        v = sorted(by_ratio[(hd, q, dx)])
+    for n, key in enumerate(pressed):
+        hd, q = key[:2]
+        v = sorted(by_ratio[key])
         m = markers[n % len(markers)]
         x = np.array([e[0] for e in v])
         span = [x - np.array([e[3] for e in v]), np.zeros_like(x)]  # down to the constant-temperature sigma's value
