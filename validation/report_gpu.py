@@ -315,8 +315,8 @@ and 31; H100, session 26).
   lowers it (h/dx 4, 0.25: lowest particle 0.67 -> 0.49 dx over 0-110 Pa), and the ratio-0.25 droplets rest
   lower still: lowest particle 0.37-0.60 dx at h/dx 5 and 0.38-0.45 at 4, each below the flat layer of its h/dx;
   R = 10 dx droplets through the slabs' schedule keep their whole base 0.1-0.3 dx below it (`_cpuC` / `_cpuH`),
-  and so do R = 16 dx ones at full size (`_gpuC` / `_gpuD`: base 0.56-0.64 / 0.66-0.69 dx inside the rim, lowest
-  particle 0.40 / 0.49 dx).
+  and R = 16 dx ones at full size keep theirs 0.09-0.17 / 0.12-0.14 dx below it within 10 / 8 dx of the axis
+  (`_gpuC` / `_gpuD`: 0.56-0.64 / 0.66-0.69 dx there, the rim rising above it; lowest particle 0.40 / 0.49 dx).
   At h/dx 5 the ratio-0.25 droplets' lowest particle falls with their Laplace pressure as a pressed layer's does
   (0.60, 0.52-0.53 and 0.37-0.42 dx at 2 dx / R_cap = 0.08, 0.12 and 0.20 for R = 24, 16 and 10 dx; the layer 0.75
   -> 0.50 dx over 0-0.2 sigma/dx with the cold sigma, `_cpuI`): the growth of the stand-off with the droplet's size
@@ -347,14 +347,15 @@ and 31; H100, session 26).
   (12.6 apart); ratio 0.2 lifted off (lowest particle 1.21 / 0.90 dx). The 0.13 c anneal at R = 16 dx brought the
   starts of 0.25 and 0.3 within 3 deg (h/dx 4): at R = 24 dx the 0.066 c anneal does not erase the start. Its h/dx 5 run
   (sess5r24) was stopped by the call's budget beside it; its checkpoint went back with the machine.
-- The h/dx 5 run of it (session 33, H200, `calibration_gpu_hdx5_mu20_anneal56lo_R24`; 535 s beside the R = 20 h
-  Laplace run until the call's budget stopped it, then 361 s alone from its checkpoint; 880 s by its own count): there
-  the starts meet, 135.6 / 137.3 deg at 0.25 (1.7 apart) and 123.9 / 126.7 at 0.3 (2.8 apart), where h/dx 4's stay
-  10-13 deg apart. So at R = 24 dx with the 0.066 c anneal the start is erased at h/dx 5 and not at 4, and the two
-  h/dx do not give one established angle (means 136.4 / 134.4 deg at 0.25, 125.3 / 124.7 at 0.3, h/dx 5 / 4).
-  The 0.25 droplets rest with their lowest particle at 0.51 / 0.61 dx, past the 0.5 dx cut (the table counts them
-  lifted off) and 0.2-0.3 dx below the flat layer of that wall at h/dx 5 (0.79-0.85 dx, `planar_standoff_gpuB` /
-  `_cpuA`); ratio 0.2 lifted off (1.46 / 1.07 dx) and its cap gives no 2 atan(H/a): balled up, as at R = 10 dx."""
+- The h/dx 5 run of it (session 33, H200, `calibration_gpu_hdx5_mu20_anneal56lo_R24`; 535 s, the first 258 beside
+  the R = 20 h Laplace run, until the call's budget stopped it, then 361 s alone from its checkpoint; 880 s by its own
+  count): there the starts meet, 135.6 / 137.3 deg at 0.25 (1.7 apart) and 123.9 / 126.7 at 0.3 (2.8 apart), where
+  h/dx 4's stay 10-13 deg apart. So at R = 24 dx with the 0.066 c anneal the start is erased at h/dx 5 and not at 4,
+  and h/dx 4 gives no established angle to compare (its means, 134.4 deg at 0.25 and 124.7 at 0.3, lie 2.1 / 0.6 deg
+  from h/dx 5's 136.4 / 125.3, between starts 10-13 deg apart). The 0.25 droplets rest with their lowest particle at
+  0.51 / 0.61 dx, past the 0.5 dx cut (the table counts them lifted off) and 0.12-0.24 dx below the lowest particle of
+  a flat layer on that wall at h/dx 5 (0.73-0.75 dx, `planar_standoff_gpuB` / `_cpuN`); ratio 0.2 lifted off (1.46 /
+  1.07 dx) and its cap gives no 2 atan(H/a): balled up, as at R = 10 dx."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
 SIGMA_RING = 0.22
@@ -3182,7 +3183,7 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   first CPU tables at s_ff x 1 were written before the drift was recorded.
 - Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h),
   0.220 / 0.227 (10 h) and 0.222 / 0.234 N/m (12 h): 15 % apart at 6 h, within 3.5 % at 8 and 10 h, 5.5 % (1.5
-  combined errors) at 12 h. The fits differ by 3.6 % (0.7 combined errors; 7.5 %, 1.3 errors,
+  combined errors) at 12 h. The fits differ by 3.6 % (0.7 combined errors; 7.2 %, 1.2 errors,
   with h/dx 4's fit to 18 h). h/dx = 3 is 2-17 % (on average 10 %)
   lower than 4 at the same R.
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
@@ -3239,8 +3240,8 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   = 5 356 s in two calls, the second continuing from the checkpoint of the first (`--checkpoint-dir`; the 31 s
   after its last save were run again). R = 20 h at h/dx = 4 (2.15 M) did not finish in the 455 s of the last
   call nor R = 14 h at h/dx = 5 (1.44 M) in the 195 s it had left, and their checkpoints went with the
-  machine. In session 33 (H200) R = 20 h at h/dx = 4 ran 528 s beside the stand-off runs until the call's budget
-  stopped it and finished in 258 s from its checkpoint in the next call, beside one other run (738 s by its own
+  machine. In session 33 (H200) R = 20 h at h/dx = 4 ran 528 s, the first 400 beside the four stand-off runs, until the
+  call's budget stopped it and finished in 258 s from its checkpoint in the next call, beside one other run (738 s by its own
   count). A CPU
   table of three radii (24,000 particles) took 2650-3180 s on this project's 2-core CPU box, two runs at a
   time."""
@@ -3608,7 +3609,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "particle, 0.38 dx, sits at r = 4.4 dx (r / a = 0.63), under the base, not at the contact line; the "
              "long-settled ringing droplets of this ratio and h/dx have theirs at 0.38-0.45. So the whole base rests "
              "below the g = 0 slab (0.739) and a little below the slab pressed by 110 Pa (`_cpuE`, 0.610), about this "
-             "droplet's Laplace pressure (2 dx / R_cap = 0.195: 108 Pa with the cold sigma, 215 Pa with the "
+             "droplet's Laplace pressure (2 dx / R_cap = 0.195: 108 Pa with the cold sigma, 214 Pa with the "
              "constant-temperature one).",
     "_cpuH": "session 32: `_cpuC` at h/dx 5 (R = 10 dx, ratio 0.25, 130-degree start, the slabs' schedule; 828 s beside "
              "`_cpuI`). Contact radius 7 dx. Its base's lowest layer lies at 0.56-0.70 dx over r < 5 dx and 0.81 in the "
@@ -3661,31 +3662,33 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "beside `_cpuM`). The lowest layer rose to 0.852 dx by 10 ms of settling (as in `_cpuA`), then fell slowly, "
              "0.850 at 20 ms and 0.844 at 28 ms, and sat at 0.842-0.844 through the window (lowest particle 0.75): at "
              "200 um it has come to rest at 0.84 dx, 0.01 dx below the 10 ms value. At 100 um (`_gpuB`, 10 ms) it was "
-             "lower and still falling (0.82 -> 0.79 through the window): the h/dx 5 flat layer of 0.25 rests at 0.79-0.84 "
-             "dx over the two spacings, 0.3 dx past the cut.",
+             "lower and still falling (0.82 -> 0.79 through the window), so where it comes to rest there is not known; "
+             "at both spacings it stands 0.29 dx or more past the cut.",
     "_gpuA": "session 33, H200: `_cpuB` at dx = 100 um (h/dx 4, g = 0, the same box in h; 44-46 s a ratio beside one "
              "other run). Lowest layer 0.901 +- 0.014 dx at ratio 0.2, 0.733 +- 0.023 at 0.25, 0.587 +- 0.046 at 0.3 "
              "(lowest particle 0.86, 0.67, 0.46), against 0.922 / 0.739 / 0.596 (0.88 / 0.67 / 0.46) at 200 um: within "
-             "0.021 dx. At 0.25 the CPU at 100 um (`_cpuG`) gave 0.727 / 0.67: the devices agree within 0.006 dx at equal "
+             "0.022 dx. At 0.25 the CPU at 100 um (`_cpuG`) gave 0.727 / 0.67: the devices agree within 0.006 dx at equal "
              "spacing. Every layer moved by 0.004 dx or less between 5 and 10 ms of settling; no liquid entered the wall.",
     "_gpuB": "session 33, H200: `_cpuA` at dx = 100 um (h/dx 5, g = 0; 46-57 s a ratio beside one other run). Lowest "
              "layer 1.099 +- 0.033 dx at ratio 0.2, 0.806 +- 0.030 at 0.25, 0.584 +- 0.052 at 0.3 (lowest particle 1.01, "
              "0.73, 0.46), against 1.103 / 0.852 / 0.604 (1.02 / 0.75 / 0.44) at 200 um. At 0.25 the layer had not come "
              "to rest: it fell from 0.833 dx at 5 ms of settling to 0.821 at 10 ms and from 0.819 to 0.791 through the "
-             "window, where at 200 um it rose (0.831 -> 0.852); so at h/dx 5 the flat layer of ratio 0.25 rests at "
-             "0.79-0.85 dx, known to about 0.05 dx, 0.3 dx past the 0.5 dx cut either way. The 0.2 layer fell 1.125 -> "
+             "window, where at 200 um it rose (0.831 -> 0.852); so at 100 um the h/dx 5 layer of 0.25 had not come "
+             "to rest by the window's end (at 200 um it drifts by 0.01 dx after 10 ms and rests at 0.84 dx by 30 ms: "
+             "`_cpuN`); it stands 0.29 dx or more past the 0.5 dx cut at both spacings. The 0.2 layer fell 1.125 -> "
              "1.103 dx over 3.5-10 ms, the 0.3 one 0.592 -> 0.586. No liquid entered the wall.",
     "_gpuC": "session 33, H200: one droplet of R = 16 dx at dx = 100 um (h/dx 4, ratio 0.25, 130-degree start; the "
              "slabs' schedule, 38 s), `_cpuC`'s at full size. Contact radius 12 dx. Its base's lowest layer lies at "
              "0.56-0.64 dx over r < 10 dx (0.594 inside a / 2, `_cpuC` 0.597), 0.68 at 10-11 dx and 0.85 in the rim "
              "ring; its lowest particle, 0.40 dx (`_cpuC` 0.38), sits at r = 7-8 dx (r / a 0.65), under the base as "
-             "at R = 10 dx. The base rests 0.13-0.17 dx below the g = 0 slab at this dx (0.727-0.733).",
+             "at R = 10 dx. Within 10 dx of the axis the base rests 0.09-0.17 dx below the g = 0 slab at this dx (0.727-0.733); the rim "
+             "ring stands above it.",
     "_gpuD": "session 33, H200: `_gpuC` at h/dx 5 (R = 16 dx, dx = 100 um; 56 s). Contact radius 11 dx. Its base's lowest "
              "layer lies at 0.66-0.69 dx over r < 8 dx (0.682 inside a / 2, against 0.630 at R = 10 dx, `_cpuH`), "
              "0.75-0.95 in 8-11 dx; its lowest particle, 0.49 dx (0.41 at R = 10 dx), sits at r = 3-7 dx (r / a "
              "0.55). The base stands 0.12 dx below the g = 0 slab at this dx (`_gpuB`, 0.806) and higher than at "
              "R = 10 dx, as the lower Laplace pressure of the larger droplet lets it (the pressed slabs above). Its "
-             "lowest particle is within 0.01 dx of the 0.5 dx cut; the full-size R = 16 dx calibration droplets of "
+             "lowest particle, 0.487 dx (0.51 -> 0.46 through the window), is within 0.02 dx of the 0.5 dx cut; the full-size R = 16 dx calibration droplets of "
              "this ratio (100 ms) rest at 0.52-0.53 dx.",
 }
 """Findings per ``planar_standoff{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
