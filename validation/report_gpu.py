@@ -3658,6 +3658,13 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "stand-off. Without it 26 / 28 of the 2560 particles (1 %) went into the wall at both ratios, non-wetting "
              "0.25 too, all by the first sample of the settling (0.5 ms; the count stayed the same through settling and "
              "window, 26 / 28-29): under the relaxation's and anneal's motion the flat wall's lattice gaps let liquid through unless the repulsion closes them.",
+    "_cpuO": "session 33: `_cpuM` (k = 0) with no anneal (300 damped steps, then the 10 ms of settling and the window; "
+             "156 / 161 s). No liquid entered the wall at either ratio, where with the anneal 26 / 28 particles did "
+             "(`_cpuM`): the seepage without wall repulsion comes with the anneal's noise. At 0.5 the layer sits at "
+             "0.497 +- 0.067 dx, steady through the window (0.509 annealed). At 0.25 it was still rising through the "
+             "window, 0.554 -> 0.650 dx (mean 0.596, lowest particle 0.51), toward the annealed 0.713: without the "
+             "noise the liquid next to a non-wetting wall lifts off it only slowly, so an un-annealed height there is "
+             "not a rest value.",
     "_cpuN": "session 33: `_cpuA`'s ratio 0.25 (h/dx 5, 200 um, g = 0) settled 30 ms instead of 10 (1531 s, 449 of them "
              "beside `_cpuM`). The lowest layer rose to 0.852 dx by 10 ms of settling (as in `_cpuA`), then fell slowly, "
              "0.850 at 20 ms and 0.844 at 28 ms, and sat at 0.842-0.844 through the window (lowest particle 0.75): at "
@@ -3715,10 +3722,10 @@ def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
     return out
 
 
-def slab_key(d: dict, ratio: float) -> tuple[float, float, float, float, float]:
-    """(h/dx, ratio, dx [m], wall repulsion k, settling [ms]) of a ``run_planar_standoff.py`` record ``d``: the runs
-    that one series of pressures, or one droplet and its slab, may share."""
-    return d["h_over_dx"], ratio, d["dx_m"], d["wall_repulsion"], d["settle_ms"]
+def slab_key(d: dict, ratio: float) -> tuple[float, float, float, float, float, float]:
+    """(h/dx, ratio, dx [m], wall repulsion k, settling [ms], anneal [ms]) of a ``run_planar_standoff.py`` record
+    ``d``: the runs that one series of pressures, or one droplet and its slab, may share."""
+    return d["h_over_dx"], ratio, d["dx_m"], d["wall_repulsion"], d["settle_ms"], d["anneal_ms"]
 
 
 def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
@@ -3851,14 +3858,15 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
         if q:
             o = np.argsort(q)
             q, low, mean, std = (np.asarray(v)[o] for v in (q, low, mean, std))
-            fine, odd = dx < 1.5e-4, d["wall_repulsion"] != 0.01  # odd: not the tables' wall repulsion (points, no line)
+            # not the sessile tables' wall repulsion or anneal: points, no line
+            odd = (f", wall repulsion k = {d['wall_repulsion']:g}" if d["wall_repulsion"] != 0.01 else "") + (
+                ", no anneal" if d["anneal_ms"] == 0.0 else "")
+            fine = dx < 1.5e-4
             ax.errorbar(q, mean, yerr=std, fmt="P" if odd else "D-" if fine else "o-", color=c, capsize=3,
                         alpha=0.6 if fine else 1.0, ms=8 if odd else None,
-                        label=f"slab, lowest layer, h/dx {hd:g}, dx {dx * 1e6:.0f} um"
-                        + (f", wall repulsion k = {d['wall_repulsion']:g}" if odd else "")
-                        + f" ({path.stem[len('planar_standoff_'):]})")
+                        label=f"slab, lowest layer, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd} ({path.stem[len('planar_standoff_'):]})")
             ax.plot(q, low, "X" if odd else "d:" if fine else "s--", mfc="none", color=c,
-                    label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um" + (f", k = {d['wall_repulsion']:g}" if odd else ""))
+                    label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd}")
     for (hd, q), drops in drops_at.items():
         for _, _, _, v, _ in drops:
             ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)
