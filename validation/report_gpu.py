@@ -3657,7 +3657,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "particle (a fluid particle more than 0.5 dx above the plane feels none), moves the layer by 0.03 dx or less, so it does not set the "
              "stand-off. Without it 26 / 28 of the 2560 particles (1 %) went into the wall at both ratios, non-wetting "
              "0.25 too, all by the first sample of the settling (0.5 ms; the count stayed the same through settling and "
-             "window, 26 / 28-29): under the relaxation's and anneal's motion the flat wall's lattice gaps let liquid through unless the repulsion closes them.",
+             "window, 26 / 28-29), and none without the anneal (`_cpuO`): under the anneal's noise the flat wall's lattice gaps let liquid through unless the repulsion closes them.",
     "_cpuO": "session 33: `_cpuM` (k = 0) with no anneal (300 damped steps, then the 10 ms of settling and the window; "
              "156 / 161 s). No liquid entered the wall at either ratio, where with the anneal 26 / 28 particles did "
              "(`_cpuM`): the seepage without wall repulsion comes with the anneal's noise. At 0.5 the layer sits at "
