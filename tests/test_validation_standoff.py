@@ -97,8 +97,8 @@ def test_report_compares_slabs_with_droplets_of_the_same_settings_only(report, t
 
 def test_droplet_base_table_finds_the_contact_radius_and_the_rim(report):
     """Rings of 1 dx with cover 1, 1, 1, 0.2: the contact radius is 3 dx, the rim ring the third, the centre the
-    first (r < a / 2); the slab beside it is the one at the droplet's dx, one at another dx only where none is, never one of another
-    wall repulsion, settling or anneal."""
+    first (r < a / 2); the slab beside it is the one at the droplet's dx, one at another dx only where none is,
+    never one of another wall repulsion, settling or anneal."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -111,8 +111,10 @@ def test_droplet_base_table_finds_the_contact_radius_and_the_rim(report):
                                  "lowest_m": [0.45 * dx, 0.4 * dx, 0.6 * dx, 1.2 * dx],
                                  "layer_mean_m": [0.55 * dx, 0.6 * dx, 0.8 * dx, 1.4 * dx],
                                  "cover": [1.0, 1.0, 1.0, 0.2], "lowest_r_m": [1.5 * dx, 1.5 * dx]}}]}
-    other = {(4.0, 0.25, 1e-4, 0.01, 10.0, 14.0): [(0.0, 0.70, 0.66, 0.0)], (5.0, 0.25, dx, 0.01, 10.0, 14.0): [(0.0, 0.85, 0.75, 0.0)],
-             (4.0, 0.25, dx, 0.0, 10.0, 14.0): [(0.0, 0.71, 0.64, 0.0)], (4.0, 0.25, dx, 0.01, 30.0, 14.0): [(0.0, 0.72, 0.65, 0.0)],
+    other = {(4.0, 0.25, 1e-4, 0.01, 10.0, 14.0): [(0.0, 0.70, 0.66, 0.0)],
+             (5.0, 0.25, dx, 0.01, 10.0, 14.0): [(0.0, 0.85, 0.75, 0.0)],
+             (4.0, 0.25, dx, 0.0, 10.0, 14.0): [(0.0, 0.71, 0.64, 0.0)],
+             (4.0, 0.25, dx, 0.01, 30.0, 14.0): [(0.0, 0.72, 0.65, 0.0)],
              (4.0, 0.25, dx, 0.01, 10.0, 0.0): [(0.0, 0.60, 0.51, 0.0)]}
 
     def row_with(slabs):
@@ -125,4 +127,5 @@ def test_droplet_base_table_finds_the_contact_radius_and_the_rim(report):
     row = row_with({(4.0, 0.25, dx, 0.01, 10.0, 14.0): [(0.0, 0.74, 0.67, 0.0), (0.2, 0.61, 0.49, 0.1)], **other})
     assert row[6:12] == ["3", "0.38 at 0.50", "0.550", "0.800", "0.60", "0.740"]
     assert row_with(other)[11] == "0.700 (other dx)"
-    assert row_with({k: v for k, v in other.items() if k[2] == dx})[11] == "-"  # other wall repulsion / settling / anneal only
+    # at the droplet's dx, only slabs of another wall repulsion, settling or anneal: none to set beside it
+    assert row_with({k: v for k, v in other.items() if k[2] == dx})[11] == "-"

@@ -10,6 +10,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -3722,10 +3723,20 @@ def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
     return out
 
 
-def slab_key(d: dict, ratio: float) -> tuple[float, float, float, float, float, float]:
-    """(h/dx, ratio, dx [m], wall repulsion k, settling [ms], anneal [ms]) of a ``run_planar_standoff.py`` record
-    ``d``: the runs that one series of pressures, or one droplet and its slab, may share."""
-    return d["h_over_dx"], ratio, d["dx_m"], d["wall_repulsion"], d["settle_ms"], d["anneal_ms"]
+class SlabKey(NamedTuple):
+    """The settings that one series of pressures, or one droplet and its slab, of ``run_planar_standoff.py`` share."""
+
+    h_over_dx: float
+    ratio: float
+    dx: float  # [m]
+    wall_repulsion: float
+    settle_ms: float
+    anneal_ms: float
+
+
+def slab_key(d: dict, ratio: float) -> SlabKey:
+    """The :class:`SlabKey` of ratio ``ratio`` in the ``run_planar_standoff.py`` record ``d``."""
+    return SlabKey(d["h_over_dx"], ratio, d["dx_m"], d["wall_repulsion"], d["settle_ms"], d["anneal_ms"])
 
 
 def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
@@ -3759,7 +3770,8 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
             r_low = np.mean(b["lowest_r_m"]) / dx
             key = slab_key(d, pt["ratio"])
             same = [e[1] for e in slabs.get(key, []) if e[0] == 0.0]
-            slab = same or [e[1] for k, v in slabs.items() if k[:2] + k[3:] == key[:2] + key[3:] for e in v if e[0] == 0.0]
+            slab = same or [e[1] for k, v in slabs.items() if SlabKey(*k)._replace(dx=key.dx) == key
+                            for e in v if e[0] == 0.0]
             w(f"| {path.name} | {hd:g} | {b['radius_dx']:g} | {b['start_deg']:g} | {pt['ratio']:g} | "
               f"{d['settle_ms']:g} + {d['window_ms']:g} | {a:.0f} | {pt['lowest_height_m'] / dx:.2f} at {r_low / a:.2f} | "
               f"{np.mean(centre):.3f} | {mean[rim]:.3f} | {low[rim]:.2f} | "
@@ -3817,7 +3829,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
     colours: dict[float, str] = {}
     markers = ["o", "s", "^", "D", "v"]
     # slab_key -> [(p dx / sigma (cold), layer mean [dx], lowest [dx], p dx / sigma (u0 = 0.02 c))]
-    by_ratio: dict[tuple[float, ...], list] = {}
+    by_ratio: dict[SlabKey, list] = {}
     drops_at: dict[tuple[float, float], list] = {}
     droplet_files = []
     for path in paths:
