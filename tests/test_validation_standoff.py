@@ -111,11 +111,12 @@ def test_droplet_base_table_finds_the_contact_radius_and_the_rim(report):
                                  "lowest_m": [0.45 * dx, 0.4 * dx, 0.6 * dx, 1.2 * dx],
                                  "layer_mean_m": [0.55 * dx, 0.6 * dx, 0.8 * dx, 1.4 * dx],
                                  "cover": [1.0, 1.0, 1.0, 0.2], "lowest_r_m": [1.5 * dx, 1.5 * dx]}}]}
-    other = {(4.0, 0.25, 1e-4, 0.01, 10.0, 14.0): [(0.0, 0.70, 0.66, 0.0)],
-             (5.0, 0.25, dx, 0.01, 10.0, 14.0): [(0.0, 0.85, 0.75, 0.0)],
-             (4.0, 0.25, dx, 0.0, 10.0, 14.0): [(0.0, 0.71, 0.64, 0.0)],
-             (4.0, 0.25, dx, 0.01, 30.0, 14.0): [(0.0, 0.72, 0.65, 0.0)],
-             (4.0, 0.25, dx, 0.01, 10.0, 0.0): [(0.0, 0.60, 0.51, 0.0)]}
+    K, P = report.SlabKey, report.SlabPoint
+    other = {K(4.0, 0.25, 1e-4, 0.01, 10.0, 14.0): [P(0.0, 0.70, 0.66, 0.0)],
+             K(5.0, 0.25, dx, 0.01, 10.0, 14.0): [P(0.0, 0.85, 0.75, 0.0)],
+             K(4.0, 0.25, dx, 0.0, 10.0, 14.0): [P(0.0, 0.71, 0.64, 0.0)],
+             K(4.0, 0.25, dx, 0.01, 30.0, 14.0): [P(0.0, 0.72, 0.65, 0.0)],
+             K(4.0, 0.25, dx, 0.01, 10.0, 0.0): [P(0.0, 0.60, 0.51, 0.0)]}
 
     def row_with(slabs):
         rows: list[str] = []
@@ -124,8 +125,8 @@ def test_droplet_base_table_finds_the_contact_radius_and_the_rim(report):
         plt.close(fig)
         return [r for r in rows if r.startswith("| planar_standoff_x.json")][0].split(" | ")
 
-    row = row_with({(4.0, 0.25, dx, 0.01, 10.0, 14.0): [(0.0, 0.74, 0.67, 0.0), (0.2, 0.61, 0.49, 0.1)], **other})
+    row = row_with({K(4.0, 0.25, dx, 0.01, 10.0, 14.0): [P(0.0, 0.74, 0.67, 0.0), P(0.2, 0.61, 0.49, 0.1)], **other})
     assert row[6:12] == ["3", "0.38 at 0.50", "0.550", "0.800", "0.60", "0.740"]
     assert row_with(other)[11] == "0.700 (other dx)"
     # at the droplet's dx, only slabs of another wall repulsion, settling or anneal: none to set beside it
-    assert row_with({k: v for k, v in other.items() if k[2] == dx})[11] == "-"
+    assert row_with({k: v for k, v in other.items() if k.dx == dx})[11] == "-"

@@ -16,7 +16,7 @@ import numpy as np
 
 from warpsph import analysis
 from warpsph.calibration import AnglePoint, CalibrationTable, reduced_surface_tension
-from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle, water_parameters
+from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, SCENE_WALL_REPULSION, first_guess_contact_angle, water_parameters
 
 from run_bulk_shear import pair_cohesion_scale  # noqa: E402 (a sibling script)
 from run_film_nusselt import film_speed  # noqa: E402 (a sibling script)
@@ -2448,7 +2448,7 @@ def film_nusselt_section(w) -> str:
       "lattice). tau_w = rho g sin(alpha) delta. Runs with |g| above 9.81 m/s^2 raise the driving stress; \"no pair\" "
       "runs set s_ff = s_fs = 0 (a control).")
     w("")
-    w("| h/dx | N | pairwise (wall repulsion if not 0.01; viscosity, cell, anneal, profile, c where they differ) | g [m/s^2] | tau_w [Pa] | steps | U [m/s] | U_Nusselt [m/s] (own heights) | U / U_Nusselt | drift | z range / dx | wall [s] |")
+    w(f"| h/dx | N | pairwise (wall repulsion if not {SCENE_WALL_REPULSION:g}; viscosity, cell, anneal, profile, c where they differ) | g [m/s^2] | tau_w [Pa] | steps | U [m/s] | U_Nusselt [m/s] (own heights) | U / U_Nusselt | drift | z range / dx | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.2))
     status, profiles = [], []
@@ -2457,7 +2457,7 @@ def film_nusselt_section(w) -> str:
         pair = d.get("pairwise", True)
         wr = d["options"].get("wall_repulsion", 0.0)
         an = _film_variant(d, d0)
-        kind = ("yes" if pair else "no pair") + ("" if wr == 0.01 else f", wall k = {wr:g}") + (f", {an}" if an else "")
+        kind = ("yes" if pair else "no pair") + ("" if wr == SCENE_WALL_REPULSION else f", wall k = {wr:g}") + (f", {an}" if an else "")
         f = d["films"]
         tau = [d["density"] * g * math.sin(math.radians(d["inclination_deg"])) * r["delta"] for r in f]
         stats = [film_speed(r["u_mean"], r["u_nusselt"]) for r in f]  # old files hold other statistics
@@ -2475,7 +2475,7 @@ def film_nusselt_section(w) -> str:
         if math.isclose(g, G_EARTH) and len(f) > 1:
             ax.plot(n, [u / r["u_nusselt"] for r, (u, _) in zip(f, stats)], "o-", color=colour, label=f"h = {d['h_over_dx']:g} dx")
         within = [r["layers"] for r, (u, dr) in zip(f, stats) if abs(u / r["u_nusselt"] - 1.0) <= 0.05 and abs(dr) <= 0.02]
-        status.append(f"h/dx {d['h_over_dx']:g}{'' if pair else ' (no pairwise forces)'}{'' if wr == 0.01 else f' (wall repulsion k = {wr:g})'}"
+        status.append(f"h/dx {d['h_over_dx']:g}{'' if pair else ' (no pairwise forces)'}{'' if wr == SCENE_WALL_REPULSION else f' (wall repulsion k = {wr:g})'}"
                       f"{f' ({an})' if an else ''}, g = {g:.4g} m/s^2: U / U_Nusselt = "
                       + ", ".join(f"{u / r['u_nusselt']:.2f}" for r, (u, _) in zip(f, stats))
                       + f" at N = {', '.join(map(str, n))} (tau_w = {min(tau):.3g}" + (f"-{max(tau):.3g}" if len(tau) > 1 else "")
@@ -2504,7 +2504,7 @@ def film_nusselt_section(w) -> str:
             un = g * math.sin(math.radians(d["inclination_deg"])) * (2.0 * r["delta"] * zk - zk * zk) / (2.0 * nu)
             wr = d["options"].get("wall_repulsion", 0.0)
             w(f"- h/dx {d['h_over_dx']:g}, N = {r['layers']}, g = {g:.4g} m/s^2{'' if d.get('pairwise', True) else ', no pairwise forces'}"
-              f"{'' if wr == 0.01 else f', wall repulsion k = {wr:g}'}{f', {_film_variant(d, d0)}' if _film_variant(d, d0) else ''}: "
+              f"{'' if wr == SCENE_WALL_REPULSION else f', wall repulsion k = {wr:g}'}{f', {_film_variant(d, d0)}' if _film_variant(d, d0) else ''}: "
               "u_k [mm/s] = " + ", ".join(f"{u * 1e3:.2f}" for u in r["layer_profile"]) + "; Nusselt "
               + ", ".join(f"{u * 1e3:.2f}" for u in un) + " (k = 1 at the wall)"
               + (f"; start-up (RMS departure of each layer's speed from its late mean over the first half of the samples, "
@@ -3739,10 +3739,27 @@ def slab_key(d: dict, ratio: float) -> SlabKey:
     return SlabKey(d["h_over_dx"], ratio, d["dx_m"], d["wall_repulsion"], d["settle_ms"], d["anneal_ms"])
 
 
+class SlabPoint(NamedTuple):
+    """One slab of ``run_planar_standoff.py``: its base pressure and how high its base rests."""
+
+    pressure_cold: float  # p_base dx / sigma, sigma of the cold Laplace fit
+    layer: float  # window mean of the lowest layer [dx]
+    lowest: float  # window lowest particle [dx]
+    pressure_warm: float  # p_base dx / sigma, sigma of the fit at constant temperature (u0 = 0.02 c)
+
+
+FINE_SLAB_DX = 1.5e-4
+"""[m] slabs at a dx below this (the GPU's 100 um against the CPU's 200 um) are drawn with their own, fainter line."""
+
+LARGE_DROPLET_DX = 12.0
+"""[dx] droplets of the slabs' schedule with a larger radius (the GPU's R = 16 dx against the CPU's 10 dx) get their
+own markers."""
+
+
 def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
     """The droplet-mode records of ``run_planar_standoff.py``: each droplet's base ring by ring (table and ``ax``),
-    beside the g = 0 slab of its :func:`slab_key` from ``slabs`` (key -> [(p dx / sigma, layer mean [dx], lowest
-    [dx], p dx / sigma at constant temperature)]; one at another dx, all else alike, where none has its own)."""
+    beside the g = 0 slab of its :func:`slab_key` from ``slabs`` (key -> [:class:`SlabPoint`]; one at another dx, all
+    else alike, where none has its own)."""
     w("Droplets through the slabs' schedule (`--droplet R START`): the base ring by ring about the droplet's axis, rings")
     w("of 1 dx; per ring the lowest particle and the mean of the lowest n particles (n the lattice columns of the ring,")
     w("the slabs' lowest layer), contact radius a: the outer edge of the outermost ring whose lowest n lie at least half")
@@ -3769,15 +3786,15 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
             centre = mean[mid < 0.5 * a]
             r_low = np.mean(b["lowest_r_m"]) / dx
             key = slab_key(d, pt["ratio"])
-            same = [e[1] for e in slabs.get(key, []) if e[0] == 0.0]
-            slab = same or [e[1] for k, v in slabs.items() if SlabKey(*k)._replace(dx=key.dx) == key
-                            for e in v if e[0] == 0.0]
+            same = [e.layer for e in slabs.get(key, []) if e.pressure_cold == 0.0]
+            slab = same or [e.layer for k, v in slabs.items() if k._replace(dx=key.dx) == key
+                            for e in v if e.pressure_cold == 0.0]
             w(f"| {path.name} | {hd:g} | {b['radius_dx']:g} | {b['start_deg']:g} | {pt['ratio']:g} | "
               f"{d['settle_ms']:g} + {d['window_ms']:g} | {a:.0f} | {pt['lowest_height_m'] / dx:.2f} at {r_low / a:.2f} | "
               f"{np.mean(centre):.3f} | {mean[rim]:.3f} | {low[rim]:.2f} | "
               + (f"{slab[0]:.3f}" + ("" if same else " (other dx)") if slab else "-") + f" | {pt['wall_s']:.0f} |")
             c = colours.get(hd, "k")
-            big = b["radius_dx"] > 12.0
+            big = b["radius_dx"] > LARGE_DROPLET_DX
             ax.plot(mid[: rim + 1] / a, mean[: rim + 1], "s-" if big else "o-", color=c, ms=3,
                     label=f"droplet R {b['radius_dx']:g} dx, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}")
             ax.plot(mid[: rim + 1] / a, low[: rim + 1], "^:" if big else "v--", mfc="none", color=c, ms=3,
@@ -3828,8 +3845,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
     fig, (ax, axp, axr) = plt.subplots(1, 3, figsize=(19.0, 4.8))
     colours: dict[float, str] = {}
     markers = ["o", "s", "^", "D", "v"]
-    # slab_key -> [(p dx / sigma (cold), layer mean [dx], lowest [dx], p dx / sigma (u0 = 0.02 c))]
-    by_ratio: dict[SlabKey, list] = {}
+    by_ratio: dict[SlabKey, list[SlabPoint]] = {}
     drops_at: dict[tuple[float, float], list] = {}
     droplet_files = []
     for path in paths:
@@ -3859,8 +3875,8 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
               f"{st['anneal'] * step_ms:.3g} at {d['anneal_mach']:g} | {st['settle'] * step_ms:.3g} + {st['window'] * step_ms:.3g} | "
               f"{pt['lowest_height_m'] / dx:.2f} | {pt['layer_mean_m'] / dx:.3f} +- {pt['layer_std_m'] / dx:.3f} | "
               f"{pt['layer_mean_m'] / (hd * dx):.3f} | {pt['in_wall']} | {cell} | {pt['wall_s']:.0f} |")
-            by_ratio.setdefault(slab_key(d, pt["ratio"]), []).append((p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx,
-                                                               p_red_t))
+            by_ratio.setdefault(slab_key(d, pt["ratio"]), []).append(
+                SlabPoint(p_red, pt["layer_mean_m"] / dx, pt["lowest_height_m"] / dx, p_red_t))
             drops_at[(hd, pt["ratio"])] = drops
             if g == 0.0:
                 q.append(pt["ratio"])
@@ -3871,9 +3887,9 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
             o = np.argsort(q)
             q, low, mean, std = (np.asarray(v)[o] for v in (q, low, mean, std))
             # not the sessile tables' wall repulsion or anneal: points, no line
-            odd = (f", wall repulsion k = {d['wall_repulsion']:g}" if d["wall_repulsion"] != 0.01 else "") + (
+            odd = (f", wall repulsion k = {d['wall_repulsion']:g}" if d["wall_repulsion"] != SCENE_WALL_REPULSION else "") + (
                 ", no anneal" if d["anneal_ms"] == 0.0 else "")
-            fine = dx < 1.5e-4
+            fine = dx < FINE_SLAB_DX
             ax.errorbar(q, mean, yerr=std, fmt="P" if odd else "D-" if fine else "o-", color=c, capsize=3,
                         alpha=0.6 if fine else 1.0, ms=8 if odd else None,
                         label=f"slab, lowest layer, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd} ({path.stem[len('planar_standoff_'):]})")
@@ -3883,16 +3899,16 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
         for _, _, _, v, _ in drops:
             ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)
     ax.plot([], [], "kx", label="sessile droplets (ringing runs), lowest particle")
-    pressed = sorted(k for k, v in by_ratio.items() if any(p[0] > 0.0 for p in v))
+    pressed = sorted(k for k, v in by_ratio.items() if any(p.pressure_cold > 0.0 for p in v))
     for n, key in enumerate(pressed):
-        hd, q = key[:2]
+        hd, q = key.h_over_dx, key.ratio
         v = sorted(by_ratio[key])
         m = markers[n % len(markers)]
-        x = np.array([e[0] for e in v])
-        span = [x - np.array([e[3] for e in v]), np.zeros_like(x)]  # down to the constant-temperature sigma's value
-        axp.errorbar(x, [e[1] for e in v], xerr=span, fmt=m + "-", color=colours[hd], capsize=2,
+        x = np.array([e.pressure_cold for e in v])
+        span = [x - np.array([e.pressure_warm for e in v]), np.zeros_like(x)]  # down to the constant-temperature sigma's value
+        axp.errorbar(x, [e.layer for e in v], xerr=span, fmt=m + "-", color=colours[hd], capsize=2,
                      label=f"slab, lowest layer, h/dx {hd:g}, ratio {q:g} (bar: sigma cold / at u0 = 0.02 c)")
-        axp.plot(x, [e[2] for e in v], m + "--", mfc="none", color=colours[hd],
+        axp.plot(x, [e.lowest for e in v], m + "--", mfc="none", color=colours[hd],
                  label=f"slab, lowest particle, h/dx {hd:g}, ratio {q:g}")
         dr = drops_at.get((hd, q), [])
         axp.plot([pl for *_, pl in dr], [v for _, _, _, v, _ in dr], "x", color=colours[hd], ms=7,

@@ -35,7 +35,8 @@ import warp as wp
 
 from warpsph import FluidType, Simulation, analysis, heightfield
 from warpsph.calibration import lowest_height_and_seepage
-from warpsph.scene import SceneBuilder, cap_radius, droplet_domain, lattice_domain, wall_depth, water_parameters
+from warpsph.scene import (SCENE_WALL_REPULSION, SceneBuilder, cap_radius, droplet_domain, lattice_domain, wall_depth,
+                           water_parameters)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from run_calibration_gpu import check_positive  # noqa: E402
@@ -198,7 +199,7 @@ def main(argv=None) -> int:
                     help="measure one sessile droplet instead (sphere-equivalent radius [dx], initial cap angle [deg]): "
                          "its base ring by ring, for the comparison with the slab")
     ap.add_argument("--viscosity", type=float, default=0.02, help="[Pa s]")
-    ap.add_argument("--wall-repulsion", type=float, default=0.01)
+    ap.add_argument("--wall-repulsion", type=float, default=SCENE_WALL_REPULSION)
     ap.add_argument("--gravity", type=float, default=0.0,
                     help="|g| along -z [m/s^2]: presses the slab on the wall with its weight per area (0: none, as the sessile runs)")
     ap.add_argument("--anneal-ms", type=float, default=14.0)

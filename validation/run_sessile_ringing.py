@@ -29,6 +29,7 @@ import warp as wp
 
 from warpsph import FluidType
 from warpsph.calibration import measure_contact_angles
+from warpsph.scene import SCENE_WALL_REPULSION
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from run_calibration_gpu import _water, check_positive, sessile_schedule  # noqa: E402
@@ -44,7 +45,7 @@ def main(argv=None) -> int:
     ap.add_argument("--ratio", type=float, required=True, help="s_fs / s_ff of every droplet")
     ap.add_argument("--starts", type=float, nargs="+", required=True, help="initial cap angles [deg], one droplet each")
     ap.add_argument("--viscosity", type=float, default=0.001, help="[Pa s]")
-    ap.add_argument("--wall-repulsion", type=float, default=0.01)
+    ap.add_argument("--wall-repulsion", type=float, default=SCENE_WALL_REPULSION)
     ap.add_argument("--anneal-ms", type=float, default=56.0)
     ap.add_argument("--anneal-mach", type=float, default=0.13)
     ap.add_argument("--settle-ms", type=float, default=40.0)

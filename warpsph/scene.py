@@ -68,6 +68,7 @@ __all__ = [
     "lattice_spacing",
     "WATER",
     "WATER_SURFACE_TENSION",
+    "SCENE_WALL_REPULSION",
 ]
 
 WATER = FluidType("water", 1000.0, 1.0e-3)
@@ -78,6 +79,10 @@ WATER_SURFACE_TENSION = 0.0728
 
 KIRKWOOD_BUFF_COEFFICIENT = 0.0424
 """sigma ~ 0.0424 s_ff n^2 h^5 for the cosine profile (model.md sec. 8)."""
+
+SCENE_WALL_REPULSION = 0.01
+"""The strength k of :attr:`Parameters.wall_repulsion` the scene builders set unless told otherwise (see
+:func:`water_parameters`: it keeps wetting liquid out of the wall lattice)."""
 
 PROVISIONAL_NOTE = (
     "s_ff and s_fs from the first-guess estimates of model.md sec. 8 "
@@ -256,7 +261,7 @@ def water_parameters(
     # viscosity had fluid down to the wall's bottom layer for every ratio >= 0.5 started spread).
     # With k = 0.01 none entered, and the sessile angles at h = 4 dx moved by <= 3 degrees
     # (validation/REPORT.md; tests/test_physics.py::test_wall_repulsion_keeps_a_wetting_droplet_out_of_the_wall).
-    overrides.setdefault("wall_repulsion", 0.01)
+    overrides.setdefault("wall_repulsion", SCENE_WALL_REPULSION)
     # a long, gentle relaxation: with 400 steps at 5 % damping a wetting film still moved at
     # 0.3-0.5 m/s afterwards; 1500 steps at 2 % left it below 0.07 m/s (CPU, h = 3 dx)
     overrides.setdefault("relax_damping", 0.02)
