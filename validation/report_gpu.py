@@ -20,6 +20,7 @@ from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, SCENE_WALL_REPULSION, first
 
 from run_bulk_shear import pair_cohesion_scale  # noqa: E402 (a sibling script)
 from run_film_nusselt import film_speed  # noqa: E402 (a sibling script)
+from run_planar_standoff import SETTLE_MS  # noqa: E402 (a sibling script)
 
 HERE = Path(__file__).resolve().parent
 DATA = HERE / "data"
@@ -311,13 +312,17 @@ and 31; H100, session 26).
   and 1.02 / 0.88 at 0.2 (lowest layer 0.60 / 0.60, 0.85 / 0.74 and 1.10 / 0.92 dx), and alike at dx = 100 um,
   the full-size droplets' spacing (h/dx 4, 0.25: 0.67, `_cpuG`; GPU, session 33, `_gpuB` / `_gpuA`: lowest particle
   0.46 / 0.46, 0.73 / 0.67 and 1.01 / 0.86 dx at 0.3, 0.25 and 0.2, lowest layer 0.58 / 0.59, 0.81 / 0.73 and
-  1.10 / 0.90, h/dx 5's at 0.25 still falling through the window, 0.82 -> 0.79 dx). So on walls of ratio 0.25 and below liquid at rest stands past the 0.5 dx cut
+  1.10 / 0.90, h/dx 5's at 0.25 still falling through the window, 0.82 -> 0.79 dx; settled 60 ms, session 34, it
+  comes to rest by 50 ms at a lowest layer of 0.71 dx, lowest particle 0.62, and h/dx 4's at 0.75 / 0.65: `_gpuG` /
+  `_gpuI`). So on walls of ratio 0.25 and below liquid at rest stands past the 0.5 dx cut
   with nothing lifting it: there the cut does not tell liquid on the wall from liquid off it. Pressing the layer
   lowers it (h/dx 4, 0.25: lowest particle 0.67 -> 0.49 dx over 0-110 Pa), and the ratio-0.25 droplets rest
   lower still: lowest particle 0.37-0.60 dx at h/dx 5 and 0.38-0.45 at 4, each below the flat layer of its h/dx;
   R = 10 dx droplets through the slabs' schedule keep their whole base 0.1-0.3 dx below it (`_cpuC` / `_cpuH`),
   and R = 16 dx ones at full size keep theirs 0.09-0.17 / 0.12-0.14 dx below it within 10 / 8 dx of the axis
-  (`_gpuC` / `_gpuD`: 0.56-0.64 / 0.66-0.69 dx there, the rim rising above it; lowest particle 0.40 / 0.49 dx).
+  (`_gpuC` / `_gpuD`: 0.56-0.64 / 0.66-0.69 dx there, the rim rising above it; lowest particle 0.40 / 0.49 dx);
+  settled 30-60 ms (`_gpuH` / `_gpuF`, `_gpuK`) their bases rest at 0.606 / 0.653-0.655 dx inside a / 2, 0.13-0.14 /
+  0.06-0.07 dx below the flat layer at rest of their h/dx, lowest particle 0.42 / 0.48-0.49 dx.
   At h/dx 5 the ratio-0.25 droplets' lowest particle falls with their Laplace pressure as a pressed layer's does
   (0.60, 0.52-0.53 and 0.37-0.42 dx at 2 dx / R_cap = 0.08, 0.12 and 0.20 for R = 24, 16 and 10 dx; the layer 0.75
   -> 0.50 dx over 0-0.2 sigma/dx with the cold sigma, `_cpuI`): the growth of the stand-off with the droplet's size
@@ -342,7 +347,7 @@ and 31; H100, session 26).
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
   above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 at rest 0.52-0.53 dx
   above it after 100 ms, just past the lift-off cut; 0.2 hovering). A flat layer on those walls rests past the
-  cut too (planar stand-off, 0.75 dx at 0.25), so at 0.25 it is the cut, not the droplet, that leaves it out.
+  cut too (planar stand-off, lowest particle 0.62-0.75 dx at 0.25), so at 0.25 it is the cut, not the droplet, that leaves it out.
 - R = 24 dx at h/dx 4 with the lower anneal (56 ms at 0.066 c, 40 ms of settling; session 31, H200, table
   `_mu20_anneal56lo_R24`): the starts do not meet: 129.3 / 139.4 deg at 0.25 (10.1 apart), 118.4 / 131.0 at 0.3
   (12.6 apart); ratio 0.2 lifted off (lowest particle 1.21 / 0.90 dx). The 0.13 c anneal at R = 16 dx brought the
@@ -354,8 +359,9 @@ and 31; H100, session 26).
   h/dx 4's stay 10-13 deg apart. So at R = 24 dx with the 0.066 c anneal the start is erased at h/dx 5 and not at 4,
   and h/dx 4 gives no established angle to compare (its means, 134.4 deg at 0.25 and 124.7 at 0.3, lie 2.1 / 0.6 deg
   from h/dx 5's 136.4 / 125.3, between starts 10-13 deg apart). The 0.25 droplets rest with their lowest particle at
-  0.51 / 0.61 dx, past the 0.5 dx cut (the table counts them lifted off) and 0.12-0.24 dx below the lowest particle of
-  a flat layer on that wall at h/dx 5 (0.73-0.75 dx, `planar_standoff_gpuB` / `_cpuN`); ratio 0.2 lifted off (1.46 /
+  0.51 / 0.61 dx, past the 0.5 dx cut (the table counts them lifted off) and 0.01-0.11 dx below the lowest particle of
+  a flat layer at rest on that wall at h/dx 5 and dx = 100 um (0.62 dx, `planar_standoff_gpuG`; 0.75 at 200 um,
+  `_cpuN`); ratio 0.2 lifted off (1.46 /
   1.07 dx) and its cap gives no 2 atan(H/a): balled up, as at R = 10 dx."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
@@ -3171,11 +3177,13 @@ def thermal_laplace_section(w) -> ThermalSummary:
 THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 
 - At u0 = 0.02 c the probe pressure falls as 1 / R at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3), 6-20 h (4)
-  and 4-12 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-20 h (2.14 M particles at 20 h), fit P = P0 + 2
+  and 4-14 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-20 h (2.14 M particles at 20 h), fit P = P0 + 2
   sigma / R: sigma = 0.220 +- 0.007 N/m, P0 = 1.5 +- 2.8 Pa (C = 0.0426); the radii agree within two errors:
   P R / 2 is 0.220-0.226 at 8-14 h, 0.232-0.234 at 16-18 h and 0.215 +- 0.008 at 20 h (session 33), so the rise
-  at 16-18 h does not go on. Up to 18 h the fit was 0.212 +- 0.009 N/m, P0 = 5 +- 4 Pa. h/dx = 5: 0.214-0.237 N/m at R = 4-12 h
-  (905,000 particles at 12 h), sigma = 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa (C = 0.0442). h/dx = 3 is less clean: P R / 2
+  at 16-18 h does not go on. Up to 18 h the fit was 0.212 +- 0.009 N/m, P0 = 5 +- 4 Pa. h/dx = 5: 0.214-0.237 N/m at R = 4-14 h
+  (1.44 M particles at 14 h), sigma = 0.236 +- 0.007 N/m, P0 = -2.9 +- 2.7 Pa (C = 0.0457); 14 h (0.222 +- 0.004,
+  session 34) lies 2.3 combined errors below 6 h (0.237 +- 0.005), the one pair of radii more than two apart. Up to
+  12 h the fit was 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa. h/dx = 3 is less clean: P R / 2
   is 0.183-0.221 N/m at R = 6-10 h and 0.203-0.217 at 12-20 h (GPU, 905,000 particles at 20 h; CPU 0.185-0.195
   at 3-5 h), so it rises a little with R; the fit through the eight GPU radii leaves sigma = 0.180 +- 0.015 N/m
   with P0 = 12 +- 6 Pa (1.8 errors from 0; C = 0.0349, below all radii's P R / 2 but one), and 10 h and 20 h
@@ -3183,16 +3191,16 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   errors of the difference (about twice the error of the window mean), those of R >= 12 h within 0.8; the
   first CPU tables at s_ff x 1 were written before the drift was recorded.
 - Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h),
-  0.220 / 0.227 (10 h) and 0.222 / 0.234 N/m (12 h): 15 % apart at 6 h, within 3.5 % at 8 and 10 h, 5.5 % (1.5
-  combined errors) at 12 h. The fits differ by 3.6 % (0.7 combined errors; 7.2 %, 1.2 errors,
-  with h/dx 4's fit to 18 h). h/dx = 3 is 2-17 % (on average 10 %)
+  0.220 / 0.227 (10 h), 0.222 / 0.234 (12 h) and 0.223 / 0.222 N/m (14 h): 15 % apart at 6 h, within 3.5 % at 8
+  and 10 h, 5.5 % (1.5 combined errors) at 12 h, 0.4 % at 14 h. The fits differ by 7.3 % (1.5 combined errors; 3.6
+  %, 0.7 errors, with h/dx 5's fit to 12 h). h/dx = 3 is 2-17 % (on average 10 %)
   lower than 4 at the same R.
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
   m u0^2 / (s_ff h) (c^2 scales with s_ff: u0 = 0.321, 0.454, 0.642 m/s), so the three are one state.
-- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.043 (4), 0.044 (5), against 0.0424 for
-  Kirkwood-Buff and 0.01413 for the first guess (2.5-3.1 times it): with the first-guess s_ff the model's water
-  has sigma = 0.18-0.23 N/m at this temperature, not 0.0728.
+- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.043 (4), 0.046 (5), against 0.0424 for
+  Kirkwood-Buff and 0.01413 for the first guess (2.5-3.2 times it): with the first-guess s_ff the model's water
+  has sigma = 0.18-0.24 N/m at this temperature, not 0.0728.
 - The temperature matters. h/dx = 4 (GPU, R = 6-10 h): at u0 = 0.015 c P R / 2 = 0.192-0.196 N/m (fit sigma =
   0.199 +- 0.015 N/m, P0 = -3 +- 9 Pa), at 0.02 c 0.206-0.226, at 0.03 c 0.261-0.276 (fit 0.288 +- 0.023 N/m,
   above all three radii, with P0 = -12 +- 13 Pa): at each speed the radii agree and P0 is within one error of
@@ -3243,7 +3251,8 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   call nor R = 14 h at h/dx = 5 (1.44 M) in the 195 s it had left, and their checkpoints went with the
   machine. In session 33 (H200) R = 20 h at h/dx = 4 ran 528 s, the first 400 beside the four stand-off runs, until the
   call's budget stopped it and finished in 258 s from its checkpoint in the next call, beside one other run (738 s by its own
-  count). A CPU
+  count). In session 34 (H200) R = 14 h at h/dx = 5 ran 530 s, the first 160-175 beside two stand-off runs, until the
+  call's budget stopped it, and finished in 156 s from its checkpoint in the next call, alone (605 s by its own count). A CPU
   table of three radii (24,000 particles) took 2650-3180 s on this project's 2-core CPU box, two runs at a
   time."""
 
@@ -3619,7 +3628,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "below the g = 0 slab (`_cpuA`: lowest layer 0.852, lowest particle 0.75 dx). The base was still rising "
              "through the settling (its lowest 196 particles from 0.54 dx at 0.5 ms to 0.76 at 9.6 ms).",
     "_cpuI": "session 32: `_cpuA`'s ratio 0.25 (h/dx 5) pressed by its weight, g = 36 m/s^2: 86 Pa on the base (0.199 "
-             "sigma/dx with the cold sigma, 0.076 with the constant-temperature one). Lowest layer 0.630 +- 0.040 dx, "
+             "sigma/dx with the cold sigma, 0.073 with the constant-temperature one, 0.236 N/m since session 34). Lowest layer 0.630 +- 0.040 dx, "
              "lowest particle 0.50 (0.852 / 0.75 at g = 0): at the same 0.2 sigma/dx (cold sigma) h/dx 5 and 4 "
              "(`_cpuE`, 0.610 / 0.49) stand within 0.02 dx of each other, where at g = 0 they were 0.11 dx apart. The "
              "R = 10 dx droplets of this ratio and h/dx (2 dx / R_cap = 0.196) rest with their base at 0.56-0.70 dx "
@@ -3670,8 +3679,14 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "beside `_cpuM`). The lowest layer rose to 0.852 dx by 10 ms of settling (as in `_cpuA`), then fell slowly, "
              "0.850 at 20 ms and 0.844 at 28 ms, and sat at 0.842-0.844 through the window (lowest particle 0.75): at "
              "200 um it has come to rest at 0.84 dx, 0.01 dx below the 10 ms value. At 100 um (`_gpuB`, 10 ms) it was "
-             "lower and still falling (0.82 -> 0.79 through the window), so where it comes to rest there is not known; "
-             "at both spacings it stands 0.29 dx or more past the cut.",
+             "lower and still falling (0.82 -> 0.79 through the window), and came to rest at 0.71 dx by 50 ms (`_gpuG`, "
+             "session 34); "
+             "at rest it stands 0.34 dx (200 um) and 0.21 dx (100 um) past the cut.",
+    "_cpuP": "session 34: `_cpuB`'s ratio 0.25 (h/dx 4, 200 um, g = 0) settled 30 ms instead of 10 (543 s, beside no "
+             "other run), `_cpuN` at h/dx 4. The lowest layer rose to 0.734 dx by 8 ms of settling (as in `_cpuB`), "
+             "peaked at 0.739 at 11-13 ms and sat at 0.735-0.737 from 20 ms through the window (0.735 +- 0.021, lowest "
+             "particle 0.66; `_cpuB` 0.739 / 0.67): at h/dx 4 the layer has come to rest by 10 ms, within 0.004 dx, "
+             "where at h/dx 5 (`_cpuN`) it drifted down by 0.01 dx after 10 ms. No liquid entered the wall.",
     "_gpuA": "session 33, H200: `_cpuB` at dx = 100 um (h/dx 4, g = 0, the same box in h; 44-46 s a ratio beside one "
              "other run). Lowest layer 0.901 +- 0.014 dx at ratio 0.2, 0.733 +- 0.023 at 0.25, 0.587 +- 0.046 at 0.3 "
              "(lowest particle 0.86, 0.67, 0.46), against 0.922 / 0.739 / 0.596 (0.88 / 0.67 / 0.46) at 200 um: within "
@@ -3682,8 +3697,8 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "0.73, 0.46), against 1.103 / 0.852 / 0.604 (1.02 / 0.75 / 0.44) at 200 um. At 0.25 the layer had not come "
              "to rest: it fell from 0.833 dx at 5 ms of settling to 0.821 at 10 ms and from 0.819 to 0.791 through the "
              "window, where at 200 um it rose (0.831 -> 0.852); so at 100 um the h/dx 5 layer of 0.25 had not come "
-             "to rest by the window's end (at 200 um it drifts by 0.01 dx after 10 ms and rests at 0.84 dx by 30 ms: "
-             "`_cpuN`); it stands 0.29 dx or more past the 0.5 dx cut at both spacings. The 0.2 layer fell 1.125 -> "
+             "to rest by the window's end (it rests at 0.71 dx by 50 ms: `_gpuG`, session 34; at 200 um it drifts by 0.01 dx after 10 ms and rests at 0.84 dx by 30 ms: "
+             "`_cpuN`); through the window it stood 0.29 dx or more past the 0.5 dx cut at both spacings. The 0.2 layer fell 1.125 -> "
              "1.103 dx over 3.5-10 ms, the 0.3 one 0.592 -> 0.586. No liquid entered the wall.",
     "_gpuC": "session 33, H200: one droplet of R = 16 dx at dx = 100 um (h/dx 4, ratio 0.25, 130-degree start; the "
              "slabs' schedule, 38 s), `_cpuC`'s at full size. Contact radius 12 dx. Its base's lowest layer lies at "
@@ -3698,6 +3713,42 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "R = 10 dx, as the lower Laplace pressure of the larger droplet lets it (the pressed slabs above). Its "
              "lowest particle, 0.487 dx (0.51 -> 0.46 through the window), is within 0.02 dx of the 0.5 dx cut; the full-size R = 16 dx calibration droplets of "
              "this ratio (100 ms) rest at 0.52-0.53 dx.",
+    "_gpuE": "session 34, H200: `_gpuB`'s ratio 0.25 (h/dx 5, 100 um, g = 0) settled 30 ms instead of 10 (150 s beside two "
+             "other runs); over the first 10 ms its trace repeats `_gpuB`'s to the third decimal. The layer went on "
+             "falling: 0.821 dx at 10 ms of settling, 0.791 at 15, 0.757 at 20, 0.728 at 30; window 0.724 +- 0.036 (lowest "
+             "particle 0.64), 0.727 -> 0.721 through it: not yet at rest. No liquid entered the wall.",
+    "_gpuF": "session 34, H200: `_gpuD` (h/dx 5, R = 16 dx, 100 um, ratio 0.25, 130-degree start) settled 30 ms instead of "
+             "10 (166 s beside two other runs). Contact radius 12 dx (11 at 10 ms). Its base's lowest layer lies at "
+             "0.62-0.67 dx over r < 8 dx (0.653 inside a / 2; `_gpuD` 0.682), 0.72-0.89 over 8-11 dx and 1.21 in the rim "
+             "ring; its lowest particle, 0.494 dx (0.505 at 20 ms, 0.498 at 30), sits at r / a 0.62, 0.006 dx below the "
+             "0.5 dx cut. The base rests 0.07 dx below the slab of the same settling (`_gpuE`, 0.724).",
+    "_gpuG": "session 34, H200: `_gpuE`'s slab (h/dx 5, ratio 0.25, 100 um) settled 60 ms (110 s beside one other run). It "
+             "repeats `_gpuE` through 30 ms, then 0.719 dx at 40, 0.714 at 50 and 0.713 at 60 ms; window 0.713 +- 0.036, "
+             "flat (lowest particle 0.62): at rest at 0.71 dx, 0.09 dx below its value at 10 ms and 0.035 dx below h/dx "
+             "4's at the same dx and settling (`_gpuI`, 0.748). At 200 um h/dx 5 rests at 0.84 dx (`_cpuN`, 30 ms), 0.11 "
+             "dx above h/dx 4 (`_cpuP`, 0.735): at rest the two resolutions stand 0.035 dx apart at 100 um and 0.11 dx "
+             "apart at 200 um. The layer stands 0.21 dx past the 0.5 dx cut, its lowest particle 0.12 dx past it. No "
+             "liquid entered the wall.",
+    "_gpuH": "session 34, H200: `_gpuC` (h/dx 4, R = 16 dx, 100 um) settled 30 ms instead of 10 (78 s beside one other "
+             "run). Contact radius 12 dx. Its base's lowest layer lies at 0.57-0.70 dx over r < 10 dx (0.606 inside a / 2; "
+             "`_gpuC` 0.594), 0.69 at 10-11 dx and 0.86 in the rim ring; its lowest particle, 0.42 dx (0.38 at 10 ms of "
+             "settling, 0.43 at 20 and 30), sits at r / a 0.53. The base rests 0.13-0.14 dx below the h/dx 4 slab at rest "
+             "(0.735 at 200 um, `_cpuP`; 0.748 at 100 um, `_gpuI`).",
+    "_gpuI": "session 34, H200: `_gpuA`'s ratio 0.25 (h/dx 4, 100 um, g = 0) settled 60 ms (153 s beside two other runs). "
+             "The layer rose slowly after 10 ms: 0.730 dx at 10 ms, 0.738 at 20, 0.745 at 30, 0.747-0.748 from 40 ms "
+             "through the window (0.748 +- 0.027, lowest particle 0.65): at rest at 0.75 dx, 0.015 dx above its 10 ms "
+             "value (at 200 um it had come to rest by 10 ms: `_cpuP`, 0.735). No liquid entered the wall.",
+    "_gpuJ": "session 34, H200: `_gpuB`'s ratios 0.2 and 0.3 (h/dx 5, 100 um, g = 0) settled 60 ms (200 and 80 s, beside "
+             "two other runs). The 0.3 layer fell from 0.586 dx at 10 ms to 0.567 at 20 and 0.550 at 30, and sat at "
+             "0.547-0.551 from then on (window 0.549 +- 0.074, lowest particle 0.39, below the cut), its spread growing "
+             "from 0.050 at 10 ms to 0.074-0.086 dx. The 0.2 layer fell to 1.071 dx at 34 ms and rose again, 1.084 at 40, "
+             "1.112 at 50, 1.144 at 60 (window 1.146, lowest particle 0.99), its spread growing from 0.031-0.040 dx over "
+             "10-30 ms to 0.083: not at rest, and the layer no longer flat. No liquid entered the wall.",
+    "_gpuK": "session 34, H200: `_gpuF`'s droplet (h/dx 5, R = 16 dx, 100 um) settled 60 ms (222 s beside two other runs). "
+             "Contact radius 12 dx; its base's lowest layer 0.655 dx inside a / 2 (0.62-0.70 over r < 8 dx), within 0.002 "
+             "dx of 30 ms: the base is at rest. The lowest particle went 0.498 dx (30 ms) -> 0.511 (40) -> 0.487 (50) -> "
+             "0.480 (60), window 0.479 at r / a 0.59, 0.02 dx below the cut. The base rests 0.06 dx below its slab "
+             "(`_gpuG`, 0.713), where at h/dx 4 it rests 0.13-0.14 dx below (`_gpuH`).",
 }
 """Findings per ``planar_standoff{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
@@ -3786,24 +3837,26 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
             centre = mean[mid < 0.5 * a]
             r_low = np.mean(b["lowest_r_m"]) / dx
             key = slab_key(d, pt["ratio"])
-            same = [e.layer for e in slabs.get(key, []) if e.pressure_cold == 0.0]
-            slab = same or [e.layer for k, v in slabs.items() if k._replace(dx=key.dx) == key
+            same = [(key, e.layer) for e in slabs.get(key, []) if e.pressure_cold == 0.0]
+            slab = same or [(k, e.layer) for k, v in slabs.items() if k._replace(dx=key.dx) == key
                             for e in v if e.pressure_cold == 0.0]
             w(f"| {path.name} | {hd:g} | {b['radius_dx']:g} | {b['start_deg']:g} | {pt['ratio']:g} | "
               f"{d['settle_ms']:g} + {d['window_ms']:g} | {a:.0f} | {pt['lowest_height_m'] / dx:.2f} at {r_low / a:.2f} | "
               f"{np.mean(centre):.3f} | {mean[rim]:.3f} | {low[rim]:.2f} | "
-              + (f"{slab[0]:.3f}" + ("" if same else " (other dx)") if slab else "-") + f" | {pt['wall_s']:.0f} |")
+              + (f"{slab[0][1]:.3f}" + ("" if same else " (other dx)") if slab else "-") + f" | {pt['wall_s']:.0f} |")
             c = colours.get(hd, "k")
             big = b["radius_dx"] > LARGE_DROPLET_DX
+            settled = "" if d["settle_ms"] == SETTLE_MS else f", settled {d['settle_ms']:g} ms"
             ax.plot(mid[: rim + 1] / a, mean[: rim + 1], "s-" if big else "o-", color=c, ms=3,
-                    label=f"droplet R {b['radius_dx']:g} dx, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}")
+                    label=f"droplet R {b['radius_dx']:g} dx, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}{settled}")
             ax.plot(mid[: rim + 1] / a, low[: rim + 1], "^:" if big else "v--", mfc="none", color=c, ms=3,
                     label=f"droplet R {b['radius_dx']:g} dx, lowest particle per ring")
-            if slab and (hd, pt["ratio"], slab[0]) not in drawn:
-                drawn.add((hd, pt["ratio"], slab[0]))
-                ax.axhline(slab[0], color=c, lw=1.0, ls="-." if same else ":",
-                           label=f"slab at g = 0, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}, dx {dx * 1e6:.0f} um"
-                           + ("" if same else " (other dx)"))
+            if slab and slab[0] not in drawn:
+                drawn.add(slab[0])
+                sk, layer = slab[0]
+                ax.axhline(layer, color=c, lw=1.0, ls="-." if same else ":",
+                           label=f"slab at g = 0, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}, dx {sk.dx * 1e6:.0f} um"
+                           + ("" if sk.settle_ms == SETTLE_MS else f", settled {sk.settle_ms:g} ms"))
     w("")
     ax.set_xlabel("r / a (droplets of the slabs' schedule)")
 
@@ -3842,7 +3895,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
       "lowest layer [dx] | lowest layer [h] | in the wall | droplets: lowest particle [dx] (R [dx], dx [um], 2 dx / R_cap) | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     found = []
-    fig, (ax, axp, axr) = plt.subplots(1, 3, figsize=(19.0, 4.8))
+    fig, (ax, axp, axr) = plt.subplots(1, 3, figsize=(19.0, 6.5))
     colours: dict[float, str] = {}
     markers = ["o", "s", "^", "D", "v"]
     by_ratio: dict[SlabKey, list[SlabPoint]] = {}
@@ -3889,12 +3942,13 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
             # not the sessile tables' wall repulsion or anneal: points, no line
             odd = (f", wall repulsion k = {d['wall_repulsion']:g}" if d["wall_repulsion"] != SCENE_WALL_REPULSION else "") + (
                 ", no anneal" if d["anneal_ms"] == 0.0 else "")
+            settled = "" if d["settle_ms"] == SETTLE_MS else f", settled {d['settle_ms']:g} ms"
             fine = dx < FINE_SLAB_DX
             ax.errorbar(q, mean, yerr=std, fmt="P" if odd else "D-" if fine else "o-", color=c, capsize=3,
                         alpha=0.6 if fine else 1.0, ms=8 if odd else None,
-                        label=f"slab, lowest layer, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd} ({path.stem[len('planar_standoff_'):]})")
+                        label=f"slab, lowest layer, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd}{settled} ({path.stem[len('planar_standoff_'):]})")
             ax.plot(q, low, "X" if odd else "d:" if fine else "s--", mfc="none", color=c,
-                    label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd}")
+                    label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd}{settled}")
     for (hd, q), drops in drops_at.items():
         for _, _, _, v, _ in drops:
             ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)

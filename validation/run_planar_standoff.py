@@ -42,6 +42,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from run_calibration_gpu import check_positive  # noqa: E402
 from run_sliding_gpu import command_line  # noqa: E402
 
+SETTLE_MS = 10.0
+"""[ms] of undamped settling after the anneal, before the window (``--settle-ms``)."""
+
 
 def slab_scene(ratio: float, *, dx: float, h_over_dx: float, side_h: float, thickness_h: float, viscosity: float,
                wall_repulsion: float, anneal_ms: float, anneal_mach: float, relax_steps: int, ramp_steps: int,
@@ -204,7 +207,7 @@ def main(argv=None) -> int:
                     help="|g| along -z [m/s^2]: presses the slab on the wall with its weight per area (0: none, as the sessile runs)")
     ap.add_argument("--anneal-ms", type=float, default=14.0)
     ap.add_argument("--anneal-mach", type=float, default=0.13)
-    ap.add_argument("--settle-ms", type=float, default=10.0)
+    ap.add_argument("--settle-ms", type=float, default=SETTLE_MS)
     ap.add_argument("--window-ms", type=float, default=5.0)
     ap.add_argument("--samples", type=int, default=10)
     ap.add_argument("--trace-ms", type=float, default=0.5)
