@@ -3753,10 +3753,20 @@ STANDOFF_FINDINGS: dict[str, str] = {
 """Findings per ``planar_standoff{tag}.json``, keyed by tag (what each run showed; written after reading it)."""
 
 
+class RingingLowest(NamedTuple):
+    """One traced sessile droplet's window lowest particle, for the slabs' table (:func:`droplet_lowest_heights`)."""
+
+    file: str
+    radius_dx: float  # sphere-equivalent radius [dx]
+    dx: float  # [m]
+    lowest: float  # window lowest height [dx]
+    laplace: float  # 2 dx / R_cap: its Laplace pressure in sigma / dx
+
+
 def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
-                           wall_repulsion: float) -> list[tuple[str, float, float, float, float]]:
-    """(file, R [dx], dx [m], window lowest height [dx], 2 dx / R_cap) of every traced sessile droplet
-    (``sessile_ringing*.json``) at this s_fs / s_ff, h/dx, viscosity and wall repulsion; R_cap is the curvature
+                           wall_repulsion: float) -> list[RingingLowest]:
+    """A :class:`RingingLowest` (file, R [dx], dx [m], window lowest height [dx], 2 dx / R_cap) of every traced
+    sessile droplet (``sessile_ringing*.json``) at this s_fs / s_ff, h/dx, viscosity and wall repulsion; R_cap is the curvature
     radius of a cap of the droplet's volume at its window angle, so 2 dx / R_cap is its Laplace pressure in units
     of sigma / dx. Files before ``in_wall`` are left out (their lowest height is of every particle, seeped ones too)."""
     from warpsph.scene import cap_radius
@@ -3770,7 +3780,8 @@ def droplet_lowest_heights(ratio: float, h_over_dx: float, viscosity: float,
         for pt in d["points"]:
             if "in_wall" in pt and math.isfinite(pt["lowest_height"]) and math.isfinite(pt["theta"]):
                 rc = cap_radius(4.0 / 3.0 * math.pi * pt["equivalent_radius"] ** 3, pt["theta"])
-                out.append((path.name, d["radius_dx"], d["dx_m"], pt["lowest_height"] / pt["dx"], 2.0 * pt["dx"] / rc))
+                out.append(RingingLowest(path.name, d["radius_dx"], d["dx_m"], pt["lowest_height"] / pt["dx"],
+                                         2.0 * pt["dx"] / rc))
     return out
 
 
@@ -3921,7 +3932,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
             p_red = pt.get("base_pressure_pa", 0.0) * dx / sig
             p_red_t = pt.get("base_pressure_pa", 0.0) * dx / sig_t
             drops = droplet_lowest_heights(pt["ratio"], hd, d["viscosity"], d["wall_repulsion"])
-            cell = "; ".join(f"{v:.2f} ({r:g}, {x * 1e6:.0f}, {pl:.3f})" for _, r, x, v, pl in drops) or "-"
+            cell = "; ".join(f"{e.lowest:.2f} ({e.radius_dx:g}, {e.dx * 1e6:.0f}, {e.laplace:.3f})" for e in drops) or "-"
             w(f"| {path.name} | {d['device'].split(' (')[0]} | {dx * 1e6:.0f} | {hd:g} | {d['side_h']:g}, {d['thickness_h']:g} | "
               f"{pt['fluid_count']} ({pt['columns']}) | {d['viscosity']:g} | {d['wall_repulsion']:g} | {pt['ratio']:g} | "
               f"{g:g}: {pt.get('base_pressure_pa', 0.0):.3g} ({p_red:.3f} / {p_red_t:.3f}) | "
@@ -3950,8 +3961,8 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
             ax.plot(q, low, "X" if odd else "d:" if fine else "s--", mfc="none", color=c,
                     label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd}{settled}")
     for (hd, q), drops in drops_at.items():
-        for _, _, _, v, _ in drops:
-            ax.plot(q + (0.004 if hd == 5.0 else -0.004), v, "x", color=colours[hd], ms=6)
+        for e in drops:
+            ax.plot(q + (0.004 if hd == 5.0 else -0.004), e.lowest, "x", color=colours[hd], ms=6)
     ax.plot([], [], "kx", label="sessile droplets (ringing runs), lowest particle")
     pressed = sorted(k for k, v in by_ratio.items() if any(p.pressure_cold > 0.0 for p in v))
     for n, key in enumerate(pressed):
@@ -3965,7 +3976,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
         axp.plot(x, [e.lowest for e in v], m + "--", mfc="none", color=colours[hd],
                  label=f"slab, lowest particle, h/dx {hd:g}, ratio {q:g}")
         dr = drops_at.get((hd, q), [])
-        axp.plot([pl for *_, pl in dr], [v for _, _, _, v, _ in dr], "x", color=colours[hd], ms=7,
+        axp.plot([e.laplace for e in dr], [e.lowest for e in dr], "x", color=colours[hd], ms=7,
                  label=f"droplets (ringing runs), lowest particle, h/dx {hd:g}, ratio {q:g}")
     w("")
     if droplet_files:
