@@ -321,8 +321,9 @@ and 31; H100, session 26).
   R = 10 dx droplets through the slabs' schedule keep their whole base 0.1-0.3 dx below it (`_cpuC` / `_cpuH`),
   and R = 16 dx ones at full size keep theirs 0.09-0.17 / 0.12-0.14 dx below it within 10 / 8 dx of the axis
   (`_gpuC` / `_gpuD`: 0.56-0.64 / 0.66-0.69 dx there, the rim rising above it; lowest particle 0.40 / 0.49 dx);
-  settled 30-60 ms (`_gpuH` / `_gpuF`, `_gpuK`) their bases rest at 0.606 / 0.653-0.655 dx inside a / 2, 0.13-0.14 /
-  0.06-0.07 dx below the flat layer at rest of their h/dx, lowest particle 0.42 / 0.48-0.49 dx.
+  settled 30-60 ms (`_gpuH` / `_gpuF`, `_gpuK`) their bases lie at 0.606 / 0.653-0.655 dx inside a / 2 (h/dx 5's the
+  same at 30 and 60 ms; h/dx 4's run to 30 ms only, up from 0.594 at 10 ms), 0.13-0.14 / 0.06 dx below the flat
+  layer at rest of their h/dx, lowest particle 0.42 / 0.48-0.49 dx.
   At h/dx 5 the ratio-0.25 droplets' lowest particle falls with their Laplace pressure as a pressed layer's does
   (0.60, 0.52-0.53 and 0.37-0.42 dx at 2 dx / R_cap = 0.08, 0.12 and 0.20 for R = 24, 16 and 10 dx; the layer 0.75
   -> 0.50 dx over 0-0.2 sigma/dx with the cold sigma, `_cpuI`): the growth of the stand-off with the droplet's size
@@ -359,7 +360,7 @@ and 31; H100, session 26).
   h/dx 4's stay 10-13 deg apart. So at R = 24 dx with the 0.066 c anneal the start is erased at h/dx 5 and not at 4,
   and h/dx 4 gives no established angle to compare (its means, 134.4 deg at 0.25 and 124.7 at 0.3, lie 2.1 / 0.6 deg
   from h/dx 5's 136.4 / 125.3, between starts 10-13 deg apart). The 0.25 droplets rest with their lowest particle at
-  0.51 / 0.61 dx, past the 0.5 dx cut (the table counts them lifted off) and 0.01-0.11 dx below the lowest particle of
+  0.51 / 0.61 dx, past the 0.5 dx cut (the table counts them lifted off) and 0.02-0.12 dx below the lowest particle of
   a flat layer at rest on that wall at h/dx 5 and dx = 100 um (0.62 dx, `planar_standoff_gpuG`; 0.75 at 200 um,
   `_cpuN`); ratio 0.2 lifted off (1.46 /
   1.07 dx) and its cap gives no 2 atan(H/a): balled up, as at R = 10 dx."""
@@ -3685,7 +3686,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
     "_cpuP": "session 34: `_cpuB`'s ratio 0.25 (h/dx 4, 200 um, g = 0) settled 30 ms instead of 10 (543 s, beside no "
              "other run), `_cpuN` at h/dx 4. The lowest layer rose to 0.734 dx by 8 ms of settling (as in `_cpuB`), "
              "peaked at 0.739 at 11-13 ms and sat at 0.735-0.737 from 20 ms through the window (0.735 +- 0.021, lowest "
-             "particle 0.66; `_cpuB` 0.739 / 0.67): at h/dx 4 the layer has come to rest by 10 ms, within 0.004 dx, "
+             "particle 0.66; `_cpuB` 0.739 / 0.67): at h/dx 4 the layer stays within 0.003 dx of its 10 ms value (0.737) after it, "
              "where at h/dx 5 (`_cpuN`) it drifted down by 0.01 dx after 10 ms. No liquid entered the wall.",
     "_gpuA": "session 33, H200: `_cpuB` at dx = 100 um (h/dx 4, g = 0, the same box in h; 44-46 s a ratio beside one "
              "other run). Lowest layer 0.901 +- 0.014 dx at ratio 0.2, 0.733 +- 0.023 at 0.25, 0.587 +- 0.046 at 0.3 "
@@ -3724,7 +3725,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "0.5 dx cut. The base rests 0.07 dx below the slab of the same settling (`_gpuE`, 0.724).",
     "_gpuG": "session 34, H200: `_gpuE`'s slab (h/dx 5, ratio 0.25, 100 um) settled 60 ms (110 s beside one other run). It "
              "repeats `_gpuE` through 30 ms, then 0.719 dx at 40, 0.714 at 50 and 0.713 at 60 ms; window 0.713 +- 0.036, "
-             "flat (lowest particle 0.62): at rest at 0.71 dx, 0.09 dx below its value at 10 ms and 0.035 dx below h/dx "
+             "flat (lowest particle 0.62): at rest at 0.71 dx, 0.11 dx below its value at 10 ms (0.821) and 0.035 dx below h/dx "
              "4's at the same dx and settling (`_gpuI`, 0.748). At 200 um h/dx 5 rests at 0.84 dx (`_cpuN`, 30 ms), 0.11 "
              "dx above h/dx 4 (`_cpuP`, 0.735): at rest the two resolutions stand 0.035 dx apart at 100 um and 0.11 dx "
              "apart at 200 um. The layer stands 0.21 dx past the 0.5 dx cut, its lowest particle 0.12 dx past it. No "
@@ -3732,14 +3733,14 @@ STANDOFF_FINDINGS: dict[str, str] = {
     "_gpuH": "session 34, H200: `_gpuC` (h/dx 4, R = 16 dx, 100 um) settled 30 ms instead of 10 (78 s beside one other "
              "run). Contact radius 12 dx. Its base's lowest layer lies at 0.57-0.70 dx over r < 10 dx (0.606 inside a / 2; "
              "`_gpuC` 0.594), 0.69 at 10-11 dx and 0.86 in the rim ring; its lowest particle, 0.42 dx (0.38 at 10 ms of "
-             "settling, 0.43 at 20 and 30), sits at r / a 0.53. The base rests 0.13-0.14 dx below the h/dx 4 slab at rest "
+             "settling, 0.43 at 20 and 30), sits at r / a 0.53. After 30 ms the base lies 0.13-0.14 dx below the h/dx 4 slab at rest "
              "(0.735 at 200 um, `_cpuP`; 0.748 at 100 um, `_gpuI`).",
     "_gpuI": "session 34, H200: `_gpuA`'s ratio 0.25 (h/dx 4, 100 um, g = 0) settled 60 ms (153 s beside two other runs). "
              "The layer rose slowly after 10 ms: 0.730 dx at 10 ms, 0.738 at 20, 0.745 at 30, 0.747-0.748 from 40 ms "
-             "through the window (0.748 +- 0.027, lowest particle 0.65): at rest at 0.75 dx, 0.015 dx above its 10 ms "
+             "through the window (0.748 +- 0.027, lowest particle 0.65): at rest at 0.75 dx, 0.017 dx above its 10 ms "
              "value (at 200 um it had come to rest by 10 ms: `_cpuP`, 0.735). No liquid entered the wall.",
-    "_gpuJ": "session 34, H200: `_gpuB`'s ratios 0.2 and 0.3 (h/dx 5, 100 um, g = 0) settled 60 ms (200 and 80 s, beside "
-             "two other runs). The 0.3 layer fell from 0.586 dx at 10 ms to 0.567 at 20 and 0.550 at 30, and sat at "
+    "_gpuJ": "session 34, H200: `_gpuB`'s ratios 0.2 and 0.3 (h/dx 5, 100 um, g = 0) settled 60 ms (200 and 80 s, one after "
+             "the other: 0.2 beside two other runs, 0.3 beside one for about 20 s, then alone). The 0.3 layer fell from 0.586 dx at 10 ms to 0.567 at 20 and 0.550 at 30, and sat at "
              "0.547-0.551 from then on (window 0.549 +- 0.074, lowest particle 0.39, below the cut), its spread growing "
              "from 0.050 at 10 ms to 0.074-0.086 dx. The 0.2 layer fell to 1.071 dx at 34 ms and rose again, 1.084 at 40, "
              "1.112 at 50, 1.144 at 60 (window 1.146, lowest particle 0.99), its spread growing from 0.031-0.040 dx over "
