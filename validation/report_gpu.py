@@ -3688,6 +3688,11 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "peaked at 0.739 at 11-13 ms and sat at 0.735-0.737 from 20 ms through the window (0.735 +- 0.021, lowest "
              "particle 0.66; `_cpuB` 0.739 / 0.67): at h/dx 4 the layer stays within 0.003 dx of its 10 ms value (0.737) after it, "
              "where at h/dx 5 (`_cpuN`) it drifted down by 0.01 dx after 10 ms. No liquid entered the wall.",
+    "_cpuR": "session 34: `_cpuP` settled 120 ms (h/dx 4, ratio 0.25, 200 um, g = 0; 1681 s beside `_cpuQ`). The "
+             "lowest layer held at 0.737-0.739 dx over 10-20 ms, eased to 0.733 at 40 ms and 0.723-0.729 at 65-95 "
+             "ms, and came back to 0.729-0.731 at 95-120 ms: over 20-120 ms it stays within 0.723-0.737 dx (window "
+             "0.731 +- 0.022, lowest particle 0.65; 0.735 / 0.66 after 30 ms). At h/dx 4 and 200 um the layer is at "
+             "rest by 10 ms to within 0.015 dx. No liquid entered the wall.",
     "_gpuA": "session 33, H200: `_cpuB` at dx = 100 um (h/dx 4, g = 0, the same box in h; 44-46 s a ratio beside one "
              "other run). Lowest layer 0.901 +- 0.014 dx at ratio 0.2, 0.733 +- 0.023 at 0.25, 0.587 +- 0.046 at 0.3 "
              "(lowest particle 0.86, 0.67, 0.46), against 0.922 / 0.739 / 0.596 (0.88 / 0.67 / 0.46) at 200 um: within "
