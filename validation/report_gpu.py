@@ -314,7 +314,8 @@ and 31; H100, session 26).
   0.46 / 0.46, 0.73 / 0.67 and 1.01 / 0.86 dx at 0.3, 0.25 and 0.2, lowest layer 0.58 / 0.59, 0.81 / 0.73 and
   1.10 / 0.90, h/dx 5's at 0.25 still falling through the window, 0.82 -> 0.79 dx; settled 60 ms, session 34, it
   comes to rest by 50 ms at a lowest layer of 0.71 dx, lowest particle 0.62, and h/dx 4's at 0.75 / 0.65: `_gpuG` /
-  `_gpuI`). So on walls of ratio 0.25 and below liquid at rest stands past the 0.5 dx cut
+  `_gpuI`; at 200 um h/dx 5's falls later and slower, to 0.776 / 0.66 by 120 ms and not yet at rest, h/dx 4's holds at
+  0.72-0.74 / 0.65: `_cpuQ` / `_cpuR`). So on walls of ratio 0.25 and below liquid at rest stands past the 0.5 dx cut
   with nothing lifting it: there the cut does not tell liquid on the wall from liquid off it. Pressing the layer
   lowers it (h/dx 4, 0.25: lowest particle 0.67 -> 0.49 dx over 0-110 Pa), and the ratio-0.25 droplets rest
   lower still: lowest particle 0.37-0.60 dx at h/dx 5 and 0.38-0.45 at 4, each below the flat layer of its h/dx;
@@ -348,7 +349,7 @@ and 31; H100, session 26).
   0.3-1.2; the largest difference 4.8 deg at 1.2, the rest 1.7 deg or less). The bar's 30-150 deg is not covered:
   above 122 deg the ratios that would give it (0.25 and below) leave the wall at h/dx 5 (0.25 at rest 0.52-0.53 dx
   above it after 100 ms, just past the lift-off cut; 0.2 hovering). A flat layer on those walls rests past the
-  cut too (planar stand-off, lowest particle 0.62-0.75 dx at 0.25), so at 0.25 it is the cut, not the droplet, that leaves it out.
+  cut too (planar stand-off, lowest particle 0.62-0.66 dx at 0.25 after the longest settling), so at 0.25 it is the cut, not the droplet, that leaves it out.
 - R = 24 dx at h/dx 4 with the lower anneal (56 ms at 0.066 c, 40 ms of settling; session 31, H200, table
   `_mu20_anneal56lo_R24`): the starts do not meet: 129.3 / 139.4 deg at 0.25 (10.1 apart), 118.4 / 131.0 at 0.3
   (12.6 apart); ratio 0.2 lifted off (lowest particle 1.21 / 0.90 dx). The 0.13 c anneal at R = 16 dx brought the
@@ -361,8 +362,8 @@ and 31; H100, session 26).
   and h/dx 4 gives no established angle to compare (its means, 134.4 deg at 0.25 and 124.7 at 0.3, lie 2.1 / 0.6 deg
   from h/dx 5's 136.4 / 125.3, between starts 10-13 deg apart). The 0.25 droplets rest with their lowest particle at
   0.51 / 0.61 dx, past the 0.5 dx cut (the table counts them lifted off) and 0.02-0.12 dx below the lowest particle of
-  a flat layer at rest on that wall at h/dx 5 and dx = 100 um (0.62 dx, `planar_standoff_gpuG`; 0.75 at 200 um,
-  `_cpuN`); ratio 0.2 lifted off (1.46 /
+  a flat layer at rest on that wall at h/dx 5 and dx = 100 um (0.62 dx, `planar_standoff_gpuG`; 0.66 at 200 um
+  after 120 ms, still falling, `_cpuQ`); ratio 0.2 lifted off (1.46 /
   1.07 dx) and its cap gives no 2 atan(H/a): balled up, as at R = 10 dx."""
 """Findings on the GPU sessile tables at 20 mPa s, written from the table as measured."""
 
@@ -3678,16 +3679,23 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "not a rest value.",
     "_cpuN": "session 33: `_cpuA`'s ratio 0.25 (h/dx 5, 200 um, g = 0) settled 30 ms instead of 10 (1531 s, 449 of them "
              "beside `_cpuM`). The lowest layer rose to 0.852 dx by 10 ms of settling (as in `_cpuA`), then fell slowly, "
-             "0.850 at 20 ms and 0.844 at 28 ms, and sat at 0.842-0.844 through the window (lowest particle 0.75): at "
-             "200 um it has come to rest at 0.84 dx, 0.01 dx below the 10 ms value. At 100 um (`_gpuB`, 10 ms) it was "
+             "0.850 at 20 ms and 0.844 at 28 ms, and sat at 0.842-0.844 through the window (lowest particle 0.75). That "
+             "was not its rest: settled 120 ms (`_cpuQ`, session 34) it goes on falling, to 0.776 dx by 120 ms. At 100 um (`_gpuB`, 10 ms) it was "
              "lower and still falling (0.82 -> 0.79 through the window), and came to rest at 0.71 dx by 50 ms (`_gpuG`, "
              "session 34); "
-             "at rest it stands 0.34 dx (200 um) and 0.21 dx (100 um) past the cut.",
+             "it stands 0.28 dx (200 um, 120 ms, still falling) and 0.21 dx (100 um, at rest) past the cut.",
     "_cpuP": "session 34: `_cpuB`'s ratio 0.25 (h/dx 4, 200 um, g = 0) settled 30 ms instead of 10 (543 s, beside no "
              "other run), `_cpuN` at h/dx 4. The lowest layer rose to 0.734 dx by 8 ms of settling (as in `_cpuB`), "
              "peaked at 0.739 at 11-13 ms and sat at 0.735-0.737 from 20 ms through the window (0.735 +- 0.021, lowest "
              "particle 0.66; `_cpuB` 0.739 / 0.67): at h/dx 4 the layer stays within 0.003 dx of its 10 ms value (0.737) after it, "
              "where at h/dx 5 (`_cpuN`) it drifted down by 0.01 dx after 10 ms. No liquid entered the wall.",
+    "_cpuQ": "session 34: `_cpuN` settled 120 ms (h/dx 5, ratio 0.25, 200 um, g = 0; 4448 s, beside `_cpuR` and "
+             "CI for about 2700 s of it); its trace repeats `_cpuN`'s over the first 30 ms. The lowest layer went on "
+             "falling after 30 ms, faster, then slower: 0.844 dx at 30 ms, 0.835 at 50, 0.808 at 70, 0.785 at 90, "
+             "0.777 at 110 and 0.776 at 120 ms; window 0.776 +- 0.037 (lowest particle 0.66), 0.7760 -> 0.7753 "
+             "through it: not yet at rest at 120 ms. The fall that took the 100 um layer from 0.82 to 0.71 dx over "
+             "10-50 ms (`_gpuG`) comes here over 40-120 ms and more: at 200 um it is later and slower. No liquid "
+             "entered the wall.",
     "_cpuR": "session 34: `_cpuP` settled 120 ms (h/dx 4, ratio 0.25, 200 um, g = 0; 1681 s beside `_cpuQ`). The "
              "lowest layer held at 0.737-0.739 dx over 10-20 ms, eased to 0.733 at 40 ms and 0.723-0.729 at 65-95 "
              "ms, and came back to 0.729-0.731 at 95-120 ms: over 20-120 ms it stays within 0.723-0.737 dx (window "
@@ -3703,8 +3711,8 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "0.73, 0.46), against 1.103 / 0.852 / 0.604 (1.02 / 0.75 / 0.44) at 200 um. At 0.25 the layer had not come "
              "to rest: it fell from 0.833 dx at 5 ms of settling to 0.821 at 10 ms and from 0.819 to 0.791 through the "
              "window, where at 200 um it rose (0.831 -> 0.852); so at 100 um the h/dx 5 layer of 0.25 had not come "
-             "to rest by the window's end (it rests at 0.71 dx by 50 ms: `_gpuG`, session 34; at 200 um it drifts by 0.01 dx after 10 ms and rests at 0.84 dx by 30 ms: "
-             "`_cpuN`); through the window it stood 0.29 dx or more past the 0.5 dx cut at both spacings. The 0.2 layer fell 1.125 -> "
+             "to rest by the window's end (it rests at 0.71 dx by 50 ms: `_gpuG`, session 34; at 200 um it drifts by 0.01 dx over 10-30 ms and "
+             "falls to 0.776 by 120 ms, not yet at rest: `_cpuN` / `_cpuQ`); through the window it stood 0.29 dx or more past the 0.5 dx cut at both spacings. The 0.2 layer fell 1.125 -> "
              "1.103 dx over 3.5-10 ms, the 0.3 one 0.592 -> 0.586. No liquid entered the wall.",
     "_gpuC": "session 33, H200: one droplet of R = 16 dx at dx = 100 um (h/dx 4, ratio 0.25, 130-degree start; the "
              "slabs' schedule, 38 s), `_cpuC`'s at full size. Contact radius 12 dx. Its base's lowest layer lies at "
@@ -3731,9 +3739,9 @@ STANDOFF_FINDINGS: dict[str, str] = {
     "_gpuG": "session 34, H200: `_gpuE`'s slab (h/dx 5, ratio 0.25, 100 um) settled 60 ms (110 s beside one other run). It "
              "repeats `_gpuE` through 30 ms, then 0.719 dx at 40, 0.714 at 50 and 0.713 at 60 ms; window 0.713 +- 0.036, "
              "flat (lowest particle 0.62): at rest at 0.71 dx, 0.11 dx below its value at 10 ms (0.821) and 0.035 dx below h/dx "
-             "4's at the same dx and settling (`_gpuI`, 0.748). At 200 um h/dx 5 rests at 0.84 dx (`_cpuN`, 30 ms), 0.11 "
-             "dx above h/dx 4 (`_cpuP`, 0.735): at rest the two resolutions stand 0.035 dx apart at 100 um and 0.11 dx "
-             "apart at 200 um. The layer stands 0.21 dx past the 0.5 dx cut, its lowest particle 0.12 dx past it. No "
+             "4's at the same dx and settling (`_gpuI`, 0.748). At 200 um the same fall comes later and "
+             "slower (`_cpuQ`: 0.844 dx at 30 ms, 0.808 at 70, 0.776 at 120 and still falling), there 0.044 dx above "
+             "h/dx 4 (`_cpuR`, 0.731) at 120 ms. The layer stands 0.21 dx past the 0.5 dx cut, its lowest particle 0.12 dx past it. No "
              "liquid entered the wall.",
     "_gpuH": "session 34, H200: `_gpuC` (h/dx 4, R = 16 dx, 100 um) settled 30 ms instead of 10 (78 s beside one other "
              "run). Contact radius 12 dx. Its base's lowest layer lies at 0.57-0.70 dx over r < 10 dx (0.606 inside a / 2; "
