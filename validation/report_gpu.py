@@ -3694,7 +3694,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "falling after 30 ms, faster, then slower: 0.844 dx at 30 ms, 0.835 at 50, 0.808 at 70, 0.785 at 90, "
              "0.777 at 110 and 0.776 at 120 ms; window 0.776 +- 0.037 (lowest particle 0.66), 0.7760 -> 0.7753 "
              "through it: not yet at rest at 120 ms. The fall that took the 100 um layer from 0.82 to 0.71 dx over "
-             "10-50 ms (`_gpuG`) comes here over 40-120 ms and more: at 200 um it is later and slower. No liquid "
+             "10-50 ms (`_gpuG`) comes here over 30-120 ms and more: at 200 um it is later and slower. No liquid "
              "entered the wall.",
     "_cpuR": "session 34: `_cpuP` settled 120 ms (h/dx 4, ratio 0.25, 200 um, g = 0; 1681 s beside `_cpuQ`). The "
              "lowest layer held at 0.737-0.739 dx over 10-20 ms, eased to 0.733 at 40 ms and 0.723-0.729 at 65-95 "
