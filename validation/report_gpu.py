@@ -3815,6 +3815,11 @@ def slab_key(d: dict, ratio: float) -> SlabKey:
     return SlabKey(d["h_over_dx"], ratio, d["dx_m"], d["wall_repulsion"], d["settle_ms"], d["anneal_ms"])
 
 
+def _settled(settle_ms: float) -> str:
+    """A plot label's note of a stand-off run's settling [ms], empty for the slabs' default (``SETTLE_MS``)."""
+    return "" if settle_ms == SETTLE_MS else f", settled {settle_ms:g} ms"
+
+
 class SlabPoint(NamedTuple):
     """One slab of ``run_planar_standoff.py``: its base pressure and how high its base rests."""
 
@@ -3871,7 +3876,7 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
               + (f"{slab[0][1]:.3f}" + ("" if same else " (other dx)") if slab else "-") + f" | {pt['wall_s']:.0f} |")
             c = colours.get(hd, "k")
             big = b["radius_dx"] > LARGE_DROPLET_DX
-            settled = "" if d["settle_ms"] == SETTLE_MS else f", settled {d['settle_ms']:g} ms"
+            settled = _settled(d["settle_ms"])
             ax.plot(mid[: rim + 1] / a, mean[: rim + 1], "s-" if big else "o-", color=c, ms=3,
                     label=f"droplet R {b['radius_dx']:g} dx, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}{settled}")
             ax.plot(mid[: rim + 1] / a, low[: rim + 1], "^:" if big else "v--", mfc="none", color=c, ms=3,
@@ -3881,7 +3886,7 @@ def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
                 sk, layer = slab[0]
                 ax.axhline(layer, color=c, lw=1.0, ls="-." if same else ":",
                            label=f"slab at g = 0, lowest layer, h/dx {hd:g}, ratio {pt['ratio']:g}, dx {sk.dx * 1e6:.0f} um"
-                           + ("" if sk.settle_ms == SETTLE_MS else f", settled {sk.settle_ms:g} ms"))
+                           + _settled(sk.settle_ms))
     w("")
     ax.set_xlabel("r / a (droplets of the slabs' schedule)")
 
@@ -3967,7 +3972,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
             # not the sessile tables' wall repulsion or anneal: points, no line
             odd = (f", wall repulsion k = {d['wall_repulsion']:g}" if d["wall_repulsion"] != SCENE_WALL_REPULSION else "") + (
                 ", no anneal" if d["anneal_ms"] == 0.0 else "")
-            settled = "" if d["settle_ms"] == SETTLE_MS else f", settled {d['settle_ms']:g} ms"
+            settled = _settled(d["settle_ms"])
             fine = dx < FINE_SLAB_DX
             ax.errorbar(q, mean, yerr=std, fmt="P" if odd else "D-" if fine else "o-", color=c, capsize=3,
                         alpha=0.6 if fine else 1.0, ms=8 if odd else None,
