@@ -3836,6 +3836,10 @@ LARGE_DROPLET_DX = 12.0
 """[dx] droplets of the slabs' schedule with a larger radius (the GPU's R = 16 dx against the CPU's 10 dx) get their
 own markers."""
 
+DROPLET_MARK_SHIFT = 0.004
+"""[-] how far the droplets' lowest-particle crosses sit off their ratio in the stand-off figure (h/dx 5 to the
+right, the others to the left), so the two resolutions' crosses at one ratio do not hide each other."""
+
 
 def droplet_base_table(w, files, slabs: dict, ax, colours: dict) -> None:
     """The droplet-mode records of ``run_planar_standoff.py``: each droplet's base ring by ring (table and ``ax``),
@@ -3981,7 +3985,7 @@ def standoff_section(w, sigma: dict[float, float]) -> None:
                     label=f"slab, lowest particle, h/dx {hd:g}, dx {dx * 1e6:.0f} um{odd}{settled}")
     for (hd, q), drops in drops_at.items():
         for e in drops:
-            ax.plot(q + (0.004 if hd == 5.0 else -0.004), e.lowest, "x", color=colours[hd], ms=6)
+            ax.plot(q + (DROPLET_MARK_SHIFT if hd == 5.0 else -DROPLET_MARK_SHIFT), e.lowest, "x", color=colours[hd], ms=6)
     ax.plot([], [], "kx", label="sessile droplets (ringing runs), lowest particle")
     pressed = sorted(k for k, v in by_ratio.items() if any(p.pressure_cold > 0.0 for p in v))
     for n, key in enumerate(pressed):
