@@ -3179,13 +3179,15 @@ def thermal_laplace_section(w) -> ThermalSummary:
 THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 
 - At u0 = 0.02 c the probe pressure falls as 1 / R at h/dx = 3, 4 and 5, over R = 3-20 h (h/dx 3), 6-20 h (4)
-  and 4-14 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-20 h (2.14 M particles at 20 h), fit P = P0 + 2
+  and 4-16 h (5). h/dx = 4: P R / 2 = 0.206-0.234 N/m at R = 6-20 h (2.14 M particles at 20 h), fit P = P0 + 2
   sigma / R: sigma = 0.220 +- 0.007 N/m, P0 = 1.5 +- 2.8 Pa (C = 0.0426); the radii agree within two errors:
   P R / 2 is 0.220-0.226 at 8-14 h, 0.232-0.234 at 16-18 h and 0.215 +- 0.008 at 20 h (session 33), so the rise
-  at 16-18 h does not go on. Up to 18 h the fit was 0.212 +- 0.009 N/m, P0 = 5 +- 4 Pa. h/dx = 5: 0.214-0.237 N/m at R = 4-14 h
-  (1.44 M particles at 14 h), sigma = 0.236 +- 0.007 N/m, P0 = -2.9 +- 2.7 Pa (C = 0.0457); 14 h (0.222 +- 0.004,
-  session 34) lies 2.3 combined errors below 6 h (0.237 +- 0.005), the one pair of radii more than two apart. Up to
-  12 h the fit was 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa. h/dx = 3 is less clean: P R / 2
+  at 16-18 h does not go on. Up to 18 h the fit was 0.212 +- 0.009 N/m, P0 = 5 +- 4 Pa. h/dx = 5: 0.214-0.237 N/m at R = 4-16 h
+  (2.14 M particles at 16 h), sigma = 0.228 +- 0.006 N/m, P0 = 0.6 +- 2.1 Pa (C = 0.0442); 16 h (0.237 +- 0.004,
+  session 35, H100) lies 2.6 combined errors above 14 h (0.222 +- 0.004, session 34), which lies 2.3 below 6 h
+  (0.237 +- 0.005): the two pairs of radii more than two errors apart, so P R / 2 scatters over 0.222-0.237 with
+  no trend in R (8 and 14 h low, 6, 12 and 16 h high). Up to 12 h the fit was 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa,
+  up to 14 h 0.236 +- 0.007 N/m, P0 = -2.9 +- 2.7 Pa. h/dx = 3 is less clean: P R / 2
   is 0.183-0.221 N/m at R = 6-10 h and 0.203-0.217 at 12-20 h (GPU, 905,000 particles at 20 h; CPU 0.185-0.195
   at 3-5 h), so it rises a little with R; the fit through the eight GPU radii leaves sigma = 0.180 +- 0.015 N/m
   with P0 = 12 +- 6 Pa (1.8 errors from 0; C = 0.0349, below all radii's P R / 2 but one), and 10 h and 20 h
@@ -3193,15 +3195,15 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   errors of the difference (about twice the error of the window mean), those of R >= 12 h within 0.8; the
   first CPU tables at s_ff x 1 were written before the drift was recorded.
 - Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h),
-  0.220 / 0.227 (10 h), 0.222 / 0.234 (12 h) and 0.223 / 0.222 N/m (14 h): 15 % apart at 6 h, within 3.5 % at 8
-  and 10 h, 5.5 % (1.5 combined errors) at 12 h, 0.4 % at 14 h. The fits differ by 7.3 % (1.5 combined errors; 3.6
-  %, 0.7 errors, with h/dx 5's fit to 12 h). h/dx = 3 is 2-17 % (on average 10 %)
+  0.220 / 0.227 (10 h), 0.222 / 0.234 (12 h), 0.223 / 0.222 (14 h) and 0.234 / 0.237 N/m (16 h): 15 % apart at
+  6 h, within 3.5 % at 8 and 10 h, 5.5 % (1.5 combined errors) at 12 h, 0.4 % at 14 h, 1.2 % at 16 h. The fits
+  differ by 3.6 % (0.8 combined errors; 7.3 %, 1.5 errors, with h/dx 5's fit to 14 h). h/dx = 3 is 2-17 % (on average 10 %)
   lower than 4 at the same R.
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
   m u0^2 / (s_ff h) (c^2 scales with s_ff: u0 = 0.321, 0.454, 0.642 m/s), so the three are one state.
-- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.043 (4), 0.046 (5), against 0.0424 for
-  Kirkwood-Buff and 0.01413 for the first guess (2.5-3.2 times it): with the first-guess s_ff the model's water
+- C rises with h/dx: by the fits 0.035 (3; 0.036-0.043 per radius), 0.043 (4), 0.044 (5), against 0.0424 for
+  Kirkwood-Buff and 0.01413 for the first guess (2.5-3.1 times it): with the first-guess s_ff the model's water
   has sigma = 0.18-0.24 N/m at this temperature, not 0.0728.
 - The temperature matters. h/dx = 4 (GPU, R = 6-10 h): at u0 = 0.015 c P R / 2 = 0.192-0.196 N/m (fit sigma =
   0.199 +- 0.015 N/m, P0 = -3 +- 9 Pa), at 0.02 c 0.206-0.226, at 0.03 c 0.261-0.276 (fit 0.288 +- 0.023 N/m,
@@ -3254,7 +3256,8 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   machine. In session 33 (H200) R = 20 h at h/dx = 4 ran 528 s, the first 400 beside the four stand-off runs, until the
   call's budget stopped it and finished in 258 s from its checkpoint in the next call, beside one other run (738 s by its own
   count). In session 34 (H200) R = 14 h at h/dx = 5 ran 530 s, the first 160-175 beside two stand-off runs, until the
-  call's budget stopped it, and finished in 156 s from its checkpoint in the next call, alone (605 s by its own count). A CPU
+  call's budget stopped it, and finished in 156 s from its checkpoint in the next call, alone (605 s by its own count). In session 35 (H100) R = 16 h at h/dx = 5 (2.14 M) ran alone, 567 s until the call's budget stopped it and 219 s
+  from its checkpoint in the next call (703 s by its own count). A CPU
   table of three radii (24,000 particles) took 2650-3180 s on this project's 2-core CPU box, two runs at a
   time."""
 
@@ -3630,7 +3633,7 @@ STANDOFF_FINDINGS: dict[str, str] = {
              "below the g = 0 slab (`_cpuA`: lowest layer 0.852, lowest particle 0.75 dx). The base was still rising "
              "through the settling (its lowest 196 particles from 0.54 dx at 0.5 ms to 0.76 at 9.6 ms).",
     "_cpuI": "session 32: `_cpuA`'s ratio 0.25 (h/dx 5) pressed by its weight, g = 36 m/s^2: 86 Pa on the base (0.199 "
-             "sigma/dx with the cold sigma, 0.073 with the constant-temperature one, 0.236 N/m since session 34). Lowest layer 0.630 +- 0.040 dx, "
+             "sigma/dx with the cold sigma, 0.076 with the constant-temperature one, 0.228 N/m since session 35). Lowest layer 0.630 +- 0.040 dx, "
              "lowest particle 0.50 (0.852 / 0.75 at g = 0): at the same 0.2 sigma/dx (cold sigma) h/dx 5 and 4 "
              "(`_cpuE`, 0.610 / 0.49) stand within 0.02 dx of each other, where at g = 0 they were 0.11 dx apart. The "
              "R = 10 dx droplets of this ratio and h/dx (2 dx / R_cap = 0.196) rest with their base at 0.56-0.70 dx "
