@@ -2887,6 +2887,52 @@ def seepage_section(w) -> None:
     w("")
 
 
+def chi2_exceedance(chi2: float, dof: int) -> float:
+    """P(X >= chi2) for X chi-squared with ``dof`` (a positive integer) degrees of freedom, in closed form: for even
+    dof exp(-x/2) sum_{i < dof/2} (x/2)^i / i!; for odd dof erfc(sqrt(x/2)) + sqrt(2 x / pi) exp(-x/2)
+    sum_{i=1}^{(dof-1)/2} x^(i-1) / (1 3 5 ... (2 i - 1))."""
+    if dof < 1 or int(dof) != dof:
+        raise ValueError(f"chi^2 needs a positive whole number of degrees of freedom, got {dof}")
+    x = max(float(chi2), 0.0)
+    if dof % 2 == 0:
+        term, total = 1.0, 1.0
+        for i in range(1, dof // 2):
+            term *= 0.5 * x / i
+            total += term
+        return math.exp(-0.5 * x) * total
+    term, total = 1.0, 0.0
+    for i in range(1, (dof - 1) // 2 + 1):
+        term = 1.0 if i == 1 else term * x / (2 * i - 1)
+        total += term
+    return math.erfc(math.sqrt(0.5 * x)) + math.sqrt(2.0 * x / math.pi) * math.exp(-0.5 * x) * total
+
+
+class LaplaceFit(NamedTuple):
+    """P = P0 + k sigma / R through a table's radii, weighted by the probe pressures' standard errors."""
+
+    sigma: float  # [N/m]
+    sigma_error: float  # [N/m], from the points' errors alone
+    p0: float  # [Pa]
+    p0_error: float  # [Pa]
+    coefficient: float  # C of sigma = C s_ff n0^2 h^5
+    chi2: float  # sum of the squared residuals in units of the points' errors
+    dof: int  # radii - 2
+
+    @property
+    def birge(self) -> float:
+        """sqrt(chi^2 / dof): about 1 where the points' errors cover their scatter about the line, above where
+        they are too small by about that factor."""
+        return math.sqrt(self.chi2 / self.dof)
+
+    @property
+    def p_value(self) -> float:
+        """Chance of a chi^2 this large or larger were the errors right and the law P = P0 + k sigma / R exact."""
+        return chi2_exceedance(self.chi2, self.dof)
+
+    SCATTER_P = 0.05
+    """[-] below this p-value the report calls the points' errors too small for their scatter."""
+
+
 @dataclass
 class ThermalGroup:
     """One run_laplace_thermal table: one device, h/dx, noise speed and s_ff scale, several radii."""
@@ -2976,9 +3022,9 @@ class ThermalGroup:
         pts = self.sigma_points()
         return len(pts) > 1 and all(abs(a[1] - b[1]) <= 2.0 * math.hypot(a[2], b[2]) for i, a in enumerate(pts) for b in pts[i + 1:])
 
-    def fit(self):
-        """P = P0 + k sigma / R by weighted least squares over the radii: (sigma, its error [N/m], P0, its error [Pa],
-        C of the fitted sigma), or None for fewer than 3 radii (two fix the line and test nothing)."""
+    def fit(self) -> LaplaceFit | None:
+        """P = P0 + k sigma / R by weighted least squares over the radii, or None for fewer than 3 radii (two fix the
+        line and test nothing)."""
         pts = self.points
         if len(pts) < 3:
             return None
@@ -2991,7 +3037,8 @@ class ThermalGroup:
         t = self.table
         c = reduced_surface_tension(sg, dx=pts[0].dx, h_over_dx=t.h_over_dx,
                                     normalisation=t.options.get("kernel_normalisation", "exact")) / pts[0].s_ff
-        return float(sg), math.sqrt(cov[1, 1]), float(p0), math.sqrt(cov[0, 0]), float(c)
+        chi2 = float(np.sum(((y - p0 - sg * x) * sw) ** 2))
+        return LaplaceFit(float(sg), math.sqrt(cov[1, 1]), float(p0), math.sqrt(cov[0, 0]), float(c), chi2, len(pts) - 2)
 
     def summary(self) -> str:
         pts = self.sigma_points()
@@ -3001,8 +3048,11 @@ class ThermalGroup:
                    else "radii disagree by more than 2 standard errors") + ")")
         f = self.fit()
         if f is not None:
-            line += (f"; P = P0 + {'2 ' if self.factor == 2.0 else ''}sigma / R: sigma = {f[0]:.3g} +- {f[1]:.2g} N/m, P0 = {f[2]:.3g} +- {f[3]:.2g} Pa, "
-                     f"C = {f[4]:.4g}")
+            line += (f"; P = P0 + {'2 ' if self.factor == 2.0 else ''}sigma / R: sigma = {f.sigma:.3g} +- {f.sigma_error:.2g} N/m, "
+                     f"P0 = {f.p0:.3g} +- {f.p0_error:.2g} Pa, C = {f.coefficient:.4g}, chi^2 = {f.chi2:.3g} for {f.dof} degrees of "
+                     f"freedom (p = {f.p_value:.2g}" + (f": the errors do not cover the scatter about the line; scaled by "
+                                                       f"sqrt(chi^2 / dof) = {f.birge:.2g}, sigma +- {f.birge * f.sigma_error:.2g} N/m)"
+                                                       if f.p_value < f.SCATTER_P else ")"))
         return line
 
 
@@ -3020,7 +3070,7 @@ class ThermalSummary:
         for g in self._first_guess(mach, h_over_dx, "sphere"):
             f = g.fit()
             if f is not None:
-                return f[0]
+                return f.sigma
         return math.nan
 
     def column_check(self, mach: float, h_over_dx: float) -> list[tuple[float, float, float, float, float]]:
@@ -3156,8 +3206,8 @@ def thermal_laplace_section(w) -> ThermalSummary:
         f = g.fit()
         if f is not None:
             xx = np.linspace(0.0, x.max() * 1.1, 20)
-            ax.plot(xx, f[2] + f[0] * xx * 1e3, "-", color=col, lw=0.8)
-            ax.plot(xx, f[0] * xx * 1e3, ":", color=col, lw=0.8)
+            ax.plot(xx, f.p0 + f.sigma * xx * 1e3, "-", color=col, lw=0.8)
+            ax.plot(xx, f.sigma * xx * 1e3, ":", color=col, lw=0.8)
     ax.set_xlabel("k / R [1/mm] (k = 2 for droplets, 1 for columns (squares))")
     ax.set_ylabel("<P_mech> in the probe [Pa]")
     ax.set_title("Laplace at constant temperature: fit P0 + k sigma / R (solid), Laplace law k sigma / R (dotted)", fontsize=8)
@@ -3184,9 +3234,14 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   P R / 2 is 0.220-0.226 at 8-14 h, 0.232-0.234 at 16-18 h and 0.215 +- 0.008 at 20 h (session 33), so the rise
   at 16-18 h does not go on. Up to 18 h the fit was 0.212 +- 0.009 N/m, P0 = 5 +- 4 Pa. h/dx = 5: 0.214-0.237 N/m at R = 4-16 h
   (2.14 M particles at 16 h), sigma = 0.228 +- 0.006 N/m, P0 = 0.6 +- 2.1 Pa (C = 0.0442); 16 h (0.237 +- 0.004,
-  session 35, H100) lies 2.6 combined errors above 14 h (0.222 +- 0.004, session 34), which lies 2.3 below 6 h
-  (0.237 +- 0.005): the two pairs of radii more than two errors apart, so P R / 2 scatters over 0.222-0.237 with
-  no trend in R (8 and 14 h low, 6, 12 and 16 h high). Up to 12 h the fit was 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa,
+  session 35, H100) lies 2.5 combined errors above 14 h (0.222 +- 0.004, session 34), which lies 2.3 below 6 h
+  (0.237 +- 0.005): the two pairs of radii more than two errors apart, so P R / 2 scatters over 0.222-0.237 at
+  6-16 h with no trend in R (8 and 14 h low, 10 h on the fit, 6, 12 and 16 h high; 4 h, 0.214 +- 0.013, low).
+  The fit's chi^2 says the same: 12.7 for 5 degrees of freedom (p = 0.026), so the window errors are about 1.6
+  times too small for this scatter and the fit's sigma is 0.228 +- 0.010 N/m with its errors scaled by that; at
+  h/dx 4 (6.5 for 6, p = 0.37) and 3 (5.1 for 6, p = 0.53) they cover it. With 21-28 pairs of radii one pair more
+  than two errors apart comes by chance (h/dx 3's 10 / 20 h), so the pairwise "radii disagree" is the stricter
+  test, chi^2 the one that weighs all radii at once. Up to 12 h the fit was 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa,
   up to 14 h 0.236 +- 0.007 N/m, P0 = -2.9 +- 2.7 Pa. h/dx = 3 is less clean: P R / 2
   is 0.183-0.221 N/m at R = 6-10 h and 0.203-0.217 at 12-20 h (GPU, 905,000 particles at 20 h; CPU 0.185-0.195
   at 3-5 h), so it rises a little with R; the fit through the eight GPU radii leaves sigma = 0.180 +- 0.015 N/m
@@ -3197,7 +3252,8 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
 - Resolution: at the radii both have, h/dx = 4 and 5 give 0.206 / 0.237 (R = 6 h), 0.226 / 0.222 (8 h),
   0.220 / 0.227 (10 h), 0.222 / 0.234 (12 h), 0.223 / 0.222 (14 h) and 0.234 / 0.237 N/m (16 h): 15 % apart at
   6 h, within 3.5 % at 8 and 10 h, 5.5 % (1.5 combined errors) at 12 h, 0.4 % at 14 h, 1.2 % at 16 h. The fits
-  differ by 3.6 % (0.8 combined errors; 7.3 %, 1.5 errors, with h/dx 5's fit to 14 h). h/dx = 3 is 2-17 % (on average 10 %)
+  differ by 3.8 % (0.8 combined errors, 0.7 with h/dx 5's error scaled by its chi^2; 7.3 %, 1.5 errors, with h/dx
+  5's fit to 14 h). h/dx = 3 is 2-17 % (on average 10 %)
   lower than 4 at the same R.
 - sigma is proportional to s_ff (h/dx = 3, CPU, R = 3-5 h): s_ff x 0.5, 1 and 2 give C = 0.036-0.040,
   0.036-0.038 and 0.036-0.038, fits 0.095, 0.184 and 0.35 N/m. A fixed u0 / c is a fixed reduced temperature
