@@ -1401,7 +1401,9 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
             s.k_fit = (1.0 / slope, 1.0 / (slope + e), 1.0 / (slope - e) if slope > e else math.inf)
         s.k_note += (f"; force balance of the {n} pinned droplets with angles (every pinned lane), weighted fit "
                      f"through 0 of dcos = (1/k) rho g V sin(alpha) / (sigma w): 1/k = {slope:.3f} +- {e:.3f}, {k_txt}, "
-                     f"chi^2 = {chi2:.1f} for {n - 1} degrees of freedom; k scales as 1 / sigma (sigma = {sigma:.4g} N/m here)")
+                     f"chi^2 = {chi2:.1f} for {n - 1} degrees of freedom"
+                     + (f" (p = {chi2_exceedance(chi2, n - 1):.2g})" if n > 1 else "")
+                     + f"; k scales as 1 / sigma (sigma = {sigma:.4g} N/m here)")
     w(f"- Retention factor: {s.k_note}.")
 
 
