@@ -554,3 +554,77 @@ def test_calibrate_names_the_ratios_whose_starts_ended_apart(tmp_path, monkeypat
     assert "s_fs/s_ff 0.3 (11.8 degrees)" in out
     assert "0.5 (" not in out  # 2.9 degrees apart: established
     assert (tmp_path / "calibration_hdx4.json").exists()
+
+
+def test_a_script_without_build_is_refused_before_it_runs(tmp_path, capsys):
+    """The runner reads the script's top level for a build before importing it: a plain script that runs a
+    simulation at import would otherwise run in full before the refusal."""
+    marker = tmp_path / "ran"
+    plain = tmp_path / "plain.py"
+    plain.write_text(f"from pathlib import Path\nPath({str(marker)!r}).write_text('ran')\n")
+    assert cli.main(["run", str(plain), "--out", str(tmp_path / "out")]) == 2
+    assert "defines no build" in capsys.readouterr().err
+    assert not marker.exists() and not (tmp_path / "out").exists()
+    nested = tmp_path / "nested.py"  # a build bound inside a top-level try is found
+    nested.write_text("try:\n    from nowhere import build\nexcept ImportError:\n    def build(resolution=1.0):\n"
+                      "        return None\n")
+    assert callable(cli.load_scene_build(nested))
+
+
+@needs_engine
+def test_refused_runs_leave_no_output_folder_and_resume_keeps_the_frame_spacing(build, tmp_path, scene_file, capsys):
+    """A run refused before it starts (bad checkpoint, device, frames) leaves no empty folder it created; a resumed
+    run keeps the checkpoint's frame spacing (the frames written before it keep their times)."""
+    fresh = tmp_path / "fresh"
+    with pytest.raises(ValueError, match="does not exist"):
+        runner.run_scene(build(), device=DEVICE, out=fresh, resume=tmp_path / "nope.h5", formats=("hdf5",), progress=False)
+    with pytest.raises(ValueError, match="frames = -2"):
+        runner.run_scene(build(), device=DEVICE, out=fresh, frames=-2, formats=("hdf5",), progress=False)
+    assert not fresh.exists()
+    out = tmp_path / "out"
+    runner.run_scene(build(), device=DEVICE, out=out, steps=4, frames=2, formats=("hdf5",), progress=False)
+    ckpt = out / "tiny.checkpoint.h5"
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    with pytest.raises(ValueError, match=r"frames = 5 on a resumed run .* leave --frames out \(it then writes 3 frames"):
+        runner.run_scene(build(), device=DEVICE, out=out, steps=6, frames=5, resume=ckpt, formats=("hdf5",), progress=False)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # nothing lost
+    res = runner.run_scene(build(), device=DEVICE, out=out, steps=6, frames=3, resume=ckpt, formats=("hdf5",), progress=False)
+    assert res.frames_written == 1
+    with h5py.File(out / "tiny.vtkhdf", "r") as f:
+        assert [int(s) for s in f["warpsph/Step"][:]] == [0, 2, 4, 6]  # the spacing of 2 steps kept
+    assert read_checkpoint(ckpt)[1].step == 6
+
+
+def test_a_device_that_is_not_there_is_a_clear_error(build):
+    import warp as wp
+
+    if wp.is_cuda_available():
+        pytest.skip("this machine has CUDA")
+    with pytest.raises(ValueError, match="device 'cuda' is not available here"):
+        ws.Simulation(build().params, build().particles, device="cuda")
+
+
+@needs_engine
+def test_a_sweep_finds_its_unbuildable_runs_before_the_first_run(scene_file, tmp_path, monkeypatch, capsys):
+    out = tmp_path / "study"
+    seen = []
+    real = runner.run_scene
+
+    def spy(scene, **kw):  # what sweep.json says when each run starts
+        seen.append([r["outcome"] for r in json.loads((out / "sweep.json").read_text())["runs"]])
+        return real(scene, **kw)
+
+    monkeypatch.setattr(runner, "run_scene", spy)
+    code = cli.main(["run", str(scene_file), "--device", DEVICE, "--out", str(out), "--steps", "2", "--frames", "1",
+                     "--format", "hdf5", "--no-progress", "--sweep", "sound_speed=6,-1"])
+    assert code == 2
+    assert len(seen) == 1 and seen[0][1].startswith("not built:") and "sound_speed" in seen[0][1]
+    assert "sweep run 2 of 2 (sound_speed--1) cannot be built" in capsys.readouterr().err
+
+
+def test_calibrate_refuses_a_bad_ratio_or_h_over_dx_before_anything_runs(tmp_path, capsys):
+    for bad, match in ((["--ratios", "-0.5"], "ratio = -0.5"), (["--h-over-dx", "3,0"], "h_over_dx"),
+                       (["--radii", "0"], "radius = 0.0 h")):
+        out = tmp_path / "cal"
+        assert cli.main(["calibrate", "--quick", *bad, "--out", str(out)]) == 2
+        assert match in capsys.readouterr().err and not out.exists()

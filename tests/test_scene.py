@@ -336,3 +336,18 @@ def test_lattice_domain_rounds_periodic_lengths_and_options_are_checked():
     assert p.dt == 1e-7 and p.eos.value == "tait"
     with pytest.raises(ValueError, match="dt = 0.001 s"):
         sc.water_parameters(DX, domain=d, dt=1e-3)
+
+
+@pytest.mark.parametrize("dx, h_over_dx, match", [
+    (0.0, 4.0, r"dx \(lattice spacing\) = 0.0 m"), (float("nan"), 4.0, r"dx \(lattice spacing\) = nan m"),
+    (-1e-4, 4.0, r"dx \(lattice spacing\) = -0.0001 m"), (1e-4, 0.0, r"h_over_dx \(kernel support / dx\) = 0.0;"),
+    (1e-4, 8.0, r"h/dx = 8; h/dx must be in \[2, 6\]")])
+def test_a_bad_spacing_is_named_before_it_is_used(dx, h_over_dx, match):
+    """dx and h/dx are checked before the first guess of s_ff divides by them (a zero dx was a ZeroDivisionError)."""
+    from warpsph.scene import lattice_domain, water_parameters
+
+    with pytest.raises(ValueError, match=match):
+        water_parameters(dx, h_over_dx=h_over_dx)
+    if h_over_dx == 4.0:
+        with pytest.raises(ValueError, match=r"dx \(lattice spacing\)"):
+            lattice_domain(dx, (0.0, 0.0, 0.0), (1e-3, 1e-3, 1e-3), periodic=(True, True, False))

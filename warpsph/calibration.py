@@ -882,6 +882,34 @@ def lowest_height_and_seepage(zeta: np.ndarray) -> tuple[float, int]:
     return (float(zeta[above].min()) if above.any() else math.nan), int(np.count_nonzero(~above))
 
 
+def _checked_ratios(ratios: Sequence[float]) -> list[float]:
+    """``ratios`` as floats; ValueError if there is none or one is not a finite number >= 0."""
+    ratios = [float(q) for q in ratios]
+    if not ratios:
+        raise ValueError("ratios is empty; give at least one s_fs / s_ff")
+    for q in ratios:
+        if not (math.isfinite(q) and q >= 0.0):
+            raise ValueError(f"ratio = {q!r}; s_fs / s_ff must be a finite number >= 0")
+    return ratios
+
+
+def check_calibration_inputs(radii, s_ff_scales, ratios, droplet_radius_over_dx, start_offsets) -> None:
+    """ValueError for a value :func:`calibrate` would meet only after earlier stages ran (a bad ratio after
+    the Laplace test, say): every input is checked before the first step."""
+    for r in radii:
+        if not (math.isfinite(r) and r > 0.0):
+            raise ValueError(f"radius = {r!r} h; a Laplace droplet's radius must be a finite number > 0")
+    for sc in s_ff_scales:
+        _sigma_for_scale(sc)
+    if ratios:
+        _checked_ratios(ratios)
+        if not (math.isfinite(droplet_radius_over_dx) and droplet_radius_over_dx > 0.0):
+            raise ValueError(f"droplet_radius_over_dx = {droplet_radius_over_dx!r}; the sessile droplet's radius must "
+                             "be a finite number > 0")
+        if not start_offsets or not all(math.isfinite(o) for o in start_offsets):
+            raise ValueError(f"start_offsets = {list(start_offsets)!r}; give at least one finite offset [degrees]")
+
+
 def measure_contact_angles(
     *,
     ratios: Sequence[float],
@@ -924,12 +952,7 @@ def measure_contact_angles(
     """
     from .simulation import Simulation
 
-    ratios = [float(q) for q in ratios]
-    if not ratios:
-        raise ValueError("ratios is empty; give at least one s_fs / s_ff")
-    for q in ratios:
-        if not (math.isfinite(q) and q >= 0.0):
-            raise ValueError(f"ratio = {q!r}; s_fs / s_ff must be a finite number >= 0")
+    ratios = _checked_ratios(ratios)
     if initial_angles is None:
         initial_angles = [None] * len(ratios)
     if len(initial_angles) != len(ratios):
@@ -1118,6 +1141,7 @@ def calibrate(
     )
     if laplace_geometry not in LAPLACE_GEOMETRIES:
         raise ValueError(f"laplace_geometry = {laplace_geometry!r}; choose one of {LAPLACE_GEOMETRIES}")
+    check_calibration_inputs(radii, s_ff_scales, ratios, droplet_radius_over_dx, start_offsets)
     body = {"geometry": laplace_geometry, "column_length_over_h": 4.0} if laplace_geometry != "sphere" else {}
     if body and radii:
         table.meta["laplace_geometry"] = dict(body)

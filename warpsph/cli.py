@@ -28,11 +28,45 @@ from .runner import _add_run_arguments, _quiet_warp, _run_from_args
 __all__ = ["main", "load_scene_build"]
 
 
+def _defines_build(path: Path) -> bool:
+    """Whether the script binds the name ``build`` at its top level (a def, an assignment or an import), read
+    from its source without running it; a script that does not parse is left to the import to report."""
+    import ast
+
+    try:
+        tree = ast.parse(path.read_text(), filename=str(path))
+    except (SyntaxError, ValueError, UnicodeDecodeError):
+        return True
+    def binds(body) -> bool:  # statements at module level, inside if / try / with / loops, not inside defs
+        for node in body:
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                if node.name == "build":
+                    return True
+                continue
+            if isinstance(node, (ast.Import, ast.ImportFrom)) and any(
+                    (a.asname or a.name.split(".")[0]) == "build" or a.name == "*" for a in node.names):
+                return True
+            if isinstance(node, (ast.Assign, ast.AnnAssign, ast.AugAssign)):
+                targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+                if any(isinstance(n, ast.Name) and n.id == "build" for t in targets for n in ast.walk(t)):
+                    return True
+            inner = [getattr(node, f, []) for f in ("body", "orelse", "finalbody")]
+            inner += [h.body for h in getattr(node, "handlers", [])]
+            if any(binds(b) for b in inner):
+                return True
+        return False
+
+    return binds(tree.body)
+
+
 def load_scene_build(path: str | Path) -> Callable:
     """The ``build`` function of the scene script at ``path`` (imported from the file)."""
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"scene file {str(path)!r} does not exist")
+    if not _defines_build(path):  # before the script runs: one without build() may run a whole simulation on import
+        raise ValueError(f"scene script {str(path)!r} defines no build(resolution=1.0, **options) function at its top "
+                         "level (README.md, 'Writing a scene')")
     name = "warpsph_scene_" + "".join(c if c.isalnum() else "_" for c in path.stem)
     spec = importlib.util.spec_from_file_location(name, path)
     if spec is None or spec.loader is None:
@@ -114,14 +148,13 @@ def _report_start_spread(table) -> None:
 def _calibrate(args: argparse.Namespace) -> int:
     import warp as wp
 
-    from .calibration import REFERENCE_DX, RelaxationSchedule, calibrate, plot_tables
+    from .calibration import REFERENCE_DX, RelaxationSchedule, calibrate, check_calibration_inputs, plot_tables
     from .params import FluidType
     from .scene import water_parameters
 
     _quiet_warp()
     wp.init()
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     if args.quick:
         # CPU-sized: small droplets, short relaxation (minutes on a laptop; not the model.md sizes)
         schedule = RelaxationSchedule(relax_steps=300, relax_damping=0.02, ramp_steps=150,
@@ -148,6 +181,10 @@ def _calibrate(args: argparse.Namespace) -> int:
     try:
         if args.viscosity is not None:
             extra["fluid"] = FluidType("water", viscosity=args.viscosity)
+        for h in hdx:  # every h/dx and input is checked before the first table runs
+            water_parameters(REFERENCE_DX, h_over_dx=h, gravity=0.0, **extra)
+        check_calibration_inputs(radii, [1.0], ratios, drop, offsets)
+        out.mkdir(parents=True, exist_ok=True)
         for h in hdx:
             # the same physical anneal at every h/dx (its dt and c differ)
             p = water_parameters(REFERENCE_DX, h_over_dx=h, gravity=0.0, **extra)

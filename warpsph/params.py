@@ -35,7 +35,7 @@ def _check_positive(name: str, value: float, unit: str):
     except TypeError:
         ok = False
     if not ok:
-        raise ValueError(f"{name} = {value!r} {unit}; it must be a finite number > 0")
+        raise ValueError(f"{name} = {value!r}{' ' + unit if unit else ''}; it must be a finite number > 0")
 
 
 def _vec3(name: str, v: Sequence[float]) -> tuple[float, float, float]:
@@ -166,8 +166,20 @@ class Domain:
         return tuple(u - l for u, l in zip(self.upper, self.lower))
 
 
+def check_lattice(dx: float, h: float) -> None:
+    """ValueError unless the lattice spacing dx [m] and kernel support h [m] are finite and > 0 with h / dx in
+    [2, 6] (the kernels' range: below 2 a particle sees too few neighbours, above 6 the neighbour lists grow past
+    what was tested)."""
+    _check_positive("dx (lattice spacing)", dx, "m")
+    _check_positive("h (kernel support radius)", h, "m")
+    ratio = h / dx
+    if not 2.0 <= ratio <= 6.0:
+        raise ValueError(f"h = {h!r} m with dx = {dx!r} m gives h/dx = {ratio:.3g}; h/dx must be in [2, 6]")
+
+
 def kernel_constant(h: float, normalisation: KernelNormalisation = KernelNormalisation.EXACT) -> float:
     """Normalisation ``a`` of the quintic kernel of support ``h`` [m^-3] (model.md eq. 5)."""
+    _check_positive("h (kernel support radius)", h, "m")
     if normalisation is KernelNormalisation.EXACT:
         return 9.0 / (40.0 * math.pi * h**3)
     return 81.0 / (359.0 * math.pi * h**3)
@@ -189,6 +201,7 @@ def lattice_number_density(
     This is the reference the mass m = rho0 / n0 is set from, so a fresh lattice sits exactly at
     rho0 whichever kernel constant is chosen.
     """
+    check_lattice(dx, h)
     k = int(math.ceil(h / dx))
     ax = np.arange(-k, k + 1, dtype=np.float64) * dx
     X, Y, Z = np.meshgrid(ax, ax, ax, indexing="ij")
@@ -304,13 +317,7 @@ class Parameters:
     neighbour_skin: float = 0.1
 
     def __post_init__(self):
-        _check_positive("dx (lattice spacing)", self.dx, "m")
-        _check_positive("h (kernel support radius)", self.h, "m")
-        ratio = self.h / self.dx
-        if not 2.0 <= ratio <= 6.0:
-            raise ValueError(
-                f"h = {self.h!r} m with dx = {self.dx!r} m gives h/dx = {ratio:.3g}; h/dx must be in [2, 6]"
-            )
+        check_lattice(self.dx, self.h)
         _check_positive("sound_speed c", self.sound_speed, "m/s")
         types = tuple(self.types)
         object.__setattr__(self, "types", types)

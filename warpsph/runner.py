@@ -189,10 +189,19 @@ def _make_plan(scene, sim, *, t_end, steps, frames, meta: dict | None) -> _Plan:
     elif not by_steps and t_end is not None:
         end = float(t_end)
     n = n0
-    if frames is not None:
-        n = int(frames)
-    elif end != end0 and end0 > start and n0 > 0:
+    spaced = end0 > start and n0 > 0  # the checkpoint's run has a frame spacing to keep
+    if spaced and end != end0:
         n = max(int(round(n0 * (end - start) / (end0 - start))), 1)  # keep the frame spacing
+    if frames is not None and not spaced:
+        n = int(frames)
+    elif frames is not None and int(frames) != n:
+        # the frames written before the checkpoint keep their times, and a USD cache has one time code per frame
+        # interval, so a resumed run keeps the checkpoint's frame spacing
+        unit = "steps" if by_steps else "s"
+        old_gap = (end0 - start) / n0
+        raise ValueError(f"frames = {int(frames)} on a resumed run would space its frames {(end - start) / max(int(frames), 1):.6g} "
+                         f"{unit} apart, where the checkpoint's run has them {old_gap:.6g} {unit} apart; a resumed run "
+                         f"keeps its frame spacing: leave --frames out (it then writes {n} frames to the end)")
     return _Plan(by_steps=by_steps, start=start, end=end, frames=n)
 
 
@@ -249,7 +258,8 @@ def run_scene(
             frames 1..frames are evenly spaced to the end; 0 writes none.
         formats: Any of ``"usd"`` (binary .usdc), ``"usda"`` (text) and ``"hdf5"`` (VTKHDF).
         resume: Checkpoint to continue from. Its parameters must equal the scene's; the frames
-            before it are kept; ``t_end``/``steps`` still count from the original start.
+            before it are kept, and so is their spacing (``frames`` must then be left out or give
+            that spacing); ``t_end``/``steps`` still count from the original start.
         checkpoint_every: Write a checkpoint every this many frames (always one at the end).
         progress: Show the progress bar (a line per 10 % where stderr is not a terminal or
             ``CI`` is set).
@@ -260,8 +270,9 @@ def run_scene(
 
     Raises:
         PermissionError: ``out`` cannot be created or written (nothing is written then).
-        ValueError: bad arguments or a bad checkpoint (missing, damaged, another version,
-            other parameters); nothing is written then.
+        ValueError: bad arguments, a device that is not there, or a bad checkpoint (missing, damaged,
+            another version, other parameters); nothing is written then, and an output directory
+            this call created is removed again.
     """
     import warpsph
 
@@ -271,22 +282,28 @@ def run_scene(
             raise ValueError("USD output needs usd-core (pip install usd-core); without it use --format hdf5")
     if checkpoint_every is not None and (int(checkpoint_every) != checkpoint_every or checkpoint_every < 1):
         raise ValueError(f"checkpoint_every = {checkpoint_every!r}; it must be a whole number of frames >= 1")
+    created = not Path(out).exists()
     out = _check_output_dir(out)
-    stem = _file_stem(scene.name)
-    saved: Snapshot | None = None
-    meta: dict = {}
-    if resume is not None:
-        _, saved = read_checkpoint(resume, params=scene.params)
-        meta = saved.extra.get("metadata", {})
-        if meta.get("plan") is None or "frame" not in meta:
-            raise ValueError(f"checkpoint {str(resume)!r} was not written by the runner (no frame plan in it)")
+    try:
+        stem = _file_stem(scene.name)
+        saved: Snapshot | None = None
+        meta: dict = {}
+        if resume is not None:
+            _, saved = read_checkpoint(resume, params=scene.params)
+            meta = saved.extra.get("metadata", {})
+            if meta.get("plan") is None or "frame" not in meta:
+                raise ValueError(f"checkpoint {str(resume)!r} was not written by the runner (no frame plan in it)")
 
-    wall0 = _time.perf_counter()
-    sim = warpsph.Simulation(scene.params, scene.particles, device=device)
-    if saved is not None:
-        restore(sim, saved)
-        log.info("resumed from %s at step %d, t = %.6g s (frame %d)", resume, saved.step, saved.time, meta["frame"])
-    plan = _make_plan(scene, sim, t_end=t_end, steps=steps, frames=frames, meta=meta)
+        wall0 = _time.perf_counter()
+        sim = warpsph.Simulation(scene.params, scene.particles, device=device)
+        if saved is not None:
+            restore(sim, saved)
+            log.info("resumed from %s at step %d, t = %.6g s (frame %d)", resume, saved.step, saved.time, meta["frame"])
+        plan = _make_plan(scene, sim, t_end=t_end, steps=steps, frames=frames, meta=meta)
+    except BaseException:
+        if created and not any(out.iterdir()):  # refused before anything was written: leave no empty folder behind
+            out.rmdir()
+        raise
     frame0 = int(meta["frame"]) if saved is not None else 0
     result = RunResult(
         name=scene.name,
@@ -568,7 +585,8 @@ def _earlier_sweep(table: Path, common: dict, rows: list[dict], resume: bool) ->
 def _run_sweep(build: Callable, args: argparse.Namespace, runs: list[dict], swept: list[str], formats, prog: str) -> int:
     """Every run of a sweep into its own folder under ``args.out``, with ``sweep.json`` rewritten before and after
     each run (so it is current if the sweep is stopped); a run that fails, however, is recorded and the next one
-    starts."""
+    starts. Every run's scene is built once before the first run starts, so a run whose values the scene refuses
+    is recorded as not built (and said so) at the start, not when its turn comes."""
     try:
         root = _check_output_dir(args.out)
     except PermissionError as e:
@@ -585,6 +603,18 @@ def _run_sweep(build: Callable, args: argparse.Namespace, runs: list[dict], swep
     except ValueError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
+    for k, row in enumerate(rows):
+        if k in done:
+            continue
+        options = dict(row["options"])
+        try:
+            build(resolution=options.pop(RESOLUTION), **options)
+        except Exception as e:  # noqa: BLE001 - as in the run loop below: recorded, and the sweep goes on
+            why = f"not built: {e}" if isinstance(e, (ValueError, TypeError)) else f"error: {type(e).__name__}: {e}"
+            print(f"{prog}: error: sweep run {k + 1} of {len(rows)} ({row['folder']}) cannot be built ({why}); it is "
+                  "recorded and the other runs go on", file=sys.stderr)
+            row["status"], row["outcome"] = 2, why
+            done.add(k)
     _write_sweep_table(table, common, rows)
     for k, row in enumerate(rows):
         if k in done:

@@ -44,6 +44,8 @@ from .params import (
     Parameters,
     SolidType,
     WallPressure,
+    _check_positive,
+    check_lattice,
     lattice_number_density,
 )
 from .particles import ParticleSet, Source
@@ -182,6 +184,7 @@ def lattice_domain(
     Each periodic length upper - lower is rounded to the nearest multiple of dx (at least one),
     moving ``upper``; non-periodic axes are kept as given.
     """
+    _check_positive("dx (lattice spacing)", dx, "m")
     lo = [float(v) for v in lower]
     hi = [float(v) for v in upper]
     per = tuple(bool(p) for p in periodic)
@@ -243,6 +246,9 @@ def water_parameters(
         solids = dict(contact_angles)
     else:
         solids = {"wall": float(contact_angles)}
+    _check_positive("dx (lattice spacing)", dx, "m")
+    _check_positive("h_over_dx (kernel support / dx)", h_over_dx, "")
+    check_lattice(dx, h_over_dx * dx)
     if not solids:
         raise ValueError("contact_angles is empty; give at least one solid name -> angle [degrees]")
     if not (math.isfinite(inclination) and -180.0 <= inclination <= 180.0):

@@ -135,7 +135,10 @@ class Simulation:
             types[reserve] = params.type_count
         self.params = params
         self.domain = domain
-        self.device = wp.get_device(device)
+        try:
+            self.device = wp.get_device(device)
+        except RuntimeError as e:  # e.g. "cuda" on a machine without a CUDA driver: Warp raises RuntimeError
+            raise ValueError(f"device {device!r} is not available here: {e} (`warpsph info` lists the devices Warp sees)") from None
         self.state = State.from_numpy(
             x, particles.velocities, types, np.arange(len(x), dtype=np.int32), device=self.device
         )
