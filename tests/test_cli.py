@@ -569,24 +569,37 @@ def test_a_script_without_build_is_refused_before_it_runs(tmp_path, capsys):
     nested.write_text("try:\n    from nowhere import build\nexcept ImportError:\n    def build(resolution=1.0):\n"
                       "        return None\n")
     assert callable(cli.load_scene_build(nested))
+    for src, binds in (("match 1:\n    case _:\n        def build(resolution=1.0): pass\n", True),
+                       ("for build in [print]:\n    pass\n", True), ("def f():\n    build = 1\n", False),
+                       ("class A:\n    def build(self): pass\n", False), ("f = lambda build: build\n", False)):
+        nested.write_text(src)
+        assert cli._defines_build(nested) is binds, src
 
 
 @needs_engine
 def test_refused_runs_leave_no_output_folder_and_resume_keeps_the_frame_spacing(build, tmp_path, scene_file, capsys):
-    """A run refused before it starts (bad checkpoint, device, frames) leaves no empty folder it created; a resumed
-    run keeps the checkpoint's frame spacing (the frames written before it keep their times)."""
-    fresh = tmp_path / "fresh"
+    """A run refused before it starts (bad checkpoint or frames) leaves no empty folder it created, and keeps one
+    that was there; a resumed run keeps the checkpoint's frame spacing (the frames written before it keep their
+    times)."""
+    fresh = tmp_path / "fresh" / "deeper"
     with pytest.raises(ValueError, match="does not exist"):
         runner.run_scene(build(), device=DEVICE, out=fresh, resume=tmp_path / "nope.h5", formats=("hdf5",), progress=False)
     with pytest.raises(ValueError, match="frames = -2"):
         runner.run_scene(build(), device=DEVICE, out=fresh, frames=-2, formats=("hdf5",), progress=False)
-    assert not fresh.exists()
+    assert not (tmp_path / "fresh").exists()
+    there = tmp_path / "there"
+    there.mkdir()
+    with pytest.raises(ValueError, match="frames = -2"):
+        runner.run_scene(build(), device=DEVICE, out=there, frames=-2, formats=("hdf5",), progress=False)
+    assert there.is_dir()
     out = tmp_path / "out"
     runner.run_scene(build(), device=DEVICE, out=out, steps=4, frames=2, formats=("hdf5",), progress=False)
     ckpt = out / "tiny.checkpoint.h5"
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     with pytest.raises(ValueError, match=r"frames = 5 on a resumed run .* leave --frames out \(it then writes 3 frames"):
         runner.run_scene(build(), device=DEVICE, out=out, steps=6, frames=5, resume=ckpt, formats=("hdf5",), progress=False)
+    with pytest.raises(ValueError, match=r"steps = 7 steps ends the resumed run 3.5 frame intervals .* give steps = 6 or 8"):
+        runner.run_scene(build(), device=DEVICE, out=out, steps=7, resume=ckpt, formats=("hdf5",), progress=False)
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # nothing lost
     res = runner.run_scene(build(), device=DEVICE, out=out, steps=6, frames=3, resume=ckpt, formats=("hdf5",), progress=False)
     assert res.frames_written == 1
@@ -595,13 +608,19 @@ def test_refused_runs_leave_no_output_folder_and_resume_keeps_the_frame_spacing(
     assert read_checkpoint(ckpt)[1].step == 6
 
 
-def test_a_device_that_is_not_there_is_a_clear_error(build):
+def test_a_device_that_is_not_there_is_a_clear_error(build, tmp_path, capsys):
     import warp as wp
 
     if wp.is_cuda_available():
         pytest.skip("this machine has CUDA")
     with pytest.raises(ValueError, match="device 'cuda' is not available here"):
         ws.Simulation(build().params, build().particles, device="cuda")
+    fresh = tmp_path / "fresh"
+    with pytest.raises(ValueError, match="device 'cuda' is not available here"):
+        runner.run_scene(build(), device="cuda", out=fresh, formats=("hdf5",), progress=False)
+    assert not fresh.exists()
+    assert cli.main(["calibrate", "--quick", "--device", "cuda", "--out", str(fresh)]) == 2
+    assert "device 'cuda' is not available here" in capsys.readouterr().err and not fresh.exists()
 
 
 @needs_engine

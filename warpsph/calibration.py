@@ -1121,9 +1121,9 @@ def calibrate(
         ratios: s_fs / s_ff values (model.md: 0.1-1.2).
         droplet_radius_over_dx: Sessile droplet volume as an equivalent sphere radius [dx].
     """
-    import warp as wp
+    from .simulation import resolve_device
 
-    dev = wp.get_device(device)
+    dev = resolve_device(device)
     probe = water_parameters(REFERENCE_DX, h_over_dx=h_over_dx, gravity=0.0, **overrides)
     table = CalibrationTable(
         h_over_dx=float(h_over_dx),

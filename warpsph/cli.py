@@ -29,34 +29,35 @@ __all__ = ["main", "load_scene_build"]
 
 
 def _defines_build(path: Path) -> bool:
-    """Whether the script binds the name ``build`` at its top level (a def, an assignment or an import), read
-    from its source without running it; a script that does not parse is left to the import to report."""
+    """Whether the script binds the name ``build`` outside any function or class body (a def, an import, an
+    assignment, a loop or ``with`` target, a ``match`` capture), read from its source without running it; a
+    script that does not parse is left to the import to report."""
     import ast
 
     try:
-        tree = ast.parse(path.read_text(), filename=str(path))
-    except (SyntaxError, ValueError, UnicodeDecodeError):
+        tree = ast.parse(path.read_bytes(), filename=str(path))
+    except (SyntaxError, ValueError):
         return True
-    def binds(body) -> bool:  # statements at module level, inside if / try / with / loops, not inside defs
-        for node in body:
-            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
-                if node.name == "build":
+
+    def binds(node) -> bool:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                if child.name == "build":
                     return True
+                continue  # names bound inside a def or class are not the module's
+            if isinstance(child, ast.Lambda):
                 continue
-            if isinstance(node, (ast.Import, ast.ImportFrom)) and any(
-                    (a.asname or a.name.split(".")[0]) == "build" or a.name == "*" for a in node.names):
+            if isinstance(child, ast.alias) and (child.asname or child.name.split(".")[0]) in ("build", "*"):
                 return True
-            if isinstance(node, (ast.Assign, ast.AnnAssign, ast.AugAssign)):
-                targets = node.targets if isinstance(node, ast.Assign) else [node.target]
-                if any(isinstance(n, ast.Name) and n.id == "build" for t in targets for n in ast.walk(t)):
-                    return True
-            inner = [getattr(node, f, []) for f in ("body", "orelse", "finalbody")]
-            inner += [h.body for h in getattr(node, "handlers", [])]
-            if any(binds(b) for b in inner):
+            if isinstance(child, ast.Name) and child.id == "build" and isinstance(child.ctx, ast.Store):
+                return True
+            if getattr(child, "name", None) == "build" and type(child).__name__ in ("MatchAs", "MatchStar"):
+                return True
+            if binds(child):
                 return True
         return False
 
-    return binds(tree.body)
+    return binds(tree)
 
 
 def load_scene_build(path: str | Path) -> Callable:
@@ -151,6 +152,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     from .calibration import REFERENCE_DX, RelaxationSchedule, calibrate, check_calibration_inputs, plot_tables
     from .params import FluidType
     from .scene import water_parameters
+    from .simulation import resolve_device
 
     _quiet_warp()
     wp.init()
@@ -184,6 +186,7 @@ def _calibrate(args: argparse.Namespace) -> int:
         for h in hdx:  # every h/dx and input is checked before the first table runs
             water_parameters(REFERENCE_DX, h_over_dx=h, gravity=0.0, **extra)
         check_calibration_inputs(radii, [1.0], ratios, drop, offsets)
+        resolve_device(args.device)
         out.mkdir(parents=True, exist_ok=True)
         for h in hdx:
             # the same physical anneal at every h/dx (its dt and c differ)

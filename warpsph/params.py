@@ -168,12 +168,13 @@ class Domain:
 
 def check_lattice(dx: float, h: float) -> None:
     """ValueError unless the lattice spacing dx [m] and kernel support h [m] are finite and > 0 with h / dx in
-    [2, 6] (the kernels' range: below 2 a particle sees too few neighbours, above 6 the neighbour lists grow past
-    what was tested)."""
+    [2, 6] (to round-off; the kernels' range: below 2 a particle sees too few neighbours, above 6 the neighbour
+    lists grow past what was tested). Everything that sets up a lattice from dx and h checks this first
+    (``Parameters``, ``water_parameters``, ``lattice_number_density`` and the first guesses built on it)."""
     _check_positive("dx (lattice spacing)", dx, "m")
     _check_positive("h (kernel support radius)", h, "m")
     ratio = h / dx
-    if not 2.0 <= ratio <= 6.0:
+    if not 2.0 * (1.0 - 1e-12) <= ratio <= 6.0 * (1.0 + 1e-12):  # h = 6 dx computed as h_over_dx * dx may round up
         raise ValueError(f"h = {h!r} m with dx = {dx!r} m gives h/dx = {ratio:.3g}; h/dx must be in [2, 6]")
 
 

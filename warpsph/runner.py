@@ -23,6 +23,7 @@ uninterrupted run, so the output is the same.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import json
 import logging
@@ -190,18 +191,29 @@ def _make_plan(scene, sim, *, t_end, steps, frames, meta: dict | None) -> _Plan:
         end = float(t_end)
     n = n0
     spaced = end0 > start and n0 > 0  # the checkpoint's run has a frame spacing to keep
-    if spaced and end != end0:
-        n = max(int(round(n0 * (end - start) / (end0 - start))), 1)  # keep the frame spacing
-    if frames is not None and not spaced:
-        n = int(frames)
-    elif frames is not None and int(frames) != n:
+    if frames is not None and (int(frames) == 0 or not spaced):
+        n = int(frames)  # 0: no frames after the checkpoint; a run without a spacing takes any count
+    elif spaced:
         # the frames written before the checkpoint keep their times, and a USD cache has one time code per frame
-        # interval, so a resumed run keeps the checkpoint's frame spacing
+        # interval, so a resumed run keeps the checkpoint's frame spacing: its end must lie a whole number of
+        # intervals after the start (less than a step off it, where the run counts steps)
         unit = "steps" if by_steps else "s"
-        old_gap = (end0 - start) / n0
-        raise ValueError(f"frames = {int(frames)} on a resumed run would space its frames {(end - start) / max(int(frames), 1):.6g} "
-                         f"{unit} apart, where the checkpoint's run has them {old_gap:.6g} {unit} apart; a resumed run "
-                         f"keeps its frame spacing: leave --frames out (it then writes {n} frames to the end)")
+        gap = (end0 - start) / n0
+        ratio = (end - start) / gap
+        n = max(int(round(ratio)), 1)
+        off = abs(ratio - round(ratio)) * gap
+        if ratio >= 0.5 and (off >= 1.0 - 1e-9 if by_steps else not math.isclose(ratio, round(ratio), rel_tol=1e-9)):
+            lo, hi = start + math.floor(ratio) * gap, start + math.ceil(ratio) * gap
+            what, lo_hi = (("steps", f"{round(lo):d} or {round(hi):d}") if by_steps
+                           else ("t_end", f"{lo:.6g} or {hi:.6g} s"))
+            raise ValueError(f"{what} = {end:.6g} {unit} ends the resumed run {ratio:.4g} frame intervals after its "
+                             f"start, not a whole number; a resumed run keeps its frames {gap:.6g} {unit} apart (the "
+                             f"frames written keep their times, a USD cache has one time code per interval): give "
+                             f"{what} = {lo_hi}")
+        if frames is not None and int(frames) != n:
+            raise ValueError(f"frames = {int(frames)} on a resumed run would space its frames {(end - start) / int(frames):.6g} "
+                             f"{unit} apart, where the checkpoint's run has them {gap:.6g} {unit} apart; a resumed run "
+                             f"keeps its frame spacing: leave --frames out (it then writes {n} frames to the end)")
     return _Plan(by_steps=by_steps, start=start, end=end, frames=n)
 
 
@@ -282,7 +294,7 @@ def run_scene(
             raise ValueError("USD output needs usd-core (pip install usd-core); without it use --format hdf5")
     if checkpoint_every is not None and (int(checkpoint_every) != checkpoint_every or checkpoint_every < 1):
         raise ValueError(f"checkpoint_every = {checkpoint_every!r}; it must be a whole number of frames >= 1")
-    created = not Path(out).exists()
+    missing = [d for d in (Path(out), *Path(out).parents) if not d.exists()]  # the folders this call creates
     out = _check_output_dir(out)
     try:
         stem = _file_stem(scene.name)
@@ -301,8 +313,9 @@ def run_scene(
             log.info("resumed from %s at step %d, t = %.6g s (frame %d)", resume, saved.step, saved.time, meta["frame"])
         plan = _make_plan(scene, sim, t_end=t_end, steps=steps, frames=frames, meta=meta)
     except BaseException:
-        if created and not any(out.iterdir()):  # refused before anything was written: leave no empty folder behind
-            out.rmdir()
+        for d in missing:  # refused before anything was written: leave no empty folder behind
+            with contextlib.suppress(OSError):  # not empty (another writer), or gone: leave it
+                d.rmdir()
         raise
     frame0 = int(meta["frame"]) if saved is not None else 0
     result = RunResult(
@@ -609,6 +622,9 @@ def _run_sweep(build: Callable, args: argparse.Namespace, runs: list[dict], swep
         options = dict(row["options"])
         try:
             build(resolution=options.pop(RESOLUTION), **options)
+        except KeyboardInterrupt:
+            print(f"{prog}: sweep interrupted while its scenes were being built; nothing ran", file=sys.stderr)
+            return 130
         except Exception as e:  # noqa: BLE001 - as in the run loop below: recorded, and the sweep goes on
             why = f"not built: {e}" if isinstance(e, (ValueError, TypeError)) else f"error: {type(e).__name__}: {e}"
             print(f"{prog}: error: sweep run {k + 1} of {len(rows)} ({row['folder']}) cannot be built ({why}); it is "
