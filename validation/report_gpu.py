@@ -3110,21 +3110,25 @@ class ThermalSummary:
 
     def coverage(self, mach: float) -> str:
         """Per h/dx: the radii measured at noise speed ``mach`` (all devices together), per s_ff scale, flagged where
-        a table's radii disagree by more than 2 combined standard errors."""
+        a table's radii disagree by more than 2 combined standard errors (with the p-value of its fit's chi^2, which
+        weighs all radii at once: with many radii one pair more than two errors apart comes by chance)."""
         by: dict[float, dict[tuple[float, str], set]] = {}
-        disagree: set[tuple[float, float, str]] = set()
+        disagree: dict[tuple[float, float, str], list[str]] = {}  # the disagreeing tables' fit p-values, where fitted
         for g in self.groups:
             if math.isclose(g.mach, mach):
                 by.setdefault(g.table.h_over_dx, {}).setdefault((g.scale, g.body), set()).update(p.radius_over_h for p in g.points)
                 if len(g.points) > 1 and not g.consistent():
-                    disagree.add((g.table.h_over_dx, g.scale, g.body))
+                    f = g.fit()
+                    disagree.setdefault((g.table.h_over_dx, g.scale, g.body), []).extend(
+                        [] if f is None else [f"{f.p_value:.2g}"])
 
         def span(r):
             return f"{min(r):g}-{max(r):g} h" if len(r) > 1 else f"{min(r):g} h"
 
         def one(h, key, r):
             x, body = key
-            flag = " (radii disagree)" if (h, x, body) in disagree else ""
+            ps = disagree.get((h, x, body))
+            flag = ("" if ps is None else " (radii disagree" + (f"; fit chi^2 p = {', '.join(ps)}" if ps else "") + ")")
             what = (f"R = {span(r)}" if x == 1.0 else f"s_ff x {x:g} at {span(r)}") + flag
             if body == "droplets":
                 return what
