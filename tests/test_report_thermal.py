@@ -59,3 +59,14 @@ def test_the_fit_chi2_is_the_weighted_residual_sum_and_flags_too_small_errors(re
     assert f.chi2 == pytest.approx(float(np.sum(((np.array(shifted) - np.polyval(coef, x)) / e) ** 2)), rel=1e-9)
     assert f.p_value < f.SCATTER_P
     assert "the errors do not cover the scatter" in g.summary()
+
+
+def test_the_coverage_flag_gives_the_fit_p_value_beside_the_pairwise_test(report):
+    """Radii that disagree pairwise are flagged with their fit's chi^2 p-value (the test of all radii at once)."""
+    sigma, p0 = 0.23, 1.5
+    g, _ = _group(report, lambda k, p: p0 + 2.0 * sigma / p.radius + 3.0 * (-1) ** k * p.pressure_error)
+    assert not g.consistent()
+    text = report.ThermalSummary(groups=[g]).coverage(g.mach)
+    assert f"R = 4-16 h (radii disagree; fit chi^2 p = {g.fit().p_value:.2g})" in text
+    exact, _ = _group(report, lambda k, p: p0 + 2.0 * sigma / p.radius)
+    assert "disagree" not in report.ThermalSummary(groups=[exact]).coverage(exact.mach)
