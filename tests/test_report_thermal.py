@@ -68,5 +68,9 @@ def test_the_coverage_flag_gives_the_fit_p_value_beside_the_pairwise_test(report
     assert not g.consistent()
     text = report.ThermalSummary(groups=[g]).coverage(g.mach)
     assert f"R = 4-16 h (radii disagree; fit chi^2 p = {g.fit().p_value:.2g})" in text
-    exact, _ = _group(report, lambda k, p: p0 + 2.0 * sigma / p.radius)
+    # an exact law with P0 = 0: P R / 2 is sigma at every radius
+    exact, _ = _group(report, lambda k, p: 2.0 * sigma / p.radius)
     assert "disagree" not in report.ThermalSummary(groups=[exact]).coverage(exact.mach)
+    # with P0 != 0 P R / 2 drifts with R, and the pairwise test flags what the fit (p = 1) takes up in P0
+    offset, _ = _group(report, lambda k, p: p0 + 2.0 * sigma / p.radius)
+    assert "(radii disagree; fit chi^2 p = 1)" in report.ThermalSummary(groups=[offset]).coverage(offset.mach)
