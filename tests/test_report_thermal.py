@@ -29,11 +29,12 @@ def test_chi2_exceedance_against_the_mean_and_the_exponential(report):
 
 
 def _group(report, pressure):
-    """The committed h/dx 5 table with each probe pressure replaced by ``pressure(k, point)`` (errors and radii kept,
-    points in order of radius), and its points."""
+    """The committed h/dx 5 table with each probe pressure replaced by ``pressure(k, point)`` and its sigma = P R / 2
+    with it (errors and radii kept, points in order of radius), and its points."""
     t = CalibrationTable.load(TABLE)
     pts = sorted(t.laplace, key=lambda p: p.radius_over_h)
-    pts = [dataclasses.replace(p, pressure=float(pressure(k, p))) for k, p in enumerate(pts)]
+    pts = [dataclasses.replace(p, pressure=float(q), sigma=float(q) * p.radius / 2.0)
+           for k, p in enumerate(pts) for q in [pressure(k, p)]]
     return report.ThermalGroup(dataclasses.replace(t, laplace=pts)), pts
 
 
@@ -72,5 +73,5 @@ def test_the_coverage_flag_gives_the_fit_p_value_beside_the_pairwise_test(report
     exact, _ = _group(report, lambda k, p: 2.0 * sigma / p.radius)
     assert "disagree" not in report.ThermalSummary(groups=[exact]).coverage(exact.mach)
     # with P0 != 0 P R / 2 drifts with R, and the pairwise test flags what the fit (p = 1) takes up in P0
-    offset, _ = _group(report, lambda k, p: p0 + 2.0 * sigma / p.radius)
+    offset, _ = _group(report, lambda k, p: 10.0 + 2.0 * sigma / p.radius)  # P R / 2 from 0.24 (4 h) to 0.27 (16 h)
     assert "(radii disagree; fit chi^2 p = 1)" in report.ThermalSummary(groups=[offset]).coverage(offset.mach)
