@@ -575,6 +575,16 @@ def test_merged_constant_temperature_tables_give_s_ff_for_sigma():
     assert s_ff[1] < mid < s_ff[2]
     with pytest.raises(ValueError, match="outside"):
         s_ff_for_sigma(t, 0.0728, dx=parts[1].laplace[0].dx)  # water lies below s_ff x 0.5
+    # the coefficient of one scale's table extrapolates: it gives each other scale's s_ff at that scale's sigma
+    # to within the 10 % C varies by, and water's s_ff below the table
+    from warpsph.calibration import s_ff_by_coefficient
+
+    dx = parts[1].laplace[0].dx
+    for k in (0, 2):
+        assert s_ff_by_coefficient(parts[1], sig[k], dx=dx) == pytest.approx(s_ff[k], rel=0.1)
+    assert s_ff_by_coefficient(parts[1], 0.0728, dx=dx) == pytest.approx(s_ff[1] * 0.0728 / sig[1], rel=0.1)
+    with pytest.raises(ValueError, match="s_ff_by_coefficient"):
+        s_ff_for_sigma(parts[1], 0.0728, dx=dx)  # one s_ff: no interpolation
     with pytest.raises(ValueError, match="noise speeds"):
         CalibrationTable.merge([parts[1], CalibrationTable.load(data / "laplace_thermal_cpu_hdx3_m0.01.json")])
     with pytest.raises(ValueError, match="h/dx"):

@@ -18,7 +18,8 @@ Scale invariance. With the sound speed at the stability minimum c_min ~ sqrt(s_f
 through sigma_hat = sigma / (n0^2 h^5), which has the units of s_ff [N]; the static angle
 depends on s_fs / s_ff alone. A table measured at one dx therefore serves any dx at the same
 h/dx and options: :func:`s_ff_for_sigma` interpolates s_ff(sigma_hat), :func:`s_fs_for_angle`
-interpolates the ratio(theta), both raising ValueError outside the measured range.
+interpolates the ratio(theta), both raising ValueError outside the measured range;
+:func:`s_ff_by_coefficient` extrapolates s_ff by sigma proportional to s_ff (a table of one s_ff).
 """
 
 from __future__ import annotations
@@ -63,6 +64,8 @@ __all__ = [
     "LAPLACE_GEOMETRIES",
     "check_column_length",
     "s_ff_for_sigma",
+    "s_ff_by_coefficient",
+    "check_calibration_inputs",
     "ratio_for_angle",
     "ratio_bracket_for_angle",
     "start_spread",
@@ -1230,9 +1233,29 @@ def s_ff_for_sigma(table: CalibrationTable, sigma: float, *, dx: float, params: 
             return float(s_u[0])
         raise ValueError(
             f"sigma = {sigma!r} N/m at dx = {dx!r} m is sigma_hat = {target:.4g} N; the table holds a single "
-            f"s_ff point (sigma_hat = {lo:.4g} N); use table.sigma_coefficient to extrapolate"
+            f"s_ff point (sigma_hat = {lo:.4g} N); s_ff_by_coefficient extrapolates by sigma proportional to s_ff"
         )
     return float(_inverse(sh_u, s_u, target, "sigma_hat [N]", f"sigma = {sigma!r} N/m at dx = {dx!r} m"))
+
+
+def s_ff_by_coefficient(table: CalibrationTable, sigma: float, *, dx: float, params: Parameters | None = None) -> float:
+    """s_ff [N] = sigma / (C n0^2 h^5) for surface tension ``sigma`` [N/m] at spacing ``dx`` [m], C the table's
+    mean :attr:`CalibrationTable.sigma_coefficient`.
+
+    An extrapolation, where :func:`s_ff_for_sigma` interpolates: it takes sigma proportional to s_ff at the
+    table's h/dx and noise temperature (measured at h/dx = 3, u0 = 0.02 c over s_ff x 0.5-2: C within 10 %,
+    validation/REPORT.md), so it also serves the tables of one s_ff, and its error is at least the scatter
+    of C over the table's radii (``sigma_coefficient_scatter`` / ``sigma_coefficient``). With ``params``
+    given, its model options are checked against the table's.
+    """
+    if params is not None:
+        table.check_options(params)
+    if not table.laplace:
+        raise ValueError("the calibration table has no Laplace points; run warpsph calibrate with --radii")
+    if not (math.isfinite(sigma) and sigma > 0.0):
+        raise ValueError(f"sigma = {sigma!r} N/m; it must be a finite number > 0")
+    norm = table.options.get("kernel_normalisation", "exact")
+    return float(reduced_surface_tension(sigma, dx=dx, h_over_dx=table.h_over_dx, normalisation=norm) / table.sigma_coefficient)
 
 
 def angle_for_ratio(table: CalibrationTable, ratio: float) -> float:
