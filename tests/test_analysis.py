@@ -309,6 +309,26 @@ def test_advancing_receding_of_symmetric_cap(theta):
     assert ar.rear - 0.3 * DX == pytest.approx(-a, abs=1.0 * DX)
 
 
+@pytest.mark.parametrize("theta", (60.0, 90.0, 120.0))
+def test_advancing_receding_of_a_jittered_cap_agree_on_both_sides(theta):
+    """A relaxed droplet is no lattice: with its fluid particles displaced by up to 0.3 dx (seeded), a column of the
+    symmetry slab can straddle the cut that separates the two sides. Such columns used to give outline points deep
+    inside the droplet (a sessile droplet at rest read 131 deg on one side and 87 on the other); now both sides of
+    a symmetric cap read its angle in every direction along the wall."""
+    p = make_params(4.0)
+    x, types = sessile_cap(p, theta, 16.0)
+    worst = 0.0
+    for seed in range(4):
+        xj = x.copy()
+        fluid = types == 0
+        xj[fluid] += np.random.default_rng(seed).uniform(-0.3, 0.3, size=(int(fluid.sum()), 3)) * DX
+        xj[fluid, 2] = np.maximum(xj[fluid, 2], 0.2 * DX)  # none pushed into the wall
+        for d in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (1.0, 1.0, 0.0)):
+            ar = A.advancing_receding_angles(make_snapshot(xj, types), p, wall=0.0, flow_direction=d)
+            worst = max(worst, abs(ar.advancing - theta), abs(ar.receding - theta))
+    assert worst < 4.0  # measured 1.8-2.7 deg (before the fix: failed at 60, 90 and 120 deg)
+
+
 @pytest.mark.parametrize("front, rear", [(110.0, 70.0), (100.0, 60.0), (80.0, 40.0)])
 def test_advancing_receding_of_asymmetric_droplet(front, rear):
     # front half (x > x_c) a cap of angle `front`, rear half one of angle `rear`, both on the

@@ -1094,7 +1094,11 @@ def _slab_profile(xi: np.ndarray, zeta: np.ndarray, side: int, xi_mid: float, xi
         i = np.flatnonzero(m)[np.argmax(s[m])]
         pts.append((xi[i] + 0.5 * side * dx, zeta[i]))
     col = np.floor((xi - xi_ref) / dx + 0.5).astype(np.int64)
-    for k in np.unique(col[on_side]):
+    # a column the cut splits (some of its particles within dx of the split) is left out: its highest particle
+    # on this side can lie deep inside the droplet (its top is on the other side of the cut), a point far off
+    # the surface that pulls the circle fit (a sessile droplet at rest read 131 deg on one side, 87 on the other)
+    split = np.unique(col[~on_side])
+    for k in np.setdiff1d(np.unique(col[on_side]), split):
         m = on_side & (col == k)
         i = np.flatnonzero(m)[np.argmax(zeta[m])]
         pts.append((xi[i], zeta[i] + 0.5 * dx))
