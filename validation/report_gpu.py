@@ -1330,6 +1330,16 @@ def pinned_force_balance(pinned: list[dict], rho: float, sigma: float) -> tuple[
     return slope, float(1.0 / math.sqrt((wgt * x * x).sum())), float((wgt * (y - slope * x) ** 2).sum()), len(x)
 
 
+ANGLE_FIX_NOTE = (
+    "the advancing / receding angles of the committed sliding runs (their `final_angles`) were measured before "
+    "session 35's fix of `analysis.advancing_receding_angles` (slab columns split by the cut between the two sides "
+    "gave outline points inside the droplet: on a 1 uL sessile droplet at rest, 100 um, CPU, one side read up to "
+    "131 deg where the cap fit gave 90), so these angles and every k from them can be off on either side by up to "
+    "that much; they wait for the runs again")
+"""Said beside every k of the report until the sliding ensembles are run again with the fixed angle measure."""
+ANGLE_FIX_SHORT = "angles measured before session 35's fix of `analysis.advancing_receding_angles`: they and k wait for the runs again"
+
+
 def _angles_text(fa: dict, dcos: float, err: float) -> str:
     return (f"advancing {fa['advancing']:.1f} +- {fa['advancing_error']:.1f}, receding {fa['receding']:.1f} +- "
             f"{fa['receding_error']:.1f} deg, cos(rec) - cos(adv) = {dcos:.4f} +- {err:.4f}")
@@ -1404,7 +1414,7 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
                      f"chi^2 = {chi2:.1f} for {n - 1} degrees of freedom"
                      + (f" (p = {chi2_exceedance(chi2, n - 1):.2g})" if n > 1 else "")
                      + f"; k scales as 1 / sigma (sigma = {sigma:.4g} N/m here)")
-    w(f"- Retention factor: {s.k_note}.")
+    w(f"- Retention factor: {s.k_note}. Caveat: {ANGLE_FIX_NOTE}.")
 
 
 def film_layers(lane: dict) -> int:
