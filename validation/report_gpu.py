@@ -1333,7 +1333,7 @@ def pinned_force_balance(pinned: list[dict], rho: float, sigma: float) -> tuple[
 ANGLE_FIX_NOTE = (
     "the advancing / receding angles of the committed sliding runs (their `final_angles`) were measured before "
     "session 35's fix of `analysis.advancing_receding_angles` (slab columns split by the cut between the two sides "
-    "gave outline points inside the droplet: on a 1 uL sessile droplet at rest, 100 um, CPU, one side read up to "
+    "gave outline points inside the droplet: on a relaxed 1 uL sessile droplet, 100 um, CPU, one side read up to "
     "131 deg where the cap fit gave 90), so these angles and every k from them can be off on either side by up to "
     "that much; they wait for the runs again")
 """Said beside every k of the report until the sliding ensembles are run again with the fixed angle measure."""
