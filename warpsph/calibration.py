@@ -1206,13 +1206,10 @@ def _version() -> str:
 # =============================================================================================
 
 
-def s_ff_for_sigma(table: CalibrationTable, sigma: float, *, dx: float, params: Parameters | None = None) -> float:
-    """s_ff [N] that gives surface tension ``sigma`` [N/m] on a lattice of spacing ``dx`` [m].
-
-    Piecewise-linear inverse interpolation of the table's s_ff(sigma_hat) points (sigma_hat =
-    sigma / (n0^2 h^5), see the module docstring); ValueError outside their range. With
-    ``params`` given, its model options are checked against the table's.
-    """
+def _reduced_target(table: CalibrationTable, sigma: float, dx: float, params: Parameters | None) -> float:
+    """sigma_hat = sigma / (n0^2 h^5) [N] of ``sigma`` [N/m] at spacing ``dx`` and the table's h/dx and kernel
+    normalisation, after the checks both s_ff lookups share (``params``' options against the table's, Laplace
+    points there, sigma finite and > 0)."""
     if params is not None:
         table.check_options(params)
     if not table.laplace:
@@ -1220,7 +1217,17 @@ def s_ff_for_sigma(table: CalibrationTable, sigma: float, *, dx: float, params: 
     if not (math.isfinite(sigma) and sigma > 0.0):
         raise ValueError(f"sigma = {sigma!r} N/m; it must be a finite number > 0")
     norm = table.options.get("kernel_normalisation", "exact")
-    target = reduced_surface_tension(sigma, dx=dx, h_over_dx=table.h_over_dx, normalisation=norm)
+    return reduced_surface_tension(sigma, dx=dx, h_over_dx=table.h_over_dx, normalisation=norm)
+
+
+def s_ff_for_sigma(table: CalibrationTable, sigma: float, *, dx: float, params: Parameters | None = None) -> float:
+    """s_ff [N] that gives surface tension ``sigma`` [N/m] on a lattice of spacing ``dx`` [m].
+
+    Piecewise-linear inverse interpolation of the table's s_ff(sigma_hat) points (sigma_hat =
+    sigma / (n0^2 h^5), see the module docstring); ValueError outside their range. With
+    ``params`` given, its model options are checked against the table's.
+    """
+    target = _reduced_target(table, sigma, dx, params)
     sh = np.array([p.sigma_hat for p in table.laplace])
     s = np.array([p.s_ff for p in table.laplace])
     # several radii at one s_ff: average them (the Laplace fit's points share s_ff)
@@ -1248,14 +1255,7 @@ def s_ff_by_coefficient(table: CalibrationTable, sigma: float, *, dx: float, par
     of C over the table's radii (``sigma_coefficient_scatter`` / ``sigma_coefficient``). With ``params``
     given, its model options are checked against the table's.
     """
-    if params is not None:
-        table.check_options(params)
-    if not table.laplace:
-        raise ValueError("the calibration table has no Laplace points; run warpsph calibrate with --radii")
-    if not (math.isfinite(sigma) and sigma > 0.0):
-        raise ValueError(f"sigma = {sigma!r} N/m; it must be a finite number > 0")
-    norm = table.options.get("kernel_normalisation", "exact")
-    return float(reduced_surface_tension(sigma, dx=dx, h_over_dx=table.h_over_dx, normalisation=norm) / table.sigma_coefficient)
+    return float(_reduced_target(table, sigma, dx, params) / table.sigma_coefficient)
 
 
 def angle_for_ratio(table: CalibrationTable, ratio: float) -> float:
