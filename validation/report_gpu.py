@@ -1337,7 +1337,8 @@ ANGLE_FIX_NOTE = (
     "131 deg where the cap fit gave 90), so these angles and every k from them can be off on either side by up to "
     "that much; they wait for the runs again")
 """Said beside every k of the report until the sliding ensembles are run again with the fixed angle measure."""
-ANGLE_FIX_SHORT = "angles measured before session 35's fix of `analysis.advancing_receding_angles`: they and k wait for the runs again"
+ANGLE_FIX_SHORT = ("angles measured before session 35's fix of `analysis.advancing_receding_angles`: they, and what is "
+                   "computed from them, wait for the runs again")
 
 
 def _angles_text(fa: dict, dcos: float, err: float) -> str:
@@ -2406,6 +2407,8 @@ def rough_lanes_section(w, tag: str, d: dict) -> tuple[bool, str]:
         elif lane["rms_um"] > 0.0:
             parts.append(f"{what}: U/U_smooth = {_or_dash(r['ratio_half'], '{:.2f}')} over the second half, "
                          f"{_or_dash(r['ratio'], '{:.2f}')} at the end")
+    w("")
+    w(f"adv. / rec.: {ANGLE_FIX_SHORT} (the cap fits and speeds are not affected).")
     w("")
     _rough_force_table(w, rows)
     ax.axhline(0.0, color="0.6", lw=0.8)
