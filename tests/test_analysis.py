@@ -576,3 +576,20 @@ def test_dimensionless_numbers_name_bad_values():
         A.capillary_number(1e-3, 1e-3, -0.07)
     with pytest.raises(ValueError, match="missing"):
         A.dimensionless_numbers({"rho": 1e3})
+
+
+def test_a_non_finite_particle_is_named_not_averaged(caps):
+    """One NaN position or velocity among the fluid particles is an error that counts them, not a NaN result."""
+    p, snaps = caps
+    snap = snaps[90.0]
+    x = np.array(snap.positions, dtype=np.float64)
+    fluid = np.flatnonzero(np.asarray(snap.types) == 0)
+    x[fluid[3], 2] = np.nan
+    bad = make_snapshot(x, snap.types)
+    for f in (A.centre_of_mass, A.droplet_geometry, A.contact_angle_cap_fit):
+        with pytest.raises(ValueError, match=r"1 of the \d+ selected fluid particles have non-finite positions"):
+            f(bad, p, wall=0.0) if f is not A.centre_of_mass else f(bad, p)
+    v = np.zeros_like(x)
+    v[fluid[0], 0] = np.inf
+    with pytest.raises(ValueError, match="non-finite velocities"):
+        A.centre_of_mass_velocity(make_snapshot(np.asarray(snap.positions), snap.types, velocities=v), p)

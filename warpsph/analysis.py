@@ -483,7 +483,17 @@ def _select(snapshot, params: Parameters, mask) -> np.ndarray:
         fl = fl & _mask("mask", mask, len(fl))
     if not fl.any():
         raise ValueError("no fluid particles selected (check mask and types)")
+    _check_finite("positions", np.asarray(snapshot.positions)[fl])
     return fl
+
+
+def _check_finite(name: str, rows: np.ndarray) -> None:
+    """ValueError naming how many of the selected fluid particles have a non-finite ``name`` (a NaN would
+    otherwise come out of every mean and fit as a NaN result, or as a misleading error further on)."""
+    bad = ~np.isfinite(rows).all(axis=1)
+    if bad.any():
+        raise ValueError(f"{int(bad.sum())} of the {len(rows)} selected fluid particles have non-finite {name} "
+                         "(a frame of a run that blew up?)")
 
 
 def _periodic_mean(x: np.ndarray, w: np.ndarray, domain: Domain | None) -> np.ndarray:
@@ -530,6 +540,7 @@ def centre_of_mass_velocity(snapshot, params: Parameters, *, mask=None) -> np.nd
     """Mass-weighted mean velocity of the (selected) fluid particles [m/s], shape [3]."""
     sel = _select(snapshot, params, mask)
     v = np.asarray(snapshot.velocities, dtype=np.float64)[sel]
+    _check_finite("velocities", v)
     w = particle_masses(np.asarray(snapshot.types)[sel], params)
     return (w[:, None] * v).sum(axis=0) / w.sum()
 
