@@ -3124,7 +3124,7 @@ class ThermalSummary:
     def coverage(self, mach: float) -> str:
         """Per h/dx: the radii measured at noise speed ``mach`` (all devices together), per s_ff scale, flagged where
         a table's radii disagree by more than 2 combined standard errors (with the p-value of its fit's chi^2, which
-        weighs all radii at once: with many radii one pair more than two errors apart comes by chance)."""
+        weighs all radii at once: with many radii one pair more than two errors apart can come by chance)."""
         by: dict[float, dict[tuple[float, str], set]] = {}
         disagree: dict[tuple[float, float, str], list[str]] = {}  # the disagreeing tables' fit p-values, where fitted
         for g in self.groups:
@@ -3259,7 +3259,7 @@ THERMAL_FINDINGS = """Findings (written from the tables above, as measured).
   The fit's chi^2 says the same: 12.7 for 5 degrees of freedom (p = 0.026), so the window errors are about 1.6
   times too small for this scatter and the fit's sigma is 0.228 +- 0.010 N/m with its errors scaled by that; at
   h/dx 4 (6.5 for 6, p = 0.37) and 3 (5.1 for 6, p = 0.53) they cover it. With 21-28 pairs of radii one pair more
-  than two errors apart comes by chance (h/dx 3's 10 / 20 h), so the pairwise "radii disagree" is the stricter
+  than two errors apart can come by chance (h/dx 3's 10 / 20 h, where chi^2 finds nothing), so the pairwise "radii disagree" is the stricter
   test, chi^2 the one that weighs all radii at once. Up to 12 h the fit was 0.228 +- 0.009 N/m, P0 = 1 +- 4 Pa,
   up to 14 h 0.236 +- 0.007 N/m, P0 = -2.9 +- 2.7 Pa. h/dx = 3 is less clean: P R / 2
   is 0.183-0.221 N/m at R = 6-10 h and 0.203-0.217 at 12-20 h (GPU, 905,000 particles at 20 h; CPU 0.185-0.195

@@ -51,7 +51,7 @@ def _defines_build(path: Path) -> bool:
                 return True
             if isinstance(child, ast.Name) and child.id == "build" and isinstance(child.ctx, ast.Store):
                 return True
-            if getattr(child, "name", None) == "build" and type(child).__name__ in ("MatchAs", "MatchStar"):
+            if isinstance(child, (ast.MatchAs, ast.MatchStar)) and child.name == "build":
                 return True
             if binds(child):
                 return True

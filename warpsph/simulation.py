@@ -23,7 +23,6 @@ _NO_STEP = 2147483647
 _ERROR_NAMES = {1: "a non-finite position or velocity", 2: "a particle left the domain"}
 
 
-
 def resolve_device(device=None):
     """``wp.get_device(device)``, with a device that is not there (``"cuda"`` on a machine without a CUDA
     driver, for which Warp raises RuntimeError) as a ValueError that names it."""
@@ -31,6 +30,7 @@ def resolve_device(device=None):
         return wp.get_device(device)
     except RuntimeError as e:
         raise ValueError(f"device {device!r} is not available here: {e} (`warpsph info` lists the devices Warp sees)") from None
+
 
 class SimulationError(RuntimeError):
     """A run stopped by a blow-up; ``step``, ``time`` and ``particle_id`` say where."""
