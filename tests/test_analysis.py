@@ -7,6 +7,7 @@ staircase of +-dx/2, which sets every geometric tolerance below. Pure numpy: no 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -542,6 +543,38 @@ def test_film_behind_droplet_is_detected_and_weighed():
     assert f.thickness == pytest.approx((n_trail * DX + len(patch) * 2 * DX) / len(idx), rel=1e-9)
     one_layer = A.detect_film(make_snapshot(x, types), p, wall=0.0, layers=1)
     assert not np.any(one_layer.film[nd + nf : nd + nf + len(patch)])  # two layers: not a one-layer film
+
+
+def _relaxed_sessile():
+    """A 1 uL water droplet of scenes/sessile_droplet.py at h/dx = 4, 2 ms after its relaxation (CPU run; fluid only,
+    the wall plane at z = 0)."""
+    d = np.load(Path(__file__).parent / "data" / "relaxed_sessile_hdx4.npz")
+    x = d["positions"].astype(np.float64)
+    return make_snapshot(x, np.zeros(len(x), dtype=np.int32)), make_params(4.0)
+
+
+def test_nearest_neighbour_distances_on_the_lattice_and_a_pair():
+    p = make_params(4.0)
+    g = np.stack(np.meshgrid(*(np.arange(6) * DX,) * 3, indexing="ij"), axis=-1).reshape(-1, 3)
+    assert np.allclose(A.nearest_neighbour_distances(make_snapshot(g, np.zeros(len(g))), p), DX, rtol=1e-12)
+    x = np.vstack([g, g[:1] + [0.3 * DX, 0.0, 0.0]])  # a particle 0.3 dx from a corner
+    d = A.nearest_neighbour_distances(make_snapshot(x, np.zeros(len(x))), p)
+    assert d[0] == pytest.approx(0.3 * DX) and d[-1] == pytest.approx(0.3 * DX)
+    lone = A.nearest_neighbour_distances(make_snapshot(np.array([[0.0, 0.0, 0.0], [2.0 * p.h, 0.0, 0.0]]), [0, 0]), p)
+    assert np.all(np.isinf(lone))  # no neighbour within h
+
+
+def test_relaxed_droplet_is_clumped_and_one_body_at_the_cluster_link():
+    snap, p = _relaxed_sessile()
+    nn = A.nearest_neighbour_distances(snap, p) / DX
+    assert np.median(nn) < 0.6  # clumps, not the lattice's dx
+    x = snap.positions
+    assert np.bincount(A.connected_components(x, 1.5 * DX))[0] < 0.7 * len(x)  # the old link split it
+    assert A.cluster_link(p) == pytest.approx(0.6 * p.h)
+    assert A.cluster_link(make_params(2.0)) == pytest.approx(1.5 * DX)
+    assert np.all(A.connected_components(x, A.cluster_link(p)) == 0)
+    film = A.detect_film(snap, p, wall=0.0)
+    assert film.body.all() and not film.film.any()  # a droplet on a dry wall: all body, no film
 
 
 # ----------------------------------------------------------------------------------------------

@@ -172,7 +172,8 @@ def lane_record(snap, params, k, dx, wall_z, layers=0):
     to its top (``height_profile``), and ``u_foot``, that of the contact layer under its footprint (below the cut:
     the film it rides on, or on a dry lane its own first layers).
 
-    The *body* (``body_fields``): the largest cluster, joined by links shorter than 1.5 dx, of the bulk in the band,
+    The *body* (``body_fields``): the largest cluster, joined by links shorter than ``analysis.cluster_link`` (0.6 h;
+    1.5 dx before session 36, which split a clumped liquid into interpenetrating parts), of the bulk in the band,
     so that liquid lifted above the cut in patches away from the droplet, splashed off it, or beaded into rims at the
     lane's sides is left out: ``body_count``, ``u_body`` (its mean x velocity: the droplet's middle, without its sides
     beyond the band) and ``body_half_length`` (the largest |x - x_b| of its particles, x_b their centre along x); and
@@ -258,7 +259,8 @@ def column_profile(x, z, u, length, width, dx) -> dict:
 def body_fields(snap, sel, bulk, band, params, dx, name) -> dict:
     """``lane_record``'s body and the far film beyond it, for the lane's particles ``sel`` (a mask over ``snap``) with
     its ``bulk`` and middle ``band`` masks (over the lane's particles): the body is the largest cluster of the bulk in
-    the band with links < 1.5 dx (``analysis.connected_components``, periodic as the domain is); the far film
+    the band with links < ``analysis.cluster_link(params)`` (``analysis.connected_components``, periodic as the domain
+    is); the far film
     (``far_{name}_*``) is the lane's liquid below the cut in the band farther than the body's half length plus 2 h
     from the body's centre of mass along x."""
     x = np.asarray(snap.positions)[sel]
@@ -267,7 +269,7 @@ def body_fields(snap, sel, bulk, band, params, dx, name) -> dict:
     if not core.any():
         return {"body_count": 0, "u_body": math.nan, "body_half_length": math.nan, f"far_{name}_count": None,
                 f"u_far_{name}": math.nan}
-    labels = analysis.connected_components(x[core], 1.5 * dx, domain=params.domain)
+    labels = analysis.connected_components(x[core], analysis.cluster_link(params), domain=params.domain)
     body = np.flatnonzero(core)[labels == 0]
     in_body = np.zeros(len(sel), dtype=bool)
     in_body[np.flatnonzero(sel)[body]] = True

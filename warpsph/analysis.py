@@ -46,6 +46,8 @@ __all__ = [
     "iter_neighbour_pairs",
     "neighbour_pairs",
     "connected_components",
+    "cluster_link",
+    "nearest_neighbour_distances",
     "kernel_number_density",
     # walls and droplet measures
     "WallPlane",
@@ -349,6 +351,39 @@ def connected_components(points, link: float, *, domain: Domain | None = None) -
     label_of_root = np.empty(len(roots), dtype=np.int64)
     label_of_root[rank] = np.arange(len(roots))
     return label_of_root[inverse.reshape(-1)]
+
+
+def cluster_link(params: Parameters) -> float:
+    """The default link length [m] of the liquid's clusters (:func:`detect_film`): max(1.5 dx, 0.6 h).
+
+    A relaxed liquid of this model is not a lattice: its particles gather in small clumps well inside dx of each
+    other (:func:`nearest_neighbour_distances`), and the gaps between clumps exceed 1.5 dx. A 1 uL sessile droplet
+    relaxed at h/dx = 4 (CPU, validation/REPORT.md) has a median nearest-neighbour distance of 0.52 dx and falls
+    apart at a 1.5 dx link into two interpenetrating clusters of 610 and 390 particles; it is one cluster at 2 dx.
+    At h/dx = 5 (0.48 dx) it holds 703 + 297 up to 1.75 dx and is one at 2.5 dx. 0.6 h (2.4 dx at h/dx = 4, 3 dx
+    at 5) leaves a margin over both; on the lattice, or at h/dx = 3 where the liquid clumps less, 1.5 dx joins it.
+    """
+    return max(1.5 * params.dx, 0.6 * params.h)
+
+
+def nearest_neighbour_distances(snapshot, params: Parameters, *, mask=None, domain: Domain | None = None) -> np.ndarray:
+    """Distance [m] from each selected fluid particle to its nearest selected fluid neighbour.
+
+    A measure of the liquid's structure: dx everywhere on the start lattice; in a liquid whose particles pair up or
+    clump, well below dx (see :func:`cluster_link`). inf for a particle with no neighbour within h.
+
+    Args:
+        mask: Restrict to these particles (default: all fluid particles).
+        domain: Periodic box (default ``params.domain``).
+
+    Returns:
+        [M] distances [m], M the number of selected particles, in their order in the snapshot.
+    """
+    x = np.asarray(snapshot.positions, dtype=np.float64)[_select(snapshot, params, mask)]
+    dist = np.full(len(x), np.inf)
+    for i, _, d in iter_neighbour_pairs(x, params.h, domain=_domain(params, domain)):
+        np.minimum.at(dist, i, np.sqrt(np.einsum("ij,ij->i", d, d)))
+    return dist
 
 
 def kernel_number_density(
@@ -1808,7 +1843,7 @@ def detect_film(
         wall: :class:`WallPlane`, a height z_wall [m], or ``None`` (from the solids).
         flow_direction: Direction of motion; the profile is binned along it.
         layers: Film thickness limit in lattice layers (1 or 2 in the paper's sense).
-        link: Cluster link length [m]; default 1.5 dx.
+        link: Cluster link length [m]; default :func:`cluster_link` (max(1.5 dx, 0.6 h)).
         margin: Lateral distance from the body beyond which thin fluid is film [m]; default 2 h.
         bin_width: Profile bin width [m]; default h.
         domain: Periodic box (default ``params.domain``); periodic axes must lie in the wall
@@ -1819,7 +1854,7 @@ def detect_film(
         raise ValueError(f"layers = {layers!r}; it must be an integer >= 1")
     plane = _as_wall(wall, snapshot, params)
     dx, h = params.dx, params.h
-    link = 1.5 * dx if link is None else _positive("link", link, "m")
+    link = cluster_link(params) if link is None else _positive("link", link, "m")
     margin = 2.0 * h if margin is None else _positive("margin", margin, "m")
     bin_width = h if bin_width is None else _positive("bin_width", bin_width, "m")
     dom = _domain(params, domain)
