@@ -609,6 +609,9 @@ def test_dimensionless_numbers_name_bad_values():
         A.capillary_number(1e-3, 1e-3, -0.07)
     with pytest.raises(ValueError, match="missing"):
         A.dimensionless_numbers({"rho": 1e3})
+    for f, args in ((A.capillary_number, (1e-3, math.nan, 0.07)), (A.reynolds_number, (1e3, math.inf, 1e-3, 1e-3))):
+        with pytest.raises(ValueError, match="velocity = (nan|inf) m/s; it must be a finite number"):
+            f(*args)
 
 
 def test_a_non_finite_particle_is_named_not_averaged(caps):
@@ -626,3 +629,15 @@ def test_a_non_finite_particle_is_named_not_averaged(caps):
     v[fluid[0], 0] = np.inf
     with pytest.raises(ValueError, match="non-finite velocities"):
         A.centre_of_mass_velocity(make_snapshot(np.asarray(snap.positions), snap.types, velocities=v), p)
+    # the probe pressure: a NaN pressure, number density or velocity in the probe, or a NaN position anywhere
+    good = np.asarray(snap.positions)
+    centre = good[fluid].mean(axis=0)
+    n0 = np.full(len(good), 1.0 / DX**3)
+    for field, match in (("pressure", "pressure"), ("number_density", "number density"), ("velocities", "velocities")):
+        kw = {"number_density": n0.copy(), "pressure": np.zeros(len(good)), "velocities": np.zeros_like(good)}
+        nearest = fluid[np.argmin(np.linalg.norm(good[fluid] - centre, axis=1))]
+        kw[field][nearest] = np.nan
+        with pytest.raises(ValueError, match=rf"1 of the \d+ selected fluid particles have non-finite {match}"):
+            A.probe_pressure(make_snapshot(good, snap.types, **kw), p, radius=p.h, centre=centre)
+    with pytest.raises(ValueError, match="non-finite positions"):
+        A.probe_pressure(make_snapshot(x, snap.types, number_density=n0), p, radius=p.h, centre=centre)

@@ -525,7 +525,8 @@ def _select(snapshot, params: Parameters, mask) -> np.ndarray:
 def _check_finite(name: str, rows: np.ndarray) -> None:
     """ValueError naming how many of the selected fluid particles have a non-finite ``name`` (a NaN would
     otherwise come out of every mean and fit as a NaN result, or as a misleading error further on)."""
-    bad = ~np.isfinite(rows).all(axis=1)
+    rows = np.asarray(rows, dtype=np.float64)
+    bad = ~np.isfinite(rows.reshape(len(rows), -1)).all(axis=1)
     if bad.any():
         raise ValueError(f"{int(bad.sum())} of the {len(rows)} selected fluid particles have non-finite {name} "
                          "(a frame of a run that blew up?)")
@@ -1738,6 +1739,7 @@ def probe_pressure(
     x = np.asarray(snapshot.positions, dtype=np.float64)
     types = np.asarray(snapshot.types)
     fl = fluid_mask(snapshot, params)
+    _check_finite("positions", x[fl])
     c = centre_of_mass(snapshot, params, domain=dom) if centre is None else np.asarray(centre, dtype=np.float64).reshape(3)
     idx = np.flatnonzero(fl & in_probe(x, c, radius, axis=axis, domain=dom))
     if len(idx) == 0:
@@ -1745,6 +1747,10 @@ def probe_pressure(
         raise ValueError(f"no fluid particle within radius = {radius!r} m of {where}")
     n = np.asarray(snapshot.number_density, dtype=np.float64)[idx]
     P = np.asarray(snapshot.pressure, dtype=np.float64)[idx]
+    _check_finite("pressure", P)
+    _check_finite("number density", n)
+    if include_kinetic:
+        _check_finite("velocities", np.asarray(snapshot.velocities, dtype=np.float64)[idx])
     if not np.all(n > 0.0):
         bad = int(idx[np.flatnonzero(~(n > 0.0))[0]])
         raise ValueError(f"number_density[{bad}] = {snapshot.number_density[bad]!r} m^-3 in the probe; it must be > 0")
@@ -1760,6 +1766,7 @@ def probe_pressure(
         pv = np.asarray(pair_virials, dtype=np.float64)
         if pv.shape != (len(x),):
             raise ValueError(f"pair_virials has shape {pv.shape}; it must be ({len(x)},), one value per snapshot particle")
+        _check_finite("pair virials", pv[idx])
         virial = float(np.sum(pv[idx]))
     else:
         s = np.asarray(params.interaction, dtype=np.float64) * float(interaction_scale)
@@ -1930,11 +1937,21 @@ def detect_film(
 # =============================================================================================
 
 
+def _finite(name: str, value, unit: str) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} {unit}; it must be a finite number") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name} = {value!r} {unit}; it must be a finite number (a run that blew up?)")
+    return v
+
+
 def capillary_number(viscosity: float, velocity: float, surface_tension: float) -> float:
     """Ca = mu U / sigma (mu [Pa s], U [m/s], sigma [N/m])."""
     mu = _positive("viscosity", viscosity, "Pa s")
     sigma = _positive("surface_tension", surface_tension, "N/m")
-    return mu * float(velocity) / sigma
+    return mu * _finite("velocity", velocity, "m/s") / sigma
 
 
 def bond_number(density: float, gravity: float, volume: float, surface_tension: float) -> float:
@@ -1951,7 +1968,7 @@ def reynolds_number(density: float, velocity: float, length: float, viscosity: f
     rho = _positive("density", density, "kg/m^3")
     L = _positive("length", length, "m")
     mu = _positive("viscosity", viscosity, "Pa s")
-    return rho * float(velocity) * L / mu
+    return rho * _finite("velocity", velocity, "m/s") * L / mu
 
 
 def dimensionless_numbers(
