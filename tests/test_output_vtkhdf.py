@@ -292,3 +292,29 @@ def test_read_back_refuses_other_files(tmp_path):
     (tmp_path / "junk.vtkhdf").write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 64)
     with pytest.raises(ValueError, match="truncated or damaged"):
         read_vtkhdf(tmp_path / "junk.vtkhdf")
+
+
+def test_a_frame_damaged_mid_file_is_named_and_the_frames_before_it_read(tmp_path):
+    """Garbage over the last frame's compressed positions: reading that frame is a ValueError naming it and the
+    file, not h5py's raw OSError; the frames before it still read."""
+    from warpsph.output import read_vtkhdf
+
+    path = tmp_path / "run.vtkhdf"
+    snaps = snapshots([40, 40, 40])
+    write(path, snaps, solids="every_frame")
+    with h5py.File(path, "r") as f:
+        ds = f["VTKHDF/Points"]
+        last = frame_slice(f, 2)
+        chunk = ds.id.get_chunk_info_by_coord((last.stop - 1, 0))
+    with open(path, "r+b") as fh:
+        fh.seek(chunk.byte_offset)
+        fh.write(b"\xff" * chunk.size)
+    run = read_vtkhdf(path)
+    assert np.allclose(run.frame(0).positions.min(), np.asarray(snaps[0].positions).min())
+    with pytest.raises(ValueError, match=r"frame 2 of .*run\.vtkhdf' cannot be read \(the file is damaged or was cut short there; frames 0-1 may still read\)"):
+        run.frame(2)
+    got = []
+    with pytest.raises(ValueError, match="frame 2 of"):
+        for s in run.frames():
+            got.append(s.step)
+    assert got == [0, 11]

@@ -394,17 +394,32 @@ class VTKHDFRun:
         """Frame ``k`` (negative counts from the end) as a Snapshot; ``walls=False`` leaves the wall file's
         solids out."""
         k = self._index(k)
-        with h5py.File(self.path, "r", locking=False) as f:
-            return self._snapshot(f["VTKHDF"], k, walls)
+        try:
+            with h5py.File(self.path, "r", locking=False) as f:
+                return self._snapshot(f["VTKHDF"], k, walls)
+        except (OSError, KeyError) as e:
+            raise self._damaged(k, e) from None
 
     def frames(self, indices=None, *, walls: bool = True):
         """Frames ``indices`` (default: all, in order; negative counts from the end) as Snapshots, one at a time,
         from one opening of the file (``frame(k)`` in a loop opens it once per frame)."""
         ks = range(len(self)) if indices is None else [self._index(k) for k in indices]
-        with h5py.File(self.path, "r", locking=False) as f:
-            root = f["VTKHDF"]
-            for k in ks:
-                yield self._snapshot(root, k, walls)
+        k = ks[0] if len(ks) else 0
+        try:
+            with h5py.File(self.path, "r", locking=False) as f:
+                root = f["VTKHDF"]
+                for k in ks:
+                    snap = self._snapshot(root, k, walls)
+                    yield snap
+        except (OSError, KeyError) as e:
+            raise self._damaged(k, e) from None
+
+    def _damaged(self, k: int, e: Exception) -> ValueError:
+        """The error for frame ``k`` that h5py could not read: the file is damaged (or was cut short) there; the
+        frames before it may still read."""
+        return ValueError(f"frame {k} of {str(self.path)!r} cannot be read (the file is damaged or was cut short "
+                          f"there; frames 0-{k - 1} may still read): {e}" if k else
+                          f"frame 0 of {str(self.path)!r} cannot be read (the file is damaged): {e}")
 
     def _index(self, k: int) -> int:
         n = len(self)
