@@ -214,6 +214,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     films = G.films_section(body.append)
     nusselt = G.film_nusselt_section(body.append)
     bulk = G.bulk_shear_section(body.append)
+    structure = G.structure_section(body.append)
 
     glance_at = len(L)
     w("## Bars of issue 5 in detail")
@@ -411,6 +412,7 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w(f"| 4. trailing films | " + (f"GPU dry lanes: {trails}; " if trails else "") + f"session 1's run: {films} |")
     w(f"| 4. (film flow) uniform films against Nusselt | {nusselt} |")
     w(f"| 4. (film flow) the bulk liquid alone in shear (no wall, no free surface) | {bulk} |")
+    w(f"| the liquid's particle structure (clumps; `run_structure.py`) | {structure} |")
 
     def pair_list(reduced):
         return "; ".join(f"{x.label}: {len(x.wet_dry)} pair(s), film(s) of "

@@ -973,6 +973,13 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   positions.""",
     "_mu20_wet_len8_body": """Findings (written from the tables above, as measured; H100, session 26).
 
+- Caveat (session 36): the body here is the largest cluster at a 1.5 dx link, and at h/dx 4 the relaxed liquid
+  gathers in clumps whose gaps exceed 1.5 dx ("How the liquid's particles arrange themselves" below: a 1 uL droplet
+  fell apart at that link into 610 + 390 interpenetrating clusters). So the body counts and half lengths below may
+  be those of a part of the droplet, not the whole; the speeds of such a part need not differ from the droplet's.
+  The files hold no per-particle positions to take the body again: the queue's `wetbody2` runs these lanes with
+  `analysis.cluster_link` (0.6 h).
+
 - `_mu20_wet_len8`'s four lanes run again with the lane record's body (largest linked cluster of the middle band's
   bulk) and columns (h-wide, along the lane), on an H100 beside three other runs (228 s; 109 s alone on the H200).
   Every field the two files share is the same in all 60 samples on all four lanes (speeds, counts, footprints,
@@ -2570,6 +2577,80 @@ def _bulk_label(d: dict) -> str:
     extra += [] if d["pairwise"] else ["no pairwise forces"]
     extra += [_bulk_start(d)] if d.get("anneal_ms") else []
     return f"h/dx {d['h_over_dx']:g}" + (f" ({', '.join(extra)})" if extra else "")
+
+
+def _structure_row(d: dict, s: dict, label: str) -> str:
+    hist = s["partners_histogram"]
+    n = sum(hist)
+    share = [hist[k] / n * 100.0 if k < len(hist) else 0.0 for k in range(4)] + [sum(hist[4:]) / n * 100.0]
+    clusters = " / ".join("+".join(str(c) for c in s["clusters"][k]) for k in ("1.5", "2", "2.5"))
+    return (f"| {d['case']} | {d['h_over_dx']:g} | {d['device']} | {label} | {s['fluid']} | "
+            + " / ".join(f"{v:.2f}" for v in s["nn_percentiles_dx"]) + " | "
+            + " / ".join(f"{v:.0f}" for v in share) + f" | {clusters} | "
+            + "+".join(str(c) for c in s["clusters_at_cluster_link"]) + f" | {s['lattice_order']:.2f} |")
+
+
+def structure_section(w) -> str:
+    """The liquid's particle arrangement (validation/run_structure.py): lattice, liquid or clumps; returns a status
+    line (the relaxed droplets' median nearest-neighbour distance by h/dx)."""
+    files = [json.loads(p.read_text()) for p in sorted(DATA.glob("structure_*.json"))]
+    if not files:
+        return "not run"
+    files.sort(key=lambda d: (d["case"] != "sessile", d["device"], d["h_over_dx"]))
+    w("### How the liquid's particles arrange themselves (`validation/run_structure.py`)")
+    w("")
+    w("Sessile: the default scene `scenes/sessile_droplet.py` (1 uL of water, 90 deg, g = 9.81 m/s^2, dx = 100 um) "
+      "at each h/dx, after its relaxation and 2 ms later (h/dx 5 with `eos_ramp`: without it the scene's ramp flings "
+      "a particle out of the domain at step 53). Bulk: the undriven periodic box of `run_bulk_shear.py` (4 h a side; 3 h "
+      "at h/dx 5), every particle jittered off the lattice by 0.1 dx (a normal deviate per component), then 1200 "
+      "undamped steps (hot: the lattice melts) and 1000 damped ones (cold, the relaxation's damping 0.02). Per sample: "
+      "the fluid's nearest-neighbour distances (`analysis.nearest_neighbour_distances`, 5th / 50th / 95th "
+      "percentiles in dx; 1 on the lattice); the share of particles with 0, 1, 2, 3 and 4 or more neighbours closer "
+      "than 0.75 dx (a particle in a clump has several); the largest clusters at links of 1.5, 2 and 2.5 dx and at "
+      "`analysis.cluster_link` (0.6 h) (`analysis.connected_components`; a+b: two clusters); the lattice order of "
+      "`run_bulk_shear.lattice_order` (1 on the start lattice).")
+    w("")
+    w("| case | h/dx | device | sample | fluid | nearest neighbour 5 / 50 / 95 % [dx] | neighbours < 0.75 dx: 0 / 1 / 2 / 3 / 4+ [%] "
+      "| largest clusters at 1.5 / 2 / 2.5 dx | at 0.6 h | order |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    status = []
+    for d in files:
+        ss = d["samples"]
+        if d["case"] == "sessile":
+            picks = [(ss[1], "relaxed"), (ss[-1], f"t = {ss[-1]['time'] * 1e3:.1f} ms")]
+            status.append(f"h/dx {d['h_over_dx']:g} {ss[-1]['nn_percentiles_dx'][1]:.2f} dx")
+        else:
+            hot = [s for s in ss if s["phase"] == "hot"]
+            picks = [(hot[-1], f"hot, {d['hot_steps']} steps"), (ss[-1], f"cold, {d['cold_steps']} steps")]
+        for s, label in picks:
+            w(_structure_row(d, s, label))
+    w("")
+    w(STRUCTURE_FINDINGS)
+    w("")
+    return "relaxed 1 uL droplets' median nearest-neighbour distance " + ", ".join(status)
+
+
+STRUCTURE_FINDINGS = """Findings (written from the table above, as measured; this machine's CPU, session 36; one run per row).
+
+- A relaxed droplet of this model is neither the start lattice nor a uniform liquid: from h/dx = 4 its particles
+  gather in clumps. On the lattice every nearest neighbour is at dx; 2 ms after the relaxation the 1 uL droplet's
+  median nearest-neighbour distance is 0.70 dx at h/dx 3, 0.52 at 4 and 0.50 at 5, and the particles with two or
+  more neighbours closer than 0.75 dx are 18 %, 74 % and 95 % of the droplet (at h/dx 5, 84 % have three or more). The
+  relaxation sets this: the samples at its end read the same within 0.03 dx.
+- The bulk does it too, with no wall and no free surface: the box melted by its undamped steps and damped again
+  ends at a median of 0.80 dx at h/dx 3 (1 % with two or more close neighbours) and 0.45 dx at 4 (59 %). So the
+  clumping belongs to the liquid at h/dx 4 and above, not to the wall or the surface.
+- A reading, not a measurement: the kernel gradient |dW/dr| of sec. 1, which carries the pressure force, peaks at
+  r = 0.253 h, that is at 0.76 dx for h/dx 3, 1.01 dx for 4 and 1.27 dx for 5. Neighbours closer than that push each
+  other apart less the closer they come, the condition of the pairing instability that B-spline kernels show at
+  large neighbour numbers (Dehnen & Aly 2012, MNRAS 425, 1068); the pairwise force's repulsive core (s_ff at r -> 0)
+  does not stop it here. The onset between h/dx 3 and 4 fits that reading.
+- What it changes: a cluster measure at a 1.5 dx link splits a clumped droplet (610 + 390 at h/dx 4; 703 + 297 at
+  h/dx 5, at 2 dx too in three of its five samples; one cluster at 2.5 dx and at 0.6 h in every sample). `analysis.cluster_link` (max(1.5 dx, 0.6 h)) is now the
+  default link of `analysis.detect_film` and of the lane records' body (`run_sliding_gpu.body_fields`); the
+  committed lane records took their body at 1.5 dx (caveat in `_mu20_wet_len8_body`'s findings). A liquid of clumps
+  of 3-5 particles may resolve its surface more coarsely than dx suggests; whether that is why theta does not
+  converge between h/dx 4 and 5 has not been measured."""
 
 
 def bulk_shear_section(w) -> str:
