@@ -19,7 +19,7 @@ from warpsph.scene import KIRKWOOD_BUFF_COEFFICIENT, first_guess_contact_angle, 
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from report_gpu import ANGLE_FIX_NOTE, ANGLE_FIX_SHORT, save_figure  # noqa: E402 (a sibling module)
+from report_gpu import AFTER_ANGLE_FIX, ANGLE_FIX_NOTE, angle_caveat, save_figure  # noqa: E402 (a sibling module)
 
 DATA = HERE / "data"
 
@@ -686,7 +686,10 @@ def glance_rows(thermal, theta_spans, conv_numbers, slis, lifted) -> list[str]:
                                                                                for k in x.k_verge) + f" ({x.label})"
                        for x in brk) if brk else "")
                    + ("; below the verge, the force balance of the pinned droplets gives k = " + "; ".join(fits)
-                      + " (1-sigma ranges), a check, not the bar" if fits else "") + f"; caveat: {ANGLE_FIX_NOTE} |")
+                      + " (1-sigma ranges), a check, not the bar" if fits else "")
+                   + (f"; caveat (every ensemble but {', '.join(f'sliding_gpu{x.tag}.json' for x in crit if x.tag in AFTER_ANGLE_FIX)}, "
+                      "run again after the fix): " if any(x.tag in AFTER_ANGLE_FIX for x in crit) else "; caveat: ")
+                   + f"{ANGLE_FIX_NOTE} |")
     # by the wall's target angle: the film may act differently on a partially wetting wall
     # a pair run again for longer (same lanes and settings, a later t_end) counts by its longest run only
     runs = [(x, p, _pair_setup(x, p), (x.run or {}).get("t_end", 0.0)) for x in slis for p in x.wet_dry]
@@ -739,7 +742,7 @@ def critical_row(sli) -> str:
     status = ("met" if sli.bracketed and sli.k_verge and all(1.2 <= k <= 1.8 for k in sli.k_verge) else
               "not met" + ("" if sli.bracketed else " (the verge of sliding is not bracketed for every volume)"))
     return (f"| Critical droplets ({sli.label}): retention factor k in 1.2-1.8 | {status} | "
-            f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'}; {ANGLE_FIX_SHORT} |")
+            f"{'; '.join(sli.critical)}; {sli.k_note or 'no pinned droplet with angles'}; {angle_caveat(sli.tag, short=True)} |")
 
 
 def wet_dry_row(sli, rerun_of: str = "") -> str:

@@ -867,6 +867,43 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   data, above). By the call's printed tail 10 uL slid from 33 degrees (2.9 mm/s) and 5 uL stayed below
   1 mm/s up to 60 degrees and slid at 70 (4.8 mm/s); with no file these do not enter the bar. The same
   lanes ran again in session 23 as `_mu20_crit60e` (its section below).""",
+    "_mu20_crit60g": """Findings (written from the tables above, as measured; H100, session 36).
+
+- `_mu20_crit60e`'s eight lanes run again (294 s on an H100; crit60e took 301 s on an H200) to measure their
+  advancing and receding angles with the fixed `analysis.advancing_receding_angles` (session 35). Every lane's bulk
+  speed is the same as crit60e's in all 60 samples, bit for bit (largest difference 0.0): the H100 and the H200 give
+  this run alike, so the pinned and sliding lanes and the critical brackets are crit60e's.
+- The angles move: advancing 57.9-63.2 deg and receding 55.7-59.3 (fit errors 0.5-2.0) on the eight lanes, where
+  crit60e read 59.0-79.6 and 56.7-67.0. The largest changes are the ones the old split columns made: 10 uL at 70 deg
+  advancing 79.6 -> 61.4, 10 uL at 30 deg advancing 69.0 -> 63.2, 5 uL at 60 deg receding 67.0 -> 56.3. The
+  hysteresis (advancing minus receding) is -1.1 to 6.4 deg over the lanes, largest on the pinned 10 uL droplet at
+  30 deg.
+- The bar's k at the verge: 10 uL at 30 deg now has dcos = 0.098 +- 0.023 and k = 1.11 (0.90-1.46 over dcos' 1-sigma
+  range), where crit60e's angles gave 0.57; 5 uL at 60 deg has dcos = 0.047 +- 0.027, within 2 sigma of 0, so k is
+  undetermined, as in crit60e. So with the fixed angles the bar is still not met: 1.11, below 1.2-1.8, for 10 uL,
+  and none for 5 uL.
+- The force balance of the four pinned droplets, the check beside the bar: k = 1.92 (1.52-2.62), chi^2 = 6.9 for
+  3 degrees of freedom (p = 0.074), against crit60e's 1.85 (1.33-3.01) with chi^2 p = 1.7e-6: with the fixed angles
+  the pinned lanes are consistent with one k; the verge droplet's 1/k = 0.90 lies 2.7 of the fit's 1/k errors
+  (0.139) above its 0.521.""",
+    "_mu20_wet_len8_body2": """Findings (written from the tables above, as measured; H100, session 36).
+
+- `_mu20_wet_len8_body`'s four lanes run again (224 s on an H100; 228 s for the first) with the body taken at
+  `analysis.cluster_link` (0.6 h = 2.4 dx) instead of 1.5 dx, after the liquid was found to clump at h/dx 4 ("How
+  the liquid's particles arrange themselves"). Speeds, bulk counts and footprints are the same bit for bit in all
+  60 samples (largest difference 0.0), so only the body and the far film beyond it change.
+- The dry bodies: 16,621 and 16,649 particles at the end (95 % of the bulk in every sample, against 72 % at the
+  1.5 dx link), half length 1.60 / 1.62 mm beside the bulk's footprint of 1.56 mm, moving at the bulk's speed
+  (u_body 10.30 / 32.11 mm/s, bulk 10.28 / 32.15).
+- The wet bodies span the lane: 19,498 / 19,538 of 19,955 / 19,979 bulk particles at the end (88-98 % of the bulk
+  over the run, against 59-94 % before), half length 7.68 mm, the lane's own. The film "beyond the body" of
+  `_mu20_wet_len8_body` (2,989 / 3,053 particles at the end) and its reading that the wet body stands apart from the
+  film at full size came from the 1.5 dx link splitting the clumped liquid: at 0.6 h no film lies beyond the body
+  at the end, and the body speeds wet / dry over the last 20 % of the run are 0.599 and 0.596, the bulk's ratios
+  (0.598, 0.596), not 0.632 and 0.605.
+- The final angles of the dry lanes (advancing 90.2 / 92.0, receding 86.9 / 86.0 deg) are the fixed measure's;
+  `_mu20_wet_len8_body` read 90.1 / 92.3 and 87.3 / 87.3 on the same droplets: 0.1-0.4 deg apart, but for the
+  50-deg receding side (1.3 deg; fit errors 1.5 and 1.3).""",
     "_mu20_crit60e": """Findings (written from the tables above, as measured; H200, session 23).
 
 - The lanes lost in session 10, run again (8 lanes, 301 s). 10 uL: pinned at 30 deg (0.32-0.59 mm/s over each 5 ms
@@ -1343,9 +1380,19 @@ ANGLE_FIX_NOTE = (
     "gave outline points inside the droplet: on a relaxed 1 uL sessile droplet, 100 um, CPU, one side read up to "
     "131 deg where the cap fit gave 90), so these angles and every k from them can be off on either side by up to "
     "that much; they wait for the runs again")
-"""Said beside every k of the report until the sliding ensembles are run again with the fixed angle measure."""
+"""Said beside every k of the report that comes from a run made before the fix (not in ``AFTER_ANGLE_FIX``)."""
 ANGLE_FIX_SHORT = ("angles measured before session 35's fix of `analysis.advancing_receding_angles`: they, and what is "
                    "computed from them, wait for the runs again")
+AFTER_ANGLE_FIX = ("_mu20_crit60g", "_mu20_wet_len8_body2")
+"""Tags of the sliding runs made after session 35's fix of the angle measure (session 36 on): their `final_angles`
+are the fixed measure's."""
+ANGLE_FIXED_NOTE = ("angles measured with the fixed `analysis.advancing_receding_angles` (a run made after session 35's "
+                    "fix)")
+
+
+def angle_caveat(tag: str, short: bool = False) -> str:
+    """What the report says beside the angles and k of the sliding run ``tag``: fixed, or measured before the fix."""
+    return ANGLE_FIXED_NOTE if tag in AFTER_ANGLE_FIX else (ANGLE_FIX_SHORT if short else ANGLE_FIX_NOTE)
 
 
 def _angles_text(fa: dict, dcos: float, err: float) -> str:
@@ -1422,7 +1469,8 @@ def _critical_droplets(w, s: SlidingSummary, dry: list[dict], rho: float, sigma:
                      f"chi^2 = {chi2:.1f} for {n - 1} degrees of freedom"
                      + (f" (p = {chi2_exceedance(chi2, n - 1):.2g})" if n > 1 else "")
                      + f"; k scales as 1 / sigma (sigma = {sigma:.4g} N/m here)")
-    w(f"- Retention factor: {s.k_note}. Caveat: {ANGLE_FIX_NOTE}.")
+    w(f"- Retention factor: {s.k_note}. " + ("Caveat: " if s.tag not in AFTER_ANGLE_FIX else "")
+      + f"{angle_caveat(s.tag)}.")
 
 
 def film_layers(lane: dict) -> int:
@@ -2601,9 +2649,10 @@ def structure_section(w) -> str:
     w("")
     w("Sessile: the default scene `scenes/sessile_droplet.py` (1 uL of water, 90 deg, g = 9.81 m/s^2, dx = 100 um) "
       "at each h/dx, after its relaxation and 2 ms later (h/dx 5 with `eos_ramp`: without it the scene's ramp flings "
-      "a particle out of the domain at step 53). Bulk: the undriven periodic box of `run_bulk_shear.py` (4 h a side; 3 h "
-      "at h/dx 5), every particle jittered off the lattice by 0.1 dx (a normal deviate per component), then 1200 "
-      "undamped steps (hot: the lattice melts) and 1000 damped ones (cold, the relaxation's damping 0.02). Per sample: "
+      "a particle out of the domain at step 53). Bulk: the undriven periodic box of `run_bulk_shear.py` (its side in h "
+      "in the row), every particle jittered off the lattice by the row's jitter (a normal deviate per component, in dx), "
+      "then the row's undamped steps (hot: the lattice may melt) and 1000 damped ones (cold, the relaxation's damping "
+      "0.02). Per sample: "
       "the fluid's nearest-neighbour distances (`analysis.nearest_neighbour_distances`, 5th / 50th / 95th "
       "percentiles in dx; 1 on the lattice); the share of particles with 0, 1, 2, 3 and 4 or more neighbours closer "
       "than 0.75 dx (a particle in a clump has several); the largest clusters at links of 1.5, 2 and 2.5 dx and at "
@@ -2621,7 +2670,8 @@ def structure_section(w) -> str:
             status.append(f"h/dx {d['h_over_dx']:g} {ss[-1]['nn_percentiles_dx'][1]:.2f} dx")
         else:
             hot = [s for s in ss if s["phase"] == "hot"]
-            picks = [(hot[-1], f"hot, {d['hot_steps']} steps"), (ss[-1], f"cold, {d['cold_steps']} steps")]
+            start = f"jitter {d['jitter_dx']:g} dx, box {d['cell_h']:g} h"
+            picks = [(hot[-1], f"{start}: hot, {d['hot_steps']} steps"), (ss[-1], f"{start}: cold, {d['cold_steps']} steps")]
         for s, label in picks:
             w(_structure_row(d, s, label))
     w("")
@@ -2630,16 +2680,23 @@ def structure_section(w) -> str:
     return "relaxed 1 uL droplets' median nearest-neighbour distance " + ", ".join(status)
 
 
-STRUCTURE_FINDINGS = """Findings (written from the table above, as measured; this machine's CPU, session 36; one run per row).
+STRUCTURE_FINDINGS = """Findings (written from the table above, as measured; this machine's CPU and an H100 (cuda rows), session 36;
+one run per row).
 
 - A relaxed droplet of this model is neither the start lattice nor a uniform liquid: from h/dx = 4 its particles
   gather in clumps. On the lattice every nearest neighbour is at dx; 2 ms after the relaxation the 1 uL droplet's
   median nearest-neighbour distance is 0.70 dx at h/dx 3, 0.52 at 4 and 0.50 at 5, and the particles with two or
   more neighbours closer than 0.75 dx are 18 %, 74 % and 95 % of the droplet (at h/dx 5, 84 % have three or more). The
   relaxation sets this: the samples at its end read the same within 0.03 dx.
-- The bulk does it too, with no wall and no free surface: the box melted by its undamped steps and damped again
-  ends at a median of 0.80 dx at h/dx 3 (1 % with two or more close neighbours) and 0.45 dx at 4 (59 %). So the
-  clumping belongs to the liquid at h/dx 4 and above, not to the wall or the surface.
+- The bulk does it too, with no wall and no free surface, once its lattice has melted: damped again after its
+  undamped steps, the box ends at a median of 0.80 dx at h/dx 3 (1 % with two or more close neighbours); at h/dx 4
+  at 0.45 dx (59 %) from a 0.1 dx jitter and 0.61 dx (29 %) from 0.25 dx and 2000 steps; at h/dx 5 at 0.56 dx (50 %)
+  from 0.25 dx. How far it clumps depends on how it got there. At h/dx 5 a 0.1 dx jitter did not melt the lattice
+  in 1200 steps (order 0.88 in the 3 h box on the CPU, 0.83 in the 4 h box on the GPU) and the damping took it back
+  (0.98 / 0.90; median 0.94 / 0.89 dx): the lattice holds there, the disordered liquid clumps. So the clumping
+  belongs to the liquid at h/dx 4 and above, not to the wall or the free surface.
+- The GPU gives the same numbers: the sessile runs at h/dx 4 and 5 and the bulk at h/dx 4 on an H100 agree with
+  the CPU's rows to the table's rounding (but for the lattice order of the h/dx 4 droplet at 2 ms, 0.12 against 0.11).
 - A reading, not a measurement: the kernel gradient |dW/dr| of sec. 1, which carries the pressure force, peaks at
   r = 0.253 h, that is at 0.76 dx for h/dx 3, 1.01 dx for 4 and 1.27 dx for 5. Neighbours closer than that push each
   other apart less the closer they come, the condition of the pairing instability that B-spline kernels show at
