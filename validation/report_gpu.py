@@ -1014,8 +1014,10 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
   gathers in clumps whose gaps exceed 1.5 dx ("How the liquid's particles arrange themselves" below: a 1 uL droplet
   fell apart at that link into 610 + 390 interpenetrating clusters). So the body counts and half lengths below may
   be those of a part of the droplet, not the whole; the speeds of such a part need not differ from the droplet's.
-  The files hold no per-particle positions to take the body again: the queue's `wetbody2` runs these lanes with
-  `analysis.cluster_link` (0.6 h).
+  The files hold no per-particle positions to take the body again; `_mu20_wet_len8_body2` (session 36) ran these
+  lanes again with `analysis.cluster_link` (0.6 h): there the dry bodies hold 95 % of the bulk, not 72 %, and the
+  wet bodies span the lane with no film beyond them, so the wet bodies' half lengths, far-film counts and body
+  speeds below are the 1.5 dx link's, not the droplets'.
 
 - `_mu20_wet_len8`'s four lanes run again with the lane record's body (largest linked cluster of the middle band's
   bulk) and columns (h-wide, along the lane), on an H100 beside three other runs (228 s; 109 s alone on the H200).
@@ -1688,6 +1690,13 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   beyond it at the end, at 0.58 / 0.83 U. Over the last 20 % of the run the body moves at 1.057 / 1.015 U, and body
   speeds wet / dry are 0.63 (20 deg) and 0.61 (50 deg) against 0.60 and 0.60 by the bulk: the wet droplet itself
   ends slower than its dry twin, so the film's share of the bulk does not make the bar's ratio fall below 1.
+- Session 36, the same pairs again (`_mu20_wet_len8_body2`, H100, bit for bit in speeds) with the body taken at
+  `analysis.cluster_link` (0.6 h) instead of 1.5 dx, which split the clumped liquid ("How the liquid's particles
+  arrange themselves"): the wet body spans the lane (19,498 / 19,538 of 19,955 / 19,979 bulk particles, half length
+  7.68 mm), no film lies beyond it at the end, and the body speeds wet / dry are 0.599 / 0.596, the bulk's. So
+  session 26's body that "stands apart" from the film, and its 3,000 far-film particles, came from the link: the
+  film joins the droplet over the whole lane at full size too, and the wet droplet still ends slower than its dry
+  twin.
 - Session 24, CPU check of the measure (`validation/run_wet_bulk_check.py`, `wet_bulk_check_cpuA/B.json`: dx = 200 um,
   h = 3 and 4 dx, 10 uL at 50 deg, one layer, 90-degree wall, 30 ms; no bar). If the liquid above the cut far from
   the droplet were slow film, the wet U would read low. Split at the dry twin's footprint radius plus 2 h, 11-20 %
