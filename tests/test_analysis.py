@@ -380,6 +380,24 @@ def test_terminal_velocity_rejects_bad_series():
         A.terminal_velocity(np.arange(20.0), np.ones(20), window=0.9)
 
 
+@pytest.mark.parametrize("window", [0.1, 0.2, 0.25, 0.3, 0.5])
+def test_plateau_samples_is_the_fewest_evenly_spaced_samples_that_suffice(window):
+    """With plateau_samples(window) evenly spaced samples over any span terminal_velocity judges the plateau; with
+    fewer it may not (a sample on a window's edge counts by round-off), and when it cannot it says how many it
+    needs; three fewer never suffice."""
+    n = A.plateau_samples(window)
+    for t0, span in ((0.0, 1.0), (0.0123, 3.7e-3), (5.0, 7.3)):
+        for m in range(max(8, n - 3), n + 1):
+            t = np.linspace(t0, t0 + span, m)
+            try:
+                A.terminal_velocity(t, 1.0 - np.exp(-t), window=window)
+            except ValueError as e:
+                assert m < n and f"{m} samples: " in str(e) and f"take at least {n}" in str(e)
+                continue
+            assert m >= n - 2
+    assert A.plateau_samples(0.2) == 14
+
+
 @pytest.mark.parametrize("method, tol", [("fit", 0.01), ("zero_crossing", 0.01), ("fft", 0.01)])
 def test_oscillation_period_of_damped_signal(method, tol):
     rng = np.random.default_rng(11)

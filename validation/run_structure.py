@@ -7,7 +7,9 @@ Two cases, each at one h/dx:
 
 - ``sessile``: the default scene ``scenes/sessile_droplet.py`` (1 uL of water, 90 degrees, g = 9.81 m/s^2,
   dx = 100 um) relaxed with its own schedule, then ``--t-end`` of physical time; ``--eos-ramp`` ramps the EOS
-  with s (``Parameters.eos_ramp``; the scene at h/dx = 5 is flung apart in its ramp without it).
+  with s (``Parameters.eos_ramp``; the scene at h/dx = 5 is flung apart in its ramp without it); ``--profile
+  kernel_difference`` swaps the pairwise force's cosine for the difference of kernels (model.md sec. 5) at the
+  scene's s_ff (a different sigma and theta: a test of the structure only).
 - ``bulk``: the periodic box of ``run_bulk_shear.py`` with no drive (``--cell`` h on a side, no wall, no free
   surface), every particle moved off its lattice site by a normal deviate of ``--jitter`` dx per component, then
   ``--hot-steps`` undamped steps (the disorder grows) and ``--cold-steps`` damped ones (the relaxation's damping).
@@ -34,6 +36,7 @@ import numpy as np
 import warp as wp
 
 from warpsph import Simulation, analysis
+from warpsph.params import InteractionProfile
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -71,7 +74,7 @@ def sessile(a, dev) -> tuple[dict, list[dict]]:
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     scene = mod.build(h_over_dx=a.h_over_dx, t_end=a.t_end)
-    params = scene.params.replace(eos_ramp=a.eos_ramp)
+    params = scene.params.replace(eos_ramp=a.eos_ramp, profile=a.profile)
     sim = Simulation(params, scene.particles, device=dev)
     samples = [structure(sim.snapshot(), params)]
     sim.run(steps=params.relax_steps)
@@ -79,7 +82,8 @@ def sessile(a, dev) -> tuple[dict, list[dict]]:
     for k in range(a.samples):
         sim.run(t_end=(k + 1) * a.t_end / a.samples)
         samples.append(structure(sim.snapshot(), params))
-    return {"relax_steps": params.relax_steps, "eos_ramp": params.eos_ramp, "t_end": a.t_end}, samples
+    return {"relax_steps": params.relax_steps, "eos_ramp": params.eos_ramp, "profile": params.profile.value,
+            "t_end": a.t_end}, samples
 
 
 def bulk(a, dev) -> tuple[dict, list[dict]]:
@@ -116,6 +120,8 @@ def main(argv=None) -> int:
     ap.add_argument("--device", default="cpu")
     ap.add_argument("--t-end", type=float, default=2e-3, help="sessile: physical time after the relaxation [s]")
     ap.add_argument("--eos-ramp", action="store_true", help="sessile: Parameters.eos_ramp")
+    ap.add_argument("--profile", choices=[q.value for q in InteractionProfile], default="cosine",
+                    help="sessile: the pairwise force's profile (Parameters.profile; s_ff as the scene sets it)")
     ap.add_argument("--cell", type=float, default=4.0, help="bulk: box side [h]")
     ap.add_argument("--jitter", type=float, default=0.1, help="bulk: start jitter [dx]")
     ap.add_argument("--hot-steps", type=int, default=1200)

@@ -76,6 +76,7 @@ __all__ = [
     # time series
     "Plateau",
     "terminal_velocity",
+    "plateau_samples",
     "l2_shape_measure",
     "OscillationFit",
     "oscillation_period",
@@ -1319,6 +1320,22 @@ def _exponential_approach(t: np.ndarray, v: np.ndarray) -> tuple[float, float]:
     return float(solve(lt)[1]), math.exp(lt)
 
 
+def plateau_samples(window: float = 0.2) -> int:
+    """The fewest evenly spaced samples with which :func:`terminal_velocity` surely judges a plateau: its last
+    ``window`` fraction of the time span and the window before it must hold 3 samples each (14 for 0.2). A sample
+    that falls exactly on a window's edge is not counted, since round-off may put it on either side."""
+    if not 0.0 < window <= 0.5:
+        raise ValueError(f"window = {window!r}; the plateau window must be a fraction in (0, 0.5]")
+    n = 8  # _series' least
+    while True:
+        d = np.arange(n)[::-1] / (n - 1)  # distance from the end, as a fraction of the span
+        last = d < window * (1.0 - 1e-9)
+        prev = (d < 2.0 * window * (1.0 - 1e-9)) & (d > window * (1.0 + 1e-9))
+        if last.sum() >= 3 and prev.sum() >= 3:
+            return n
+        n += 1
+
+
 def terminal_velocity(times, velocities, *, window: float = 0.2, rel_tol: float = 0.02) -> Plateau:
     """Terminal (plateau) value of a velocity series, e.g. the centre-of-mass speed of a droplet.
 
@@ -1345,7 +1362,9 @@ def terminal_velocity(times, velocities, *, window: float = 0.2, rel_tol: float 
     last = t >= w0
     prev = (t >= w0 - window * span) & ~last
     if last.sum() < 3 or prev.sum() < 3:
-        raise ValueError(f"window = {window!r} leaves fewer than 3 samples per window; use more samples or a wider window")
+        raise ValueError(f"{t.size} samples: window = {window!r} leaves {int(last.sum())} in the last window and "
+                         f"{int(prev.sum())} in the one before, and each needs 3 (evenly spaced, take at least "
+                         f"{plateau_samples(window)}; or a wider window)")
     tl, vl = t[last], v[last]
     slope, icpt = np.polyfit(tl - tl.mean(), vl, 1)
     spread = float(np.std(vl - (slope * (tl - tl.mean()) + icpt)))

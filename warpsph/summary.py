@@ -6,7 +6,8 @@ Per run, from its VTKHDF file (:func:`warpsph.output.read_vtkhdf`), over the fra
 - ``u_x`` [m/s]: the liquid's centre-of-mass velocity along +x (down the slope in the incline scenes, where
   gravity's component along the wall points along +x) in the last frame, and ``u_z`` [m/s] normal to the wall;
 - ``u_terminal`` [m/s] and ``plateau``: :func:`warpsph.analysis.terminal_velocity` of u_x (the mean of the last
-  20 % of the frames, and whether it is flat; needs 15 frames or more, else blank);
+  20 % of the frames, and whether it is flat; needs ``analysis.plateau_samples()`` (14) evenly spaced frames or
+  more, else blank with the reason in ``note``);
 - ``theta``, ``theta_error`` [degrees]: contact angle by the spherical-cap fit
   (:func:`warpsph.analysis.contact_angle_cap_fit`) in the last frame (on a sliding droplet, a mean over its
   advancing and receding sides);
@@ -62,14 +63,15 @@ def summarize_run(path: str | os.PathLike) -> dict:
     row.update(t_last=float(last.time), n_frames=len(keep))
     u = np.array([analysis.centre_of_mass_velocity(snap, run.params) for snap in run.frames(keep, walls=False)])
     row.update(u_x=float(u[-1, 0]), u_z=float(u[-1, 2]))
-    if len(keep) >= 15:
+    need = analysis.plateau_samples()
+    if len(keep) >= need:
         try:
             p = analysis.terminal_velocity([float(run.times[k]) for k in keep], u[:, 0])
             row.update(u_terminal=float(p.value), plateau="yes" if p.reached else "no")
-        except ValueError as e:
+        except ValueError as e:  # unevenly spaced frames (a resumed run) can still leave a window short
             notes.append(f"terminal velocity: {e}")
     else:
-        notes.append(f"{len(keep)} frames after the relaxation: too few for a plateau (15)")
+        notes.append(f"{len(keep)} frames after the relaxation: too few for a plateau ({need})")
     why_not = _not_a_droplet_on_a_wall(last, run.params)
     if why_not:
         notes.append(why_not)
