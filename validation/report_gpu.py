@@ -2675,8 +2675,11 @@ def structure_section(w) -> str:
     for d in files:
         ss = d["samples"]
         if d["case"] == "sessile":
-            picks = [(ss[1], "relaxed"), (ss[-1], f"t = {ss[-1]['time'] * 1e3:.1f} ms")]
-            status.append(f"h/dx {d['h_over_dx']:g} {ss[-1]['nn_percentiles_dx'][1]:.2f} dx")
+            prof = d.get("profile", "cosine")
+            pre = "" if prof == "cosine" else f"{prof} profile: "
+            picks = [(ss[1], pre + "relaxed"), (ss[-1], pre + f"t = {ss[-1]['time'] * 1e3:.1f} ms")]
+            if prof == "cosine" and d["device"] == "cpu":
+                status.append(f"h/dx {d['h_over_dx']:g} {ss[-1]['nn_percentiles_dx'][1]:.2f} dx")
         else:
             hot = [s for s in ss if s["phase"] == "hot"]
             start = f"jitter {d['jitter_dx']:g} dx, box {d['cell_h']:g} h"
@@ -2711,6 +2714,12 @@ one run per row).
   other apart less the closer they come, the condition of the pairing instability that B-spline kernels show at
   large neighbour numbers (Dehnen & Aly 2012, MNRAS 425, 1068); the pairwise force's repulsive core (s_ff at r -> 0)
   does not stop it here. The onset between h/dx 3 and 4 fits that reading.
+- A stiff repulsive core keeps the particles apart: with the kernel-difference profile (model.md sec. 5's second
+  option, `--profile kernel_difference`) at the scene's s_ff the h/dx 4 droplet's nearest neighbours lie at 0.67 /
+  0.75 / 1.08 dx (5 / 50 / 95 %) 2 ms after its relaxation, against the cosine's 0.35 / 0.52 / 0.76, and it is one
+  cluster at 1.5 dx. But that liquid is not this model's water: at that s_ff its pair force is 118 times the
+  cosine's at r -> 0 and net repulsive (virial constant +0.038 against the cosine's -0.299), so it is a test of
+  the structure only; a calibrated kernel-difference liquid has not been run.
 - What it changes: a cluster measure at a 1.5 dx link splits a clumped droplet (610 + 390 at h/dx 4; 703 + 297 at
   h/dx 5, at 2 dx too in three of its five samples; one cluster at 2.5 dx and at 0.6 h in every sample). `analysis.cluster_link` (max(1.5 dx, 0.6 h)) is now the
   default link of `analysis.detect_film` and of the lane records' body (`run_sliding_gpu.body_fields`); the
