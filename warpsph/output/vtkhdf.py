@@ -409,8 +409,7 @@ class VTKHDFRun:
             with h5py.File(self.path, "r", locking=False) as f:
                 root = f["VTKHDF"]
                 for k in ks:
-                    snap = self._snapshot(root, k, walls)
-                    yield snap
+                    yield self._snapshot(root, k, walls)
         except (OSError, KeyError) as e:
             raise self._damaged(k, e) from None
 
