@@ -876,10 +876,10 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The angles move: advancing 57.9-63.2 deg and receding 55.7-59.3 (fit errors 0.5-2.0) on the eight lanes, where
   crit60e read 59.0-79.6 and 56.7-67.0. The largest changes are the ones the old split columns made: 10 uL at 70 deg
   advancing 79.6 -> 61.4, 10 uL at 30 deg advancing 69.0 -> 63.2, 5 uL at 60 deg receding 67.0 -> 56.3. The
-  hysteresis (advancing minus receding) is -1.1 to 6.4 deg over the lanes, largest on the pinned 10 uL droplet at
+  hysteresis (advancing minus receding) is -1.1 to 6.5 deg over the lanes, largest on the pinned 10 uL droplet at
   30 deg.
 - The bar's k at the verge: 10 uL at 30 deg now has dcos = 0.098 +- 0.023 and k = 1.11 (0.90-1.46 over dcos' 1-sigma
-  range), where crit60e's angles gave 0.57; 5 uL at 60 deg has dcos = 0.047 +- 0.027, within 2 sigma of 0, so k is
+  range), where crit60e's angles gave 0.57; 5 uL at 60 deg has dcos = 0.046 +- 0.027, within 2 sigma of 0, so k is
   undetermined, as in crit60e. So with the fixed angles the bar is still not met: 1.11, below 1.2-1.8, for 10 uL,
   and none for 5 uL.
 - The force balance of the four pinned droplets, the check beside the bar: k = 1.92 (1.52-2.62), chi^2 = 6.9 for
@@ -895,8 +895,10 @@ SLIDING_FINDINGS = {"_mu20_crit60": """Findings (written from the table above, a
 - The dry bodies: 16,621 and 16,649 particles at the end (95 % of the bulk in every sample, against 72 % at the
   1.5 dx link), half length 1.60 / 1.62 mm beside the bulk's footprint of 1.56 mm, moving at the bulk's speed
   (u_body 10.30 / 32.11 mm/s, bulk 10.28 / 32.15).
-- The wet bodies span the lane: 19,498 / 19,538 of 19,955 / 19,979 bulk particles at the end (88-98 % of the bulk
-  over the run, against 59-94 % before), half length 7.68 mm, the lane's own. The film "beyond the body" of
+- The wet bodies span the lane from 7-10.5 ms on (the last sample short of it, or with film beyond it, at 6.5 ms
+  for 20 deg and 10.0 ms for 50 deg; before that the 50-deg body's half length is 1.6-2.3 mm, with about 5,000-6,000
+  far-film particles): 19,498 / 19,538 of 19,955 / 19,979 bulk particles at the end (88-98 % of the bulk over the
+  run, against 59-94 % before), half length 7.68 mm, the lane's own. The film "beyond the body" of
   `_mu20_wet_len8_body` (2,989 / 3,053 particles at the end) and its reading that the wet body stands apart from the
   film at full size came from the 1.5 dx link splitting the clumped liquid: at 0.6 h no film lies beyond the body
   at the end, and the body speeds wet / dry over the last 20 % of the run are 0.599 and 0.596, the bulk's ratios
@@ -1692,7 +1694,7 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   ends slower than its dry twin, so the film's share of the bulk does not make the bar's ratio fall below 1.
 - Session 36, the same pairs again (`_mu20_wet_len8_body2`, H100, bit for bit in speeds) with the body taken at
   `analysis.cluster_link` (0.6 h) instead of 1.5 dx, which split the clumped liquid ("How the liquid's particles
-  arrange themselves"): the wet body spans the lane (19,498 / 19,538 of 19,955 / 19,979 bulk particles, half length
+  arrange themselves"): from 7-10.5 ms on the wet body spans the lane (19,498 / 19,538 of 19,955 / 19,979 bulk particles, half length
   7.68 mm), no film lies beyond it at the end, and the body speeds wet / dry are 0.599 / 0.596, the bulk's. So
   session 26's body that "stands apart" from the film, and its 3,000 far-film particles, came from the link: the
   film joins the droplet over the whole lane at full size too, and the wet droplet still ends slower than its dry
@@ -2699,10 +2701,10 @@ one run per row).
   gather in clumps. On the lattice every nearest neighbour is at dx; 2 ms after the relaxation the 1 uL droplet's
   median nearest-neighbour distance is 0.70 dx at h/dx 3, 0.52 at 4 and 0.50 at 5, and the particles with two or
   more neighbours closer than 0.75 dx are 18 %, 74 % and 95 % of the droplet (at h/dx 5, 84 % have three or more). The
-  relaxation sets this: the samples at its end read the same within 0.03 dx.
+  relaxation sets this: the medians at its end read the same within 0.02 dx.
 - The bulk does it too, with no wall and no free surface, once its lattice has melted: damped again after its
   undamped steps, the box ends at a median of 0.80 dx at h/dx 3 (1 % with two or more close neighbours); at h/dx 4
-  at 0.45 dx (59 %) from a 0.1 dx jitter and 0.61 dx (29 %) from 0.25 dx and 2000 steps; at h/dx 5 at 0.56 dx (50 %)
+  at 0.45 dx (59 %) from a 0.1 dx jitter and 0.61 dx (29 %) from 0.25 dx and 2000 steps; at h/dx 5 at 0.56 dx (51 %)
   from 0.25 dx. How far it clumps depends on how it got there. At h/dx 5 a 0.1 dx jitter did not melt the lattice
   in 1200 steps (order 0.88 in the 3 h box on the CPU, 0.83 in the 4 h box on the GPU) and the damping took it back
   (0.98 / 0.90; median 0.94 / 0.89 dx): the lattice holds there, the disordered liquid clumps. So the clumping

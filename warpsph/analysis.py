@@ -359,9 +359,9 @@ def cluster_link(params: Parameters) -> float:
 
     A relaxed liquid of this model is not a lattice: its particles gather in small clumps well inside dx of each
     other (:func:`nearest_neighbour_distances`), and the gaps between clumps exceed 1.5 dx. A 1 uL sessile droplet
-    relaxed at h/dx = 4 (CPU, validation/REPORT.md) has a median nearest-neighbour distance of 0.52 dx and falls
+    relaxed at h/dx = 4 (CPU, validation/REPORT.md) has a median nearest-neighbour distance of 0.54 dx and falls
     apart at a 1.5 dx link into two interpenetrating clusters of 610 and 390 particles; it is one cluster at 2 dx.
-    At h/dx = 5 (0.50 dx) it holds 703 + 297 at 1.5 dx, and at 2 dx in three of five samples; it is one at 2.5 dx.
+    At h/dx = 5 (0.48 dx) it holds 703 + 297 at 1.5 dx, and at 2 dx in three of five samples; it is one at 2.5 dx.
     0.6 h (2.4 dx at h/dx = 4, 3 dx at 5) leaves a margin over both; on the lattice, or at h/dx = 3 where the
     liquid clumps less, 1.5 dx joins it.
     """
