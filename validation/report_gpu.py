@@ -1696,9 +1696,9 @@ WET_DRY_FINDINGS = """Findings (written from the table above, as measured; sessi
   `analysis.cluster_link` (0.6 h) instead of 1.5 dx, which split the clumped liquid ("How the liquid's particles
   arrange themselves"): from 7-10.5 ms on the wet body spans the lane (19,498 / 19,538 of 19,955 / 19,979 bulk particles, half length
   7.68 mm), no film lies beyond it at the end, and the body speeds wet / dry are 0.599 / 0.596, the bulk's. So
-  session 26's body that "stands apart" from the film, and its 3,000 far-film particles, came from the link: the
-  film joins the droplet over the whole lane at full size too, and the wet droplet still ends slower than its dry
-  twin.
+  session 26's body that "stands apart" from the film from 10 ms on, and its 3,000 far-film particles at the end,
+  came from the link: by then the film joins the droplet over the whole lane at full size too, and the wet droplet
+  still ends slower than its dry twin.
 - Session 24, CPU check of the measure (`validation/run_wet_bulk_check.py`, `wet_bulk_check_cpuA/B.json`: dx = 200 um,
   h = 3 and 4 dx, 10 uL at 50 deg, one layer, 90-degree wall, 30 ms; no bar). If the liquid above the cut far from
   the droplet were slow film, the wet U would read low. Split at the dry twin's footprint radius plus 2 h, 11-20 %
