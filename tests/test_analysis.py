@@ -659,3 +659,14 @@ def test_a_non_finite_particle_is_named_not_averaged(caps):
             A.probe_pressure(make_snapshot(good, snap.types, **kw), p, radius=p.h, centre=centre)
     with pytest.raises(ValueError, match="non-finite positions"):
         A.probe_pressure(make_snapshot(x, snap.types, number_density=n0), p, radius=p.h, centre=centre)
+
+
+@pytest.mark.parametrize("method", ["fit", "zero_crossing", "fft"])
+def test_oscillation_period_refuses_a_signal_without_a_period(method):
+    """A monotone ramp, a decay without a swing and a constant have no period: every method says so (the fft's
+    spectral peak and the fit used to return a period for them)."""
+    t = np.linspace(0.0, 1e-2, 200)
+    for s, match in ((3.0 * t, "crosses its mean 1 times"), (np.exp(-t / 3e-3), "crosses its mean 1 times"),
+                     (np.full_like(t, 0.2), "constant")):
+        with pytest.raises(ValueError, match=match):
+            A.oscillation_period(t, s, method=method)

@@ -1498,6 +1498,9 @@ def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
       started from the spectral (or, for uneven sampling, zero-crossing) period and refined by
       Levenberg-Marquardt; its period error is the 1-sigma of the fit.
 
+    Every method first needs three crossings of the mean (one period; ValueError otherwise), so a monotone
+    ramp or a decay without a swing is refused rather than given a period.
+
     Args:
         times: [T] strictly increasing [s], at least ~1.5 periods.
         signal: [T] values.
@@ -1507,14 +1510,20 @@ def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
     if method not in methods:
         raise ValueError(f"method = {method!r}; choose one of {methods}")
     span = t[-1] - t[0]
+    if not np.ptp(s) > 0.0:
+        raise ValueError("the signal is constant; it has no oscillation")
+    # every method needs one period at least: three crossings of the mean (a monotone ramp or a decay without a
+    # swing has one, and its spectrum or fit would give a period of nothing)
+    T0z, err0, _ = _zero_crossing_period(t, s)
     if method == "fft":
         T = _fft_period(t, s)
+        if not (math.isfinite(T) and 0.0 < T <= span):
+            raise ValueError(f"no spectral peak within the record (period {float(T):.4g} s over {float(span):.4g} s)")
         return OscillationFit(T, math.nan, math.nan, math.nan, float(s.mean()), math.nan, method, span / T)
     if method == "zero_crossing":
-        T0, err0, _ = _zero_crossing_period(t, s)
-        return OscillationFit(T0, math.nan, math.nan, math.nan, float(s.mean()), err0, method, span / T0)
+        return OscillationFit(T0z, math.nan, math.nan, math.nan, float(s.mean()), err0, method, span / T0z)
     dt = np.diff(t)
-    T0 = _fft_period(t, s) if np.ptp(dt) <= 1e-6 * dt.mean() else _zero_crossing_period(t, s)[0]
+    T0 = _fft_period(t, s) if np.ptp(dt) <= 1e-6 * dt.mean() else T0z
     if not (math.isfinite(T0) and 0.0 < T0 < 2.0 * span):
         raise ValueError(f"no oscillation found (start period {float(T0):.4g} s over a record of {float(span):.4g} s)")
     t0 = t[0]
