@@ -60,6 +60,7 @@ def test_a_droplet_on_a_wall_gets_every_measurement(tmp_path):
     assert row["u_x"] == pytest.approx(0.01) and row["u_terminal"] == pytest.approx(0.01) and row["plateau"] == "yes"
     assert 80.0 < row["theta"] < 100.0  # a half ball on the wall
     assert row["width"] == pytest.approx(13 * DX, abs=1.5 * DX) and row["note"] == ""
+    assert row["nn_dx"] == pytest.approx(1.0)  # still the lattice
 
 
 @pytest.mark.parametrize("case, note", [

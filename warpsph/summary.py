@@ -12,6 +12,10 @@ Per run, from its VTKHDF file (:func:`warpsph.output.read_vtkhdf`), over the fra
   (:func:`warpsph.analysis.contact_angle_cap_fit`) in the last frame (on a sliding droplet, a mean over its
   advancing and receding sides);
 - ``width``, ``height`` [m]: contact width and height of the liquid (:func:`warpsph.analysis.droplet_geometry`).
+- ``nn_dx``: the liquid's median nearest-neighbour distance in the last frame, in dx
+  (:func:`warpsph.analysis.nearest_neighbour_distances`): 1 on the start lattice, about 0.7 for the relaxed liquid
+  at h = 3 dx and 0.5 where it gathers in clumps, as it does from h = 4 dx (validation/REPORT.md, "How the
+  liquid's particles arrange themselves").
 
 The angle and footprint are those of a droplet on one flat wall below it: they are left blank, with the reason in
 ``note``, for a run still in its relaxation, with no wall, with walls above the liquid too (an aperture), or whose
@@ -35,7 +39,8 @@ from .output.vtkhdf import read_vtkhdf
 
 __all__ = ["COLUMNS", "summarize", "summarize_run", "write_csv"]
 
-COLUMNS = ("t_last", "n_frames", "u_x", "u_z", "u_terminal", "plateau", "theta", "theta_error", "width", "height")
+COLUMNS = ("t_last", "n_frames", "u_x", "u_z", "u_terminal", "plateau", "theta", "theta_error", "width", "height",
+           "nn_dx")
 
 
 def _run_file(folder: Path) -> Path:
@@ -63,6 +68,7 @@ def summarize_run(path: str | os.PathLike) -> dict:
     row.update(t_last=float(last.time), n_frames=len(keep))
     u = np.array([analysis.centre_of_mass_velocity(snap, run.params) for snap in run.frames(keep, walls=False)])
     row.update(u_x=float(u[-1, 0]), u_z=float(u[-1, 2]))
+    row["nn_dx"] = float(np.median(analysis.nearest_neighbour_distances(last, run.params))) / run.params.dx
     need = analysis.plateau_samples()
     if len(keep) >= need:
         try:
