@@ -670,3 +670,12 @@ def test_oscillation_period_refuses_a_signal_without_a_period(method):
                      (np.full_like(t, 0.2), "constant")):
         with pytest.raises(ValueError, match=match):
             A.oscillation_period(t, s, method=method)
+
+
+def test_a_snapshot_with_types_the_parameters_lack_is_refused():
+    """Parameters of another run (fewer types than the snapshot's) are named, not read as 'no fluid'."""
+    p = make_params(4.0)  # types 0 (water) and 1 (wall)
+    x = np.zeros((3, 3)) + np.arange(3)[:, None] * DX
+    with pytest.raises(ValueError, match=r"particle types \[3\] and the parameters only types 0-1"):
+        A.centre_of_mass(make_snapshot(x, [0, 1, 3]), p)
+    assert A.fluid_mask(make_snapshot(x, [0, 1, -1]), p).tolist() == [True, False, False]  # a source reserve

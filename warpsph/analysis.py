@@ -506,8 +506,17 @@ def particle_masses(types, params: Parameters) -> np.ndarray:
 
 
 def fluid_mask(snapshot, params: Parameters) -> np.ndarray:
-    """True for fluid particles, shape [N]."""
-    return np.isin(np.asarray(snapshot.types), params.fluid_type_ids)
+    """True for fluid particles, shape [N].
+
+    A particle type that ``params`` does not have (other than a source reserve's, -1 or ``type_count``) is a
+    ValueError: the snapshot and the parameters are of different runs.
+    """
+    t = np.asarray(snapshot.types)
+    bad = np.unique(t[(t < -1) | (t > params.type_count)])
+    if bad.size:
+        raise ValueError(f"the snapshot has particle types {bad.tolist()} and the parameters only types "
+                         f"0-{params.type_count - 1}: are they of the same run?")
+    return np.isin(t, params.fluid_type_ids)
 
 
 def _domain(params: Parameters, domain):
