@@ -382,19 +382,17 @@ def test_terminal_velocity_rejects_bad_series():
 
 @pytest.mark.parametrize("window", [0.1, 0.2, 0.25, 0.3, 0.5])
 def test_plateau_samples_is_the_fewest_evenly_spaced_samples_that_suffice(window):
-    """With plateau_samples(window) evenly spaced samples over any span terminal_velocity judges the plateau; with
-    fewer it may not (a sample on a window's edge counts by round-off), and when it cannot it says how many it
-    needs; three fewer never suffice."""
+    """With plateau_samples(window) or more evenly spaced samples over any span terminal_velocity judges the plateau
+    (a sample on a window's edge counts to it whatever the round-off); with one fewer it says how many it needs."""
     n = A.plateau_samples(window)
     for t0, span in ((0.0, 1.0), (0.0123, 3.7e-3), (5.0, 7.3)):
-        for m in range(max(8, n - 3), n + 1):
+        for m in range(n, n + 51):
             t = np.linspace(t0, t0 + span, m)
-            try:
+            A.terminal_velocity(t, 1.0 - np.exp(-t), window=window)
+        if n > 8:
+            t = np.linspace(t0, t0 + span, n - 1)
+            with pytest.raises(ValueError, match=rf"{n - 1} samples: .*take at least {n}"):
                 A.terminal_velocity(t, 1.0 - np.exp(-t), window=window)
-            except ValueError as e:
-                assert m < n and f"{m} samples: " in str(e) and f"take at least {n}" in str(e)
-                continue
-            assert m >= n - 2
     assert A.plateau_samples(0.2) == 14
 
 
@@ -659,17 +657,31 @@ def test_a_non_finite_particle_is_named_not_averaged(caps):
             A.probe_pressure(make_snapshot(good, snap.types, **kw), p, radius=p.h, centre=centre)
     with pytest.raises(ValueError, match="non-finite positions"):
         A.probe_pressure(make_snapshot(x, snap.types, number_density=n0), p, radius=p.h, centre=centre)
+    with pytest.raises(ValueError, match="no fluid particle"):  # no fluid at all: named, not a numpy error
+        A.probe_pressure(make_snapshot(good, np.ones(len(good)), number_density=n0), p, radius=p.h, centre=centre)
 
 
 @pytest.mark.parametrize("method", ["fit", "zero_crossing", "fft"])
 def test_oscillation_period_refuses_a_signal_without_a_period(method):
     """A monotone ramp, a decay without a swing and a constant have no period: every method says so (the fft's
-    spectral peak and the fit used to return a period for them)."""
+    spectral peak and the fit used to return a period for them); a coarsely sampled sine, a strongly damped one of
+    1.5 periods and a noisy damped one still get theirs."""
     t = np.linspace(0.0, 1e-2, 200)
-    for s, match in ((3.0 * t, "crosses its mean 1 times"), (np.exp(-t / 3e-3), "crosses its mean 1 times"),
+    for s, match in ((3.0 * t, "crosses its mean 1 times|no oscillation found"),
+                     (np.exp(-t / 3e-3), "crosses its mean 1 times|no oscillation found"),
                      (np.full_like(t, 0.2), "constant")):
         with pytest.raises(ValueError, match=match):
             A.oscillation_period(t, s, method=method)
+    if method == "fit":
+        T = 1.0
+        for t, s, tol in ((np.arange(0.0, 5.0, T / 6.0), np.cos(2.0 * math.pi * np.arange(0.0, 5.0, T / 6.0)), 1e-6),
+                          (np.linspace(0.0, 1.5, 60), 2.0 + np.exp(-np.linspace(0.0, 1.5, 60) / 0.3)
+                           * np.cos(2.0 * math.pi * np.linspace(0.0, 1.5, 60) + math.pi / 2.0), 1e-6)):
+            assert A.oscillation_period(t, s).period == pytest.approx(T, rel=tol)
+        rng = np.random.default_rng(0)
+        t = np.linspace(0.0, 5.0, 200)
+        s = 2.0 + np.exp(-t) * np.cos(2.0 * math.pi * t) + 0.3 * rng.normal(size=t.size)
+        assert A.oscillation_period(t, s).period == pytest.approx(T, rel=0.1)  # measured: 1.044 T
 
 
 def test_a_snapshot_with_types_the_parameters_lack_is_refused():

@@ -318,3 +318,7 @@ def test_a_frame_damaged_mid_file_is_named_and_the_frames_before_it_read(tmp_pat
         for s in run.frames():
             got.append(s.step)
     assert got == [0, 11]
+    path.rename(tmp_path / "moved.vtkhdf")  # gone since it was read: no frame is to blame
+    for read in (lambda: run.frame(0), lambda: next(run.frames())):
+        with pytest.raises(ValueError, match=r"run\.vtkhdf' cannot be opened \(moved, deleted or damaged"):
+            read()

@@ -52,7 +52,7 @@ def test_structure_of_the_lattice_and_of_pairs(structure_module):
 
 
 @pytest.mark.parametrize("bad", [["--h-over-dx", "0"], ["--t-end", "-1"], ["--jitter", "1"], ["--hot-steps", "-1"],
-                                 ["--samples", "0"], ["--cell", "2"]])
+                                 ["--samples", "0"], ["--cell", "2"], ["--h-over-dx", "3", "--cell", "3"]])
 def test_bad_options_are_refused_before_any_run(structure_module, bad, tmp_path, capsys):
     args = ["--case", "bulk", "--h-over-dx", "4", *bad, "--out", str(tmp_path)]
     with pytest.raises(SystemExit) as e:

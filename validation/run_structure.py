@@ -18,7 +18,8 @@ At each sample: the fluid particles' nearest-neighbour distances (``analysis.nea
 5th/50th/95th percentiles, in dx), how many neighbours each has within 0.75 dx (a histogram: 0, 1, 2, ... ;
 particles in clumps have several), the largest clusters at links of 1.5, 2.0, 2.5 dx and
 ``analysis.cluster_link`` (``analysis.connected_components``), n / n0 percentiles and the lattice order of
-``run_bulk_shear.lattice_order`` (1 on the start lattice). Written to
+``run_bulk_shear.lattice_order`` (1 on the start lattice); particles with no neighbour within h count as
+``isolated`` and stay out of the distances. Written to
 validation/data/structure_{case}_{device}_hdx{h/dx}{tag}.json.
 """
 
@@ -40,7 +41,7 @@ from warpsph.params import InteractionProfile
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from run_bulk_shear import build as build_box, lattice_order  # noqa: E402
+from run_bulk_shear import box_length, build as build_box, lattice_order  # noqa: E402
 from run_calibration_gpu import check_positive  # noqa: E402
 from run_sliding_gpu import command_line  # noqa: E402
 
@@ -54,6 +55,8 @@ def structure(snap, params) -> dict:
     fl = analysis.fluid_mask(snap, params)
     x = np.asarray(snap.positions, dtype=np.float64)[fl]
     nn = analysis.nearest_neighbour_distances(snap, params) / dx
+    isolated = int(np.sum(~np.isfinite(nn)))  # no neighbour within h
+    nn = nn[np.isfinite(nn)]
     i, _, d = analysis.neighbour_pairs(x, CLUMP_DISTANCE * dx, domain=params.domain)
     partners = np.bincount(i, minlength=len(x))
     links = {f"{L:g}": np.bincount(analysis.connected_components(x, L * dx, domain=params.domain))[:3].tolist()
@@ -61,7 +64,8 @@ def structure(snap, params) -> dict:
     link = analysis.cluster_link(params)
     n = np.asarray(snap.number_density)[fl] / params.number_density0
     return {"time": float(snap.time), "step": int(snap.step), "relaxing": bool(snap.relaxing), "fluid": int(fl.sum()),
-            "nn_percentiles_dx": [round(float(v), 4) for v in np.percentile(nn, [5, 50, 95])],
+            "nn_percentiles_dx": [round(float(v), 4) for v in np.percentile(nn, [5, 50, 95])] if nn.size else None,
+            "isolated": isolated,
             "partners_histogram": np.bincount(partners).tolist(),
             "clusters": links, "cluster_link_dx": link / dx,
             "clusters_at_cluster_link": np.bincount(analysis.connected_components(x, link, domain=params.domain))[:3].tolist(),
@@ -139,8 +143,9 @@ def main(argv=None) -> int:
             ap.error(f"--{name.replace('_', '-')} {getattr(a, name)}: it must be >= 0")
     if a.samples < 1:
         ap.error(f"--samples {a.samples}: take at least 1 sample per phase")
-    if a.case == "bulk" and a.cell < 3.0:
-        ap.error(f"--cell {a.cell:g}: a periodic axis must be at least 3 h long")
+    if a.case == "bulk" and min(a.cell, box_length(1.0, a.h_over_dx, a.cell) / a.h_over_dx) < 3.0:
+        ap.error(f"--cell {a.cell:g}: a periodic axis must be at least 3 h long (the box's z side is {a.cell:g} h "
+                 "rounded to an even number of spacings)")
     if not Path(a.out).is_dir():
         ap.error(f"--out {a.out!r}: no such folder")
     wp.config.quiet = True

@@ -509,7 +509,8 @@ def fluid_mask(snapshot, params: Parameters) -> np.ndarray:
     """True for fluid particles, shape [N].
 
     A particle type that ``params`` does not have (other than a source reserve's, -1 or ``type_count``) is a
-    ValueError: the snapshot and the parameters are of different runs.
+    ValueError: the snapshot and the parameters are of different runs. (A snapshot with exactly one type more
+    than ``params`` reads as reserves there, so that mismatch goes unseen.)
     """
     t = np.asarray(snapshot.types)
     bad = np.unique(t[(t < -1) | (t > params.type_count)])
@@ -537,6 +538,8 @@ def _check_finite(name: str, rows: np.ndarray) -> None:
     """ValueError naming how many of the selected fluid particles have a non-finite ``name`` (a NaN would
     otherwise come out of every mean and fit as a NaN result, or as a misleading error further on)."""
     rows = np.asarray(rows, dtype=np.float64)
+    if rows.size == 0:
+        return
     bad = ~np.isfinite(rows.reshape(len(rows), -1)).all(axis=1)
     if bad.any():
         raise ValueError(f"{int(bad.sum())} of the {len(rows)} selected fluid particles have non-finite {name} "
@@ -1332,15 +1335,15 @@ def _exponential_approach(t: np.ndarray, v: np.ndarray) -> tuple[float, float]:
 
 def plateau_samples(window: float = 0.2) -> int:
     """The fewest evenly spaced samples with which :func:`terminal_velocity` surely judges a plateau: its last
-    ``window`` fraction of the time span and the window before it must hold 3 samples each (14 for 0.2). A sample
-    that falls exactly on a window's edge is not counted, since round-off may put it on either side."""
+    ``window`` fraction of the time span and the window before it must hold 3 samples each (14 for 0.2; a sample
+    on a window's edge counts to it). Every larger count suffices too."""
     if not 0.0 < window <= 0.5:
         raise ValueError(f"window = {window!r}; the plateau window must be a fraction in (0, 0.5]")
     n = 8  # _series' least
     while True:
         d = np.arange(n)[::-1] / (n - 1)  # distance from the end, as a fraction of the span
-        last = d < window * (1.0 - 1e-9)
-        prev = (d < 2.0 * window * (1.0 - 1e-9)) & (d > window * (1.0 + 1e-9))
+        last = d <= window * (1.0 + 1e-12)
+        prev = (d <= 2.0 * window * (1.0 + 1e-12)) & ~last
         if last.sum() >= 3 and prev.sum() >= 3:
             return n
         n += 1
@@ -1369,8 +1372,9 @@ def terminal_velocity(times, velocities, *, window: float = 0.2, rel_tol: float 
         raise ValueError(f"rel_tol = {rel_tol!r}; it must be in (0, 1)")
     span = t[-1] - t[0]
     w0 = t[-1] - window * span
-    last = t >= w0
-    prev = (t >= w0 - window * span) & ~last
+    edge = 1e-9 * span  # a sample on a window's edge belongs to the window, whatever the round-off
+    last = t >= w0 - edge
+    prev = (t >= w0 - window * span - edge) & ~last
     if last.sum() < 3 or prev.sum() < 3:
         raise ValueError(f"{t.size} samples: window = {window!r} leaves {int(last.sum())} in the last window and "
                          f"{int(prev.sum())} in the one before, and each needs 3 (evenly spaced, take at least "
@@ -1496,6 +1500,12 @@ def _fft_period(t: np.ndarray, s: np.ndarray) -> float:
     return 1.0 / (k * (freq[1] - freq[0]))
 
 
+def _check_period(T: float, span: float, what: str) -> None:
+    if not (math.isfinite(T) and 0.0 < T <= span):
+        raise ValueError(f"no oscillation found: the {what} is {float(T):.4g} s over a record of {float(span):.4g} s "
+                         "(a period must be positive and fit in the record)")
+
+
 def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
     """Period of an oscillating signal, e.g. :func:`l2_shape_measure` of a free droplet.
 
@@ -1507,8 +1517,8 @@ def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
       started from the spectral (or, for uneven sampling, zero-crossing) period and refined by
       Levenberg-Marquardt; its period error is the 1-sigma of the fit.
 
-    Every method first needs three crossings of the mean (one period; ValueError otherwise), so a monotone
-    ramp or a decay without a swing is refused rather than given a period.
+    A period the record does not hold (not finite, not positive, or longer than the record: a monotone ramp or a
+    decay without a swing) is a ValueError rather than a result; ``"zero_crossing"`` needs three crossings.
 
     Args:
         times: [T] strictly increasing [s], at least ~1.5 periods.
@@ -1521,18 +1531,15 @@ def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
     span = t[-1] - t[0]
     if not np.ptp(s) > 0.0:
         raise ValueError("the signal is constant; it has no oscillation")
-    # every method needs one period at least: three crossings of the mean (a monotone ramp or a decay without a
-    # swing has one, and its spectrum or fit would give a period of nothing)
-    T0z, err0, _ = _zero_crossing_period(t, s)
     if method == "fft":
         T = _fft_period(t, s)
-        if not (math.isfinite(T) and 0.0 < T <= span):
-            raise ValueError(f"no spectral peak within the record (period {float(T):.4g} s over {float(span):.4g} s)")
+        _check_period(T, span, "spectral peak")
         return OscillationFit(T, math.nan, math.nan, math.nan, float(s.mean()), math.nan, method, span / T)
     if method == "zero_crossing":
-        return OscillationFit(T0z, math.nan, math.nan, math.nan, float(s.mean()), err0, method, span / T0z)
+        T0, err0, _ = _zero_crossing_period(t, s)
+        return OscillationFit(T0, math.nan, math.nan, math.nan, float(s.mean()), err0, method, span / T0)
     dt = np.diff(t)
-    T0 = _fft_period(t, s) if np.ptp(dt) <= 1e-6 * dt.mean() else T0z
+    T0 = _fft_period(t, s) if np.ptp(dt) <= 1e-6 * dt.mean() else _zero_crossing_period(t, s)[0]
     if not (math.isfinite(T0) and 0.0 < T0 < 2.0 * span):
         raise ValueError(f"no oscillation found (start period {float(T0):.4g} s over a record of {float(span):.4g} s)")
     t0 = t[0]
@@ -1585,6 +1592,7 @@ def oscillation_period(times, signal, *, method: str = "fit") -> OscillationFit:
     if p[1] < 0.0:
         p[1], p[4] = -p[1], p[4] + math.pi
     T = 2.0 * math.pi / p[3]
+    _check_period(T, span, "fitted period")
     Terr = T * math.sqrt(max(cov[3, 3], 0.0)) / p[3]
     phase = (p[4] + math.pi) % (2.0 * math.pi) - math.pi
     return OscillationFit(float(T), float(p[2]), float(p[1]), float(phase), float(p[0]), float(Terr), method, span / T)

@@ -13,7 +13,8 @@ Per run, from its VTKHDF file (:func:`warpsph.output.read_vtkhdf`), over the fra
   advancing and receding sides);
 - ``width``, ``height`` [m]: contact width and height of the liquid (:func:`warpsph.analysis.droplet_geometry`).
 - ``nn_dx``: the liquid's median nearest-neighbour distance in the last frame, in dx
-  (:func:`warpsph.analysis.nearest_neighbour_distances`): 1 on the start lattice, about 0.7 for the relaxed liquid
+  (:func:`warpsph.analysis.nearest_neighbour_distances`, over the particles with a neighbour within h; blank if
+  none has one): 1 on the start lattice, about 0.7 for the relaxed liquid
   at h = 3 dx and 0.5 where it gathers in clumps, as it does from h = 4 dx (validation/REPORT.md, "How the
   liquid's particles arrange themselves").
 
@@ -68,7 +69,9 @@ def summarize_run(path: str | os.PathLike) -> dict:
     row.update(t_last=float(last.time), n_frames=len(keep))
     u = np.array([analysis.centre_of_mass_velocity(snap, run.params) for snap in run.frames(keep, walls=False)])
     row.update(u_x=float(u[-1, 0]), u_z=float(u[-1, 2]))
-    row["nn_dx"] = float(np.median(analysis.nearest_neighbour_distances(last, run.params))) / run.params.dx
+    nn = analysis.nearest_neighbour_distances(last, run.params)
+    nn = nn[np.isfinite(nn)]  # particles with no neighbour within h (spray, a lone particle) do not count
+    row["nn_dx"] = float(np.median(nn)) / run.params.dx if nn.size else math.nan
     need = analysis.plateau_samples()
     if len(keep) >= need:
         try:

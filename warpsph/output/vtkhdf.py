@@ -394,24 +394,32 @@ class VTKHDFRun:
         """Frame ``k`` (negative counts from the end) as a Snapshot; ``walls=False`` leaves the wall file's
         solids out."""
         k = self._index(k)
-        try:
-            with h5py.File(self.path, "r", locking=False) as f:
+        with self._open() as f:
+            try:
                 return self._snapshot(f["VTKHDF"], k, walls)
-        except (OSError, KeyError) as e:
-            raise self._damaged(k, e) from None
+            except (OSError, KeyError) as e:
+                raise self._damaged(k, e) from None
 
     def frames(self, indices=None, *, walls: bool = True):
         """Frames ``indices`` (default: all, in order; negative counts from the end) as Snapshots, one at a time,
         from one opening of the file (``frame(k)`` in a loop opens it once per frame)."""
         ks = range(len(self)) if indices is None else [self._index(k) for k in indices]
-        k = ks[0] if len(ks) else 0
+        with self._open() as f:
+            root = f["VTKHDF"]
+            for k in ks:
+                try:
+                    snap = self._snapshot(root, k, walls)
+                except (OSError, KeyError) as e:
+                    raise self._damaged(k, e) from None
+                yield snap
+
+    def _open(self):
+        """The file, opened for reading; a file that is gone or cannot be opened is a ValueError naming it."""
         try:
-            with h5py.File(self.path, "r", locking=False) as f:
-                root = f["VTKHDF"]
-                for k in ks:
-                    yield self._snapshot(root, k, walls)
-        except (OSError, KeyError) as e:
-            raise self._damaged(k, e) from None
+            return h5py.File(self.path, "r", locking=False)
+        except OSError as e:
+            raise ValueError(f"{str(self.path)!r} cannot be opened (moved, deleted or damaged since it was read?): "
+                             f"{e}") from None
 
     def _damaged(self, k: int, e: Exception) -> ValueError:
         """The error for frame ``k`` that h5py could not read: the file is damaged (or was cut short) there; the
