@@ -382,9 +382,20 @@ def nearest_neighbour_distances(snapshot, params: Parameters, *, mask=None, doma
         [M] distances [m], M the number of selected particles, in their order in the snapshot.
     """
     x = np.asarray(snapshot.positions, dtype=np.float64)[_select(snapshot, params, mask)]
+    dom = _domain(params, domain)
     dist = np.full(len(x), np.inf)
-    for i, _, d in iter_neighbour_pairs(x, params.h, domain=_domain(params, domain)):
-        np.minimum.at(dist, i, np.sqrt(np.einsum("ij,ij->i", d, d)))
+    # a short search first (almost every particle has a neighbour within 1.5 dx), then h for the rest
+    near = min(1.5 * params.dx, params.h)
+    for i, j, d in iter_neighbour_pairs(x, near, domain=dom):
+        keep = i != j
+        np.minimum.at(dist, i[keep], np.sqrt(np.einsum("ij,ij->i", d[keep], d[keep])))
+    rest = np.flatnonzero(~np.isfinite(dist))
+    if rest.size and near < params.h:
+        far = np.full(rest.size, np.inf)
+        for i, j, d in iter_neighbour_pairs(x, params.h, queries=x[rest], domain=dom):
+            keep = rest[i] != j
+            np.minimum.at(far, i[keep], np.sqrt(np.einsum("ij,ij->i", d[keep], d[keep])))
+        dist[rest] = far
     return dist
 
 
