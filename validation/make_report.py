@@ -613,6 +613,8 @@ def report(tables: dict[float, CalibrationTable], plots: list[str]) -> str:
     w("    PYTHONPATH=. python validation/run_bulk_shear.py --stress 67 133 267 --anneal-ms 2 --quench-steps 500 --tag _anneal  # melted first")
     w("    PYTHONPATH=. python validation/run_bulk_shear.py --dx 0.0002 --stress 17 33 67 --tag _dx200   # the yield stress against dx")
     w("    PYTHONPATH=. python validation/run_wet_bulk_check.py --dx 2e-4 --h-over-dx 3 --inclination 50 --tag _cpuA  # CPU, is the wet bulk the droplet? (~10 min)")
+    w("    PYTHONPATH=. python validation/run_structure.py --case sessile --h-over-dx 4   # CPU, the liquid's structure (~1 min; 3, 5 --eos-ramp)")
+    w("    PYTHONPATH=. python validation/run_structure.py --case bulk --h-over-dx 4      # the melted bulk box (~3 min; --jitter 0.25 --hot-steps 2000 --tag _j25)")
     w("")
     w("Newer sliding data files keep their command line (`command`), shown with each ensemble above. The runs that the")
     w("bars still need are queued in `validation/gpu_queue.txt` for `validation/gpu_batch.py` (several runs side by side")
