@@ -386,9 +386,8 @@ def nearest_neighbour_distances(snapshot, params: Parameters, *, mask=None, doma
     dist = np.full(len(x), np.inf)
     # a short search first (almost every particle has a neighbour within 1.5 dx), then h for the rest
     near = min(1.5 * params.dx, params.h)
-    for i, j, d in iter_neighbour_pairs(x, near, domain=dom):
-        keep = i != j
-        np.minimum.at(dist, i[keep], np.sqrt(np.einsum("ij,ij->i", d[keep], d[keep])))
+    for i, _, d in iter_neighbour_pairs(x, near, domain=dom):  # self pairs are left out
+        np.minimum.at(dist, i, np.sqrt(np.einsum("ij,ij->i", d, d)))
     rest = np.flatnonzero(~np.isfinite(dist))
     if rest.size and near < params.h:
         far = np.full(rest.size, np.inf)
